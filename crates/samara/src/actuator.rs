@@ -1,0 +1,611 @@
+//! Moving-mass profiles s(t), s'(t) (thesis section 4.3, eqs 4-1 to 4-4) and user-programmed
+//! sequences of ramps and holds.
+//!
+//! A profile lists its breakpoints (times where s' jumps or the law changes); the propagator
+//! restarts the integrator at each one, and asks the profile for the smooth [`MassLaw`] that
+//! holds until the next. State-driven laws (Case 4 reads phi) latch what they need from the
+//! state at the start of their segment, so each segment's right-hand side is a pure function.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_2;
+
+use crate::validate::InvalidValue;
+
+/// One linear move of a programmed profile: starting at `at_s`, the mass travels linearly from
+/// wherever it is to `to_m` in `over_s` seconds, then holds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Move {
+    /// Start time of the move (s).
+    pub at_s: f64,
+    /// Rail position at the end of the move (m from Q).
+    pub to_m: f64,
+    /// Duration of the move (s), > 0.
+    pub over_s: f64,
+}
+
+/// How the moving mass travels along the rail.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum MovingMassProfile {
+    /// The mass stays at s = 0 (the seed centre).
+    #[default]
+    None,
+    /// Case 1, simple sinusoid (eq 4-1): s = -R_ub sin(t - t1 + pi/2) + R_ub for t >= t1.
+    Case1 {
+        /// Trigger time t1 (s).
+        t1_s: f64,
+        /// Amplitude R_ub (m); the rail reaches 2 R_ub. Table 4-4: l = 0.012 m.
+        r_ub_m: f64,
+    },
+    /// Case 2, optimal positional displacement (eq 4-2): ramp to R_ub over T1, hold until t2,
+    /// ramp back to 0 over T2.
+    Case2 {
+        /// Trigger time t1 (s).
+        t1_s: f64,
+        /// Upper rail bound R_ub (m). Table 4-7: 3l = 0.036 m.
+        r_ub_m: f64,
+        /// Ramp-up time T1 (s). Table 4-7: 2 s.
+        ramp_up_s: f64,
+        /// Ramp-down time T2 (s). Table 4-7: 0.1 s.
+        ramp_down_s: f64,
+        /// t2 - t1 (s). Table 4-7: 5 s.
+        t2_after_t1_s: f64,
+    },
+    /// Case 3, two-step mass shift (eq 4-3): ramp to R_ub over T1, hold until t2, ramp to
+    /// R_final over T2 and stay.
+    Case3 {
+        /// Trigger time t1 (s).
+        t1_s: f64,
+        /// Upper rail bound R_ub (m). Table 4-8: l/2 + 0.9a = 0.0375 m.
+        r_ub_m: f64,
+        /// Final position R_final (m). Table 4-8: l/2 + 0.5a = 0.0235 m.
+        r_final_m: f64,
+        /// Ramp-up time T1 (s). Table 4-8: 2 s.
+        ramp_up_s: f64,
+        /// Ramp-down time T2 (s). Table 4-8: 2 s.
+        ramp_down_s: f64,
+        /// t2 - t1 (s). Table 4-8: T1 + 3 s = 5 s.
+        t2_after_t1_s: f64,
+        /// Use the ramp exactly as printed, R_ub - (R_final - R_ub)(t - t2)/T2, which runs away
+        /// from R_final and then jumps (model notes, erratum 4). Default false: the ramp from
+        /// R_ub down to R_final.
+        #[serde(default)]
+        printed_ramp: bool,
+    },
+    /// Case 4, sinusoidal resonance with the rotation (eq 4-4):
+    /// s = -R_ub sin(phi - phi1 + pi/2) + R_ub for t >= t1, with phi1 = phi(t1).
+    Case4 {
+        /// Trigger time t1 (s).
+        t1_s: f64,
+        /// Amplitude R_ub (m). Table 4-9: l/2 = 0.006 m.
+        r_ub_m: f64,
+    },
+    /// A programmed sequence of linear moves and holds, starting at `start_m`.
+    Programmed {
+        /// Position at t = 0 (m).
+        #[serde(default)]
+        start_m: f64,
+        /// Moves in time order; they may not overlap.
+        #[serde(default)]
+        moves: Vec<Move>,
+    },
+}
+
+/// The smooth law that holds between two breakpoints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MassLaw {
+    /// s = s0 + slope (t - t0).
+    Linear {
+        /// Reference time (s).
+        t0: f64,
+        /// Position at t0 (m).
+        s0: f64,
+        /// Velocity (m/s).
+        slope: f64,
+    },
+    /// Eq 4-1: s = -R_ub sin(t - t1 + pi/2) + R_ub.
+    TimeSine {
+        /// t1 (s).
+        t1: f64,
+        /// R_ub (m).
+        r_ub: f64,
+    },
+    /// Eq 4-4: s = -R_ub sin(phi - phi1 + pi/2) + R_ub, s' = -R_ub cos(phi - phi1 + pi/2) phi'.
+    PhaseSine {
+        /// phi1 = phi(t1) (rad).
+        phi1: f64,
+        /// R_ub (m).
+        r_ub: f64,
+    },
+}
+
+impl MassLaw {
+    /// Position s (m) and rate s' (m/s) at time t with revolution angle phi and rate phi_dot.
+    #[inline(always)]
+    pub fn eval(&self, t: f64, phi: f64, phi_dot: f64) -> (f64, f64) {
+        match *self {
+            MassLaw::Linear { t0, s0, slope } => (s0 + slope * (t - t0), slope),
+            MassLaw::TimeSine { t1, r_ub } => {
+                // eq 4-1
+                let (sn, cs) = (t - t1 + FRAC_PI_2).sin_cos();
+                (-r_ub * sn + r_ub, -r_ub * cs)
+            }
+            MassLaw::PhaseSine { phi1, r_ub } => {
+                // eq 4-4, s' by the chain rule (model notes, item 5)
+                let (sn, cs) = (phi - phi1 + FRAC_PI_2).sin_cos();
+                (-r_ub * sn + r_ub, -r_ub * cs * phi_dot)
+            }
+        }
+    }
+
+    /// True if the law reads the state (phi).
+    pub fn reads_state(&self) -> bool {
+        matches!(self, MassLaw::PhaseSine { .. })
+    }
+}
+
+/// A piece of a piecewise-linear profile: s = s0 + slope (t - start) on [start, end).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Piece {
+    start: f64,
+    end: f64,
+    s0: f64,
+    slope: f64,
+}
+
+impl MovingMassProfile {
+    /// The thesis's Case 2 parameters (Table 4-7) with trigger `t1_s`.
+    pub fn case2_thesis(t1_s: f64) -> Self {
+        MovingMassProfile::Case2 {
+            t1_s,
+            r_ub_m: 0.036,
+            ramp_up_s: 2.0,
+            ramp_down_s: 0.1,
+            t2_after_t1_s: 5.0,
+        }
+    }
+
+    /// The thesis's Case 3 parameters (Table 4-8) with trigger `t1_s`.
+    pub fn case3_thesis(t1_s: f64) -> Self {
+        MovingMassProfile::Case3 {
+            t1_s,
+            r_ub_m: 0.0375,
+            r_final_m: 0.0235,
+            ramp_up_s: 2.0,
+            ramp_down_s: 2.0,
+            t2_after_t1_s: 5.0,
+            printed_ramp: false,
+        }
+    }
+
+    /// Piecewise-linear pieces for the ramp-and-hold profiles; None for the others.
+    fn pieces(&self) -> Option<Vec<Piece>> {
+        let inf = f64::INFINITY;
+        let ramp = |start: f64, dur: f64, from: f64, to: f64| Piece {
+            start,
+            end: start + dur,
+            s0: from,
+            slope: (to - from) / dur,
+        };
+        let hold = |start: f64, end: f64, at: f64| Piece {
+            start,
+            end,
+            s0: at,
+            slope: 0.0,
+        };
+        match *self {
+            MovingMassProfile::Case2 {
+                t1_s,
+                r_ub_m,
+                ramp_up_s,
+                ramp_down_s,
+                t2_after_t1_s,
+            } => {
+                // eq 4-2
+                let t2 = t1_s + t2_after_t1_s;
+                Some(vec![
+                    hold(-inf, t1_s, 0.0),
+                    ramp(t1_s, ramp_up_s, 0.0, r_ub_m),
+                    hold(t1_s + ramp_up_s, t2, r_ub_m),
+                    ramp(t2, ramp_down_s, r_ub_m, 0.0),
+                    hold(t2 + ramp_down_s, inf, 0.0),
+                ])
+            }
+            MovingMassProfile::Case3 {
+                t1_s,
+                r_ub_m,
+                r_final_m,
+                ramp_up_s,
+                ramp_down_s,
+                t2_after_t1_s,
+                printed_ramp,
+            } => {
+                // eq 4-3; the printed ramp's sign is erratum 4 of the model notes
+                let t2 = t1_s + t2_after_t1_s;
+                let down_to = if printed_ramp {
+                    r_ub_m - (r_final_m - r_ub_m)
+                } else {
+                    r_final_m
+                };
+                Some(vec![
+                    hold(-inf, t1_s, 0.0),
+                    ramp(t1_s, ramp_up_s, 0.0, r_ub_m),
+                    hold(t1_s + ramp_up_s, t2, r_ub_m),
+                    ramp(t2, ramp_down_s, r_ub_m, down_to),
+                    hold(t2 + ramp_down_s, inf, r_final_m),
+                ])
+            }
+            MovingMassProfile::Programmed { start_m, ref moves } => {
+                let mut out = Vec::with_capacity(2 * moves.len() + 1);
+                let mut at = start_m;
+                let mut t = -inf;
+                for mv in moves {
+                    out.push(hold(t, mv.at_s, at));
+                    out.push(ramp(mv.at_s, mv.over_s, at, mv.to_m));
+                    at = mv.to_m;
+                    t = mv.at_s + mv.over_s;
+                }
+                out.push(hold(t, inf, at));
+                Some(out)
+            }
+            _ => None,
+        }
+    }
+
+    /// Times where the law changes (s' jumps), sorted and unique.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        let mut out: Vec<f64> = match *self {
+            MovingMassProfile::None => vec![],
+            MovingMassProfile::Case1 { t1_s, .. } | MovingMassProfile::Case4 { t1_s, .. } => {
+                vec![t1_s]
+            }
+            _ => self
+                .pieces()
+                .unwrap_or_default()
+                .iter()
+                .map(|p| p.start)
+                .filter(|t| t.is_finite())
+                .collect(),
+        };
+        out.sort_by(f64::total_cmp);
+        out.dedup();
+        out
+    }
+
+    /// The law valid on the segment [t_start, t_end) between consecutive breakpoints, given the
+    /// revolution angle phi at t_start (Case 4 latches phi1 = phi(t1) from it).
+    pub fn law_on(&self, t_start: f64, t_end: f64, phi_at_start: f64) -> MassLaw {
+        let mid = if t_end.is_finite() {
+            0.5 * (t_start + t_end)
+        } else {
+            t_start + 1.0
+        };
+        let rest = MassLaw::Linear {
+            t0: 0.0,
+            s0: 0.0,
+            slope: 0.0,
+        };
+        match *self {
+            MovingMassProfile::None => rest,
+            MovingMassProfile::Case1 { t1_s, r_ub_m } => {
+                if mid < t1_s {
+                    rest
+                } else {
+                    MassLaw::TimeSine {
+                        t1: t1_s,
+                        r_ub: r_ub_m,
+                    }
+                }
+            }
+            MovingMassProfile::Case4 { t1_s, r_ub_m } => {
+                if mid < t1_s {
+                    rest
+                } else {
+                    MassLaw::PhaseSine {
+                        phi1: phi_at_start,
+                        r_ub: r_ub_m,
+                    }
+                }
+            }
+            _ => {
+                let pieces = self.pieces().unwrap_or_default();
+                let p = pieces
+                    .iter()
+                    .find(|p| p.start <= mid && mid < p.end)
+                    .copied()
+                    .unwrap_or(Piece {
+                        start: 0.0,
+                        end: f64::INFINITY,
+                        s0: 0.0,
+                        slope: 0.0,
+                    });
+                let t0 = if p.start.is_finite() { p.start } else { 0.0 };
+                MassLaw::Linear {
+                    t0,
+                    s0: p.s0,
+                    slope: p.slope,
+                }
+            }
+        }
+    }
+
+    /// Position and rate of a time-driven profile at time t (for plots and tests; Case 4 is
+    /// state-driven and gives its law with phi as the time-like argument `phi_for_case4`).
+    pub fn eval_time_driven(
+        &self,
+        t: f64,
+        phi_for_case4: f64,
+        phi_dot_for_case4: f64,
+    ) -> (f64, f64) {
+        let bps = self.breakpoints();
+        let k = bps.partition_point(|&b| b <= t);
+        let start = if k == 0 {
+            f64::NEG_INFINITY
+        } else {
+            bps[k - 1]
+        };
+        let end = bps.get(k).copied().unwrap_or(f64::INFINITY);
+        let start_for_law = if start.is_finite() { start } else { t - 1.0 };
+        let law = self.law_on(start_for_law, end, 0.0);
+        law.eval(t, phi_for_case4, phi_dot_for_case4)
+    }
+
+    /// The smallest and largest rail positions the profile commands.
+    pub fn position_range(&self) -> (f64, f64) {
+        match *self {
+            MovingMassProfile::None => (0.0, 0.0),
+            MovingMassProfile::Case1 { r_ub_m, .. } | MovingMassProfile::Case4 { r_ub_m, .. } => {
+                (0.0_f64.min(2.0 * r_ub_m), 0.0_f64.max(2.0 * r_ub_m))
+            }
+            _ => {
+                let mut lo = f64::INFINITY;
+                let mut hi = f64::NEG_INFINITY;
+                for p in self.pieces().unwrap_or_default() {
+                    let end_val = if p.end.is_finite() && p.start.is_finite() {
+                        p.s0 + p.slope * (p.end - p.start)
+                    } else {
+                        p.s0
+                    };
+                    lo = lo.min(p.s0).min(end_val);
+                    hi = hi.max(p.s0).max(end_val);
+                }
+                (lo, hi)
+            }
+        }
+    }
+
+    /// Checks the profile's own parameters and that it stays on the rail [0, `rail_end`].
+    pub fn validate(&self, rail_end: f64) -> Result<(), InvalidValue> {
+        use crate::validate::{check, finite_at_least, positive};
+        let k = |name: &str| format!("actuator.{name}");
+        match self {
+            MovingMassProfile::None => {}
+            MovingMassProfile::Case1 { t1_s, r_ub_m }
+            | MovingMassProfile::Case4 { t1_s, r_ub_m } => {
+                finite_at_least(&k("t1_s"), *t1_s, 0.0)?;
+                positive(&k("r_ub_m"), *r_ub_m)?;
+            }
+            MovingMassProfile::Case2 {
+                t1_s,
+                r_ub_m,
+                ramp_up_s,
+                ramp_down_s,
+                t2_after_t1_s,
+            } => {
+                finite_at_least(&k("t1_s"), *t1_s, 0.0)?;
+                positive(&k("r_ub_m"), *r_ub_m)?;
+                positive(&k("ramp_up_s"), *ramp_up_s)?;
+                positive(&k("ramp_down_s"), *ramp_down_s)?;
+                finite_at_least(&k("t2_after_t1_s"), *t2_after_t1_s, *ramp_up_s)?;
+            }
+            MovingMassProfile::Case3 {
+                t1_s,
+                r_ub_m,
+                r_final_m,
+                ramp_up_s,
+                ramp_down_s,
+                t2_after_t1_s,
+                ..
+            } => {
+                finite_at_least(&k("t1_s"), *t1_s, 0.0)?;
+                positive(&k("r_ub_m"), *r_ub_m)?;
+                finite_at_least(&k("r_final_m"), *r_final_m, 0.0)?;
+                positive(&k("ramp_up_s"), *ramp_up_s)?;
+                positive(&k("ramp_down_s"), *ramp_down_s)?;
+                finite_at_least(&k("t2_after_t1_s"), *t2_after_t1_s, *ramp_up_s)?;
+            }
+            MovingMassProfile::Programmed { start_m, moves } => {
+                finite_at_least(&k("start_m"), *start_m, 0.0)?;
+                let mut free_from = f64::NEG_INFINITY;
+                for (i, mv) in moves.iter().enumerate() {
+                    let key = |f: &str| format!("actuator.moves[{i}].{f}");
+                    let lower = free_from.max(0.0);
+                    check(
+                        &key("at_s"),
+                        mv.at_s,
+                        mv.at_s.is_finite() && mv.at_s >= lower,
+                        &format!(">= {lower} s: moves must start at t >= 0, in order, without overlapping"),
+                    )?;
+                    positive(&key("over_s"), mv.over_s)?;
+                    finite_at_least(&key("to_m"), mv.to_m, 0.0)?;
+                    free_from = mv.at_s + mv.over_s;
+                }
+            }
+        }
+        let (lo, hi) = self.position_range();
+        let key = match self {
+            MovingMassProfile::Programmed { .. } => "actuator.moves",
+            MovingMassProfile::Case3 {
+                printed_ramp: true, ..
+            } => "actuator.printed_ramp",
+            _ => "actuator.r_ub_m",
+        };
+        check(
+            key,
+            if hi > rail_end { hi } else { lo },
+            lo >= 0.0 && hi <= rail_end,
+            &format!("rail positions within [0, {rail_end:.6}] m (l/2 + a)"),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn profiles() -> Vec<MovingMassProfile> {
+        vec![
+            MovingMassProfile::None,
+            MovingMassProfile::Case1 {
+                t1_s: 3.4263,
+                r_ub_m: 0.012,
+            },
+            MovingMassProfile::case2_thesis(3.4263),
+            MovingMassProfile::case3_thesis(3.4263),
+            MovingMassProfile::Programmed {
+                start_m: 0.0,
+                moves: vec![
+                    Move {
+                        at_s: 1.0,
+                        to_m: 0.03,
+                        over_s: 1.5,
+                    },
+                    Move {
+                        at_s: 4.0,
+                        to_m: 0.01,
+                        over_s: 0.5,
+                    },
+                    Move {
+                        at_s: 6.0,
+                        to_m: 0.0,
+                        over_s: 0.2,
+                    },
+                ],
+            },
+        ]
+    }
+
+    #[test]
+    fn time_driven_profiles_are_continuous_and_s_dot_matches_finite_differences() {
+        for p in profiles() {
+            let bps = p.breakpoints();
+            // continuity at breakpoints
+            for &b in &bps {
+                let (l, _) = p.eval_time_driven(b - 1e-9, 0.0, 0.0);
+                let (r, _) = p.eval_time_driven(b + 1e-9, 0.0, 0.0);
+                assert!((l - r).abs() < 1e-9, "{p:?} jumps at {b}: {l} vs {r}");
+            }
+            // s' against central differences away from breakpoints
+            let mut t = 0.013;
+            while t < 15.0 {
+                if bps.iter().all(|b| (b - t).abs() > 1e-4) {
+                    let h = 1e-6;
+                    let (sp, _) = p.eval_time_driven(t + h, 0.0, 0.0);
+                    let (sm, _) = p.eval_time_driven(t - h, 0.0, 0.0);
+                    let (_, sd) = p.eval_time_driven(t, 0.0, 0.0);
+                    assert!(((sp - sm) / (2.0 * h) - sd).abs() < 1e-7, "{p:?} at {t}");
+                }
+                t += 0.0371;
+            }
+        }
+    }
+
+    #[test]
+    fn case_profiles_hit_their_table_values() {
+        let c2 = MovingMassProfile::case2_thesis(3.0);
+        assert_eq!(c2.eval_time_driven(2.9, 0.0, 0.0).0, 0.0);
+        assert!((c2.eval_time_driven(4.0, 0.0, 0.0).0 - 0.018).abs() < 1e-15);
+        assert!((c2.eval_time_driven(6.0, 0.0, 0.0).0 - 0.036).abs() < 1e-15);
+        assert!((c2.eval_time_driven(8.05, 0.0, 0.0).0 - 0.018).abs() < 1e-12);
+        assert_eq!(c2.eval_time_driven(9.0, 0.0, 0.0).0, 0.0);
+        let c3 = MovingMassProfile::case3_thesis(3.0);
+        assert!((c3.eval_time_driven(9.0, 0.0, 0.0).0 - 0.5 * (0.0375 + 0.0235)).abs() < 1e-12);
+        assert!((c3.eval_time_driven(12.0, 0.0, 0.0).0 - 0.0235).abs() < 1e-15);
+        let c1 = MovingMassProfile::Case1 {
+            t1_s: 1.0,
+            r_ub_m: 0.012,
+        };
+        // Trough-to-crest: s = 2 R_ub half a period (pi s) after t1.
+        assert!(
+            (c1.eval_time_driven(1.0 + std::f64::consts::PI, 0.0, 0.0).0 - 0.024).abs() < 1e-15
+        );
+        assert_eq!(c1.breakpoints(), vec![1.0]);
+    }
+
+    #[test]
+    fn printed_case3_ramp_runs_away_and_fails_rail_validation() {
+        let mut printed = MovingMassProfile::case3_thesis(3.4263);
+        if let MovingMassProfile::Case3 { printed_ramp, .. } = &mut printed {
+            *printed_ramp = true;
+        }
+        // Just before t2 + T2 the printed ramp is near 2 R_ub - R_final = 0.0515 m.
+        let (s, _) = printed.eval_time_driven(3.4263 + 5.0 + 2.0 - 1e-9, 0.0, 0.0);
+        assert!((s - 0.0515).abs() < 1e-9);
+        let err = printed.validate(0.041).unwrap_err();
+        assert_eq!(err.key, "actuator.printed_ramp");
+        assert!(MovingMassProfile::case3_thesis(3.4263)
+            .validate(0.041)
+            .is_ok());
+    }
+
+    #[test]
+    fn case4_latches_phi_and_its_rate_matches_the_chain_rule() {
+        let p = MovingMassProfile::Case4 {
+            t1_s: 2.0,
+            r_ub_m: 0.006,
+        };
+        let law = p.law_on(2.0, f64::INFINITY, 7.0);
+        assert_eq!(
+            law,
+            MassLaw::PhaseSine {
+                phi1: 7.0,
+                r_ub: 0.006
+            }
+        );
+        let (s0, sd0) = law.eval(2.0, 7.0, 60.0);
+        assert!(s0.abs() < 1e-18 && sd0.abs() < 1e-15);
+        // s(phi(t)) with phi = 7 + 60 (t - 2): ds/dt by finite differences.
+        let s_of_t = |t: f64| law.eval(t, 7.0 + 60.0 * (t - 2.0), 60.0).0;
+        let t = 2.3;
+        let fd = (s_of_t(t + 1e-7) - s_of_t(t - 1e-7)) / 2e-7;
+        assert!((fd - law.eval(t, 7.0 + 60.0 * 0.3, 60.0).1).abs() < 1e-6);
+        assert_eq!(
+            p.law_on(0.0, 2.0, 0.0),
+            MassLaw::Linear {
+                t0: 0.0,
+                s0: 0.0,
+                slope: 0.0
+            }
+        );
+    }
+
+    #[test]
+    fn bad_programmes_name_the_offending_key() {
+        let p = MovingMassProfile::Programmed {
+            start_m: 0.0,
+            moves: vec![
+                Move {
+                    at_s: 1.0,
+                    to_m: 0.02,
+                    over_s: 2.0,
+                },
+                Move {
+                    at_s: 2.0,
+                    to_m: 0.0,
+                    over_s: 0.5,
+                },
+            ],
+        };
+        assert_eq!(p.validate(0.041).unwrap_err().key, "actuator.moves[1].at_s");
+        let off_rail = MovingMassProfile::Programmed {
+            start_m: 0.0,
+            moves: vec![Move {
+                at_s: 1.0,
+                to_m: 0.05,
+                over_s: 2.0,
+            }],
+        };
+        assert_eq!(off_rail.validate(0.041).unwrap_err().key, "actuator.moves");
+    }
+}

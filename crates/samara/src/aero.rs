@@ -1,0 +1,189 @@
+//! Blade-element aerodynamics (thesis section 3.3, eqs 3-11 to 3-26), shared by every
+//! formulation.
+//!
+//! The wing is a line of elements along the body x axis. Given the body-frame velocity of a
+//! reference point relative to the air and the body angular velocity, each element at lever arm
+//! `l = r_i - offset` from that point sees
+//! v_Py = v_ref,y + omega_z l and v_Pz = v_ref,z - omega_y l (eqs 3-8, 3-11). The loads are the
+//! net body forces F_y, F_z (eq 3-23) and the moments M_y = -sum l dF_z, M_z = sum l dF_y about the
+//! reference point (eq 3-26); F_x = M_x = 0 as in the thesis.
+
+use crate::kinematics::Vec3;
+use crate::planform::SpanQuadrature;
+
+/// A lift and drag law: coefficients from the angle of attack, given as (sin alpha, cos alpha).
+pub trait LiftDrag: Send + Sync {
+    /// (C_L, C_D) at the angle of attack alpha.
+    fn coefficients(&self, sin_a: f64, cos_a: f64) -> (f64, f64);
+}
+
+/// The thin symmetric airfoil of McConnell & Das (eq 3-20): C_L = 2 pi sin(alpha),
+/// C_D = C_L sin(alpha) + C_D0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThinAirfoil {
+    /// Tunable additional drag coefficient C_D0 (Table 4-2: 0.126).
+    pub cd0: f64,
+}
+
+impl LiftDrag for ThinAirfoil {
+    #[inline(always)]
+    fn coefficients(&self, sin_a: f64, _cos_a: f64) -> (f64, f64) {
+        // eq 3-20
+        let cl = std::f64::consts::TAU * sin_a;
+        (cl, cl * sin_a + self.cd0)
+    }
+}
+
+/// Net blade-element loads in the body frame about the reference point.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BladeLoads {
+    /// F_yb (N), eq 3-23.
+    pub fy: f64,
+    /// F_zb (N), eq 3-23.
+    pub fz: f64,
+    /// M_yb (N m), eq 3-26.
+    pub my: f64,
+    /// M_zb (N m), eq 3-26.
+    pub mz: f64,
+}
+
+/// A blade-element model: the span quadrature, the air density and a lift/drag law.
+#[derive(Debug, Clone)]
+pub struct BladeElement<L: LiftDrag = ThinAirfoil> {
+    /// Node positions and width-weighted quadrature weights.
+    pub quadrature: SpanQuadrature,
+    /// Half the air density times each weight: 0.5 rho_air w(r_i) dr_i (kg/m).
+    half_rho_weight: Vec<f64>,
+    /// The lift/drag law.
+    pub law: L,
+    /// When false the wing carries no load (for conservation tests and free fall).
+    pub enabled: bool,
+}
+
+impl<L: LiftDrag> BladeElement<L> {
+    /// A blade-element model over `quadrature` in air of density `rho_air` (kg/m^3).
+    pub fn new(quadrature: SpanQuadrature, rho_air: f64, law: L, enabled: bool) -> Self {
+        let half_rho_weight = quadrature
+            .weight
+            .iter()
+            .map(|w| 0.5 * rho_air * w)
+            .collect();
+        Self {
+            quadrature,
+            half_rho_weight,
+            law,
+            enabled,
+        }
+    }
+
+    /// Loads for the reference-point air-relative velocity `v_ref` (body frame, m/s) and body
+    /// rates `omega` (rad/s); element lever arms are r_i - `offset` (m).
+    #[inline]
+    pub fn loads(&self, v_ref: &Vec3, omega: &Vec3, offset: f64) -> BladeLoads {
+        let mut out = BladeLoads::default();
+        if !self.enabled {
+            return out;
+        }
+        for (&r, &hw) in self.quadrature.r.iter().zip(&self.half_rho_weight) {
+            let lever = r - offset;
+            // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
+            let vpy = v_ref[1] + omega[2] * lever;
+            let vpz = v_ref[2] - omega[1] * lever;
+            // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
+            let u2 = vpy * vpy + vpz * vpz;
+            let u = u2.sqrt();
+            // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
+            // without a trigonometric call; an element in still air carries no force.
+            let inv_u = if u > 0.0 { 1.0 / u } else { 0.0 };
+            let sin_a = -vpz * inv_u;
+            let cos_a = vpy * inv_u;
+            let (cl, cd) = self.law.coefficients(sin_a, cos_a);
+            // eq 3-22: q w dr (sin a C_L - cos a C_D), q w dr (cos a C_L + sin a C_D)
+            let q = hw * u2;
+            let dfy = q * (sin_a * cl - cos_a * cd);
+            let dfz = q * (cos_a * cl + sin_a * cd);
+            out.fy += dfy;
+            out.fz += dfz;
+            // eq 3-26
+            out.my -= lever * dfz;
+            out.mz += lever * dfy;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planform::Planform;
+
+    fn wing(n: usize) -> BladeElement {
+        let q = SpanQuadrature::new(&Planform::default_table(), 0.035, 0.017, 0.007, 0.0315, n);
+        BladeElement::new(q, 1.225, ThinAirfoil { cd0: 0.126 }, true)
+    }
+
+    #[test]
+    fn flat_fall_matches_the_hand_value_at_ninety_degrees() {
+        // Falling flat (v_z < 0 in body z) at alpha = 90 deg: the force is all drag, along +z.
+        let w = wing(4);
+        let l = w.loads(&[0.0, 0.0, -2.0], &[0.0, 0.0, 0.0], 0.0);
+        // alpha = 90 deg: C_L = 2 pi, C_D = 2 pi + C_D0 (eq 3-20); by eq 3-21
+        // F_y = q S (1 * C_L - 0 * C_D), F_z = q S (0 * C_L + 1 * C_D)
+        let s = w.quadrature.area();
+        let q = 0.5 * 1.225 * 4.0;
+        assert!((l.fy - q * s * std::f64::consts::TAU).abs() < 1e-12 * l.fy);
+        let expect = q * s * (std::f64::consts::TAU + 0.126);
+        assert!((l.fz - expect).abs() < 1e-12 * expect);
+        // The moment of a uniform load is F_z times the width-weighted centroid.
+        let centroid: f64 = w
+            .quadrature
+            .r
+            .iter()
+            .zip(&w.quadrature.weight)
+            .map(|(r, q)| r * q)
+            .sum::<f64>()
+            / s;
+        assert!((l.my + l.fz * centroid).abs() < 1e-12 * expect.abs());
+    }
+
+    #[test]
+    fn element_in_still_air_carries_no_force_and_no_nan() {
+        let w = wing(2);
+        let l = w.loads(&[0.0, 0.0, 0.0], &[0.0, 0.0, 0.0], 0.0);
+        assert_eq!(l, BladeLoads::default());
+    }
+
+    #[test]
+    fn atan2_keeps_drag_opposing_the_element_when_it_moves_backwards() {
+        // An element moving in -y with no normal velocity: relative wind along +y, drag along +y.
+        let w = wing(4);
+        let l = w.loads(&[0.0, -1.0, 0.0], &[0.0, 0.0, 0.0], 0.0);
+        assert!(l.fy > 0.0, "drag must push along +y, got {}", l.fy);
+        let l2 = w.loads(&[0.0, 1.0, 0.0], &[0.0, 0.0, 0.0], 0.0);
+        assert!((l.fy + l2.fy).abs() < 1e-15);
+    }
+
+    #[test]
+    fn quadrature_node_count_is_converged() {
+        // Loads at the default node count agree with 16 nodes per panel to 1e-10 relative on a set of
+        // autorotation-like states, far below the integrator tolerance.
+        let reference = wing(16);
+        let chosen = wing(crate::scenario::DEFAULT_NODES_PER_PANEL);
+        let states = [
+            ([0.1, 0.05, -0.9], [0.3, -1.0, 75.0]),
+            ([0.0, 0.0, -1.5], [0.0, 0.0, 0.0]),
+            ([0.5, -0.8, 0.4], [5.0, 20.0, -40.0]),
+            ([0.0, 0.3, -0.2], [0.0, 2.0, 10.0]),
+        ];
+        for (v, w) in states {
+            let a = reference.loads(&v, &w, 0.0);
+            let b = chosen.loads(&v, &w, 0.0);
+            let scale = a.fz.abs().max(a.fy.abs()) + 1e-30;
+            let mscale = a.my.abs().max(a.mz.abs()) + 1e-30;
+            assert!((a.fy - b.fy).abs() < 1e-10 * scale, "{a:?} vs {b:?}");
+            assert!((a.fz - b.fz).abs() < 1e-10 * scale, "{a:?} vs {b:?}");
+            assert!((a.my - b.my).abs() < 1e-10 * mscale, "{a:?} vs {b:?}");
+            assert!((a.mz - b.mz).abs() < 1e-10 * mscale, "{a:?} vs {b:?}");
+        }
+    }
+}

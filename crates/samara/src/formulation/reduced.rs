@@ -1,0 +1,93 @@
+//! The `reduced` formulation: the McConnell & Das reduced-order model of appendix D.2.
+//!
+//! Vertical descent only, origin at the centre of mass, thin-rod inertia (I_xx = 0,
+//! I_yy = I_zz), psi = psi_dot = 0 and v_x = v_y = 0. State: z vz theta phi theta_dot phi_dot.
+//! Rotation D-62, translation E-7; the blade element sees eqs 3-17 and 3-19, computed by the
+//! same aerodynamics code as the 6-DoF formulations with v_x = v_y = psi = 0.
+
+use crate::actuator::MassLaw;
+use crate::aero::{BladeElement, BladeLoads};
+use crate::formulation::{check_coning, check_finite, Dynamics};
+use crate::kinematics::Vec3;
+
+/// Output columns of the reduced model.
+pub const COLUMNS: &[&str] = &["t", "z", "vz", "theta", "phi", "theta_dot", "phi_dot"];
+
+/// The McConnell & Das reduced-order model.
+#[derive(Debug, Clone)]
+pub struct Reduced {
+    /// Total mass m (kg).
+    pub mass: f64,
+    /// I_yy = I_zz (kg m^2).
+    pub iyy: f64,
+    /// Blade-element model with nodes measured from the centre of mass.
+    pub aero: BladeElement,
+    /// Gravitational acceleration (m/s^2).
+    pub gravity: f64,
+    /// Largest |theta| (rad) before the run stops at the cos(theta) = 0 singularity.
+    pub max_coning: f64,
+}
+
+impl Reduced {
+    /// Body-frame velocity of the centre of mass and body rates under the D.2 assumptions
+    /// (eq 3-6 and B-9 with v_x = v_y = psi = psi_dot = 0).
+    #[inline]
+    pub fn body_kinematics(vz: f64, theta: f64, theta_dot: f64, phi_dot: f64) -> (Vec3, Vec3) {
+        let (st, ct) = theta.sin_cos();
+        (
+            [vz * st, 0.0, vz * ct],
+            [phi_dot * st, -theta_dot, phi_dot * ct],
+        )
+    }
+
+    /// (theta_ddot, phi_ddot, vz_dot) from D-62 and E-7.
+    #[inline]
+    pub fn accelerations(
+        &self,
+        theta: f64,
+        theta_dot: f64,
+        phi_dot: f64,
+        loads: &BladeLoads,
+    ) -> [f64; 3] {
+        let (st, ct) = theta.sin_cos();
+        // D-62
+        let theta_dd = -loads.my / self.iyy - phi_dot * phi_dot * st * ct;
+        let phi_dd = loads.mz / (self.iyy * ct) + 2.0 * phi_dot * theta_dot * st / ct;
+        // E-7 (E-5 with psi = 0, F_xb = 0)
+        let vz_dot = -self.gravity + loads.fz * ct / self.mass;
+        [theta_dd, phi_dd, vz_dot]
+    }
+}
+
+impl Dynamics<6> for Reduced {
+    fn columns(&self) -> &'static [&'static str] {
+        COLUMNS
+    }
+
+    #[inline]
+    fn derivative(&self, _t: f64, y: &[f64; 6], _law: &MassLaw, dy: &mut [f64; 6]) {
+        let [_, vz, theta, _, theta_dot, phi_dot] = *y;
+        let (v_b, w) = Self::body_kinematics(vz, theta, theta_dot, phi_dot);
+        let loads = self.aero.loads(&v_b, &w, 0.0);
+        let [tdd, pdd, vzd] = self.accelerations(theta, theta_dot, phi_dot, &loads);
+        *dy = [vz, vzd, theta_dot, phi_dot, tdd, pdd];
+    }
+
+    fn revolution(&self, y: &[f64; 6]) -> (f64, f64) {
+        (y[3], y[5])
+    }
+
+    fn altitude(&self, y: &[f64; 6]) -> f64 {
+        y[0]
+    }
+
+    fn health(&self, y: &[f64; 6]) -> Result<(), String> {
+        check_finite(y)?;
+        check_coning(y[2], self.max_coning)
+    }
+
+    fn output_row(&self, t: f64, y: &[f64; 6], _law: &MassLaw, row: &mut [f64]) {
+        row[0] = t;
+        row[1..7].copy_from_slice(y);
+    }
+}

@@ -1,0 +1,211 @@
+//! The `thesis` formulation: the 12-state model exactly as printed (model notes section 1).
+//!
+//! State: x y z vx vy vz (position and velocity of the seed centre Q, inertial frame) then
+//! theta phi psi theta_dot phi_dot psi_dot. Rotational dynamics D-45 to D-47 with M_x = 0 and
+//! I_xx dot = 0, solved for the body angular acceleration and mapped to Euler accelerations by
+//! inverting B-10; translation E-3 to E-5; mass properties 3-3, 3-4, C-1; loads 3-11 to 3-26.
+
+use crate::actuator::MassLaw;
+use crate::aero::{BladeElement, BladeLoads};
+use crate::environment::Environment;
+use crate::formulation::{check_coning, check_finite, Dynamics};
+use crate::kinematics::{
+    body_rates, euler_accelerations, inertial_to_body, mat_t_vec, mat_vec, EulerTrig, Vec3,
+};
+use crate::vehicle::{MassProperties, Vehicle};
+
+/// Output columns of the 6-DoF formulations.
+pub const COLUMNS: &[&str] = &[
+    "t",
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "theta",
+    "phi",
+    "psi",
+    "theta_dot",
+    "phi_dot",
+    "psi_dot",
+    "s",
+    "s_dot",
+];
+
+/// The thesis's 6-DoF model.
+#[derive(Debug, Clone)]
+pub struct Thesis {
+    /// Vehicle geometry and masses.
+    pub vehicle: Vehicle,
+    /// Blade-element model with nodes measured from Q.
+    pub aero: BladeElement,
+    /// Gravity and air.
+    pub environment: Environment,
+    /// Largest |theta| (rad) before the run stops at the cos(theta) = 0 singularity.
+    pub max_coning: f64,
+}
+
+/// Body angular acceleration from D-45, D-46, D-47 with M_x = 0 and I_xx dot = 0.
+#[inline]
+pub fn body_angular_acceleration(mp: &MassProperties, w: &Vec3, loads: &BladeLoads) -> Vec3 {
+    let m_rho2 = mp.mass * mp.rho_x * mp.rho_x;
+    let m_rho_rhodot = mp.mass * mp.rho_x * mp.rho_x_dot;
+    // D-45: 0 = I_xx w_x' + (I_zz - I_yy) w_y w_z
+    let wx_dot = -(mp.izz - mp.iyy) * w[1] * w[2] / mp.ixx;
+    // D-46
+    let wy_dot =
+        (loads.my - (mp.ixx - mp.izz - m_rho2) * w[0] * w[2] - (mp.iyy_dot + m_rho_rhodot) * w[1])
+            / (mp.iyy + m_rho2);
+    // D-47
+    let wz_dot =
+        (loads.mz - (mp.iyy - mp.ixx + m_rho2) * w[0] * w[1] - (mp.izz_dot + m_rho_rhodot) * w[2])
+            / (mp.izz + m_rho2);
+    [wx_dot, wy_dot, wz_dot]
+}
+
+/// Euler accelerations (theta_ddot, phi_ddot, psi_ddot) from the closed forms D-56, D-57 and
+/// D-58 as printed (with D-54's typo mended as D-56 has it). Algebraically the same as
+/// [`body_angular_acceleration`] followed by inverting B-10; kept as an independent check.
+pub fn euler_accelerations_closed_form(
+    e: &EulerTrig,
+    rates: [f64; 3],
+    mp: &MassProperties,
+    loads: &BladeLoads,
+) -> [f64; 3] {
+    let [td, pd, sd] = rates;
+    let (st, ct, ss, cs) = (e.st, e.ct, e.ss, e.cs);
+    let tt = st / ct;
+    let m_rho2 = mp.mass * mp.rho_x * mp.rho_x;
+    let a = mp.iyy + m_rho2;
+    let b = mp.izz + m_rho2;
+    let p = mp.iyy_dot + mp.mass * mp.rho_x * mp.rho_x_dot;
+    let q = mp.izz_dot + mp.mass * mp.rho_x * mp.rho_x_dot;
+    let cy = mp.ixx - mp.izz - m_rho2;
+    let cz = mp.iyy - mp.ixx + m_rho2;
+    let w = sd + pd * st;
+    let (my, mz) = (loads.my, loads.mz);
+    // D-56
+    let theta_dd = -my * cs / a
+        + cy / a * w * (pd * ct * cs * cs + td * ss * cs)
+        + p / a * (pd * ct * ss * cs - td * cs * cs)
+        + mz * ss / b
+        - cz / b * w * (pd * ct * ss * ss - td * ss * cs)
+        - q / b * (pd * ct * ss * cs + td * ss * ss)
+        + pd * sd * ct;
+    // D-57
+    let phi_dd = mz * cs / (b * ct)
+        - cz / b * w * (pd * ss * cs - td * cs * cs / ct)
+        - q / b * (pd * cs * cs + td * ss * cs / ct)
+        + my * ss / (a * ct)
+        - cy / a * w * (pd * ss * cs + td * ss * ss / ct)
+        - p / a * (pd * ss * ss - td * ss * cs / ct)
+        + pd * td * st / ct
+        - td * sd / ct;
+    // D-58
+    let w2 = sd * st + pd * st * st;
+    let psi_dd = -(mp.izz - mp.iyy) / mp.ixx * (pd * ct * ss - td * cs) * (pd * ct * cs + td * ss)
+        - mz / b * (tt * cs)
+        + cz / b * w2 * (pd * ss * cs - td * cs * cs / ct)
+        + q / b * (pd * st * cs * cs + td * tt * ss * cs)
+        - my / a * (tt * ss)
+        + cy / a * w2 * (pd * ss * cs + td * ss * ss / ct)
+        + p / a * (pd * st * ss * ss - td * tt * ss * cs)
+        - pd * td * (tt * st + ct)
+        + td * sd * tt;
+    [theta_dd, phi_dd, psi_dd]
+}
+
+/// Euler accelerations from D-45..D-47 and inverted B-10, and the inertial acceleration of Q
+/// from E-3..E-5, for given mass properties and loads.
+#[inline]
+pub fn accelerations(
+    e: &EulerTrig,
+    rates: [f64; 3],
+    mp: &MassProperties,
+    loads: &BladeLoads,
+    gravity: f64,
+) -> ([f64; 3], Vec3) {
+    let w = body_rates(e, rates[0], rates[1], rates[2]);
+    let wd = body_angular_acceleration(mp, &w, loads);
+    let euler = euler_accelerations(e, rates, wd);
+    // E-3, E-4, E-5 with F_xb = 0: v' = R^T F_b / m - g e_z
+    let r = inertial_to_body(e);
+    let f = mat_t_vec(&r, &[0.0, loads.fy, loads.fz]);
+    let inv_m = 1.0 / mp.mass;
+    (euler, [f[0] * inv_m, f[1] * inv_m, f[2] * inv_m - gravity])
+}
+
+impl Thesis {
+    /// Mass properties and blade loads at state `y` with mass position (s, s').
+    #[inline]
+    pub fn loads(
+        &self,
+        t: f64,
+        y: &[f64; 12],
+        e: &EulerTrig,
+        s: f64,
+        s_dot: f64,
+    ) -> (MassProperties, BladeLoads) {
+        let mp = self.vehicle.thesis_mass_properties(s, s_dot);
+        let r = inertial_to_body(e);
+        let wind = self.environment.wind(t, &[y[0], y[1], y[2]]);
+        let v_air = [y[3] - wind[0], y[4] - wind[1], y[5] - wind[2]];
+        let v_b = mat_vec(&r, &v_air); // eq 3-6
+        let w = body_rates(e, y[9], y[10], y[11]); // eq B-9
+        (mp, self.aero.loads(&v_b, &w, 0.0))
+    }
+}
+
+impl Dynamics<12> for Thesis {
+    fn columns(&self) -> &'static [&'static str] {
+        COLUMNS
+    }
+
+    #[inline]
+    fn derivative(&self, t: f64, y: &[f64; 12], law: &MassLaw, dy: &mut [f64; 12]) {
+        let e = EulerTrig::new(y[6], y[7], y[8]);
+        let (s, s_dot) = law.eval(t, y[7], y[10]);
+        let (mp, loads) = self.loads(t, y, &e, s, s_dot);
+        let (euler, acc) = accelerations(
+            &e,
+            [y[9], y[10], y[11]],
+            &mp,
+            &loads,
+            self.environment.gravity_m_s2,
+        );
+        dy[0] = y[3];
+        dy[1] = y[4];
+        dy[2] = y[5];
+        dy[3] = acc[0];
+        dy[4] = acc[1];
+        dy[5] = acc[2];
+        dy[6] = y[9];
+        dy[7] = y[10];
+        dy[8] = y[11];
+        dy[9] = euler[0];
+        dy[10] = euler[1];
+        dy[11] = euler[2];
+    }
+
+    fn revolution(&self, y: &[f64; 12]) -> (f64, f64) {
+        (y[7], y[10])
+    }
+
+    fn altitude(&self, y: &[f64; 12]) -> f64 {
+        y[2]
+    }
+
+    fn health(&self, y: &[f64; 12]) -> Result<(), String> {
+        check_finite(y)?;
+        check_coning(y[6], self.max_coning)
+    }
+
+    fn output_row(&self, t: f64, y: &[f64; 12], law: &MassLaw, row: &mut [f64]) {
+        row[0] = t;
+        row[1..13].copy_from_slice(y);
+        let (s, s_dot) = law.eval(t, y[7], y[10]);
+        row[13] = s;
+        row[14] = s_dot;
+    }
+}

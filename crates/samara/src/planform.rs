@@ -1,0 +1,337 @@
+//! The wing planform w(r) (thesis Figure 3-5) and its spanwise quadrature.
+//!
+//! The width is tabulated as w/b against r/R and interpolated linearly. The blade-element
+//! integrals of eq 3-23 and 3-26 are evaluated panel by panel between the table's rows with
+//! Gauss-Legendre nodes, so no node straddles a kink of the piecewise-linear width.
+
+use thiserror::Error;
+
+/// The planform shipped with samara (a copy of `shared/data/planform.csv`).
+pub const DEFAULT_PLANFORM_CSV: &str = include_str!("../data/planform.csv");
+
+/// A problem with a planform table.
+#[derive(Debug, Error, PartialEq)]
+pub enum PlanformError {
+    /// A data row could not be read as two numbers.
+    #[error("planform line {line}: expected two numbers `r_over_R,w_over_b`, found `{text}`")]
+    Malformed {
+        /// 1-based line number.
+        line: usize,
+        /// The offending text.
+        text: String,
+    },
+    /// A value is out of its allowed range.
+    #[error("planform line {line}: {what} = {value} is not allowed ({allowed})")]
+    OutOfRange {
+        /// 1-based line number.
+        line: usize,
+        /// Column name.
+        what: &'static str,
+        /// The value found.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+    /// Too few rows to interpolate.
+    #[error("planform has {0} data rows; at least 2 are needed")]
+    TooShort(usize),
+}
+
+/// A normalised width table: w/b at stations r/R, strictly increasing in r/R.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Planform {
+    r_over_r: Vec<f64>,
+    w_over_b: Vec<f64>,
+}
+
+impl Planform {
+    /// Parses CSV text with a header `r_over_R,w_over_b`; lines starting with `#` are comments.
+    pub fn parse_csv(text: &str) -> Result<Self, PlanformError> {
+        let mut r = Vec::new();
+        let mut w = Vec::new();
+        let mut header_seen = false;
+        for (i, raw) in text.lines().enumerate() {
+            let line = i + 1;
+            let t = raw.trim();
+            if t.is_empty() || t.starts_with('#') {
+                continue;
+            }
+            let mut cols = t.split(',').map(str::trim);
+            let (a, b) = match (cols.next(), cols.next(), cols.next()) {
+                (Some(a), Some(b), None) => (a, b),
+                _ => {
+                    return Err(PlanformError::Malformed {
+                        line,
+                        text: t.to_string(),
+                    })
+                }
+            };
+            let (ra, wb) = match (a.parse::<f64>(), b.parse::<f64>()) {
+                (Ok(x), Ok(y)) => (x, y),
+                _ if !header_seen && r.is_empty() => {
+                    header_seen = true;
+                    continue;
+                }
+                _ => {
+                    return Err(PlanformError::Malformed {
+                        line,
+                        text: t.to_string(),
+                    })
+                }
+            };
+            if !ra.is_finite() || ra < 0.0 || r.last().is_some_and(|&p| ra <= p) {
+                return Err(PlanformError::OutOfRange {
+                    line,
+                    what: "r_over_R",
+                    value: ra,
+                    allowed: "finite, >= 0 and strictly increasing",
+                });
+            }
+            if !wb.is_finite() || wb < 0.0 {
+                return Err(PlanformError::OutOfRange {
+                    line,
+                    what: "w_over_b",
+                    value: wb,
+                    allowed: "finite and >= 0",
+                });
+            }
+            r.push(ra);
+            w.push(wb);
+        }
+        if r.len() < 2 {
+            return Err(PlanformError::TooShort(r.len()));
+        }
+        Ok(Self {
+            r_over_r: r,
+            w_over_b: w,
+        })
+    }
+
+    /// The default planform.
+    pub fn default_table() -> Self {
+        Self::parse_csv(DEFAULT_PLANFORM_CSV).expect("the built-in planform is valid")
+    }
+
+    /// Stations r/R.
+    pub fn stations(&self) -> &[f64] {
+        &self.r_over_r
+    }
+
+    /// Widths w/b at the stations.
+    pub fn widths(&self) -> &[f64] {
+        &self.w_over_b
+    }
+
+    /// Range [first, last] of r/R covered by the table.
+    pub fn range(&self) -> (f64, f64) {
+        (self.r_over_r[0], *self.r_over_r.last().unwrap())
+    }
+
+    /// w/b at r/R by linear interpolation (constant beyond the ends).
+    pub fn w_over_b_at(&self, x: f64) -> f64 {
+        let r = &self.r_over_r;
+        let w = &self.w_over_b;
+        if x <= r[0] {
+            return w[0];
+        }
+        let n = r.len();
+        if x >= r[n - 1] {
+            return w[n - 1];
+        }
+        let k = r.partition_point(|&ri| ri <= x) - 1;
+        let f = (x - r[k]) / (r[k + 1] - r[k]);
+        w[k] + f * (w[k + 1] - w[k])
+    }
+}
+
+/// Quadrature nodes over the span: positions r_i (m, from the reference point of the table)
+/// and weights that already include the local width w(r_i) (m), so that
+/// int_{r0}^{rf} f(r) w(r) dr ~= sum_i weight_i f(r_i).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpanQuadrature {
+    /// Node positions r_i in metres.
+    pub r: Vec<f64>,
+    /// Weights: Gauss weight times panel half-length times w(r_i), in m^2.
+    pub weight: Vec<f64>,
+}
+
+impl SpanQuadrature {
+    /// Builds Gauss-Legendre nodes, `nodes_per_panel` in each piece of the table between r0 and
+    /// rf (metres), with w(r) = `width_b` * w_over_b(r / `radius`).
+    pub fn new(
+        planform: &Planform,
+        radius: f64,
+        width_b: f64,
+        r0: f64,
+        rf: f64,
+        nodes_per_panel: usize,
+    ) -> Self {
+        let (gx, gw) = gauss_legendre(nodes_per_panel);
+        // Panel edges: r0, the table stations strictly inside (r0, rf), rf.
+        let mut edges = vec![r0];
+        edges.extend(
+            planform
+                .stations()
+                .iter()
+                .map(|&x| x * radius)
+                .filter(|&ri| ri > r0 && ri < rf),
+        );
+        edges.push(rf);
+        let mut r = Vec::new();
+        let mut weight = Vec::new();
+        for pair in edges.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let half = 0.5 * (b - a);
+            let mid = 0.5 * (a + b);
+            for (x, wg) in gx.iter().zip(&gw) {
+                let ri = mid + half * x;
+                r.push(ri);
+                weight.push(wg * half * width_b * planform.w_over_b_at(ri / radius));
+            }
+        }
+        Self { r, weight }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.r.len()
+    }
+
+    /// True if there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.r.is_empty()
+    }
+
+    /// Planform area between r0 and rf (m^2): the sum of the weights.
+    pub fn area(&self) -> f64 {
+        self.weight.iter().sum()
+    }
+}
+
+/// Gauss-Legendre nodes and weights on [-1, 1], by Newton iteration on the Legendre polynomial.
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    assert!(n >= 1, "at least one Gauss node");
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for i in 0..n.div_ceil(2) {
+        // Initial guess (Tricomi), then Newton on P_n.
+        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 0.0;
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, z);
+            if n == 1 {
+                p1 = z;
+                p0 = 1.0;
+            } else {
+                for k in 2..=n {
+                    let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                    p0 = p1;
+                    p1 = p2;
+                }
+            }
+            // p1 = P_n(z), p0 = P_{n-1}(z)
+            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        let wi = 2.0 / ((1.0 - z * z) * dp * dp);
+        w[i] = wi;
+        w[n - 1 - i] = wi;
+    }
+    if n % 2 == 1 {
+        x[n / 2] = 0.0;
+    }
+    (x, w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials_exactly() {
+        for n in 1..=12 {
+            let (x, w) = gauss_legendre(n);
+            for deg in 0..(2 * n) {
+                let num: f64 = x
+                    .iter()
+                    .zip(&w)
+                    .map(|(xi, wi)| wi * xi.powi(deg as i32))
+                    .sum();
+                let exact = if deg % 2 == 1 {
+                    0.0
+                } else {
+                    2.0 / (deg as f64 + 1.0)
+                };
+                assert!(
+                    (num - exact).abs() < 1e-13,
+                    "n={n} deg={deg}: {num} vs {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn default_table_parses_and_interpolates() {
+        let p = Planform::default_table();
+        assert_eq!(p.stations().len(), 7);
+        assert_eq!(p.range(), (0.0, 1.0));
+        assert!((p.w_over_b_at(0.6) - 0.64616).abs() < 1e-15);
+        let mid = 0.5 * (0.549236 + 0.64616);
+        assert!((p.w_over_b_at(0.5) - mid).abs() < 1e-15);
+    }
+
+    #[test]
+    fn malformed_tables_are_rejected_with_line_numbers() {
+        assert!(matches!(
+            Planform::parse_csv("r_over_R,w_over_b\n0.0,0.1\n0.5,abc\n"),
+            Err(PlanformError::Malformed { line: 3, .. })
+        ));
+        assert!(matches!(
+            Planform::parse_csv("r_over_R,w_over_b\n0.0,0.1\n0.0,0.2\n"),
+            Err(PlanformError::OutOfRange {
+                line: 3,
+                what: "r_over_R",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Planform::parse_csv("r_over_R,w_over_b\n0.0,-0.1\n1.0,0.2\n"),
+            Err(PlanformError::OutOfRange {
+                line: 2,
+                what: "w_over_b",
+                ..
+            })
+        ));
+        assert_eq!(
+            Planform::parse_csv("r_over_R,w_over_b\n0.0,0.1\n"),
+            Err(PlanformError::TooShort(1))
+        );
+    }
+
+    #[test]
+    fn quadrature_area_is_exact_for_piecewise_linear_width() {
+        // The width is linear on each panel, so one Gauss node per panel is already exact.
+        let p = Planform::default_table();
+        let (r_big, b) = (0.035, 0.017);
+        let exact = {
+            // trapezoid over the interpolated table between 0.2R and 0.9R (panel edges are rows)
+            let xs = [0.2, 0.4, 0.6, 0.75, 0.9];
+            xs.windows(2)
+                .map(|w| {
+                    0.5 * (w[1] - w[0]) * r_big * b * (p.w_over_b_at(w[0]) + p.w_over_b_at(w[1]))
+                })
+                .sum::<f64>()
+        };
+        for n in 1..6 {
+            let q = SpanQuadrature::new(&p, r_big, b, 0.2 * r_big, 0.9 * r_big, n);
+            assert_eq!(q.len(), 4 * n);
+            assert!((q.area() - exact).abs() < 1e-18, "n={n}");
+        }
+    }
+}

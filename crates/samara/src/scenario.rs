@@ -1,0 +1,449 @@
+//! The scenario data model: everything one run needs, with units in the key names, validation
+//! that names the key, the value and the allowed range, and the thesis's presets
+//! (Tables 4-1 to 4-9).
+
+use serde::{Deserialize, Serialize};
+
+use crate::actuator::MovingMassProfile;
+use crate::environment::Environment;
+use crate::propagate::IntegratorSettings;
+use crate::validate::{check, finite, finite_at_least, positive, within, InvalidValue};
+use crate::vehicle::Vehicle;
+
+/// Gauss-Legendre nodes per planform panel used unless a scenario says otherwise (shown to be
+/// converged by `aero::tests::quadrature_node_count_is_converged`).
+pub const DEFAULT_NODES_PER_PANEL: usize = 5;
+
+/// The trigger time the thesis uses for every case study (s): about one precession cycle.
+pub const THESIS_TRIGGER_S: f64 = 3.4263;
+
+/// Which equations of motion to integrate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum FormulationKind {
+    /// The thesis's 6-DoF model as printed.
+    #[default]
+    Thesis,
+    /// The McConnell & Das reduced-order model (appendix D.2).
+    Reduced,
+}
+
+/// Blade-element settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroSettings {
+    /// When false the wing carries no load (free fall, conservation checks).
+    #[serde(default = "yes")]
+    pub enabled: bool,
+    /// C_D0 of eq 3-20. Table 4-2: 0.126.
+    pub cd0: f64,
+    /// `builtin` for the shipped planform, or the path of a CSV file `r_over_R,w_over_b`.
+    #[serde(default = "builtin")]
+    pub planform: String,
+    /// Planform radius R (m): w(r) = b w_over_b(r/R). Table 4-2: 0.035 m.
+    pub radius_m: f64,
+    /// Inner integration bound r0 / R. Table 4-2: 0.2.
+    pub r0_over_radius: f64,
+    /// Outer integration bound rf / R. Table 4-2: 0.9.
+    pub rf_over_radius: f64,
+    /// Gauss-Legendre nodes per planform panel.
+    #[serde(default = "default_nodes")]
+    pub nodes_per_panel: usize,
+}
+
+fn yes() -> bool {
+    true
+}
+fn builtin() -> String {
+    "builtin".into()
+}
+fn default_nodes() -> usize {
+    DEFAULT_NODES_PER_PANEL
+}
+
+impl Default for AeroSettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            cd0: 0.126,
+            planform: builtin(),
+            radius_m: 0.035,
+            r0_over_radius: 0.2,
+            rf_over_radius: 0.9,
+            nodes_per_panel: DEFAULT_NODES_PER_PANEL,
+        }
+    }
+}
+
+/// Initial conditions (Table 4-1), in the units their names say.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialConditions {
+    /// x0 (m).
+    pub x_m: f64,
+    /// y0 (m).
+    pub y_m: f64,
+    /// z0 (m).
+    pub z_m: f64,
+    /// v_x0 (m/s).
+    pub vx_m_s: f64,
+    /// v_y0 (m/s).
+    pub vy_m_s: f64,
+    /// v_z0 (m/s).
+    pub vz_m_s: f64,
+    /// Coning angle theta0 (deg).
+    pub theta_deg: f64,
+    /// Revolution angle phi0 (rev).
+    pub phi_rev: f64,
+    /// Roll angle psi0 (deg).
+    pub psi_deg: f64,
+    /// theta_dot0 (deg/s).
+    pub theta_dot_deg_s: f64,
+    /// phi_dot0 (rev/s).
+    pub phi_dot_rev_s: f64,
+    /// psi_dot0 (deg/s).
+    pub psi_dot_deg_s: f64,
+}
+
+impl InitialConditions {
+    /// The 6-DoF state x y z vx vy vz theta phi psi theta_dot phi_dot psi_dot in SI and radians.
+    pub fn state(&self) -> [f64; 12] {
+        let rev = std::f64::consts::TAU;
+        [
+            self.x_m,
+            self.y_m,
+            self.z_m,
+            self.vx_m_s,
+            self.vy_m_s,
+            self.vz_m_s,
+            self.theta_deg.to_radians(),
+            self.phi_rev * rev,
+            self.psi_deg.to_radians(),
+            self.theta_dot_deg_s.to_radians(),
+            self.phi_dot_rev_s * rev,
+            self.psi_dot_deg_s.to_radians(),
+        ]
+    }
+}
+
+/// Duration, output and stop events.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunSettings {
+    /// Simulated time (s).
+    pub duration_s: f64,
+    /// Output interval (s); 0 records only the first and last states.
+    pub output_interval_s: f64,
+    /// Stop when the tracked point falls through this altitude (m). Absent: no ground.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_altitude_m: Option<f64>,
+    /// Stop when |theta| reaches this many degrees, before the cos(theta) = 0 singularity of the
+    /// Euler-angle equations.
+    #[serde(default = "default_max_coning")]
+    pub max_coning_deg: f64,
+}
+
+fn default_max_coning() -> f64 {
+    89.0
+}
+
+impl Default for RunSettings {
+    fn default() -> Self {
+        Self {
+            duration_s: 20.0,
+            output_interval_s: 0.001,
+            ground_altitude_m: None,
+            max_coning_deg: default_max_coning(),
+        }
+    }
+}
+
+/// Settings that only the `reduced` formulation reads.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ReducedSettings {
+    /// I_yy = I_zz (kg m^2). Absent: the composite I_yy of eq 3-3 with m_m = 0 (model notes,
+    /// item 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iyy_kg_m2: Option<f64>,
+}
+
+/// Everything one run needs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// A label for outputs and legends.
+    #[serde(default = "custom")]
+    pub name: String,
+    /// Equations of motion.
+    #[serde(default)]
+    pub formulation: FormulationKind,
+    /// Masses and dimensions (Table 4-2).
+    #[serde(default)]
+    pub vehicle: Vehicle,
+    /// Blade-element settings (Table 4-2).
+    #[serde(default)]
+    pub aero: AeroSettings,
+    /// Gravity and air (Table 4-2).
+    #[serde(default)]
+    pub environment: Environment,
+    /// Initial state (Table 4-1).
+    #[serde(default)]
+    pub initial: InitialConditions,
+    /// The moving-mass profile (section 4.3).
+    #[serde(default)]
+    pub actuator: MovingMassProfile,
+    /// Integrator.
+    #[serde(default)]
+    pub integrator: IntegratorSettings,
+    /// Duration, output and events.
+    #[serde(default)]
+    pub run: RunSettings,
+    /// Reduced-model settings.
+    #[serde(default)]
+    pub reduced: ReducedSettings,
+}
+
+fn custom() -> String {
+    "custom".into()
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            name: custom(),
+            formulation: FormulationKind::Thesis,
+            vehicle: Vehicle::default(),
+            aero: AeroSettings::default(),
+            environment: Environment::default(),
+            initial: InitialConditions::default(),
+            actuator: MovingMassProfile::None,
+            integrator: IntegratorSettings::default(),
+            run: RunSettings::default(),
+            reduced: ReducedSettings::default(),
+        }
+    }
+}
+
+/// Names of the built-in presets.
+pub const PRESETS: &[(&str, &str)] = &[
+    (
+        "baseline",
+        "Natural samara, s(t) = 0 (sections 4.1, 4.2): thesis formulation, 20 s",
+    ),
+    (
+        "reduced",
+        "McConnell & Das reduced-order model of the baseline (Figure 4-1)",
+    ),
+    (
+        "case1",
+        "Case 1, simple sinusoid (eq 4-1, Table 4-4), m_m = 0.6 m",
+    ),
+    (
+        "case2",
+        "Case 2, optimal positional displacement (eq 4-2, Table 4-7), m_m = 0.4 m",
+    ),
+    (
+        "case3",
+        "Case 3, two-step mass shift (eq 4-3, Table 4-8), m_m = 0.8 m",
+    ),
+    (
+        "case4",
+        "Case 4, resonance with the rotation (eq 4-4, Table 4-9), m_m = 0.4 m",
+    ),
+];
+
+impl Scenario {
+    /// A built-in preset by name, or None.
+    pub fn preset(name: &str) -> Option<Self> {
+        let base = Scenario {
+            name: name.to_string(),
+            ..Scenario::default()
+        };
+        let l = base.vehicle.seed_length_l_m;
+        let with = |frac: f64, actuator: MovingMassProfile| Scenario {
+            vehicle: Vehicle {
+                moving_mass_fraction: frac,
+                ..base.vehicle
+            },
+            actuator,
+            ..base.clone()
+        };
+        Some(match name {
+            "baseline" => base.clone(),
+            "reduced" => Scenario {
+                formulation: FormulationKind::Reduced,
+                ..base.clone()
+            },
+            "case1" => with(
+                0.6,
+                MovingMassProfile::Case1 {
+                    t1_s: THESIS_TRIGGER_S,
+                    r_ub_m: l,
+                },
+            ),
+            "case2" => with(0.4, MovingMassProfile::case2_thesis(THESIS_TRIGGER_S)),
+            "case3" => with(0.8, MovingMassProfile::case3_thesis(THESIS_TRIGGER_S)),
+            "case4" => with(
+                0.4,
+                MovingMassProfile::Case4 {
+                    t1_s: THESIS_TRIGGER_S,
+                    r_ub_m: l / 2.0,
+                },
+            ),
+            _ => return None,
+        })
+    }
+
+    /// Checks every value; the first problem is returned naming its key.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        let v = &self.vehicle;
+        positive("vehicle.mass_kg", v.mass_kg)?;
+        check(
+            "vehicle.wing_mass_fraction",
+            v.wing_mass_fraction,
+            v.wing_mass_fraction.is_finite()
+                && v.wing_mass_fraction > 0.0
+                && v.wing_mass_fraction < 1.0,
+            "(0, 1)",
+        )?;
+        check(
+            "vehicle.moving_mass_fraction",
+            v.moving_mass_fraction,
+            v.moving_mass_fraction.is_finite()
+                && v.moving_mass_fraction >= 0.0
+                && v.wing_mass_fraction + v.moving_mass_fraction < 1.0,
+            &format!(
+                "[0, {}): the wing and moving-mass fractions must sum below 1 so the seed keeps a positive mass",
+                1.0 - v.wing_mass_fraction
+            ),
+        )?;
+        positive("vehicle.wing_span_a_m", v.wing_span_a_m)?;
+        positive("vehicle.wing_width_b_m", v.wing_width_b_m)?;
+        positive("vehicle.seed_length_l_m", v.seed_length_l_m)?;
+
+        let a = &self.aero;
+        finite_at_least("aero.cd0", a.cd0, 0.0)?;
+        positive("aero.radius_m", a.radius_m)?;
+        finite_at_least("aero.r0_over_radius", a.r0_over_radius, 0.0)?;
+        check(
+            "aero.rf_over_radius",
+            a.rf_over_radius,
+            a.rf_over_radius.is_finite() && a.rf_over_radius > a.r0_over_radius,
+            &format!("> aero.r0_over_radius = {} (r0 < rf)", a.r0_over_radius),
+        )?;
+        check(
+            "aero.nodes_per_panel",
+            a.nodes_per_panel as f64,
+            (1..=64).contains(&a.nodes_per_panel),
+            "1 to 64",
+        )?;
+
+        let e = &self.environment;
+        finite_at_least("environment.gravity_m_s2", e.gravity_m_s2, 0.0)?;
+        finite_at_least("environment.air_density_kg_m3", e.air_density_kg_m3, 0.0)?;
+
+        let i = &self.initial;
+        for (key, val) in [
+            ("initial.x_m", i.x_m),
+            ("initial.y_m", i.y_m),
+            ("initial.z_m", i.z_m),
+            ("initial.vx_m_s", i.vx_m_s),
+            ("initial.vy_m_s", i.vy_m_s),
+            ("initial.vz_m_s", i.vz_m_s),
+            ("initial.phi_rev", i.phi_rev),
+            ("initial.psi_deg", i.psi_deg),
+            ("initial.theta_dot_deg_s", i.theta_dot_deg_s),
+            ("initial.phi_dot_rev_s", i.phi_dot_rev_s),
+            ("initial.psi_dot_deg_s", i.psi_dot_deg_s),
+        ] {
+            finite(key, val)?;
+        }
+        let r = &self.run;
+        within("run.max_coning_deg", r.max_coning_deg, 1.0, 89.999)?;
+        check(
+            "initial.theta_deg",
+            i.theta_deg,
+            i.theta_deg.is_finite() && i.theta_deg.abs() < r.max_coning_deg,
+            &format!("|theta| < run.max_coning_deg = {} deg", r.max_coning_deg),
+        )?;
+
+        let g = &self.integrator;
+        positive("integrator.rtol", g.rtol)?;
+        positive("integrator.atol", g.atol)?;
+        check(
+            "integrator.max_steps",
+            g.max_steps as f64,
+            g.max_steps > 0,
+            ">= 1",
+        )?;
+
+        positive("run.duration_s", r.duration_s)?;
+        finite_at_least("run.output_interval_s", r.output_interval_s, 0.0)?;
+        if let Some(z) = r.ground_altitude_m {
+            finite("run.ground_altitude_m", z)?;
+            check(
+                "run.ground_altitude_m",
+                z,
+                z < i.z_m,
+                &format!("below the initial altitude initial.z_m = {} m", i.z_m),
+            )?;
+        }
+        if let Some(iyy) = self.reduced.iyy_kg_m2 {
+            positive("reduced.iyy_kg_m2", iyy)?;
+        }
+        if self.formulation == FormulationKind::Reduced && self.actuator != MovingMassProfile::None
+        {
+            return Err(InvalidValue {
+                key: "actuator.kind".into(),
+                value: "a moving-mass profile".into(),
+                allowed: "\"none\" with formulation = \"reduced\": the reduced-order model has no moving mass".into(),
+            });
+        }
+        self.actuator.validate(v.rail_end())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_preset_is_valid() {
+        for (name, _) in PRESETS {
+            let s = Scenario::preset(name).unwrap();
+            s.validate().unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        assert!(Scenario::preset("nope").is_none());
+    }
+
+    #[test]
+    fn bad_values_name_key_value_and_range() {
+        let mut s = Scenario::preset("baseline").unwrap();
+        s.vehicle.moving_mass_fraction = 0.9;
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.key, "vehicle.moving_mass_fraction");
+        assert_eq!(e.value, "0.9");
+        assert!(e.allowed.contains("sum below 1"));
+
+        let mut s = Scenario::preset("baseline").unwrap();
+        s.vehicle.mass_kg = 0.0;
+        assert_eq!(s.validate().unwrap_err().key, "vehicle.mass_kg");
+
+        let mut s = Scenario::preset("baseline").unwrap();
+        s.aero.rf_over_radius = 0.1;
+        assert_eq!(s.validate().unwrap_err().key, "aero.rf_over_radius");
+
+        let mut s = Scenario::preset("baseline").unwrap();
+        s.integrator.rtol = 0.0;
+        assert_eq!(s.validate().unwrap_err().key, "integrator.rtol");
+
+        let mut s = Scenario::preset("case2").unwrap();
+        if let MovingMassProfile::Case2 { r_ub_m, .. } = &mut s.actuator {
+            *r_ub_m = 0.05;
+        }
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.key, "actuator.r_ub_m");
+        assert!(e.allowed.contains("0.041"), "{e}");
+    }
+}
