@@ -1,1 +1,62 @@
-fn main() {}
+//! Criterion benchmarks: one right-hand-side evaluation, and whole 20-s baseline flights.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use samara::actuator::MovingMassProfile;
+use samara::formulation::Dynamics;
+use samara::planform::Planform;
+use samara::scenario::Scenario;
+use samara::simulation::{reduced_model, simulate, thesis_model};
+use std::hint::black_box;
+
+fn rhs(c: &mut Criterion) {
+    let planform = Planform::default_table();
+    let s = Scenario::preset("case2").unwrap();
+    let model = thesis_model(&s, &planform).unwrap();
+    // a mid-flight state with the mass moving (Case 2 ramp)
+    let law = s.actuator.law_on(4.0, 5.0, 0.0);
+    let y = [0.3, -0.2, -3.0, 0.2, -0.1, -0.85, 0.25, 260.0, 0.02, 0.4, 75.0, -0.3];
+    let mut dy = [0.0; 12];
+    c.bench_function("rhs/thesis", |b| {
+        b.iter(|| {
+            model.derivative(black_box(4.5), black_box(&y), &law, &mut dy);
+            black_box(dy[11])
+        })
+    });
+    let red = reduced_model(&Scenario::preset("reduced").unwrap(), &planform).unwrap();
+    let yr = [-3.0, -0.85, 0.25, 260.0, 0.4, 75.0];
+    let mut dyr = [0.0; 6];
+    let none = MovingMassProfile::None.law_on(0.0, 1.0, 0.0);
+    c.bench_function("rhs/reduced", |b| {
+        b.iter(|| {
+            red.derivative(black_box(4.5), black_box(&yr), &none, &mut dyr);
+            black_box(dyr[5])
+        })
+    });
+}
+
+fn flights(c: &mut Criterion) {
+    let planform = Planform::default_table();
+    let mut g = c.benchmark_group("flight");
+    g.sample_size(20);
+    for rtol in [1e-10, 1e-6] {
+        let mut s = Scenario::preset("baseline").unwrap();
+        s.integrator.rtol = rtol;
+        s.integrator.atol = rtol;
+        s.run.output_interval_s = 0.0; // output off
+        g.bench_function(format!("baseline_20s/dop853/rtol={rtol:e}"), |b| {
+            b.iter(|| black_box(simulate(&s, &planform).unwrap().rhs_evaluations))
+        });
+    }
+    let mut s = Scenario::preset("baseline").unwrap();
+    s.integrator.method = samara::propagate::Method::Dopri5;
+    s.integrator.rtol = 1e-6;
+    s.integrator.atol = 1e-6;
+    s.run.output_interval_s = 0.0;
+    g.bench_function("baseline_20s/dopri5/rtol=1e-6", |b| {
+        b.iter(|| black_box(simulate(&s, &planform).unwrap().rhs_evaluations))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, rhs, flights);
+criterion_main!(benches);

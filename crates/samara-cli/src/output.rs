@@ -1,0 +1,110 @@
+//! Output files, each written atomically (temporary file, then rename).
+
+use std::fs;
+use std::path::Path;
+use std::sync::Arc;
+
+use anyhow::{Context, Result};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+use parquet::arrow::ArrowWriter;
+use parquet::basic::{Compression, ZstdLevel};
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use samara::scenario::Scenario;
+use samara::simulation::RunOutput;
+use samara::trajectory::Trajectory;
+
+/// Writes `bytes` to `path` atomically: a temporary sibling, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
+    Ok(())
+}
+
+/// A table as CSV text with a header row.
+pub fn csv_bytes(names: &[&str], columns: &[Vec<f64>]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(names)?;
+    let n = columns.first().map_or(0, Vec::len);
+    let mut rec = Vec::with_capacity(names.len());
+    for i in 0..n {
+        rec.clear();
+        rec.extend(columns.iter().map(|c| c[i].to_string()));
+        w.write_record(&rec)?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// A table as a Parquet file (zstd) with key-value metadata.
+pub fn parquet_bytes(
+    names: &[&str],
+    columns: &[Vec<f64>],
+    metadata: &[(&str, String)],
+) -> Result<Vec<u8>> {
+    let schema = Arc::new(Schema::new(
+        names
+            .iter()
+            .map(|n| Field::new(*n, DataType::Float64, false))
+            .collect::<Vec<_>>(),
+    ));
+    let arrays: Vec<ArrayRef> = columns
+        .iter()
+        .map(|c| Arc::new(Float64Array::from(c.clone())) as ArrayRef)
+        .collect();
+    let batch = RecordBatch::try_new(schema.clone(), arrays)?;
+    let props = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3)?))
+        .set_key_value_metadata(Some(
+            metadata
+                .iter()
+                .map(|(k, v)| KeyValue::new(k.to_string(), v.clone()))
+                .collect(),
+        ))
+        .build();
+    let mut buf = Vec::new();
+    let mut w = ArrowWriter::try_new(&mut buf, schema, Some(props))?;
+    w.write(&batch)?;
+    w.close()?;
+    Ok(buf)
+}
+
+/// The summary of a run as pretty JSON, with the end state as an object.
+pub fn summary_json(run: &RunOutput) -> Result<String> {
+    let s = run.summary();
+    let mut v = serde_json::to_value(&s)?;
+    let end: serde_json::Map<String, serde_json::Value> = s
+        .end_state
+        .iter()
+        .map(|(k, x)| (k.clone(), serde_json::json!(x)))
+        .collect();
+    v["end_state"] = serde_json::Value::Object(end);
+    Ok(serde_json::to_string_pretty(&v)?)
+}
+
+/// Writes trajectory.csv, trajectory.parquet, scenario.toml and summary.json into `dir`.
+pub fn write_run(dir: &Path, scenario: &Scenario, run: &RunOutput) -> Result<()> {
+    let scenario_toml = toml::to_string(scenario)?;
+    write_trajectory(dir, &run.trajectory, &scenario_toml)?;
+    write_atomic(&dir.join("scenario.toml"), scenario_toml.as_bytes())?;
+    write_atomic(&dir.join("summary.json"), summary_json(run)?.as_bytes())?;
+    Ok(())
+}
+
+/// Writes a trajectory as CSV and Parquet.
+pub fn write_trajectory(dir: &Path, tr: &Trajectory, scenario_toml: &str) -> Result<()> {
+    write_atomic(&dir.join("trajectory.csv"), &csv_bytes(&tr.names, &tr.columns)?)?;
+    let meta = [
+        ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
+        ("samara.scenario", scenario_toml.to_string()),
+    ];
+    write_atomic(
+        &dir.join("trajectory.parquet"),
+        &parquet_bytes(&tr.names, &tr.columns, &meta)?,
+    )?;
+    Ok(())
+}

@@ -1,0 +1,50 @@
+//! With output off, a run allocates the same amount whatever its length: nothing per step.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use samara::planform::Planform;
+use samara::scenario::Scenario;
+use samara::simulation::simulate;
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(p, l, n) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_for(duration: f64, preset: &str) -> (usize, u64) {
+    let planform = Planform::default_table();
+    let mut s = Scenario::preset(preset).unwrap();
+    s.run.duration_s = duration;
+    s.run.output_interval_s = 0.0;
+    let before = ALLOCS.load(Ordering::Relaxed);
+    let run = simulate(&s, &planform).unwrap();
+    let after = ALLOCS.load(Ordering::Relaxed);
+    (after - before, run.steps)
+}
+
+#[test]
+fn allocations_do_not_grow_with_run_length_when_output_is_off() {
+    // Case 2's breakpoints all lie before 10 s, so both runs have the same segments.
+    for preset in ["baseline", "case2"] {
+        let (short, steps_short) = allocations_for(10.0, preset);
+        let (long, steps_long) = allocations_for(40.0, preset);
+        assert!(steps_long > 3 * steps_short, "{steps_short} vs {steps_long}");
+        assert_eq!(short, long, "{preset}: {short} allocations for 10 s, {long} for 40 s");
+    }
+}
