@@ -11,6 +11,9 @@
 use crate::kinematics::Vec3;
 use crate::planform::SpanQuadrature;
 
+/// Nodes evaluated together in [`BladeElement::loads`].
+pub const LANES: usize = 4;
+
 /// A lift and drag law: coefficients from the angle of attack, given as (sin alpha, cos alpha).
 pub trait LiftDrag: Send + Sync {
     /// (C_L, C_D) at the angle of attack alpha.
@@ -52,7 +55,9 @@ pub struct BladeLoads {
 pub struct BladeElement<L: LiftDrag = ThinAirfoil> {
     /// Node positions and width-weighted quadrature weights.
     pub quadrature: SpanQuadrature,
-    /// Half the air density times each weight: 0.5 rho_air w(r_i) dr_i (kg/m).
+    /// Node positions padded to a multiple of [`LANES`] (m).
+    r_padded: Vec<f64>,
+    /// Half the air density times each weight, 0.5 rho_air w(r_i) dr_i (kg/m), zero-padded.
     half_rho_weight: Vec<f64>,
     /// The lift/drag law.
     pub law: L,
@@ -63,13 +68,16 @@ pub struct BladeElement<L: LiftDrag = ThinAirfoil> {
 impl<L: LiftDrag> BladeElement<L> {
     /// A blade-element model over `quadrature` in air of density `rho_air` (kg/m^3).
     pub fn new(quadrature: SpanQuadrature, rho_air: f64, law: L, enabled: bool) -> Self {
-        let half_rho_weight = quadrature
-            .weight
-            .iter()
-            .map(|w| 0.5 * rho_air * w)
-            .collect();
+        let mut half_rho_weight: Vec<f64> =
+            quadrature.weight.iter().map(|w| 0.5 * rho_air * w).collect();
+        let mut r_padded = quadrature.r.clone();
+        while r_padded.len() % LANES != 0 {
+            r_padded.push(0.0);
+            half_rho_weight.push(0.0);
+        }
         Self {
             quadrature,
+            r_padded,
             half_rho_weight,
             law,
             enabled,
@@ -78,37 +86,54 @@ impl<L: LiftDrag> BladeElement<L> {
 
     /// Loads for the reference-point air-relative velocity `v_ref` (body frame, m/s) and body
     /// rates `omega` (rad/s); element lever arms are r_i - `offset` (m).
+    ///
+    /// Branch-free and in lanes of [`LANES`] nodes with separate partial sums, so the compiler
+    /// can keep it in vector registers; the node arrays are padded with zero-weight nodes.
     #[inline]
     pub fn loads(&self, v_ref: &Vec3, omega: &Vec3, offset: f64) -> BladeLoads {
-        let mut out = BladeLoads::default();
         if !self.enabled {
-            return out;
+            return BladeLoads::default();
         }
-        for (&r, &hw) in self.quadrature.r.iter().zip(&self.half_rho_weight) {
-            let lever = r - offset;
-            // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
-            let vpy = v_ref[1] + omega[2] * lever;
-            let vpz = v_ref[2] - omega[1] * lever;
-            // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
-            let u2 = vpy * vpy + vpz * vpz;
-            let u = u2.sqrt();
-            // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
-            // without a trigonometric call; an element in still air carries no force.
-            let inv_u = if u > 0.0 { 1.0 / u } else { 0.0 };
-            let sin_a = -vpz * inv_u;
-            let cos_a = vpy * inv_u;
-            let (cl, cd) = self.law.coefficients(sin_a, cos_a);
-            // eq 3-22: q w dr (sin a C_L - cos a C_D), q w dr (cos a C_L + sin a C_D)
-            let q = hw * u2;
-            let dfy = q * (sin_a * cl - cos_a * cd);
-            let dfz = q * (cos_a * cl + sin_a * cd);
-            out.fy += dfy;
-            out.fz += dfz;
-            // eq 3-26
-            out.my -= lever * dfz;
-            out.mz += lever * dfy;
+        let mut fy = [0.0; LANES];
+        let mut fz = [0.0; LANES];
+        let mut my = [0.0; LANES];
+        let mut mz = [0.0; LANES];
+        for (rs, hws) in self
+            .r_padded
+            .chunks_exact(LANES)
+            .zip(self.half_rho_weight.chunks_exact(LANES))
+        {
+            for k in 0..LANES {
+                let lever = rs[k] - offset;
+                // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
+                let vpy = v_ref[1] + omega[2] * lever;
+                let vpz = v_ref[2] - omega[1] * lever;
+                // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
+                let u2 = vpy * vpy + vpz * vpz;
+                // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
+                // with no trigonometric call. At |U| = 0 both are 0 and the load is 0, no NaN.
+                let inv_u = 1.0 / u2.max(f64::MIN_POSITIVE).sqrt();
+                let sin_a = -vpz * inv_u;
+                let cos_a = vpy * inv_u;
+                let (cl, cd) = self.law.coefficients(sin_a, cos_a);
+                // eq 3-22: q w dr (sin a C_L - cos a C_D), q w dr (cos a C_L + sin a C_D)
+                let q = hws[k] * u2;
+                let dfy = q * (sin_a * cl - cos_a * cd);
+                let dfz = q * (cos_a * cl + sin_a * cd);
+                fy[k] += dfy;
+                fz[k] += dfz;
+                // eq 3-26
+                my[k] -= lever * dfz;
+                mz[k] += lever * dfy;
+            }
         }
-        out
+        let sum = |a: [f64; LANES]| a.iter().sum::<f64>();
+        BladeLoads {
+            fy: sum(fy),
+            fz: sum(fz),
+            my: sum(my),
+            mz: sum(mz),
+        }
     }
 }
 

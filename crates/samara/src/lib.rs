@@ -18,6 +18,7 @@
 //! ```
 
 pub mod actuator;
+pub mod analysis;
 pub mod aero;
 pub mod environment;
 pub mod formulation;
