@@ -222,9 +222,14 @@ mod tests {
         }
         let vz = vec![-0.8; t.len()];
         let speed = trajectory_speed(&t, &vx, &vy, &vz, 1.0 / fr);
-        // the mean speed over a precession cycle is close to sqrt((r w)^2 + 0.8^2)
-        let mid = speed[10000];
-        assert!(mid > 0.8 && mid < 1.4, "{mid}");
+        // with the ripple smoothed away, |v| lies between sqrt((r w -+ drift)^2 + 0.8^2)
+        let (lo, hi) = (
+            ((rad * w - drift).powi(2) + 0.64).sqrt(),
+            ((rad * w + drift).powi(2) + 0.64).sqrt(),
+        );
+        for v in &speed[1000..19000] {
+            assert!(*v > lo - 0.01 && *v < hi + 0.01, "{v} not in [{lo}, {hi}]");
+        }
     }
 
     #[test]
