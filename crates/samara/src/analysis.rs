@@ -147,12 +147,17 @@ pub fn precession(t: &[f64], x: &[f64], y: &[f64], vx: &[f64], vy: &[f64], smoot
     }
 }
 
-/// Trajectory speed |v| (m/s), smoothed over `smooth_window` seconds.
+/// Trajectory speed (m/s): the magnitude of the velocity averaged over `smooth_window`
+/// seconds (one autorotation period removes the per-revolution ripple of the seed centre).
 pub fn trajectory_speed(t: &[f64], vx: &[f64], vy: &[f64], vz: &[f64], smooth_window: f64) -> Vec<f64> {
-    let speed: Vec<f64> = (0..t.len())
-        .map(|i| (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]).sqrt())
-        .collect();
-    moving_average(t, &speed, smooth_window)
+    let (sx, sy, sz) = (
+        moving_average(t, vx, smooth_window),
+        moving_average(t, vy, smooth_window),
+        moving_average(t, vz, smooth_window),
+    );
+    (0..t.len())
+        .map(|i| (sx[i] * sx[i] + sy[i] * sy[i] + sz[i] * sz[i]).sqrt())
+        .collect()
 }
 
 /// Net lateral displacement from the first to the last sample: (distance in m, direction in
