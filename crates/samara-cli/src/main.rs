@@ -9,7 +9,9 @@ use samara::propagate::Termination;
 use samara::scenario::PRESETS;
 use samara::simulation::simulate;
 
+mod figures;
 mod output;
+mod reproduce;
 mod scenario_file;
 
 use scenario_file::InputError;
@@ -46,6 +48,12 @@ enum Command {
     },
     /// List the built-in presets.
     Presets,
+    /// Regenerate every study, figure and table of the thesis's chapters 4 and 5.
+    Reproduce {
+        /// Output folder for figures, data and report.md/report.html.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+    },
     /// Print the fully resolved scenario as TOML.
     ShowScenario {
         #[command(flatten)]
@@ -59,6 +67,10 @@ fn run(cli: Cli) -> Result<ExitCode> {
             for (name, what) in PRESETS {
                 println!("{name:<10} {what}");
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Reproduce { out } => {
+            reproduce::reproduce(&out)?;
             Ok(ExitCode::SUCCESS)
         }
         Command::ShowScenario { scenario } => {

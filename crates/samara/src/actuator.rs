@@ -444,7 +444,7 @@ impl MovingMassProfile {
         check(
             key,
             if hi > rail_end { hi } else { lo },
-            lo >= 0.0 && hi <= rail_end,
+            lo >= -1e-12 && hi <= rail_end + 1e-12, // round-off of the ramp end points
             &format!("rail positions within [0, {rail_end:.6}] m (l/2 + a)"),
         )
     }

@@ -1,0 +1,308 @@
+//! Figures with plotters, as PNG and SVG, with an embedded font (no system fonts needed).
+
+use std::path::Path;
+
+use anyhow::{anyhow, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+/// One curve: a label and its (x, y) points.
+pub struct Curve {
+    /// Legend text.
+    pub label: String,
+    /// Points.
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One 3-D path: a label and (x, y, z) points.
+pub struct Path3 {
+    /// Legend text (the overhead panel carries the legend).
+    #[allow(dead_code)]
+    pub label: String,
+    /// Points (x, y, z) in metres.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// A panel: a title, axis labels with units, curves, and optional marker points.
+pub struct Panel {
+    /// Panel title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Curves.
+    pub curves: Vec<Curve>,
+    /// Keep equal scales on both axes (overhead views).
+    pub equal_aspect: bool,
+    /// Circles to draw: (x, y, radius) in data units (obstacles).
+    pub circles: Vec<(f64, f64, f64)>,
+}
+
+impl Panel {
+    /// A panel with curves and no extras.
+    pub fn new(title: &str, x_label: &str, y_label: &str, curves: Vec<Curve>) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            curves,
+            equal_aspect: false,
+            circles: vec![],
+        }
+    }
+}
+
+/// Registers the embedded DejaVu Sans font once; call before drawing.
+pub fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// Run colours, distinguishable and print-safe.
+pub fn colour(i: usize) -> RGBColor {
+    const C: [RGBColor; 10] = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+    C[i % C.len()]
+}
+
+/// Thins a series to at most `n` points for drawing.
+pub fn thin<T: Copy>(v: &[T], n: usize) -> Vec<T> {
+    if v.len() <= n {
+        return v.to_vec();
+    }
+    let step = v.len().div_ceil(n);
+    let mut out: Vec<T> = v.iter().step_by(step).copied().collect();
+    out.push(*v.last().unwrap());
+    out
+}
+
+fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo < 1e-12 {
+        let pad = if lo.abs() > 0.0 { 0.1 * lo.abs() } else { 1.0 };
+        return (lo - pad, hi + pad);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+type AnyErr = Box<dyn std::error::Error>;
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel, legend: bool) -> Result<(), AnyErr>
+where
+    DB::ErrorType: 'static,
+{
+    let (mut x0, mut x1) = range(p.curves.iter().flat_map(|c| c.points.iter().map(|q| q.0)));
+    let (mut y0, mut y1) = range(p.curves.iter().flat_map(|c| c.points.iter().map(|q| q.1)));
+    for &(cx, cy, r) in &p.circles {
+        x0 = x0.min(cx - r);
+        x1 = x1.max(cx + r);
+        y0 = y0.min(cy - r);
+        y1 = y1.max(cy + r);
+    }
+    if p.equal_aspect {
+        let (w, h) = area.dim_in_pixel();
+        let (w, h) = (w.max(1) as f64 * 0.85, h.max(1) as f64 * 0.8);
+        let sx = (x1 - x0) / w;
+        let sy = (y1 - y0) / h;
+        if sx > sy {
+            let m = 0.5 * (y0 + y1);
+            let half = 0.5 * sx * h;
+            y0 = m - half;
+            y1 = m + half;
+        } else {
+            let m = 0.5 * (x0 + x1);
+            let half = 0.5 * sy * w;
+            x0 = m - half;
+            x1 = m + half;
+        }
+    }
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", 17))
+        .margin(8)
+        .x_label_area_size(38)
+        .y_label_area_size(62)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 14))
+        .x_labels(6)
+        .y_labels(6)
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (i, c) in p.curves.iter().enumerate() {
+        let col = colour(i);
+        let s = chart.draw_series(LineSeries::new(c.points.iter().copied(), col.stroke_width(1)))?;
+        if legend && !c.label.is_empty() {
+            s.label(&c.label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)));
+        }
+    }
+    for &(cx, cy, r) in &p.circles {
+        let pts: Vec<(f64, f64)> = (0..=48)
+            .map(|k| {
+                let a = k as f64 / 48.0 * std::f64::consts::TAU;
+                (cx + r * a.cos(), cy + r * a.sin())
+            })
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(pts, RGBColor(120, 120, 120).mix(0.35).filled())))?;
+    }
+    if legend && p.curves.iter().any(|c| !c.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font(("sans-serif", 12))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+    }
+    Ok(())
+}
+
+fn draw_3d<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, title: &str, paths: &[Path3]) -> Result<(), AnyErr>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1) = range(paths.iter().flat_map(|p| p.points.iter().map(|q| q.0)));
+    let (y0, y1) = range(paths.iter().flat_map(|p| p.points.iter().map(|q| q.1)));
+    let (z0, z1) = range(paths.iter().flat_map(|p| p.points.iter().map(|q| q.2)));
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 17))
+        .margin(10)
+        .build_cartesian_3d(x0..x1, z0..z1, y0..y1)?;
+    chart.with_projection(|mut pb| {
+        pb.yaw = 0.6;
+        pb.pitch = 0.35;
+        pb.scale = 0.78;
+        pb.into_matrix()
+    });
+    chart
+        .configure_axes()
+        .label_style(("sans-serif", 11))
+        .light_grid_style(RGBColor(230, 230, 230))
+        .max_light_lines(3)
+        .draw()?;
+    for (i, p) in paths.iter().enumerate() {
+        chart.draw_series(LineSeries::new(
+            p.points.iter().map(|&(x, y, z)| (x, z, y)),
+            colour(i).stroke_width(1),
+        ))?;
+    }
+    // axis names (plotters' 3-D axes carry no descriptions)
+    let style = TextStyle::from(("sans-serif", 13).into_font()).color(&BLACK);
+    area.draw(&Text::new("vertical axis: z (m); horizontal: x (m), y (m)", (12, area.dim_in_pixel().1 as i32 - 22), style))?;
+    Ok(())
+}
+
+/// What a figure contains: an optional 3-D panel followed by 2-D panels on a grid.
+pub struct Figure {
+    /// Figure title (e.g. "Figure 4-2. Baseline case trajectory").
+    pub title: String,
+    /// Optional 3-D view drawn first.
+    pub view3d: Option<Vec<Path3>>,
+    /// 2-D panels.
+    pub panels: Vec<Panel>,
+    /// Grid columns.
+    pub columns: usize,
+    /// Pixel size.
+    pub size: (u32, u32),
+}
+
+fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), AnyErr>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (body, _) = {
+        let title_h = 34;
+        let (top, rest) = root.split_vertically(title_h);
+        top.titled(&fig.title, ("sans-serif", 20).into_font())?;
+        (rest, ())
+    };
+    let n = fig.panels.len() + usize::from(fig.view3d.is_some());
+    let cols = fig.columns.max(1).min(n.max(1));
+    let rows = n.div_ceil(cols);
+    let areas = body.split_evenly((rows, cols));
+    let mut k = 0;
+    if let Some(paths) = &fig.view3d {
+        draw_3d(&areas[0], "(a) 3-D view", paths)?;
+        k = 1;
+    }
+    for (j, p) in fig.panels.iter().enumerate() {
+        draw_panel(&areas[k + j], p, j == 0)?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// Writes `stem.png` and `stem.svg` in `dir`.
+pub fn save(dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
+    register_fonts();
+    std::fs::create_dir_all(dir)?;
+    let png = dir.join(format!("{stem}.png"));
+    let svg = dir.join(format!("{stem}.svg"));
+    let tmp_png = dir.join(format!(".{stem}.tmp.png"));
+    let tmp_svg = dir.join(format!(".{stem}.tmp.svg"));
+    draw_figure(BitMapBackend::new(&tmp_png, fig.size).into_drawing_area(), fig)
+        .map_err(|e| anyhow!("drawing {stem}.png: {e}"))?;
+    draw_figure(SVGBackend::new(&tmp_svg, fig.size).into_drawing_area(), fig)
+        .map_err(|e| anyhow!("drawing {stem}.svg: {e}"))?;
+    std::fs::rename(&tmp_png, &png)?;
+    std::fs::rename(&tmp_svg, &svg)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figure_files_are_valid_png_and_svg_with_the_title() {
+        let dir = std::env::temp_dir().join(format!("samara-fig-test-{}", std::process::id()));
+        let pts: Vec<(f64, f64)> = (0..200).map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin())).collect();
+        let fig = Figure {
+            title: "Figure T-1. A test figure".into(),
+            view3d: Some(vec![Path3 {
+                label: "helix".into(),
+                points: (0..300).map(|i| { let a = i as f64 * 0.1; (a.cos(), a.sin(), -0.05 * a) }).collect(),
+            }]),
+            panels: vec![Panel::new("(b) sine", "time t (s)", "y (m)", vec![Curve { label: "run 1".into(), points: pts }])],
+            columns: 2,
+            size: (900, 400),
+        };
+        save(&dir, "fig-test", &fig).unwrap();
+        let png = std::fs::read(dir.join("fig-test.png")).unwrap();
+        assert!(png.len() > 5_000);
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+        let svg = std::fs::read_to_string(dir.join("fig-test.svg")).unwrap();
+        assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"));
+        assert!(svg.contains("Figure T-1. A test figure"));
+        assert!(svg.contains("time t (s)"));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
