@@ -58,7 +58,11 @@ impl Panel {
 pub fn register_fonts() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
         let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
     });
 }
@@ -110,7 +114,11 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
 
 type AnyErr = Box<dyn std::error::Error>;
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel, legend: bool) -> Result<(), AnyErr>
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    legend: bool,
+) -> Result<(), AnyErr>
 where
     DB::ErrorType: 'static,
 {
@@ -157,10 +165,14 @@ where
         .draw()?;
     for (i, c) in p.curves.iter().enumerate() {
         let col = colour(i);
-        let s = chart.draw_series(LineSeries::new(c.points.iter().copied(), col.stroke_width(1)))?;
+        let s = chart.draw_series(LineSeries::new(
+            c.points.iter().copied(),
+            col.stroke_width(1),
+        ))?;
         if legend && !c.label.is_empty() {
-            s.label(&c.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2)));
+            s.label(&c.label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2))
+            });
         }
     }
     for &(cx, cy, r) in &p.circles {
@@ -170,7 +182,10 @@ where
                 (cx + r * a.cos(), cy + r * a.sin())
             })
             .collect();
-        chart.draw_series(std::iter::once(Polygon::new(pts, RGBColor(120, 120, 120).mix(0.35).filled())))?;
+        chart.draw_series(std::iter::once(Polygon::new(
+            pts,
+            RGBColor(120, 120, 120).mix(0.35).filled(),
+        )))?;
     }
     if legend && p.curves.iter().any(|c| !c.label.is_empty()) {
         chart
@@ -184,7 +199,11 @@ where
     Ok(())
 }
 
-fn draw_3d<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, title: &str, paths: &[Path3]) -> Result<(), AnyErr>
+fn draw_3d<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    paths: &[Path3],
+) -> Result<(), AnyErr>
 where
     DB::ErrorType: 'static,
 {
@@ -215,7 +234,11 @@ where
     }
     // axis names (plotters' 3-D axes carry no descriptions)
     let style = TextStyle::from(("sans-serif", 13).into_font()).color(&BLACK);
-    area.draw(&Text::new("vertical axis: z (m); horizontal: x (m), y (m)", (12, area.dim_in_pixel().1 as i32 - 22), style))?;
+    area.draw(&Text::new(
+        "vertical axis: z (m); horizontal: x (m), y (m)",
+        (12, area.dim_in_pixel().1 as i32 - 22),
+        style,
+    ))?;
     Ok(())
 }
 
@@ -268,8 +291,11 @@ pub fn save(dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
     let svg = dir.join(format!("{stem}.svg"));
     let tmp_png = dir.join(format!(".{stem}.tmp.png"));
     let tmp_svg = dir.join(format!(".{stem}.tmp.svg"));
-    draw_figure(BitMapBackend::new(&tmp_png, fig.size).into_drawing_area(), fig)
-        .map_err(|e| anyhow!("drawing {stem}.png: {e}"))?;
+    draw_figure(
+        BitMapBackend::new(&tmp_png, fig.size).into_drawing_area(),
+        fig,
+    )
+    .map_err(|e| anyhow!("drawing {stem}.png: {e}"))?;
     draw_figure(SVGBackend::new(&tmp_svg, fig.size).into_drawing_area(), fig)
         .map_err(|e| anyhow!("drawing {stem}.svg: {e}"))?;
     std::fs::rename(&tmp_png, &png)?;
@@ -284,14 +310,29 @@ mod tests {
     #[test]
     fn figure_files_are_valid_png_and_svg_with_the_title() {
         let dir = std::env::temp_dir().join(format!("samara-fig-test-{}", std::process::id()));
-        let pts: Vec<(f64, f64)> = (0..200).map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin())).collect();
+        let pts: Vec<(f64, f64)> = (0..200)
+            .map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin()))
+            .collect();
         let fig = Figure {
             title: "Figure T-1. A test figure".into(),
             view3d: Some(vec![Path3 {
                 label: "helix".into(),
-                points: (0..300).map(|i| { let a = i as f64 * 0.1; (a.cos(), a.sin(), -0.05 * a) }).collect(),
+                points: (0..300)
+                    .map(|i| {
+                        let a = i as f64 * 0.1;
+                        (a.cos(), a.sin(), -0.05 * a)
+                    })
+                    .collect(),
             }]),
-            panels: vec![Panel::new("(b) sine", "time t (s)", "y (m)", vec![Curve { label: "run 1".into(), points: pts }])],
+            panels: vec![Panel::new(
+                "(b) sine",
+                "time t (s)",
+                "y (m)",
+                vec![Curve {
+                    label: "run 1".into(),
+                    points: pts,
+                }],
+            )],
             columns: 2,
             size: (900, 400),
         };

@@ -74,12 +74,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::ShowScenario { scenario } => {
-            let s = scenario_file::load(scenario.preset.as_deref(), scenario.file.as_deref(), &scenario.sets)?;
+            let s = scenario_file::load(
+                scenario.preset.as_deref(),
+                scenario.file.as_deref(),
+                &scenario.sets,
+            )?;
             print!("{}", toml::to_string(&s)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Run { scenario, out } => {
-            let s = scenario_file::load(scenario.preset.as_deref(), scenario.file.as_deref(), &scenario.sets)?;
+            let s = scenario_file::load(
+                scenario.preset.as_deref(),
+                scenario.file.as_deref(),
+                &scenario.sets,
+            )?;
             let planform = scenario_file::planform(&s)?;
             let result = simulate(&s, &planform).map_err(|e| InputError(e.to_string()))?;
             output::write_run(&out, &s, &result)?;

@@ -97,7 +97,10 @@ pub fn write_run(dir: &Path, scenario: &Scenario, run: &RunOutput) -> Result<()>
 
 /// Writes a trajectory as CSV and Parquet.
 pub fn write_trajectory(dir: &Path, tr: &Trajectory, scenario_toml: &str) -> Result<()> {
-    write_atomic(&dir.join("trajectory.csv"), &csv_bytes(&tr.names, &tr.columns)?)?;
+    write_atomic(
+        &dir.join("trajectory.csv"),
+        &csv_bytes(&tr.names, &tr.columns)?,
+    )?;
     let meta = [
         ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
         ("samara.scenario", scenario_toml.to_string()),

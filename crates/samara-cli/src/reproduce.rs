@@ -68,7 +68,8 @@ fn run_all(jobs: Vec<Job>, planform: &Planform, what: &str) -> Result<Vec<Done>>
         .into_par_iter()
         .progress_with(bar)
         .map(|j| {
-            let run = simulate(&j.scenario, planform).with_context(|| format!("run {}", j.label))?;
+            let run =
+                simulate(&j.scenario, planform).with_context(|| format!("run {}", j.label))?;
             Ok(Done {
                 label: j.label,
                 scenario: j.scenario,
@@ -87,7 +88,11 @@ fn curves(done: &[Done], x: &str, y: &str, scale: f64) -> Vec<Curve> {
     done.iter()
         .map(|d| {
             let t = &d.run.trajectory;
-            let pts: Vec<(f64, f64)> = col(t, x).iter().zip(col(t, y)).map(|(a, b)| (*a, b * scale)).collect();
+            let pts: Vec<(f64, f64)> = col(t, x)
+                .iter()
+                .zip(col(t, y))
+                .map(|(a, b)| (*a, b * scale))
+                .collect();
             Curve {
                 label: d.label.clone(),
                 points: thin(&pts, PLOT_POINTS),
@@ -101,14 +106,21 @@ fn trajectory_figure(title: &str, done: &[Done], obstacles: &[(f64, f64, f64)]) 
         .iter()
         .map(|d| {
             let t = &d.run.trajectory;
-            let pts: Vec<(f64, f64, f64)> = (0..t.len()).map(|i| (col(t, "x")[i], col(t, "y")[i], col(t, "z")[i])).collect();
+            let pts: Vec<(f64, f64, f64)> = (0..t.len())
+                .map(|i| (col(t, "x")[i], col(t, "y")[i], col(t, "z")[i]))
+                .collect();
             Path3 {
                 label: d.label.clone(),
                 points: thin(&pts, PLOT_POINTS),
             }
         })
         .collect();
-    let mut overhead = Panel::new("(b) overhead view of lateral displacement", "x (m)", "y (m)", curves(done, "x", "y", 1.0));
+    let mut overhead = Panel::new(
+        "(b) overhead view of lateral displacement",
+        "x (m)",
+        "y (m)",
+        curves(done, "x", "y", 1.0),
+    );
     overhead.equal_aspect = true;
     overhead.circles = obstacles.to_vec();
     Figure {
@@ -141,7 +153,8 @@ fn inertial_figure(title: &str, done: &[Done]) -> Figure {
 fn rotational_figure(title: &str, done: &[Done]) -> Figure {
     let deg = 180.0 / std::f64::consts::PI;
     let rev = 1.0 / std::f64::consts::TAU;
-    let p = |t: &str, c: &str, u: &str, k: f64| Panel::new(t, "time t (s)", u, curves(done, "t", c, k));
+    let p =
+        |t: &str, c: &str, u: &str, k: f64| Panel::new(t, "time t (s)", u, curves(done, "t", c, k));
     Figure {
         title: title.into(),
         view3d: None,
@@ -149,7 +162,12 @@ fn rotational_figure(title: &str, done: &[Done]) -> Figure {
             p("(a) coning angle", "theta", "theta (deg)", deg),
             p("(b) autorotational revolutions", "phi", "phi (rev)", rev),
             p("(c) roll angle", "psi", "psi (deg)", deg),
-            p("(d) coning angle rate", "theta_dot", "theta_dot (deg/s)", deg),
+            p(
+                "(d) coning angle rate",
+                "theta_dot",
+                "theta_dot (deg/s)",
+                deg,
+            ),
             p("(e) rotation frequency", "phi_dot", "phi_dot (rev/s)", rev),
             p("(f) roll rate", "psi_dot", "psi_dot (deg/s)", deg),
         ],
@@ -160,7 +178,9 @@ fn rotational_figure(title: &str, done: &[Done]) -> Figure {
 
 fn write_data(dir: &Path, stem: &str, done: &[Done]) -> Result<()> {
     // long format at 10 ms: run index then the trajectory columns
-    let Some(first) = done.first() else { return Ok(()) };
+    let Some(first) = done.first() else {
+        return Ok(());
+    };
     let mut names = vec!["run"];
     names.extend(first.run.trajectory.names.iter());
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
@@ -179,9 +199,19 @@ fn write_data(dir: &Path, stem: &str, done: &[Done]) -> Result<()> {
             }
         }
     }
-    write_atomic(&dir.join(format!("{stem}.csv")), &csv_bytes(&names, &columns)?)?;
-    let legend: String = done.iter().enumerate().map(|(k, d)| format!("{},{}\n", k + 1, d.label)).collect();
-    write_atomic(&dir.join(format!("{stem}.runs.csv")), format!("run,label\n{legend}").as_bytes())
+    write_atomic(
+        &dir.join(format!("{stem}.csv")),
+        &csv_bytes(&names, &columns)?,
+    )?;
+    let legend: String = done
+        .iter()
+        .enumerate()
+        .map(|(k, d)| format!("{},{}\n", k + 1, d.label))
+        .collect();
+    write_atomic(
+        &dir.join(format!("{stem}.runs.csv")),
+        format!("run,label\n{legend}").as_bytes(),
+    )
 }
 
 /// One row of the agreement table.
@@ -206,7 +236,14 @@ impl Report {
         self.figures.push((stem.to_string(), fig.title));
         Ok(())
     }
-    fn claim(&mut self, what: &str, thesis: &str, samara: String, agrees: Option<bool>, note: &str) {
+    fn claim(
+        &mut self,
+        what: &str,
+        thesis: &str,
+        samara: String,
+        agrees: Option<bool>,
+        note: &str,
+    ) {
         self.claims.push(Claim {
             what: what.into(),
             thesis: thesis.into(),
@@ -262,13 +299,29 @@ pub fn reproduce(out: &Path) -> Result<()> {
 
     // Figure 3-5: the planform.
     {
-        let pts: Vec<(f64, f64)> = (0..=200).map(|i| {
-            let x = i as f64 / 200.0;
-            (x, planform.w_over_b_at(x))
-        }).collect();
-        let mut p = Panel::new("normalised width", "r / R", "w / b", vec![Curve { label: "planform (shared/data/planform.csv)".into(), points: pts }]);
+        let pts: Vec<(f64, f64)> = (0..=200)
+            .map(|i| {
+                let x = i as f64 / 200.0;
+                (x, planform.w_over_b_at(x))
+            })
+            .collect();
+        let mut p = Panel::new(
+            "normalised width",
+            "r / R",
+            "w / b",
+            vec![Curve {
+                label: "planform (shared/data/planform.csv)".into(),
+                points: pts,
+            }],
+        );
         p.circles = vec![];
-        let fig = Figure { title: "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)".into(), view3d: None, panels: vec![p], columns: 1, size: (800, 520) };
+        let fig = Figure {
+            title: "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)".into(),
+            view3d: None,
+            panels: vec![p],
+            columns: 1,
+            size: (800, 520),
+        };
         figures::save(out, "fig-3-5", &fig)?;
         rep.figures.push(("fig-3-5".into(), fig.title));
     }
@@ -277,9 +330,15 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let base = Scenario::preset("baseline").unwrap();
     let mut base60 = base.clone();
     base60.run.duration_s = 60.0;
-    let mut jobs = vec![job("baseline (60 s)", base60), job("reduced-order model", Scenario::preset("reduced").unwrap())];
+    let mut jobs = vec![
+        job("baseline (60 s)", base60),
+        job("reduced-order model", Scenario::preset("reduced").unwrap()),
+    ];
     for (k, f) in MASS_SWEEP.iter().enumerate() {
-        jobs.push(job(format!("run {}: m_m = {f}m", k + 1), with_mass(&base, *f)));
+        jobs.push(job(
+            format!("run {}: m_m = {f}m", k + 1),
+            with_mass(&base, *f),
+        ));
     }
     let mut done = run_all(jobs, &planform, "baseline studies")?;
     let sweep: Vec<Done> = done.split_off(2);
@@ -289,22 +348,53 @@ pub fn reproduce(out: &Path) -> Result<()> {
 
     // 4-1: verification against the reduced-order model (first 20 s).
     {
-        let mut b20 = Done { label: "6-DoF thesis model".into(), scenario: b60.scenario.clone(), run: b60.run.clone() };
+        let mut b20 = Done {
+            label: "6-DoF thesis model".into(),
+            scenario: b60.scenario.clone(),
+            run: b60.run.clone(),
+        };
         let n20 = col(bt, "t").partition_point(|&t| t <= 20.0 + 1e-9);
         for c in b20.run.trajectory.columns.iter_mut() {
             c.truncate(n20);
         }
-        let pair = [b20, Done { label: reduced.label.clone(), scenario: reduced.scenario.clone(), run: reduced.run.clone() }];
+        let pair = [
+            b20,
+            Done {
+                label: reduced.label.clone(),
+                scenario: reduced.scenario.clone(),
+                run: reduced.run.clone(),
+            },
+        ];
         let deg = 180.0 / std::f64::consts::PI;
         let rev = 1.0 / std::f64::consts::TAU;
         let fig = Figure {
             title: "Figure 4-1. Model comparison with the reduced-order model".into(),
             view3d: None,
             panels: vec![
-                Panel::new("(a) coning angle", "time t (s)", "theta (deg)", curves(&pair, "t", "theta", deg)),
-                Panel::new("(b) coning angle rate", "time t (s)", "theta_dot (deg/s)", curves(&pair, "t", "theta_dot", deg)),
-                Panel::new("(c) rate of revolution", "time t (s)", "phi_dot (rev/s)", curves(&pair, "t", "phi_dot", rev)),
-                Panel::new("(d) vertical velocity", "time t (s)", "v_z (m/s)", curves(&pair, "t", "vz", 1.0)),
+                Panel::new(
+                    "(a) coning angle",
+                    "time t (s)",
+                    "theta (deg)",
+                    curves(&pair, "t", "theta", deg),
+                ),
+                Panel::new(
+                    "(b) coning angle rate",
+                    "time t (s)",
+                    "theta_dot (deg/s)",
+                    curves(&pair, "t", "theta_dot", deg),
+                ),
+                Panel::new(
+                    "(c) rate of revolution",
+                    "time t (s)",
+                    "phi_dot (rev/s)",
+                    curves(&pair, "t", "phi_dot", rev),
+                ),
+                Panel::new(
+                    "(d) vertical velocity",
+                    "time t (s)",
+                    "v_z (m/s)",
+                    curves(&pair, "t", "vz", 1.0),
+                ),
             ],
             columns: 2,
             size: (1300, 860),
@@ -315,7 +405,11 @@ pub fn reproduce(out: &Path) -> Result<()> {
         rep.claim(
             "Verification: 6-DoF model complements the reduced-order model (steady rotation rate)",
             "close agreement (Figure 4-1c)",
-            format!("{:.2} rev/s (6-DoF, 10-20 s) vs {:.2} rev/s (reduced)", b_sum.mean_rotation_rate_rev_s.unwrap_or(f64::NAN), rs.mean_rotation_rate_rev_s.unwrap_or(f64::NAN)),
+            format!(
+                "{:.2} rev/s (6-DoF, 10-20 s) vs {:.2} rev/s (reduced)",
+                b_sum.mean_rotation_rate_rev_s.unwrap_or(f64::NAN),
+                rs.mean_rotation_rate_rev_s.unwrap_or(f64::NAN)
+            ),
             None,
             "shape comparison; the thesis gives no number",
         );
@@ -329,12 +423,34 @@ pub fn reproduce(out: &Path) -> Result<()> {
     }
     // 4-2 .. 4-4: baseline 60 s.
     let b60s = std::slice::from_ref(&b60);
-    rep.figure(out, "fig-4-2", trajectory_figure("Figure 4-2. Baseline case trajectory (60 s)", b60s, &[]), b60s)?;
-    rep.figure(out, "fig-4-3", inertial_figure("Figure 4-3. Baseline case inertial kinematics", b60s), b60s)?;
-    rep.figure(out, "fig-4-4", rotational_figure("Figure 4-4. Baseline case rotational kinematics", b60s), b60s)?;
+    rep.figure(
+        out,
+        "fig-4-2",
+        trajectory_figure("Figure 4-2. Baseline case trajectory (60 s)", b60s, &[]),
+        b60s,
+    )?;
+    rep.figure(
+        out,
+        "fig-4-3",
+        inertial_figure("Figure 4-3. Baseline case inertial kinematics", b60s),
+        b60s,
+    )?;
+    rep.figure(
+        out,
+        "fig-4-4",
+        rotational_figure("Figure 4-4. Baseline case rotational kinematics", b60s),
+        b60s,
+    )?;
 
     // 4-5: precession analysis.
-    let (t, x, y, vx, vy, vz) = (col(bt, "t"), col(bt, "x"), col(bt, "y"), col(bt, "vx"), col(bt, "vy"), col(bt, "vz"));
+    let (t, x, y, vx, vy, vz) = (
+        col(bt, "t"),
+        col(bt, "x"),
+        col(bt, "y"),
+        col(bt, "vx"),
+        col(bt, "vy"),
+        col(bt, "vz"),
+    );
     let t_phi = analysis::rotation_period(t, col(bt, "phi"), 10.0, 20.0).unwrap_or(0.08);
     let prec = analysis::precession(t, x, y, vx, vy, t_phi);
     let speed = analysis::trajectory_speed(t, vx, vy, vz, t_phi);
@@ -342,32 +458,100 @@ pub fn reproduce(out: &Path) -> Result<()> {
     {
         let cyc: Vec<(f64, f64)> = t.iter().copied().zip(prec.cycles.iter().copied()).collect();
         let sp: Vec<(f64, f64)> = t.iter().copied().zip(speed.iter().copied()).collect();
-        let steps: Vec<(f64, f64)> = prec.cycle_ends.iter().skip(1).copied().zip(prec.centre_steps.iter().copied()).collect();
+        let steps: Vec<(f64, f64)> = prec
+            .cycle_ends
+            .iter()
+            .skip(1)
+            .copied()
+            .zip(prec.centre_steps.iter().copied())
+            .collect();
         let fig = Figure {
             title: "Figure 4-5. Temporal analysis of the baseline precession cycle".into(),
             view3d: None,
             panels: vec![
-                Panel::new("(a) number of precession cycles", "time t (s)", "cycles", vec![Curve { label: "baseline".into(), points: thin(&cyc, PLOT_POINTS) }]),
-                Panel::new("(b) trajectory speed", "time t (s)", "speed (m/s)", vec![Curve { label: String::new(), points: thin(&sp, PLOT_POINTS) }]),
-                Panel::new("(c) distance between precession cycles", "time t (s)", "distance (m)", vec![Curve { label: String::new(), points: steps }]),
+                Panel::new(
+                    "(a) number of precession cycles",
+                    "time t (s)",
+                    "cycles",
+                    vec![Curve {
+                        label: "baseline".into(),
+                        points: thin(&cyc, PLOT_POINTS),
+                    }],
+                ),
+                Panel::new(
+                    "(b) trajectory speed",
+                    "time t (s)",
+                    "speed (m/s)",
+                    vec![Curve {
+                        label: String::new(),
+                        points: thin(&sp, PLOT_POINTS),
+                    }],
+                ),
+                Panel::new(
+                    "(c) distance between precession cycles",
+                    "time t (s)",
+                    "distance (m)",
+                    vec![Curve {
+                        label: String::new(),
+                        points: steps,
+                    }],
+                ),
             ],
             columns: 3,
             size: (1500, 480),
         };
         rep.figure(out, "fig-4-5", fig, b60s)?;
     }
-    let speed_end = speed[speed.len().saturating_sub(1000)..].iter().sum::<f64>() / 1000.0f64.min(speed.len() as f64);
-    rep.claim("Precession period T_P", "about 2.36 s (quarter steps of 0.589 s, Table 4-6)", format!("{tp:.3} s (fit over 30-60 s)"), Some((tp - 2.356).abs() < 0.15), "");
-    rep.claim("Trajectory speed settles near", "0.8 m/s", format!("{speed_end:.3} m/s (last second of 60 s)"), Some((speed_end - 0.8).abs() < 0.1), "");
+    let speed_end = speed[speed.len().saturating_sub(1000)..]
+        .iter()
+        .sum::<f64>()
+        / 1000.0f64.min(speed.len() as f64);
+    rep.claim(
+        "Precession period T_P",
+        "about 2.36 s (quarter steps of 0.589 s, Table 4-6)",
+        format!("{tp:.3} s (fit over 30-60 s)"),
+        Some((tp - 2.356).abs() < 0.15),
+        "",
+    );
+    rep.claim(
+        "Trajectory speed settles near",
+        "0.8 m/s",
+        format!("{speed_end:.3} m/s (last second of 60 s)"),
+        Some((speed_end - 0.8).abs() < 0.1),
+        "",
+    );
     let z20 = analysis::value_at(t, col(bt, "z"), 20.0).unwrap_or(f64::NAN);
-    rep.claim("Fall in 20 s (baseline; also cases 1 to 3)", "about 16 m", format!("{:.2} m", -z20), Some((-z20 - 16.0).abs() < 1.0), "");
+    rep.claim(
+        "Fall in 20 s (baseline; also cases 1 to 3)",
+        "about 16 m",
+        format!("{:.2} m", -z20),
+        Some((-z20 - 16.0).abs() < 1.0),
+        "",
+    );
     let theta_deg: Vec<f64> = col(bt, "theta").iter().map(|v| v.to_degrees()).collect();
-    let (i0, i1) = (t.partition_point(|&s| s < 15.0), t.partition_point(|&s| s < 20.0));
-    let (lo, hi) = theta_deg[i0..i1].iter().fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-    rep.claim("Coning-angle ripple, peak to peak", "roughly 4 deg", format!("{:.2} deg (15-20 s)", hi - lo), Some((hi - lo - 4.0).abs() < 1.5), "");
+    let (i0, i1) = (
+        t.partition_point(|&s| s < 15.0),
+        t.partition_point(|&s| s < 20.0),
+    );
+    let (lo, hi) = theta_deg[i0..i1]
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    rep.claim(
+        "Coning-angle ripple, peak to peak",
+        "roughly 4 deg",
+        format!("{:.2} deg (15-20 s)", hi - lo),
+        Some((hi - lo - 4.0).abs() < 1.5),
+        "",
+    );
     for &(t1, published) in PUBLISHED_TPHI.iter().chain(PUBLISHED_TP.iter().skip(1)) {
         let v = phi_rev_at(bt, t1).unwrap_or(f64::NAN);
-        rep.claim(&format!("phi at t1 = {t1} s (Tables 4-5, 4-6)"), &format!("{published:.5} rev"), format!("{v:.5} rev ({:+.5})", v - published), Some((v - published).abs() < 0.01), "");
+        rep.claim(
+            &format!("phi at t1 = {t1} s (Tables 4-5, 4-6)"),
+            &format!("{published:.5} rev"),
+            format!("{v:.5} rev ({:+.5})", v - published),
+            Some((v - published).abs() < 0.01),
+            "",
+        );
     }
 
     // Trigger times computed, not copied: quarter revolutions and quarter precession cycles.
@@ -375,10 +559,13 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let tphi_triggers: Vec<f64> = (0..5)
         .map(|k| {
             let level = (phi1 + 0.25 * k as f64) * std::f64::consts::TAU;
-            analysis::time_of_level(t, col(bt, "phi"), level, THESIS_TRIGGER_S - 0.01).unwrap_or(THESIS_TRIGGER_S)
+            analysis::time_of_level(t, col(bt, "phi"), level, THESIS_TRIGGER_S - 0.01)
+                .unwrap_or(THESIS_TRIGGER_S)
         })
         .collect();
-    let tp_triggers: Vec<f64> = (0..5).map(|k| THESIS_TRIGGER_S + 0.25 * k as f64 * tp).collect();
+    let tp_triggers: Vec<f64> = (0..5)
+        .map(|k| THESIS_TRIGGER_S + 0.25 * k as f64 * tp)
+        .collect();
     rep.notes.push(format!(
         "Trigger times were computed from samara's own baseline: T_phi sweep (quarter revolutions after phi(3.4263 s)) = {:?} s; T_P sweep (quarter precession cycles of T_P = {tp:.4} s) = {:?} s. The thesis used {:?} and {:?}.",
         tphi_triggers.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>(),
@@ -387,38 +574,129 @@ pub fn reproduce(out: &Path) -> Result<()> {
     ));
 
     // 4-6 .. 4-8: baseline mass sweep.
-    rep.figure(out, "fig-4-6", trajectory_figure("Figure 4-6. Baseline trajectory, varying moving-mass size", &sweep, &[]), &sweep)?;
-    rep.figure(out, "fig-4-7", inertial_figure("Figure 4-7. Baseline inertial kinematics, varying moving-mass size", &sweep), &sweep)?;
-    rep.figure(out, "fig-4-8", rotational_figure("Figure 4-8. Baseline rotational kinematics, varying moving-mass size", &sweep), &sweep)?;
+    rep.figure(
+        out,
+        "fig-4-6",
+        trajectory_figure(
+            "Figure 4-6. Baseline trajectory, varying moving-mass size",
+            &sweep,
+            &[],
+        ),
+        &sweep,
+    )?;
+    rep.figure(
+        out,
+        "fig-4-7",
+        inertial_figure(
+            "Figure 4-7. Baseline inertial kinematics, varying moving-mass size",
+            &sweep,
+        ),
+        &sweep,
+    )?;
+    rep.figure(
+        out,
+        "fig-4-8",
+        rotational_figure(
+            "Figure 4-8. Baseline rotational kinematics, varying moving-mass size",
+            &sweep,
+        ),
+        &sweep,
+    )?;
 
     // The four cases.
-    let cases = [("case1", 1usize, 10usize, "Case 1"), ("case2", 2, 19, "Case 2"), ("case3", 3, 28, "Case 3"), ("case4", 4, 37, "Case 4")];
+    let cases = [
+        ("case1", 1usize, 10usize, "Case 1"),
+        ("case2", 2, 19, "Case 2"),
+        ("case3", 3, 28, "Case 3"),
+        ("case4", 4, 37, "Case 4"),
+    ];
     let mut chosen_runs: Vec<Done> = Vec::new();
     let mut glides: Vec<(String, f64)> = Vec::new();
     for (preset, _n, first_fig, name) in cases {
         let sc = Scenario::preset(preset).unwrap();
-        let mut jobs: Vec<Job> = MASS_SWEEP.iter().enumerate().map(|(k, f)| job(format!("run {}: m_m = {f}m", k + 1), with_mass(&sc, *f))).collect();
+        let mut jobs: Vec<Job> = MASS_SWEEP
+            .iter()
+            .enumerate()
+            .map(|(k, f)| job(format!("run {}: m_m = {f}m", k + 1), with_mass(&sc, *f)))
+            .collect();
         for (k, t1) in tphi_triggers.iter().enumerate() {
-            jobs.push(job(format!("run {}: t1 = {t1:.4} s", k + 1), with_trigger(&sc, *t1)));
+            jobs.push(job(
+                format!("run {}: t1 = {t1:.4} s", k + 1),
+                with_trigger(&sc, *t1),
+            ));
         }
         for (k, t1) in tp_triggers.iter().enumerate() {
-            jobs.push(job(format!("run {}: t1 = {t1:.4} s ({:.2} T_P)", k + 1, 1.0 + 0.25 * k as f64), with_trigger(&sc, *t1)));
+            jobs.push(job(
+                format!(
+                    "run {}: t1 = {t1:.4} s ({:.2} T_P)",
+                    k + 1,
+                    1.0 + 0.25 * k as f64
+                ),
+                with_trigger(&sc, *t1),
+            ));
         }
         let mut all = run_all(jobs, &planform, &format!("{name} studies"))?;
         let tp_runs = all.split_off(13);
         let tphi_runs = all.split_off(8);
         let mass_runs = all;
-        for (k, block, what) in [(0, &mass_runs, "varying moving-mass size"), (3, &tphi_runs, "varying trigger time about the autorotation (T_phi)"), (6, &tp_runs, "varying trigger time about the precession cycle (T_P)")] {
+        for (k, block, what) in [
+            (0, &mass_runs, "varying moving-mass size"),
+            (
+                3,
+                &tphi_runs,
+                "varying trigger time about the autorotation (T_phi)",
+            ),
+            (
+                6,
+                &tp_runs,
+                "varying trigger time about the precession cycle (T_P)",
+            ),
+        ] {
             let f = first_fig + k;
-            rep.figure(out, &format!("fig-4-{f}"), trajectory_figure(&format!("Figure 4-{f}. {name} trajectory, {what}"), block, &[]), block)?;
-            rep.figure(out, &format!("fig-4-{}", f + 1), inertial_figure(&format!("Figure 4-{}. {name} inertial kinematics, {what}", f + 1), block), block)?;
-            rep.figure(out, &format!("fig-4-{}", f + 2), rotational_figure(&format!("Figure 4-{}. {name} rotational kinematics, {what}", f + 2), block), block)?;
+            rep.figure(
+                out,
+                &format!("fig-4-{f}"),
+                trajectory_figure(
+                    &format!("Figure 4-{f}. {name} trajectory, {what}"),
+                    block,
+                    &[],
+                ),
+                block,
+            )?;
+            rep.figure(
+                out,
+                &format!("fig-4-{}", f + 1),
+                inertial_figure(
+                    &format!("Figure 4-{}. {name} inertial kinematics, {what}", f + 1),
+                    block,
+                ),
+                block,
+            )?;
+            rep.figure(
+                out,
+                &format!("fig-4-{}", f + 2),
+                rotational_figure(
+                    &format!("Figure 4-{}. {name} rotational kinematics, {what}", f + 2),
+                    block,
+                ),
+                block,
+            )?;
         }
-        let failed: Vec<&str> = mass_runs.iter().chain(&tphi_runs).chain(&tp_runs).filter(|d| matches!(d.run.termination, Termination::Failed { .. })).map(|d| d.label.as_str()).collect();
+        let failed: Vec<&str> = mass_runs
+            .iter()
+            .chain(&tphi_runs)
+            .chain(&tp_runs)
+            .filter(|d| matches!(d.run.termination, Termination::Failed { .. }))
+            .map(|d| d.label.as_str())
+            .collect();
         if !failed.is_empty() {
-            rep.notes.push(format!("{name}: runs that stopped early: {failed:?}"));
+            rep.notes
+                .push(format!("{name}: runs that stopped early: {failed:?}"));
         }
-        let best = mass_runs.iter().max_by(|a, b| horizontal(a).total_cmp(&horizontal(b))).unwrap();
+        let best = mass_runs
+            .iter()
+            .max_by(|a, b| horizontal(a).total_cmp(&horizontal(b)))
+            .unwrap();
         let thesis_choice = sc.vehicle.moving_mass_fraction;
         let best_frac = best.scenario.vehicle.moving_mass_fraction;
         rep.claim(
@@ -428,7 +706,10 @@ pub fn reproduce(out: &Path) -> Result<()> {
             Some((best_frac - thesis_choice).abs() < 1e-9),
             "the thesis chose by judgement (lightest mass that displaces well for Cases 2 and 4), samara by the largest 20-s displacement",
         );
-        let chosen = mass_runs.into_iter().find(|d| d.scenario.vehicle.moving_mass_fraction == thesis_choice).unwrap();
+        let chosen = mass_runs
+            .into_iter()
+            .find(|d| d.scenario.vehicle.moving_mass_fraction == thesis_choice)
+            .unwrap();
         glides.push((name.to_string(), glide(&chosen)));
         chosen_runs.push(chosen);
     }
@@ -440,13 +721,30 @@ pub fn reproduce(out: &Path) -> Result<()> {
         let i = tc.partition_point(|&s| s < 15.0);
         let vzs = &col(tr, "vz")[i..];
         let vterm = -vzs.iter().sum::<f64>() / vzs.len() as f64;
-        rep.claim("Case 4: terminal vertical velocity", "near 7 m/s", format!("{vterm:.2} m/s (mean 15-20 s)"), Some((vterm - 7.0).abs() < 1.5), "");
-        rep.claim("Case 4: lateral displacement in 20 s", "upwards of 40 m", format!("{:.1} m", horizontal(c4)), Some(horizontal(c4) >= 35.0), "");
+        rep.claim(
+            "Case 4: terminal vertical velocity",
+            "near 7 m/s",
+            format!("{vterm:.2} m/s (mean 15-20 s)"),
+            Some((vterm - 7.0).abs() < 1.5),
+            "",
+        );
+        rep.claim(
+            "Case 4: lateral displacement in 20 s",
+            "upwards of 40 m",
+            format!("{:.1} m", horizontal(c4)),
+            Some(horizontal(c4) >= 35.0),
+            "",
+        );
         let other_max = glides[..3].iter().map(|g| g.1).fold(0.0, f64::max);
         rep.claim(
             "Case 4: glide ratio at least twice that of any other case",
             ">= 2x",
-            format!("{:.3} vs max {:.3} of cases 1-3 ({:.1}x)", glides[3].1, other_max, glides[3].1 / other_max),
+            format!(
+                "{:.3} vs max {:.3} of cases 1-3 ({:.1}x)",
+                glides[3].1,
+                other_max,
+                glides[3].1 / other_max
+            ),
             Some(glides[3].1 >= 2.0 * other_max),
             "glide ratio = net horizontal displacement / altitude lost over 20 s",
         );
@@ -456,14 +754,38 @@ pub fn reproduce(out: &Path) -> Result<()> {
     {
         let panels: Vec<Panel> = chosen_runs
             .iter()
-            .zip(["(a) Case 1: simple sinusoid", "(b) Case 2: optimal positional displacement", "(c) Case 3: two-step mass shift", "(d) Case 4: resonance with rotation"])
+            .zip([
+                "(a) Case 1: simple sinusoid",
+                "(b) Case 2: optimal positional displacement",
+                "(c) Case 3: two-step mass shift",
+                "(d) Case 4: resonance with rotation",
+            ])
             .map(|(d, title)| {
                 let tr = &d.run.trajectory;
-                let pts: Vec<(f64, f64)> = col(tr, "t").iter().zip(col(tr, "s")).filter(|(t, _)| **t <= 12.0).map(|(a, b)| (*a, b * 1000.0)).collect();
-                Panel::new(title, "time t (s)", "s (mm)", vec![Curve { label: String::new(), points: thin(&pts, 6000) }])
+                let pts: Vec<(f64, f64)> = col(tr, "t")
+                    .iter()
+                    .zip(col(tr, "s"))
+                    .filter(|(t, _)| **t <= 12.0)
+                    .map(|(a, b)| (*a, b * 1000.0))
+                    .collect();
+                Panel::new(
+                    title,
+                    "time t (s)",
+                    "s (mm)",
+                    vec![Curve {
+                        label: String::new(),
+                        points: thin(&pts, 6000),
+                    }],
+                )
             })
             .collect();
-        let fig = Figure { title: "Figure 4-9. Functions used to modulate the moving mass along the rail".into(), view3d: None, panels, columns: 2, size: (1300, 860) };
+        let fig = Figure {
+            title: "Figure 4-9. Functions used to modulate the moving mass along the rail".into(),
+            view3d: None,
+            panels,
+            columns: 2,
+            size: (1300, 860),
+        };
         rep.figure(out, "fig-4-9", fig, &chosen_runs)?;
     }
 
@@ -471,37 +793,94 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let c2 = Scenario::preset("case2").unwrap();
     let mut long = c2.clone();
     long.run.duration_s = 30.0;
-    if let MovingMassProfile::Case2 { ramp_up_s, t2_after_t1_s, .. } = &mut long.actuator {
+    if let MovingMassProfile::Case2 {
+        ramp_up_s,
+        t2_after_t1_s,
+        ..
+    } = &mut long.actuator
+    {
         *t2_after_t1_s = *ramp_up_s + 6.0 * (5.0 - *ramp_up_s);
     }
     rep.notes.push("Figure 5-1: the thesis does not give the hold times. samara holds the mass at R_ub 6 x 3 s = 18 s (t2 - t1 = 20 s) and runs 30 s.".into());
     let mut prog = c2.clone();
     prog.name = "programmed".into();
     prog.run.duration_s = 40.0;
-    let (a, b, c) = (THESIS_TRIGGER_S, THESIS_TRIGGER_S + 5.0 * tp, THESIS_TRIGGER_S + 9.5 * tp);
+    let (a, b, c) = (
+        THESIS_TRIGGER_S,
+        THESIS_TRIGGER_S + 5.0 * tp,
+        THESIS_TRIGGER_S + 9.5 * tp,
+    );
     prog.actuator = MovingMassProfile::Programmed {
         start_m: 0.0,
         moves: vec![
-            Move { at_s: a, to_m: 0.036, over_s: 2.0 },
-            Move { at_s: a + 5.0, to_m: 0.0, over_s: 0.1 },
-            Move { at_s: b, to_m: 0.036, over_s: 2.0 },
-            Move { at_s: b + 5.0, to_m: 0.0, over_s: 0.1 },
-            Move { at_s: c, to_m: 0.036, over_s: 2.0 },
-            Move { at_s: c + 5.0, to_m: 0.0, over_s: 0.1 },
+            Move {
+                at_s: a,
+                to_m: 0.036,
+                over_s: 2.0,
+            },
+            Move {
+                at_s: a + 5.0,
+                to_m: 0.0,
+                over_s: 0.1,
+            },
+            Move {
+                at_s: b,
+                to_m: 0.036,
+                over_s: 2.0,
+            },
+            Move {
+                at_s: b + 5.0,
+                to_m: 0.0,
+                over_s: 0.1,
+            },
+            Move {
+                at_s: c,
+                to_m: 0.036,
+                over_s: 2.0,
+            },
+            Move {
+                at_s: c + 5.0,
+                to_m: 0.0,
+                over_s: 0.1,
+            },
         ],
     };
-    let ch5 = run_all(vec![job("Case 2, hold 6x longer", long), job("three programmed triggers", prog)], &planform, "chapter 5")?;
+    let ch5 = run_all(
+        vec![
+            job("Case 2, hold 6x longer", long),
+            job("three programmed triggers", prog),
+        ],
+        &planform,
+        "chapter 5",
+    )?;
     let s51 = std::slice::from_ref(&ch5[0]);
-    rep.figure(out, "fig-5-1", trajectory_figure("Figure 5-1. Case 2 with the moving mass extended 6x longer", s51, &[]), s51)?;
+    rep.figure(
+        out,
+        "fig-5-1",
+        trajectory_figure(
+            "Figure 5-1. Case 2 with the moving mass extended 6x longer",
+            s51,
+            &[],
+        ),
+        s51,
+    )?;
     let s52 = std::slice::from_ref(&ch5[1]);
     // Obstacles: discs beside the path, half-way along each leg between triggers, on alternating sides.
     let tr = &ch5[1].run.trajectory;
     let mut obstacles = Vec::new();
-    for (k, tm) in [0.5 * (a + 5.0 + b), 0.5 * (b + 5.0 + c), c + 8.0].iter().enumerate() {
+    for (k, tm) in [0.5 * (a + 5.0 + b), 0.5 * (b + 5.0 + c), c + 8.0]
+        .iter()
+        .enumerate()
+    {
         let tc = col(tr, "t");
         let i = tc.partition_point(|&s| s < *tm).min(tc.len() - 1);
         let j = tc.partition_point(|&s| s < *tm + 2.0).min(tc.len() - 1);
-        let (x0, y0, x1, y1) = (col(tr, "x")[i], col(tr, "y")[i], col(tr, "x")[j], col(tr, "y")[j]);
+        let (x0, y0, x1, y1) = (
+            col(tr, "x")[i],
+            col(tr, "y")[i],
+            col(tr, "x")[j],
+            col(tr, "y")[j],
+        );
         let (dx, dy) = (x1 - x0, y1 - y0);
         let n = dx.hypot(dy).max(1e-9);
         let side = if k % 2 == 0 { 1.0 } else { -1.0 };
@@ -511,27 +890,50 @@ pub fn reproduce(out: &Path) -> Result<()> {
         "Figure 5-2: three Case-2 pulses (to R_ub = 0.036 m over 2 s, hold 3 s, back over 0.1 s) at t = {a:.3}, {b:.3} (5 T_P later) and {c:.3} s (4.5 T_P after that, half a precession cycle out of phase, for the turn). The thesis gives neither the triggers nor the obstacles: samara places discs of 0.25 m radius 0.6 m to alternate sides of the path, mid-way along each leg, at {:?}.",
         obstacles.iter().map(|o| ((o.0 * 100.0).round() / 100.0, (o.1 * 100.0).round() / 100.0)).collect::<Vec<_>>()
     ));
-    rep.figure(out, "fig-5-2", trajectory_figure("Figure 5-2. Programmed three-trigger path past obstacles", s52, &obstacles), s52)?;
+    rep.figure(
+        out,
+        "fig-5-2",
+        trajectory_figure(
+            "Figure 5-2. Programmed three-trigger path past obstacles",
+            s52,
+            &obstacles,
+        ),
+        s52,
+    )?;
 
     let elapsed = start.elapsed().as_secs_f64();
     write_report(out, &rep, elapsed)?;
-    eprintln!("reproduce: {} figures and report.md/report.html in {} ({elapsed:.1} s)", rep.figures.len(), out.display());
+    eprintln!(
+        "reproduce: {} figures and report.md/report.html in {} ({elapsed:.1} s)",
+        rep.figures.len(),
+        out.display()
+    );
     Ok(())
 }
 
 fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
     let mut md = String::new();
-    let _ = writeln!(md, "# samara: reproduction of the thesis, chapters 4 and 5\n");
+    let _ = writeln!(
+        md,
+        "# samara: reproduction of the thesis, chapters 4 and 5\n"
+    );
     let _ = writeln!(md, "Generated by `samara reproduce` (samara {}) in {elapsed:.1} s. Formulation: `thesis` (the model as printed; see the model notes). Every figure's data sits beside it as `fig-*.csv` (runs listed in `fig-*.runs.csv`).\n", env!("CARGO_PKG_VERSION"));
     let _ = writeln!(md, "## Quantitative statements of the thesis\n");
-    let _ = writeln!(md, "| statement | thesis | samara | agrees | note |\n|---|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| statement | thesis | samara | agrees | note |\n|---|---|---|---|---|"
+    );
     for c in &rep.claims {
         let a = match c.agrees {
             Some(true) => "yes",
             Some(false) => "**no**",
             None => "n/a",
         };
-        let _ = writeln!(md, "| {} | {} | {} | {} | {} |", c.what, c.thesis, c.samara, a, c.note);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            c.what, c.thesis, c.samara, a, c.note
+        );
     }
     let _ = writeln!(md, "\n## Choices samara made where the thesis is silent\n");
     for n in &rep.notes {
@@ -544,14 +946,25 @@ fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
     write_atomic(&out.join("report.md"), md.as_bytes())?;
     let mut html = String::from("<!doctype html><html><head><meta charset=\"utf-8\"><title>samara reproduction</title><style>body{font-family:sans-serif;max-width:1500px;margin:auto}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px}img{max-width:100%}</style></head><body>");
     let _ = write!(html, "<h1>samara: reproduction of the thesis, chapters 4 and 5</h1><p>samara {} · {elapsed:.1} s</p><h2>Quantitative statements</h2><table><tr><th>statement</th><th>thesis</th><th>samara</th><th>agrees</th><th>note</th></tr>", env!("CARGO_PKG_VERSION"));
-    let esc = |s: &str| s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    let esc = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+    };
     for c in &rep.claims {
         let a = match c.agrees {
             Some(true) => "yes",
             Some(false) => "<b>no</b>",
             None => "n/a",
         };
-        let _ = write!(html, "<tr><td>{}</td><td>{}</td><td>{}</td><td>{a}</td><td>{}</td></tr>", esc(&c.what), esc(&c.thesis), esc(&c.samara), esc(&c.note));
+        let _ = write!(
+            html,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{a}</td><td>{}</td></tr>",
+            esc(&c.what),
+            esc(&c.thesis),
+            esc(&c.samara),
+            esc(&c.note)
+        );
     }
     html.push_str("</table><h2>Choices where the thesis is silent</h2><ul>");
     for n in &rep.notes {
@@ -559,7 +972,11 @@ fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
     }
     html.push_str("</ul><h2>Figures</h2>");
     for (stem, title) in &rep.figures {
-        let _ = write!(html, "<figure><img src=\"{stem}.png\" alt=\"{0}\"><figcaption>{0}</figcaption></figure>", esc(title));
+        let _ = write!(
+            html,
+            "<figure><img src=\"{stem}.png\" alt=\"{0}\"><figcaption>{0}</figcaption></figure>",
+            esc(title)
+        );
     }
     html.push_str("</body></html>");
     write_atomic(&out.join("report.html"), html.as_bytes())

@@ -106,7 +106,9 @@ pub fn load(preset: Option<&str>, file: Option<&Path>, sets: &[String]) -> Resul
                 .map_err(|e| InputError(format!("{}: {e}", path.display())))?;
             (table, path.display().to_string())
         }
-        (Some(_), Some(_)) => return input_error("give either --preset NAME or FILE.toml, not both"),
+        (Some(_), Some(_)) => {
+            return input_error("give either --preset NAME or FILE.toml, not both")
+        }
         (None, None) => return input_error("give --preset NAME or a scenario FILE.toml"),
     };
     apply_overrides(&mut table, sets)?;
@@ -137,7 +139,10 @@ mod tests {
         let mut t = scenario_table(&Scenario::preset("case1").unwrap()).unwrap();
         apply_overrides(
             &mut t,
-            &["actuator.t1_s=4.0".into(), "vehicle.moving_mass_fraction = 0.3".into()],
+            &[
+                "actuator.t1_s=4.0".into(),
+                "vehicle.moving_mass_fraction = 0.3".into(),
+            ],
         )
         .unwrap();
         let s = scenario_from_table(t, "test").unwrap();
@@ -163,7 +168,10 @@ mod tests {
         let mut t = scenario_table(&Scenario::preset("baseline").unwrap()).unwrap();
         apply_overrides(&mut t, &["integrator.rtol=-1".into()]).unwrap();
         let e = scenario_from_table(t, "test").unwrap_err().to_string();
-        assert!(e.contains("integrator.rtol") && e.contains("-1") && e.contains("> 0"), "{e}");
+        assert!(
+            e.contains("integrator.rtol") && e.contains("-1") && e.contains("> 0"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -14,7 +14,9 @@ fn rhs(c: &mut Criterion) {
     let model = thesis_model(&s, &planform).unwrap();
     // a mid-flight state with the mass moving (Case 2 ramp)
     let law = s.actuator.law_on(4.0, 5.0, 0.0);
-    let y = [0.3, -0.2, -3.0, 0.2, -0.1, -0.85, 0.25, 260.0, 0.02, 0.4, 75.0, -0.3];
+    let y = [
+        0.3, -0.2, -3.0, 0.2, -0.1, -0.85, 0.25, 260.0, 0.02, 0.4, 75.0, -0.3,
+    ];
     let mut dy = [0.0; 12];
     c.bench_function("rhs/thesis", |b| {
         b.iter(|| {

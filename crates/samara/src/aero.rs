@@ -68,10 +68,13 @@ pub struct BladeElement<L: LiftDrag = ThinAirfoil> {
 impl<L: LiftDrag> BladeElement<L> {
     /// A blade-element model over `quadrature` in air of density `rho_air` (kg/m^3).
     pub fn new(quadrature: SpanQuadrature, rho_air: f64, law: L, enabled: bool) -> Self {
-        let mut half_rho_weight: Vec<f64> =
-            quadrature.weight.iter().map(|w| 0.5 * rho_air * w).collect();
+        let mut half_rho_weight: Vec<f64> = quadrature
+            .weight
+            .iter()
+            .map(|w| 0.5 * rho_air * w)
+            .collect();
         let mut r_padded = quadrature.r.clone();
-        while r_padded.len() % LANES != 0 {
+        while !r_padded.len().is_multiple_of(LANES) {
             r_padded.push(0.0);
             half_rho_weight.push(0.0);
         }

@@ -88,7 +88,14 @@ pub struct Precession {
 /// Analyses the precession cycle: the heading of the horizontal velocity, smoothed over one
 /// autorotation period `smooth_window` (s) to remove the per-revolution ripple, turns once per
 /// precession cycle.
-pub fn precession(t: &[f64], x: &[f64], y: &[f64], vx: &[f64], vy: &[f64], smooth_window: f64) -> Precession {
+pub fn precession(
+    t: &[f64],
+    x: &[f64],
+    y: &[f64],
+    vx: &[f64],
+    vy: &[f64],
+    smooth_window: f64,
+) -> Precession {
     let sx = moving_average(t, vx, smooth_window);
     let sy = moving_average(t, vy, smooth_window);
     let mut heading = Vec::with_capacity(t.len());
@@ -100,7 +107,11 @@ pub fn precession(t: &[f64], x: &[f64], y: &[f64], vx: &[f64], vy: &[f64], smoot
     }
     let h0 = heading.first().copied().unwrap_or(0.0);
     let cycles: Vec<f64> = heading.iter().map(|h| (h - h0) / TAU).collect();
-    let sense = if cycles.last().copied().unwrap_or(0.0) < 0.0 { -1.0 } else { 1.0 };
+    let sense = if cycles.last().copied().unwrap_or(0.0) < 0.0 {
+        -1.0
+    } else {
+        1.0
+    };
     let cycles: Vec<f64> = cycles.iter().map(|c| sense * c).collect();
     let period = {
         // least-squares slope of cycles against time over the second half of the record
@@ -110,7 +121,11 @@ pub fn precession(t: &[f64], x: &[f64], y: &[f64], vx: &[f64], vy: &[f64], smoot
         if n - i0 >= 3 {
             let mt = t[i0..].iter().sum::<f64>() / m;
             let mc = cycles[i0..].iter().sum::<f64>() / m;
-            let num: f64 = t[i0..].iter().zip(&cycles[i0..]).map(|(a, b)| (a - mt) * (b - mc)).sum();
+            let num: f64 = t[i0..]
+                .iter()
+                .zip(&cycles[i0..])
+                .map(|(a, b)| (a - mt) * (b - mc))
+                .sum();
             let den: f64 = t[i0..].iter().map(|a| (a - mt).powi(2)).sum();
             let slope = num / den;
             (slope > 0.0).then(|| 1.0 / slope)
@@ -149,7 +164,13 @@ pub fn precession(t: &[f64], x: &[f64], y: &[f64], vx: &[f64], vy: &[f64], smoot
 
 /// Trajectory speed (m/s): the magnitude of the velocity averaged over `smooth_window`
 /// seconds (one autorotation period removes the per-revolution ripple of the seed centre).
-pub fn trajectory_speed(t: &[f64], vx: &[f64], vy: &[f64], vz: &[f64], smooth_window: f64) -> Vec<f64> {
+pub fn trajectory_speed(
+    t: &[f64],
+    vx: &[f64],
+    vy: &[f64],
+    vz: &[f64],
+    smooth_window: f64,
+) -> Vec<f64> {
     let (sx, sy, sz) = (
         moving_average(t, vx, smooth_window),
         moving_average(t, vy, smooth_window),
@@ -187,7 +208,10 @@ mod tests {
     #[test]
     fn phi_at_time_and_time_of_level_invert_each_other() {
         let t = grid(2001, 0.001);
-        let phi: Vec<f64> = t.iter().map(|&s| 75.0 * s + 0.3 * (5.0 * s).sin()).collect();
+        let phi: Vec<f64> = t
+            .iter()
+            .map(|&s| 75.0 * s + 0.3 * (5.0 * s).sin())
+            .collect();
         let at = value_at(&t, &phi, 1.2345).unwrap();
         let want = 75.0 * 1.2345 + 0.3 * (5.0f64 * 1.2345).sin();
         assert!((at - want).abs() < 1e-5);
@@ -212,10 +236,22 @@ mod tests {
         let t = grid(20001, 0.001);
         let w = TAU / tp;
         let wr = TAU * fr;
-        let x: Vec<f64> = t.iter().map(|&s| drift * s + rad * (w * s).cos() + rr * (wr * s).cos()).collect();
-        let y: Vec<f64> = t.iter().map(|&s| rad * (w * s).sin() + rr * (wr * s).sin()).collect();
-        let vx: Vec<f64> = t.iter().map(|&s| drift - rad * w * (w * s).sin() - rr * wr * (wr * s).sin()).collect();
-        let vy: Vec<f64> = t.iter().map(|&s| rad * w * (w * s).cos() + rr * wr * (wr * s).cos()).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&s| drift * s + rad * (w * s).cos() + rr * (wr * s).cos())
+            .collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&s| rad * (w * s).sin() + rr * (wr * s).sin())
+            .collect();
+        let vx: Vec<f64> = t
+            .iter()
+            .map(|&s| drift - rad * w * (w * s).sin() - rr * wr * (wr * s).sin())
+            .collect();
+        let vy: Vec<f64> = t
+            .iter()
+            .map(|&s| rad * w * (w * s).cos() + rr * wr * (wr * s).cos())
+            .collect();
         let p = precession(&t, &x, &y, &vx, &vy, 1.0 / fr);
         let period = p.period.unwrap();
         assert!((period - tp).abs() < 0.01, "T_P = {period}");

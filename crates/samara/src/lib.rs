@@ -18,8 +18,8 @@
 //! ```
 
 pub mod actuator;
-pub mod analysis;
 pub mod aero;
+pub mod analysis;
 pub mod environment;
 pub mod formulation;
 pub mod kinematics;

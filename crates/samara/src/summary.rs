@@ -35,6 +35,9 @@ pub struct Summary {
     pub samara_version: String,
 }
 
+/// A statistic of a column from a sample index on.
+type ColumnStat = dyn Fn(&[f64], &[f64], usize) -> Option<f64>;
+
 /// Index of the first sample at or after `t`.
 fn first_at(t: &[f64], at: f64) -> usize {
     t.partition_point(|&x| x < at)
@@ -63,9 +66,7 @@ impl Summary {
         let t = tr.column("t").unwrap_or(&[]);
         let t_final = t.last().copied().unwrap_or(0.0);
         let i_half = first_at(t, 0.5 * t_final);
-        let over_half = |name: &str, f: &dyn Fn(&[f64], &[f64], usize) -> Option<f64>| {
-            tr.column(name).and_then(|y| f(t, y, i_half))
-        };
+        let over_half = |name: &str, f: &ColumnStat| tr.column(name).and_then(|y| f(t, y, i_half));
         let slope = |t: &[f64], y: &[f64], i0: usize| -> Option<f64> {
             let n = t.len();
             (n >= i0 + 2 && t[n - 1] > t[i0]).then(|| (y[n - 1] - y[i0]) / (t[n - 1] - t[i0]))

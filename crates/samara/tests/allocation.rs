@@ -44,7 +44,13 @@ fn allocations_do_not_grow_with_run_length_when_output_is_off() {
     for preset in ["baseline", "case2"] {
         let (short, steps_short) = allocations_for(10.0, preset);
         let (long, steps_long) = allocations_for(40.0, preset);
-        assert!(steps_long > 3 * steps_short, "{steps_short} vs {steps_long}");
-        assert_eq!(short, long, "{preset}: {short} allocations for 10 s, {long} for 40 s");
+        assert!(
+            steps_long > 3 * steps_short,
+            "{steps_short} vs {steps_long}"
+        );
+        assert_eq!(
+            short, long,
+            "{preset}: {short} allocations for 10 s, {long} for 40 s"
+        );
     }
 }

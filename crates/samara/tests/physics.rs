@@ -29,8 +29,7 @@ proptest! {
         s in 0.0f64..0.04, s_dot in -0.1f64..0.1, frac in 0.0f64..0.8,
         my in -1e-5f64..1e-5, mz in -1e-5f64..1e-5,
     ) {
-        let mut veh = samara::vehicle::Vehicle::default();
-        veh.moving_mass_fraction = frac;
+        let veh = samara::vehicle::Vehicle { moving_mass_fraction: frac, ..Default::default() };
         let mp = veh.thesis_mass_properties(s, s_dot);
         let loads = BladeLoads { fy: 0.0, fz: 0.0, my, mz };
         let e = EulerTrig::new(theta, phi, psi);
