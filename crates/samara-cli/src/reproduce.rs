@@ -223,6 +223,17 @@ struct Claim {
     note: String,
 }
 
+impl Claim {
+    /// "yes", `no` (as the format marks it up) or "n/a" for a statement with no number.
+    fn verdict<'a>(&self, no: &'a str) -> &'a str {
+        match self.agrees {
+            Some(true) => "yes",
+            Some(false) => no,
+            None => "n/a",
+        }
+    }
+}
+
 struct Report {
     figures: Vec<(String, String)>,
     claims: Vec<Claim>,
@@ -314,7 +325,6 @@ pub fn reproduce(out: &Path) -> Result<()> {
                 points: pts,
             }],
         );
-        p.circles = vec![];
         let fig = Figure {
             title: "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)".into(),
             view3d: None,
@@ -924,11 +934,7 @@ fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
         "| statement | thesis | samara | agrees | note |\n|---|---|---|---|---|"
     );
     for c in &rep.claims {
-        let a = match c.agrees {
-            Some(true) => "yes",
-            Some(false) => "**no**",
-            None => "n/a",
-        };
+        let a = c.verdict("**no**");
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} |",
@@ -952,11 +958,7 @@ fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
             .replace('>', "&gt;")
     };
     for c in &rep.claims {
-        let a = match c.agrees {
-            Some(true) => "yes",
-            Some(false) => "<b>no</b>",
-            None => "n/a",
-        };
+        let a = c.verdict("<b>no</b>");
         let _ = write!(
             html,
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{a}</td><td>{}</td></tr>",

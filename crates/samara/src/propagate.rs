@@ -137,7 +137,7 @@ struct Recorder<'a, D, const N: usize> {
     dt: Option<f64>,
     next_k: u64,
     ground: Option<f64>,
-    trajectory: &'a mut Trajectory,
+    trajectory: Trajectory,
     row: Vec<f64>,
     unwrap_last: Vec<f64>,
     last_t: f64,
@@ -146,7 +146,41 @@ struct Recorder<'a, D, const N: usize> {
     steps: u64,
 }
 
-impl<D: Dynamics<N>, const N: usize> Recorder<'_, D, N> {
+impl<'a, D: Dynamics<N>, const N: usize> Recorder<'a, D, N> {
+    /// A recorder starting at (t0, y0) under `law`; unwrapped angles start at their wrapped
+    /// initial values.
+    fn new(
+        dynamics: &'a D,
+        law: MassLaw,
+        t0: f64,
+        y0: [f64; N],
+        settings: &PropagationSettings,
+    ) -> Self {
+        let cols = dynamics.columns();
+        let mut row = vec![0.0; cols.len()];
+        dynamics.output_row(t0, &y0, &law, &mut row);
+        let unwrap_last = dynamics
+            .unwrapped_columns()
+            .iter()
+            .map(|&c| row[c])
+            .collect();
+        Self {
+            dynamics,
+            law,
+            t0,
+            dt: settings.output_interval,
+            next_k: 0,
+            ground: settings.ground_altitude,
+            trajectory: Trajectory::new(cols),
+            row,
+            unwrap_last,
+            last_t: t0,
+            last_y: y0,
+            stop: None,
+            steps: 0,
+        }
+    }
+
     fn fill_row(&mut self, t: f64, y: &[f64; N]) {
         self.dynamics.output_row(t, y, &self.law, &mut self.row);
         for (j, &c) in self.dynamics.unwrapped_columns().iter().enumerate() {
@@ -342,8 +376,6 @@ pub fn propagate<D: Dynamics<N>, const N: usize>(
     integrator: &IntegratorSettings,
     settings: &PropagationSettings,
 ) -> Propagation<N> {
-    let cols = dynamics.columns();
-    let mut trajectory = Trajectory::new(cols);
     let mut edges = vec![settings.t0];
     edges.extend(
         profile
@@ -353,72 +385,30 @@ pub fn propagate<D: Dynamics<N>, const N: usize>(
     );
     edges.push(settings.t_end);
 
-    let unwrap_init: Vec<f64> = {
-        let mut row = vec![0.0; cols.len()];
-        let law0 = profile.law_on(settings.t0, edges[1], dynamics.revolution(&y0).0);
-        dynamics.output_row(settings.t0, &y0, &law0, &mut row);
-        dynamics
-            .unwrapped_columns()
-            .iter()
-            .map(|&c| row[c])
-            .collect()
-    };
-
-    let mut y = y0;
+    let law0 = profile.law_on(settings.t0, edges[1], dynamics.revolution(&y0).0);
+    let mut rec = Recorder::new(dynamics, law0, settings.t0, y0, settings);
     let mut evals = 0u64;
-    let mut steps = 0u64;
-    let mut next_k = 0u64;
-    let mut unwrap_last = unwrap_init;
     let mut termination = Termination::EndTime;
-    let mut t_final = settings.t_end;
-    let mut last_law = profile.law_on(settings.t0, edges[1], dynamics.revolution(&y0).0);
-    let mut recorded_final = false;
+    let (mut t_final, mut y) = (settings.t0, y0);
 
     if let Err(cause) = dynamics.health(&y0) {
-        let mut row = vec![0.0; cols.len()];
-        dynamics.output_row(settings.t0, &y0, &last_law, &mut row);
-        trajectory.push_row(&row);
-        return Propagation {
-            trajectory,
-            t_final: settings.t0,
-            y_final: y0,
-            final_row: row,
-            termination: Termination::Failed {
-                t: settings.t0,
-                cause: format!("the initial state is unusable: {cause}"),
-            },
-            rhs_evaluations: 0,
-            steps: 0,
+        termination = Termination::Failed {
+            t: settings.t0,
+            cause: format!("the initial state is unusable: {cause}"),
         };
+        edges.truncate(1); // no segments to integrate
+    } else if settings.output_interval.is_none() {
+        rec.record(settings.t0, &y0);
     }
 
     for seg in edges.windows(2) {
         let (ta, tb) = (seg[0], seg[1]);
-        let law = profile.law_on(ta, tb, dynamics.revolution(&y).0);
-        last_law = law;
+        rec.law = profile.law_on(ta, tb, dynamics.revolution(&y).0);
         let ode = SegmentOde {
             dynamics,
-            law,
+            law: rec.law,
             calls: Cell::new(0),
         };
-        let mut recorder = Recorder {
-            dynamics,
-            law,
-            t0: settings.t0,
-            dt: settings.output_interval,
-            next_k,
-            ground: settings.ground_altitude,
-            trajectory: &mut trajectory,
-            row: vec![0.0; cols.len()],
-            unwrap_last: unwrap_last.clone(),
-            last_t: ta,
-            last_y: y,
-            stop: None,
-            steps: 0,
-        };
-        if settings.output_interval.is_none() && ta == settings.t0 {
-            recorder.record(ta, &y);
-        }
         let result = match integrator.method {
             Method::Dop853 => solve_segment(
                 ExplicitRungeKutta::dop853()
@@ -429,7 +419,7 @@ pub fn propagate<D: Dynamics<N>, const N: usize>(
                 ta,
                 tb,
                 &y,
-                &mut recorder,
+                &mut rec,
             ),
             Method::Dopri5 => solve_segment(
                 ExplicitRungeKutta::dopri5()
@@ -440,65 +430,43 @@ pub fn propagate<D: Dynamics<N>, const N: usize>(
                 ta,
                 tb,
                 &y,
-                &mut recorder,
+                &mut rec,
             ),
         };
         evals += ode.calls.get();
-        steps += recorder.steps;
-        next_k = recorder.next_k;
-        unwrap_last = recorder.unwrap_last.clone();
-        let stop = recorder.stop.take();
-        let (last_t, last_y) = (recorder.last_t, recorder.last_y);
-        match (result, stop) {
-            (_, Some((term, t, ys))) => {
-                termination = term;
-                t_final = t;
-                y = ys;
-                break;
-            }
-            (Err(e), None) => {
-                let (t_err, what) = describe(&e);
-                let t_at = t_err.unwrap_or(last_t);
-                termination = Termination::Failed {
-                    t: last_t,
-                    cause: format!("stopped at t = {t_at:.6} s: {what}"),
-                };
-                t_final = last_t;
-                y = last_y;
-                break;
-            }
-            (Ok(()), None) => {
-                y = last_y;
-                t_final = tb;
-                // The segment ends at tb; the sample there (if any) has been emitted.
-                if (last_t - tb).abs() > 1e-9 * (1.0 + tb.abs()) {
-                    // solver finished without a step landing on tb: should not happen
-                    t_final = last_t;
-                }
-            }
+        if let Some((term, t, ys)) = rec.stop.take() {
+            (termination, t_final, y) = (term, t, ys);
+            break;
+        }
+        (t_final, y) = (rec.last_t, rec.last_y);
+        if let Err(e) = result {
+            let (t_err, what) = describe(&e);
+            termination = Termination::Failed {
+                t: rec.last_t,
+                cause: format!(
+                    "stopped at t = {:.6} s: {what}",
+                    t_err.unwrap_or(rec.last_t)
+                ),
+            };
+            break;
         }
     }
 
     // The final state closes the record unless a sample already sits on it.
-    let mut row = vec![0.0; cols.len()];
-    dynamics.output_row(t_final, &y, &last_law, &mut row);
-    for (j, &c) in dynamics.unwrapped_columns().iter().enumerate() {
-        row[c] = unwrap_angle(unwrap_last[j], row[c]);
-    }
-    let last_sample_t = trajectory.column("t").and_then(|c| c.last().copied());
-    if let Some(ts) = last_sample_t {
-        recorded_final = (ts - t_final).abs() <= 1e-9 * settings.output_interval.unwrap_or(1.0);
-    }
-    if !recorded_final {
-        trajectory.push_row(&row);
+    rec.fill_row(t_final, &y);
+    let final_row = rec.row.clone();
+    let tol = 1e-9 * settings.output_interval.unwrap_or(1.0);
+    let last_sample_t = rec.trajectory.column("t").and_then(|c| c.last().copied());
+    if last_sample_t.is_none_or(|ts| (ts - t_final).abs() > tol) {
+        rec.trajectory.push_row(&final_row);
     }
     Propagation {
-        trajectory,
+        trajectory: rec.trajectory,
         t_final,
         y_final: y,
-        final_row: row,
+        final_row,
         termination,
         rhs_evaluations: evals,
-        steps,
+        steps: rec.steps,
     }
 }

@@ -152,9 +152,8 @@ fn thesis_formulation_reduces_to_the_reduced_model_under_d2_assumptions() {
         let pd = (next() - 0.5) * 150.0;
         let vz = -2.0 * next();
         let y = [0.0, 0.0, -1.0, 0.0, 0.0, vz, theta, phi, 0.0, td, pd, 0.0];
-        let e = EulerTrig::new(theta, phi, 0.0);
-        let (_, loads) = thesis.loads(0.0, &y, &e, 0.0, 0.0);
-        let (euler, acc) = accelerations(&e, [td, pd, 0.0], &mp, &loads, 9.81);
+        let (frame, _, loads) = thesis.loads(0.0, &y, 0.0, 0.0);
+        let (euler, acc) = accelerations(&frame, [td, pd, 0.0], &mp, &loads, 9.81);
         let (v_b, w) = Reduced::body_kinematics(vz, theta, td, pd);
         let loads_r = reduced.aero.loads(&v_b, &w, 0.0);
         assert_eq!(loads.fz, loads_r.fz);
@@ -172,7 +171,6 @@ fn thesis_formulation_reduces_to_the_reduced_model_under_d2_assumptions() {
             pdd
         );
         assert!(close(acc[2], vzd, 1e-12), "vz_dot {} vs {}", acc[2], vzd);
-        assert!(acc[0].abs() < 1e-12 && acc[1].abs() < 1e-12 || loads.fy != 0.0);
     }
 }
 

@@ -10,7 +10,7 @@ use crate::aero::{BladeElement, BladeLoads};
 use crate::environment::Environment;
 use crate::formulation::{check_coning, check_finite, Dynamics};
 use crate::kinematics::{
-    body_rates, euler_accelerations, inertial_to_body, mat_t_vec, mat_vec, EulerTrig, Vec3,
+    body_rates, euler_accelerations, inertial_to_body, mat_t_vec, mat_vec, EulerTrig, Mat3, Vec3,
 };
 use crate::vehicle::{MassProperties, Vehicle};
 
@@ -116,44 +116,69 @@ pub fn euler_accelerations_closed_form(
     [theta_dd, phi_dd, psi_dd]
 }
 
+/// The body-frame view of a 6-DoF state: trigonometric values, the rotation of eq A-7, the
+/// body rates of eq B-9 and the air-relative velocity of Q in the body frame (eq 3-6).
+#[derive(Debug, Clone, Copy)]
+pub struct BodyFrame {
+    /// sin and cos of theta, phi, psi.
+    pub trig: EulerTrig,
+    /// Inertial-to-body rotation (eq A-7).
+    pub rot: Mat3,
+    /// Body angular velocity (eq B-9).
+    pub omega: Vec3,
+    /// Air-relative velocity of Q in the body frame (eq 3-6).
+    pub v_body: Vec3,
+}
+
+impl BodyFrame {
+    /// The body-frame view of state `y` in still air moving at `wind` (inertial, m/s).
+    #[inline]
+    pub fn of(y: &[f64; 12], wind: Vec3) -> Self {
+        let trig = EulerTrig::new(y[6], y[7], y[8]);
+        let rot = inertial_to_body(&trig);
+        let v_air = [y[3] - wind[0], y[4] - wind[1], y[5] - wind[2]];
+        Self {
+            trig,
+            rot,
+            omega: body_rates(&trig, y[9], y[10], y[11]),
+            v_body: mat_vec(&rot, &v_air),
+        }
+    }
+}
+
 /// Euler accelerations from D-45..D-47 and inverted B-10, and the inertial acceleration of Q
 /// from E-3..E-5, for given mass properties and loads.
 #[inline]
 pub fn accelerations(
-    e: &EulerTrig,
+    frame: &BodyFrame,
     rates: [f64; 3],
     mp: &MassProperties,
     loads: &BladeLoads,
     gravity: f64,
 ) -> ([f64; 3], Vec3) {
-    let w = body_rates(e, rates[0], rates[1], rates[2]);
-    let wd = body_angular_acceleration(mp, &w, loads);
-    let euler = euler_accelerations(e, rates, wd);
+    let wd = body_angular_acceleration(mp, &frame.omega, loads);
+    let euler = euler_accelerations(&frame.trig, rates, wd);
     // E-3, E-4, E-5 with F_xb = 0: v' = R^T F_b / m - g e_z
-    let r = inertial_to_body(e);
-    let f = mat_t_vec(&r, &[0.0, loads.fy, loads.fz]);
+    let f = mat_t_vec(&frame.rot, &[0.0, loads.fy, loads.fz]);
     let inv_m = 1.0 / mp.mass;
     (euler, [f[0] * inv_m, f[1] * inv_m, f[2] * inv_m - gravity])
 }
 
 impl Thesis {
-    /// Mass properties and blade loads at state `y` with mass position (s, s').
+    /// Body-frame view, mass properties and blade loads about Q at state `y` with the mass at
+    /// (s, s').
     #[inline]
     pub fn loads(
         &self,
         t: f64,
         y: &[f64; 12],
-        e: &EulerTrig,
         s: f64,
         s_dot: f64,
-    ) -> (MassProperties, BladeLoads) {
+    ) -> (BodyFrame, MassProperties, BladeLoads) {
+        let frame = BodyFrame::of(y, self.environment.wind(t, &[y[0], y[1], y[2]]));
         let mp = self.vehicle.thesis_mass_properties(s, s_dot);
-        let r = inertial_to_body(e);
-        let wind = self.environment.wind(t, &[y[0], y[1], y[2]]);
-        let v_air = [y[3] - wind[0], y[4] - wind[1], y[5] - wind[2]];
-        let v_b = mat_vec(&r, &v_air); // eq 3-6
-        let w = body_rates(e, y[9], y[10], y[11]); // eq B-9
-        (mp, self.aero.loads(&v_b, &w, 0.0))
+        let loads = self.aero.loads(&frame.v_body, &frame.omega, 0.0);
+        (frame, mp, loads)
     }
 }
 
@@ -164,11 +189,10 @@ impl Dynamics<12> for Thesis {
 
     #[inline]
     fn derivative(&self, t: f64, y: &[f64; 12], law: &MassLaw, dy: &mut [f64; 12]) {
-        let e = EulerTrig::new(y[6], y[7], y[8]);
         let (s, s_dot) = law.eval(t, y[7], y[10]);
-        let (mp, loads) = self.loads(t, y, &e, s, s_dot);
+        let (frame, mp, loads) = self.loads(t, y, s, s_dot);
         let (euler, acc) = accelerations(
-            &e,
+            &frame,
             [y[9], y[10], y[11]],
             &mp,
             &loads,
