@@ -106,6 +106,8 @@ impl<L: LiftDrag> BladeElement<L> {
             .chunks_exact(LANES)
             .zip(self.half_rho_weight.chunks_exact(LANES))
         {
+            let rs: &[f64; LANES] = rs.try_into().expect("chunks_exact yields LANES");
+            let hws: &[f64; LANES] = hws.try_into().expect("chunks_exact yields LANES");
             for k in 0..LANES {
                 let lever = rs[k] - offset;
                 // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
@@ -114,8 +116,9 @@ impl<L: LiftDrag> BladeElement<L> {
                 // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
                 let u2 = vpy * vpy + vpz * vpz;
                 // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
-                // with no trigonometric call. At |U| = 0 both are 0 and the load is 0, no NaN.
-                let inv_u = 1.0 / u2.max(f64::MIN_POSITIVE).sqrt();
+                // with no trigonometric call. At |U| = 0 both are 0 and the load is 0, no NaN
+                // (adding the smallest normal number changes no other u2).
+                let inv_u = 1.0 / (u2 + f64::MIN_POSITIVE).sqrt();
                 let sin_a = -vpz * inv_u;
                 let cos_a = vpy * inv_u;
                 let (cl, cd) = self.law.coefficients(sin_a, cos_a);

@@ -1,25 +1,37 @@
 //! With output off, a run allocates the same amount whatever its length: nothing per step.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use samara::planform::Planform;
 use samara::scenario::Scenario;
 use samara::simulation::simulate;
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Counted per thread, so the test harness's own threads do not disturb the count.
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
@@ -32,9 +44,9 @@ fn allocations_for(duration: f64, preset: &str) -> (usize, u64) {
     let mut s = Scenario::preset(preset).unwrap();
     s.run.duration_s = duration;
     s.run.output_interval_s = 0.0;
-    let before = ALLOCS.load(Ordering::Relaxed);
+    let before = allocations();
     let run = simulate(&s, &planform).unwrap();
-    let after = ALLOCS.load(Ordering::Relaxed);
+    let after = allocations();
     (after - before, run.steps)
 }
 
