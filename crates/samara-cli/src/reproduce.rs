@@ -316,7 +316,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
                 (x, planform.w_over_b_at(x))
             })
             .collect();
-        let mut p = Panel::new(
+        let p = Panel::new(
             "normalised width",
             "r / R",
             "w / b",
