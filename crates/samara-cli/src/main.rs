@@ -13,6 +13,7 @@ mod figures;
 mod output;
 mod reproduce;
 mod scenario_file;
+mod study;
 
 use scenario_file::InputError;
 
@@ -48,6 +49,23 @@ enum Command {
     },
     /// List the built-in presets.
     Presets,
+    /// Run a study (a base scenario and a sweep) in parallel; resumable and shardable.
+    Sweep {
+        /// The study file (TOML): name, preset or scenario, set, mode, [[sweep]] key/values.
+        file: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Continue an interrupted study in OUT, keeping every finished run.
+        #[arg(long)]
+        resume: bool,
+        /// Run only part of the study: i/N takes runs whose index modulo N is i.
+        #[arg(long)]
+        shard: Option<study::Shard>,
+        /// Hide the progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Regenerate every study, figure and table of the thesis's chapters 4 and 5.
     Reproduce {
         /// Output folder for figures, data and report.md/report.html.
@@ -67,6 +85,25 @@ fn run(cli: Cli) -> Result<ExitCode> {
             for (name, what) in PRESETS {
                 println!("{name:<10} {what}");
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Sweep {
+            file,
+            out,
+            resume,
+            shard,
+            quiet,
+        } => {
+            let st = study::Study::load(&file)?;
+            let o = study::run_study(&st, &out, resume, shard, !quiet)?;
+            eprintln!(
+                "{}: {} runs computed, {} already finished, {} failed (see summaries.csv); wrote {}",
+                st.name,
+                o.computed,
+                o.skipped,
+                o.failed,
+                out.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Reproduce { out } => {

@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use crate::analysis;
 use crate::propagate::Termination;
 use crate::simulation::RunOutput;
 use crate::trajectory::Trajectory;
@@ -25,6 +26,10 @@ pub struct Summary {
     pub descent_rate_m_s: Option<f64>,
     /// Horizontal distance from the start to the end point (m).
     pub horizontal_displacement_m: Option<f64>,
+    /// Direction of that displacement, from +X towards +Y (deg).
+    pub lateral_direction_deg: Option<f64>,
+    /// Glide ratio: horizontal displacement over altitude lost.
+    pub glide_ratio: Option<f64>,
     /// Right-hand-side evaluations.
     pub rhs_evaluations: u64,
     /// Accepted steps.
@@ -74,11 +79,12 @@ impl Summary {
         let rotation = over_half("phi", &slope).map(|w| w / std::f64::consts::TAU);
         let coning = over_half("theta", &time_mean).map(f64::to_degrees);
         let descent = over_half("z", &slope).map(|v| -v);
-        let horizontal = match (tr.column("x"), tr.column("y")) {
-            (Some(x), Some(y)) if !x.is_empty() => {
-                let n = x.len();
-                Some((x[n - 1] - x[0]).hypot(y[n - 1] - y[0]))
-            }
+        let lateral = match (tr.column("x"), tr.column("y")) {
+            (Some(x), Some(y)) => analysis::lateral_displacement(x, y),
+            _ => None,
+        };
+        let glide = match (tr.column("x"), tr.column("y"), tr.column("z")) {
+            (Some(x), Some(y), Some(z)) => analysis::glide_ratio(x, y, z),
             _ => None,
         };
         let (termination, error) = match &run.termination {
@@ -99,7 +105,9 @@ impl Summary {
             mean_rotation_rate_rev_s: rotation,
             mean_coning_angle_deg: coning,
             descent_rate_m_s: descent,
-            horizontal_displacement_m: horizontal,
+            horizontal_displacement_m: lateral.map(|l| l.0),
+            lateral_direction_deg: lateral.map(|l| l.1.to_degrees()),
+            glide_ratio: glide,
             rhs_evaluations: run.rhs_evaluations,
             steps: run.steps,
             wall_time_s: run.wall_time_s,
