@@ -36,7 +36,7 @@ const PUBLISHED_TP: [(f64, f64); 5] = [
     (5.1933, 63.14632271),
     (5.7823, 70.52303918),
 ];
-const PLOT_POINTS: usize = 2500;
+const PLOT_POINTS: usize = 6000;
 
 struct Job {
     label: String,
@@ -875,29 +875,30 @@ pub fn reproduce(out: &Path) -> Result<()> {
         s51,
     )?;
     let s52 = std::slice::from_ref(&ch5[1]);
-    // Obstacles: discs beside the path, half-way along each leg between triggers, on alternating sides.
+    // Obstacles: a disc beside each leg (the stretch flown while the mass is extended, from
+    // trigger + 2 s to trigger + 5 s), on alternating sides, so the path threads between them.
     let tr = &ch5[1].run.trajectory;
-    let mut obstacles = Vec::new();
-    for (k, tm) in [0.5 * (a + 5.0 + b), 0.5 * (b + 5.0 + c), c + 8.0]
+    let (tc, xs, ys) = (col(tr, "t"), col(tr, "x"), col(tr, "y"));
+    let at = |t: f64| {
+        let i = tc.partition_point(|&s| s < t).min(tc.len() - 1);
+        (xs[i], ys[i])
+    };
+    let (offset, radius) = (0.15, 0.06);
+    let obstacles: Vec<(f64, f64, f64)> = [a, b, c]
         .iter()
         .enumerate()
-    {
-        let tc = col(tr, "t");
-        let i = tc.partition_point(|&s| s < *tm).min(tc.len() - 1);
-        let j = tc.partition_point(|&s| s < *tm + 2.0).min(tc.len() - 1);
-        let (x0, y0, x1, y1) = (
-            col(tr, "x")[i],
-            col(tr, "y")[i],
-            col(tr, "x")[j],
-            col(tr, "y")[j],
-        );
-        let (dx, dy) = (x1 - x0, y1 - y0);
-        let n = dx.hypot(dy).max(1e-9);
-        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
-        obstacles.push((x0 - side * dy / n * 0.6, y0 + side * dx / n * 0.6, 0.25));
-    }
+        .map(|(k, &trig)| {
+            let (x0, y0) = at(trig + 2.0);
+            let (x1, y1) = at(trig + 5.0);
+            let (xm, ym) = at(trig + 3.5);
+            let (dx, dy) = (x1 - x0, y1 - y0);
+            let n = dx.hypot(dy).max(1e-9);
+            let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+            (xm - side * dy / n * offset, ym + side * dx / n * offset, radius)
+        })
+        .collect();
     rep.notes.push(format!(
-        "Figure 5-2: three Case-2 pulses (to R_ub = 0.036 m over 2 s, hold 3 s, back over 0.1 s) at t = {a:.3}, {b:.3} (5 T_P later) and {c:.3} s (4.5 T_P after that, half a precession cycle out of phase, for the turn). The thesis gives neither the triggers nor the obstacles: samara places discs of 0.25 m radius 0.6 m to alternate sides of the path, mid-way along each leg, at {:?}.",
+        "Figure 5-2: three Case-2 pulses (to R_ub = 0.036 m over 2 s, hold 3 s, back over 0.1 s) at t = {a:.3}, {b:.3} (5 T_P later) and {c:.3} s (4.5 T_P after that, half a precession cycle out of phase, for the turn). The thesis gives neither the triggers nor the obstacles: samara places discs of {radius} m radius {offset} m to alternate sides of the middle of each leg (the stretch flown with the mass extended), centred at {:?}.",
         obstacles.iter().map(|o| ((o.0 * 100.0).round() / 100.0, (o.1 * 100.0).round() / 100.0)).collect::<Vec<_>>()
     ));
     rep.figure(
