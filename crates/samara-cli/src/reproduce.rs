@@ -894,7 +894,11 @@ pub fn reproduce(out: &Path) -> Result<()> {
             let (dx, dy) = (x1 - x0, y1 - y0);
             let n = dx.hypot(dy).max(1e-9);
             let side = if k % 2 == 0 { 1.0 } else { -1.0 };
-            (xm - side * dy / n * offset, ym + side * dx / n * offset, radius)
+            (
+                xm - side * dy / n * offset,
+                ym + side * dx / n * offset,
+                radius,
+            )
         })
         .collect();
     rep.notes.push(format!(

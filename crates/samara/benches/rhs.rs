@@ -24,6 +24,17 @@ fn rhs(c: &mut Criterion) {
             black_box(dy[11])
         })
     });
+    let rb = samara::simulation::rigid_body_model(&s, &planform).unwrap();
+    let mut yq = [0.0; 12];
+    yq.copy_from_slice(&y);
+    let yr13 = rb.initial_state(&yq, 0.018, 0.009);
+    let mut dy13 = [0.0; 13];
+    c.bench_function("rhs/rigid-body", |b| {
+        b.iter(|| {
+            rb.derivative(black_box(4.5), black_box(&yr13), &law, &mut dy13);
+            black_box(dy13[12])
+        })
+    });
     let red = reduced_model(&Scenario::preset("reduced").unwrap(), &planform).unwrap();
     let yr = [-3.0, -0.85, 0.25, 260.0, 0.4, 75.0];
     let mut dyr = [0.0; 6];
@@ -48,6 +59,20 @@ fn flights(c: &mut Criterion) {
         g.bench_function(format!("baseline_20s/dop853/rtol={rtol:e}"), |b| {
             b.iter(|| black_box(simulate(&s, &planform).unwrap().rhs_evaluations))
         });
+    }
+    // thesis against rigid-body, same scenario and tolerance: cost per simulated second
+    for formulation in [
+        samara::scenario::FormulationKind::Thesis,
+        samara::scenario::FormulationKind::RigidBody,
+    ] {
+        for preset in ["baseline", "case2"] {
+            let mut s = Scenario::preset(preset).unwrap();
+            s.formulation = formulation;
+            s.run.output_interval_s = 0.0;
+            g.bench_function(format!("{preset}_20s/{formulation:?}/rtol=1e-10"), |b| {
+                b.iter(|| black_box(simulate(&s, &planform).unwrap().rhs_evaluations))
+            });
+        }
     }
     let mut s = Scenario::preset("baseline").unwrap();
     s.integrator.method = samara::propagate::Method::Dopri5;

@@ -26,6 +26,9 @@ pub enum FormulationKind {
     Thesis,
     /// The McConnell & Das reduced-order model (appendix D.2).
     Reduced,
+    /// A physically consistent rigid-body model about the centre of mass, with quaternion
+    /// attitude (model notes section 3).
+    RigidBody,
 }
 
 /// Blade-element settings.

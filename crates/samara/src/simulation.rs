@@ -7,6 +7,7 @@ use thiserror::Error;
 
 use crate::aero::{BladeElement, ThinAirfoil};
 use crate::formulation::reduced::Reduced;
+use crate::formulation::rigid_body::RigidBody;
 use crate::formulation::thesis::Thesis;
 use crate::planform::{Planform, SpanQuadrature};
 use crate::propagate::{propagate, PropagationSettings, Termination};
@@ -113,6 +114,29 @@ pub fn reduced_model(scenario: &Scenario, planform: &Planform) -> Result<Reduced
     })
 }
 
+/// The `rigid-body` model of a scenario.
+pub fn rigid_body_model(scenario: &Scenario, planform: &Planform) -> Result<RigidBody, SetupError> {
+    Ok(RigidBody {
+        vehicle: scenario.vehicle,
+        aero: blade_element(scenario, planform)?,
+        environment: scenario.environment,
+    })
+}
+
+/// The rigid-body state of a scenario's initial conditions (given for Q, Table 4-1).
+pub fn rigid_body_initial_state(scenario: &Scenario, model: &RigidBody) -> [f64; 13] {
+    let y = scenario.initial.state();
+    let first_break = scenario
+        .actuator
+        .breakpoints()
+        .into_iter()
+        .find(|&b| b > 0.0)
+        .unwrap_or(f64::INFINITY);
+    let law = scenario.actuator.law_on(0.0, first_break, y[7]);
+    let (s, s_dot) = law.eval(0.0, y[7], y[10]);
+    model.initial_state(&y, s, s_dot)
+}
+
 /// Validates and runs a scenario.
 pub fn simulate(scenario: &Scenario, planform: &Planform) -> Result<RunOutput, SetupError> {
     scenario.validate()?;
@@ -144,6 +168,17 @@ pub fn simulate(scenario: &Scenario, planform: &Planform) -> Result<RunOutput, S
                 &model,
                 &scenario.actuator,
                 scenario.initial.state(),
+                &scenario.integrator,
+                &settings
+            ))
+        }
+        FormulationKind::RigidBody => {
+            let model = rigid_body_model(scenario, planform)?;
+            let y0 = rigid_body_initial_state(scenario, &model);
+            finish!(propagate(
+                &model,
+                &scenario.actuator,
+                y0,
                 &scenario.integrator,
                 &settings
             ))

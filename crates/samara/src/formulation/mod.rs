@@ -4,6 +4,7 @@
 use crate::actuator::MassLaw;
 
 pub mod reduced;
+pub mod rigid_body;
 pub mod thesis;
 
 /// The seam every formulation implements; `N` is its state dimension.

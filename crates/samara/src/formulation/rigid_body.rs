@@ -1,0 +1,255 @@
+//! The `rigid-body` formulation: a physically consistent 6-DoF model of the same vehicle
+//! (model notes section 3), mending errata 1 to 3 and 7 of the thesis.
+//!
+//! The seed rod and wing plate form one rigid body; the moving mass is a particle at x = s(t)
+//! on the body x axis. Every centre of mass lies on that axis, so the sliding mass adds no
+//! angular momentum about the system centre of mass C and H_C = I_C(t) omega, with I_C from the
+//! correct parallel-axis theorem (eq C-12 with the sign mended). Then
+//! - translation of C: m a_C = F_aero + m g (eq E-2 applied at the centre of mass);
+//! - rotation about C: M_C = I_C omega_dot + I_C_dot omega + omega x (I_C omega) (eq D-3 with
+//!   H = I_C omega, written about C where the thesis's bracketed terms of D-15 vanish);
+//! - loads: the blade elements of eqs 3-11 to 3-26 with lever arms r - rho_x about C and the
+//!   body velocity of C (the body-frame drift -rho_x_dot b_x of the wing points relative to C
+//!   lies along the span and does not enter v_Py or v_Pz);
+//! - attitude: a unit quaternion (body to inertial), so tumbling flight has no singularity.
+//!
+//! State: x_C y_C z_C, vx_C vy_C vz_C (inertial), q_w q_x q_y q_z, omega_x omega_y omega_z
+//! (body).
+
+use crate::actuator::MassLaw;
+use crate::aero::{BladeElement, BladeLoads};
+use crate::environment::Environment;
+use crate::formulation::{check_finite, Dynamics};
+use crate::kinematics::{
+    body_rates, cross, euler_from_body_to_inertial, euler_rates, mat_t_vec, mat_vec,
+    quat_from_euler, quat_mul, quat_to_body_to_inertial, EulerTrig, Mat3, Quat, Vec3,
+};
+use crate::vehicle::{MassProperties, Vehicle};
+
+/// Output columns: those of the thesis formulation (for the seed centre Q), then the position
+/// of the centre of mass C.
+pub const COLUMNS: &[&str] = &[
+    "t",
+    "x",
+    "y",
+    "z",
+    "vx",
+    "vy",
+    "vz",
+    "theta",
+    "phi",
+    "psi",
+    "theta_dot",
+    "phi_dot",
+    "psi_dot",
+    "s",
+    "s_dot",
+    "x_c",
+    "y_c",
+    "z_c",
+];
+
+/// Rate (1/s) at which the quaternion's norm is pulled back to 1: q' gains
+/// QUAT_NORM_GAIN (1 - |q|^2) q, a constraint stabilisation too slow to stiffen the system.
+pub const QUAT_NORM_GAIN: f64 = 1.0;
+
+/// The physically consistent rigid-body model.
+#[derive(Debug, Clone)]
+pub struct RigidBody {
+    /// Vehicle geometry and masses.
+    pub vehicle: Vehicle,
+    /// Blade-element model with nodes measured from Q.
+    pub aero: BladeElement,
+    /// Gravity and air.
+    pub environment: Environment,
+}
+
+/// Body angular acceleration about the centre of mass for a principal inertia:
+/// omega_dot = I_C^-1 (M_C - I_C_dot omega - omega x I_C omega).
+#[inline]
+pub fn rotational_acceleration(mp: &MassProperties, w: &Vec3, m: &Vec3) -> Vec3 {
+    let iw = [mp.ixx * w[0], mp.iyy * w[1], mp.izz * w[2]];
+    let gyro = cross(w, &iw);
+    // dI_xx/dt = 0 for the rod, plate and a particle on the x axis
+    [
+        (m[0] - gyro[0]) / mp.ixx,
+        (m[1] - mp.iyy_dot * w[1] - gyro[1]) / mp.iyy,
+        (m[2] - mp.izz_dot * w[2] - gyro[2]) / mp.izz,
+    ]
+}
+
+/// Quaternion rate for body rates `w`: q' = 1/2 q (0, w), plus the norm stabilisation.
+#[inline]
+pub fn quaternion_rate(q: &Quat, w: &Vec3) -> Quat {
+    let d = quat_mul(q, &[0.0, w[0], w[1], w[2]]);
+    let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
+    let k = QUAT_NORM_GAIN * (1.0 - n2);
+    [
+        0.5 * d[0] + k * q[0],
+        0.5 * d[1] + k * q[1],
+        0.5 * d[2] + k * q[2],
+        0.5 * d[3] + k * q[3],
+    ]
+}
+
+/// Euler angles (theta, phi, psi) and rates of a body-to-inertial rotation and body rates
+/// (eq A-8 read backwards, inverse of B-9). The rates divide by cos(theta); only outputs and the
+/// phi-driven Case 4 read them, so cos(theta) is kept away from 0 by 1e-12.
+#[inline]
+fn euler_of(r_bi: &Mat3, w: &Vec3) -> ([f64; 3], [f64; 3]) {
+    let angles = euler_from_body_to_inertial(r_bi);
+    let mut e = EulerTrig::new(angles[0], angles[1], angles[2]);
+    if e.ct.abs() < 1e-12 {
+        e.ct = 1e-12_f64.copysign(e.ct);
+    }
+    (angles, euler_rates(&e, w))
+}
+
+impl RigidBody {
+    /// Centroidal mass properties at time t for the state (the law may read phi).
+    #[inline]
+    fn mass_state(
+        &self,
+        t: f64,
+        y: &[f64; 13],
+        law: &MassLaw,
+        r_bi: &Mat3,
+    ) -> (f64, f64, MassProperties) {
+        let (s, s_dot) = if law.reads_state() {
+            let w = [y[10], y[11], y[12]];
+            let (angles, rates) = euler_of(r_bi, &w);
+            law.eval(t, angles[1], rates[1])
+        } else {
+            law.eval(t, 0.0, 0.0)
+        };
+        (s, s_dot, self.vehicle.centroidal_mass_properties(s, s_dot))
+    }
+
+    /// Blade loads about C: lever arms r - rho_x, body velocity of C relative to the air.
+    #[inline]
+    pub fn loads(&self, t: f64, y: &[f64; 13], r_bi: &Mat3, rho_x: f64) -> BladeLoads {
+        let wind = self.environment.wind(t, &[y[0], y[1], y[2]]);
+        let v_air = [y[3] - wind[0], y[4] - wind[1], y[5] - wind[2]];
+        let v_b = mat_t_vec(r_bi, &v_air);
+        self.aero.loads(&v_b, &[y[10], y[11], y[12]], rho_x)
+    }
+
+    /// The state of C from the thesis's initial conditions for Q (Table 4-1 form) at mass
+    /// position (s, s'): C = Q + R rho_x b_x, v_C = v_Q + R (rho_x_dot b_x + omega x rho_x b_x).
+    pub fn initial_state(&self, q_state: &[f64; 12], s: f64, s_dot: f64) -> [f64; 13] {
+        let [x, yq, z, vx, vy, vz, theta, phi, psi, td, pd, sd] = *q_state;
+        let e = EulerTrig::new(theta, phi, psi);
+        let w = body_rates(&e, td, pd, sd);
+        let q = quat_from_euler(theta, phi, psi);
+        let r_bi = quat_to_body_to_inertial(&q);
+        let (rho, rho_dot) = self.vehicle.centre_of_mass(s, s_dot);
+        let off = mat_vec(&r_bi, &[rho, 0.0, 0.0]);
+        let rel = cross(&w, &[rho, 0.0, 0.0]);
+        let dv = mat_vec(&r_bi, &[rho_dot + rel[0], rel[1], rel[2]]);
+        [
+            x + off[0],
+            yq + off[1],
+            z + off[2],
+            vx + dv[0],
+            vy + dv[1],
+            vz + dv[2],
+            q[0],
+            q[1],
+            q[2],
+            q[3],
+            w[0],
+            w[1],
+            w[2],
+        ]
+    }
+
+    /// Linear momentum m v_C and angular momentum about C in the inertial frame, R I_C omega.
+    pub fn momenta(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> (Vec3, Vec3) {
+        let q = [y[6], y[7], y[8], y[9]];
+        let r_bi = quat_to_body_to_inertial(&q);
+        let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
+        let h_b = [mp.ixx * y[10], mp.iyy * y[11], mp.izz * y[12]];
+        let m = mp.mass;
+        ([m * y[3], m * y[4], m * y[5]], mat_vec(&r_bi, &h_b))
+    }
+
+    /// Kinetic energy 1/2 m v_C^2 + 1/2 omega . I_C omega (the sliding mass's motion relative
+    /// to C adds 1/2 m_m (s' - rho_x')^2 + ..., which is zero when the mass is still).
+    pub fn kinetic_energy(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> f64 {
+        let q = [y[6], y[7], y[8], y[9]];
+        let r_bi = quat_to_body_to_inertial(&q);
+        let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
+        let v2 = y[3] * y[3] + y[4] * y[4] + y[5] * y[5];
+        0.5 * mp.mass * v2
+            + 0.5 * (mp.ixx * y[10] * y[10] + mp.iyy * y[11] * y[11] + mp.izz * y[12] * y[12])
+    }
+}
+
+impl Dynamics<13> for RigidBody {
+    fn columns(&self) -> &'static [&'static str] {
+        COLUMNS
+    }
+
+    #[inline]
+    fn derivative(&self, t: f64, y: &[f64; 13], law: &MassLaw, dy: &mut [f64; 13]) {
+        let q = [y[6], y[7], y[8], y[9]];
+        let w = [y[10], y[11], y[12]];
+        let r_bi = quat_to_body_to_inertial(&q);
+        let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
+        let loads = self.loads(t, y, &r_bi, mp.rho_x);
+        // m a_C = F_aero + m g
+        let f = mat_vec(&r_bi, &[0.0, loads.fy, loads.fz]);
+        let inv_m = 1.0 / mp.mass;
+        // M_C = I_C w' + I_C' w + w x I_C w
+        let wd = rotational_acceleration(&mp, &w, &[0.0, loads.my, loads.mz]);
+        let qd = quaternion_rate(&q, &w);
+        dy[0] = y[3];
+        dy[1] = y[4];
+        dy[2] = y[5];
+        dy[3] = f[0] * inv_m;
+        dy[4] = f[1] * inv_m;
+        dy[5] = f[2] * inv_m - self.environment.gravity_m_s2;
+        dy[6..10].copy_from_slice(&qd);
+        dy[10..13].copy_from_slice(&wd);
+    }
+
+    fn revolution(&self, y: &[f64; 13]) -> (f64, f64) {
+        let r_bi = quat_to_body_to_inertial(&[y[6], y[7], y[8], y[9]]);
+        let (angles, rates) = euler_of(&r_bi, &[y[10], y[11], y[12]]);
+        (angles[1], rates[1])
+    }
+
+    fn altitude(&self, y: &[f64; 13]) -> f64 {
+        y[2]
+    }
+
+    fn health(&self, y: &[f64; 13]) -> Result<(), String> {
+        check_finite(y)
+    }
+
+    fn output_row(&self, t: f64, y: &[f64; 13], law: &MassLaw, row: &mut [f64]) {
+        let q = [y[6], y[7], y[8], y[9]];
+        let w = [y[10], y[11], y[12]];
+        let r_bi = quat_to_body_to_inertial(&q);
+        let (s, s_dot, mp) = self.mass_state(t, y, law, &r_bi);
+        let (angles, rates) = euler_of(&r_bi, &w);
+        // Q = C - R rho_x b_x; v_Q = v_C - R (rho_x_dot b_x + w x rho_x b_x)
+        let off = mat_vec(&r_bi, &[mp.rho_x, 0.0, 0.0]);
+        let rel = cross(&w, &[mp.rho_x, 0.0, 0.0]);
+        let dv = mat_vec(&r_bi, &[mp.rho_x_dot + rel[0], rel[1], rel[2]]);
+        row[0] = t;
+        for k in 0..3 {
+            row[1 + k] = y[k] - off[k];
+            row[4 + k] = y[3 + k] - dv[k];
+            row[15 + k] = y[k];
+        }
+        row[7..10].copy_from_slice(&angles);
+        row[10..13].copy_from_slice(&rates);
+        row[13] = s;
+        row[14] = s_dot;
+    }
+
+    fn unwrapped_columns(&self) -> &'static [usize] {
+        &[8, 9]
+    }
+}
