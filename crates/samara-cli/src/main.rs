@@ -9,6 +9,7 @@ use samara::propagate::Termination;
 use samara::scenario::PRESETS;
 use samara::simulation::simulate;
 
+mod compare;
 mod figures;
 mod output;
 mod reproduce;

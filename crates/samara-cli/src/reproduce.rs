@@ -16,6 +16,7 @@ use samara::scenario::{Scenario, THESIS_TRIGGER_S};
 use samara::simulation::{simulate, RunOutput};
 use samara::trajectory::Trajectory;
 
+use crate::compare;
 use crate::figures::{self, thin, Curve, Figure, Panel, Path3};
 use crate::output::{csv_bytes, write_atomic};
 
@@ -238,6 +239,10 @@ struct Report {
     figures: Vec<(String, String)>,
     claims: Vec<Claim>,
     notes: Vec<String>,
+    /// The thesis / rigid-body comparison table (header row first).
+    comparison: Vec<Vec<String>>,
+    /// Which conclusions survive the corrected physics.
+    discussion: Vec<String>,
 }
 
 impl Report {
@@ -306,6 +311,8 @@ pub fn reproduce(out: &Path) -> Result<()> {
         figures: vec![],
         claims: vec![],
         notes: vec![],
+        comparison: vec![],
+        discussion: vec![],
     };
 
     // Figure 3-5: the planform.
@@ -916,6 +923,8 @@ pub fn reproduce(out: &Path) -> Result<()> {
         s52,
     )?;
 
+    compare_formulations(out, &planform, &mut rep)?;
+
     let elapsed = start.elapsed().as_secs_f64();
     write_report(out, &rep, elapsed)?;
     eprintln!(
@@ -924,6 +933,78 @@ pub fn reproduce(out: &Path) -> Result<()> {
         out.display()
     );
     Ok(())
+}
+
+/// The baseline and the four cases under `thesis` and `rigid-body`, side by side.
+fn compare_formulations(out: &Path, planform: &Planform, rep: &mut Report) -> Result<()> {
+    let runs = compare::run_comparison(planform)?;
+    let heads: Vec<compare::Headline> = runs
+        .iter()
+        .map(|(p, f, _, r)| compare::headline(p, *f, r))
+        .collect();
+    rep.comparison = compare::table(&heads);
+    rep.discussion = compare::discussion(&heads);
+    let done: Vec<Done> = runs
+        .into_iter()
+        .map(|(_, f, scenario, run)| Done {
+            // panels are titled by case; the legend names the formulation
+            label: if f == samara::scenario::FormulationKind::Thesis {
+                "thesis"
+            } else {
+                "rigid-body"
+            }
+            .to_string(),
+            scenario,
+            run,
+        })
+        .collect();
+    let pairs: Vec<&[Done]> = done.chunks(2).collect();
+    let deg = 180.0 / std::f64::consts::PI;
+    let overhead: Vec<Panel> = pairs
+        .iter()
+        .map(|pair| {
+            let mut p = Panel::new(
+                &pair[0].scenario.name,
+                "x (m)",
+                "y (m)",
+                curves(pair, "x", "y", 1.0),
+            );
+            p.equal_aspect = true;
+            p
+        })
+        .collect();
+    let fig = Figure {
+        title: "Comparison 1. Overhead view of the lateral path, thesis formulation against rigid-body (20 s)".into(),
+        view3d: None,
+        panels: overhead,
+        columns: 3,
+        size: (1500, 900),
+    };
+    rep.figure(out, "fig-cmp-1", fig, &done)?;
+    let mut panels = Vec::new();
+    for pair in &pairs {
+        panels.push(Panel::new(
+            &format!("{}: coning angle", pair[0].scenario.name),
+            "time t (s)",
+            "theta (deg)",
+            curves(pair, "t", "theta", deg),
+        ));
+        panels.push(Panel::new(
+            &format!("{}: altitude", pair[0].scenario.name),
+            "time t (s)",
+            "z (m)",
+            curves(pair, "t", "z", 1.0),
+        ));
+    }
+    let fig = Figure {
+        title: "Comparison 2. Coning angle and altitude, thesis formulation against rigid-body"
+            .into(),
+        view3d: None,
+        panels,
+        columns: 4,
+        size: (1700, 1150),
+    };
+    rep.figure(out, "fig-cmp-2", fig, &done)
 }
 
 fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
@@ -945,6 +1026,25 @@ fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
             "| {} | {} | {} | {} | {} |",
             c.what, c.thesis, c.samara, a, c.note
         );
+    }
+    if let Some((head, rows)) = rep.comparison.split_first() {
+        let _ = writeln!(
+            md,
+            "\n## The thesis's model against the physically consistent rigid-body model\n"
+        );
+        let _ = writeln!(
+            md,
+            "| {} |\n|{}",
+            head.join(" | "),
+            "---|".repeat(head.len())
+        );
+        for r in rows {
+            let _ = writeln!(md, "| {} |", r.join(" | "));
+        }
+        let _ = writeln!(md, "\nMeans over 10-20 s; T_P from the second half of each run (n/a: no precession). What survives the corrected physics:\n");
+        for d in &rep.discussion {
+            let _ = writeln!(md, "- {d}");
+        }
     }
     let _ = writeln!(md, "\n## Choices samara made where the thesis is silent\n");
     for n in &rep.notes {
@@ -973,7 +1073,27 @@ fn write_report(out: &Path, rep: &Report, elapsed: f64) -> Result<()> {
             esc(&c.note)
         );
     }
-    html.push_str("</table><h2>Choices where the thesis is silent</h2><ul>");
+    html.push_str("</table>");
+    if let Some((head, rows)) = rep.comparison.split_first() {
+        html.push_str("<h2>The thesis's model against the rigid-body model</h2><table><tr>");
+        for h in head {
+            let _ = write!(html, "<th>{}</th>", esc(h));
+        }
+        html.push_str("</tr>");
+        for r in rows {
+            html.push_str("<tr>");
+            for c in r {
+                let _ = write!(html, "<td>{}</td>", esc(c));
+            }
+            html.push_str("</tr>");
+        }
+        html.push_str("</table><ul>");
+        for d in &rep.discussion {
+            let _ = write!(html, "<li>{}</li>", esc(d));
+        }
+        html.push_str("</ul>");
+    }
+    html.push_str("<h2>Choices where the thesis is silent</h2><ul>");
     for n in &rep.notes {
         let _ = write!(html, "<li>{}</li>", esc(n));
     }

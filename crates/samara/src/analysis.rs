@@ -162,6 +162,37 @@ pub fn precession(
     }
 }
 
+/// Mean radius (m) of the precession over [t_from, t_to]: the mean distance of the
+/// position, smoothed over `smooth_window` seconds (one autorotation period), from its centroid
+/// over that interval.
+pub fn precession_radius(
+    t: &[f64],
+    x: &[f64],
+    y: &[f64],
+    smooth_window: f64,
+    t_from: f64,
+    t_to: f64,
+) -> Option<f64> {
+    let (i0, i1) = (
+        t.partition_point(|&s| s < t_from),
+        t.partition_point(|&s| s <= t_to),
+    );
+    if i1 < i0 + 2 {
+        return None;
+    }
+    let sx = moving_average(t, x, smooth_window);
+    let sy = moving_average(t, y, smooth_window);
+    let n = (i1 - i0) as f64;
+    let cx = sx[i0..i1].iter().sum::<f64>() / n;
+    let cy = sy[i0..i1].iter().sum::<f64>() / n;
+    Some(
+        (i0..i1)
+            .map(|i| (sx[i] - cx).hypot(sy[i] - cy))
+            .sum::<f64>()
+            / n,
+    )
+}
+
 /// Trajectory speed (m/s): the magnitude of the velocity averaged over `smooth_window`
 /// seconds (one autorotation period removes the per-revolution ripple of the seed centre).
 pub fn trajectory_speed(
@@ -271,6 +302,24 @@ mod tests {
         for v in &speed[1000..19000] {
             assert!(*v > lo - 0.01 && *v < hi + 0.01, "{v} not in [{lo}, {hi}]");
         }
+    }
+
+    #[test]
+    fn precession_radius_of_a_rippled_circle() {
+        let t = grid(20001, 0.001);
+        let w = TAU / 2.36;
+        let x: Vec<f64> = t
+            .iter()
+            .map(|&s| 0.3 * (w * s).cos() + 0.004 * (TAU * 12.0 * s).cos())
+            .collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&s| 0.3 * (w * s).sin() + 0.004 * (TAU * 12.0 * s).sin())
+            .collect();
+        // 4 whole cycles from 5 s: the centroid is the centre and the radius 0.3 m (the
+        // smoothing over 1/12 s shrinks it by a factor sinc(w/24) ~ 0.99999)
+        let r = precession_radius(&t, &x, &y, 1.0 / 12.0, 5.0, 5.0 + 4.0 * 2.36).unwrap();
+        assert!((r - 0.3).abs() < 1e-3, "{r}");
     }
 
     #[test]

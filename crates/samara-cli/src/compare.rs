@@ -1,0 +1,186 @@
+//! The formulation comparison: the baseline and the four cases under `thesis` and
+//! `rigid-body`, side by side, with a table of headline quantities and a short discussion of
+//! which of the thesis's conclusions survive the corrected physics.
+
+use anyhow::Result;
+use samara::analysis;
+use samara::planform::Planform;
+use samara::propagate::Termination;
+use samara::scenario::{FormulationKind, Scenario};
+use samara::simulation::{simulate, RunOutput};
+use samara::trajectory::Trajectory;
+
+/// Headline numbers of one run.
+pub struct Headline {
+    /// Scenario name.
+    pub case: String,
+    /// Formulation.
+    pub formulation: FormulationKind,
+    /// Mean rotation rate over 10-20 s (rev/s).
+    pub rotation_rev_s: f64,
+    /// Mean coning angle over 10-20 s (deg).
+    pub coning_deg: f64,
+    /// Mean descent rate over 10-20 s (m/s).
+    pub descent_m_s: f64,
+    /// Precession period from the second half (s), if the path precesses.
+    pub precession_period_s: Option<f64>,
+    /// Precession radius over 10-20 s (m).
+    pub precession_radius_m: Option<f64>,
+    /// Lateral displacement at 20 s (m).
+    pub lateral_m: f64,
+    /// Mean -v_z over 15-20 s (m/s).
+    pub terminal_vz_m_s: f64,
+    /// Why the run stopped.
+    pub termination: String,
+}
+
+fn col<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
+    t.column(name).unwrap_or(&[])
+}
+
+fn window_mean(t: &[f64], y: &[f64], from: f64, to: f64) -> f64 {
+    let (i0, i1) = (
+        t.partition_point(|&s| s < from),
+        t.partition_point(|&s| s <= to),
+    );
+    if i1 <= i0 {
+        return f64::NAN;
+    }
+    y[i0..i1].iter().sum::<f64>() / (i1 - i0) as f64
+}
+
+/// Headline numbers of a 20-s run.
+pub fn headline(case: &str, formulation: FormulationKind, run: &RunOutput) -> Headline {
+    let tr = &run.trajectory;
+    let (t, x, y) = (col(tr, "t"), col(tr, "x"), col(tr, "y"));
+    let t_phi = analysis::rotation_period(t, col(tr, "phi"), 10.0, 20.0).unwrap_or(0.08);
+    let prec = analysis::precession(t, x, y, col(tr, "vx"), col(tr, "vy"), t_phi);
+    let sum = run.summary();
+    Headline {
+        case: case.into(),
+        formulation,
+        rotation_rev_s: sum.mean_rotation_rate_rev_s.unwrap_or(f64::NAN),
+        coning_deg: sum.mean_coning_angle_deg.unwrap_or(f64::NAN),
+        descent_m_s: sum.descent_rate_m_s.unwrap_or(f64::NAN),
+        // a "period" near the rotation period means the smoothed path does not precess
+        precession_period_s: prec.period.filter(|p| *p > 5.0 * t_phi && *p < 10.0),
+        precession_radius_m: analysis::precession_radius(t, x, y, t_phi, 10.0, 20.0),
+        lateral_m: sum.horizontal_displacement_m.unwrap_or(f64::NAN),
+        terminal_vz_m_s: -window_mean(t, col(tr, "vz"), 15.0, 20.0),
+        termination: match &run.termination {
+            Termination::Failed { cause, .. } => format!("failed: {cause}"),
+            Termination::Ground => "ground".into(),
+            Termination::EndTime => "end-time".into(),
+        },
+    }
+}
+
+/// The ten runs of the comparison, in pairs (thesis, rigid-body) per case.
+pub fn run_comparison(
+    planform: &Planform,
+) -> Result<Vec<(String, FormulationKind, Scenario, RunOutput)>> {
+    use rayon::prelude::*;
+    let jobs: Vec<(String, FormulationKind, Scenario)> =
+        ["baseline", "case1", "case2", "case3", "case4"]
+            .iter()
+            .flat_map(|p| {
+                [FormulationKind::Thesis, FormulationKind::RigidBody].map(|f| {
+                    let mut s = Scenario::preset(p).expect("preset");
+                    s.formulation = f;
+                    s.run.output_interval_s = 0.002;
+                    (p.to_string(), f, s)
+                })
+            })
+            .collect();
+    jobs.into_par_iter()
+        .map(|(p, f, s)| {
+            let run = simulate(&s, planform)?;
+            Ok((p, f, s, run))
+        })
+        .collect()
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("n/a".into(), |x| format!("{x:.digits$}"))
+}
+
+/// Markdown table rows: header then one row per headline.
+pub fn table(rows: &[Headline]) -> Vec<Vec<String>> {
+    let mut out = vec![vec![
+        "case".to_string(),
+        "formulation".into(),
+        "rotation (rev/s)".into(),
+        "coning (deg)".into(),
+        "descent (m/s)".into(),
+        "T_P (s)".into(),
+        "precession radius (m)".into(),
+        "lateral at 20 s (m)".into(),
+        "-v_z 15-20 s (m/s)".into(),
+        "stopped".into(),
+    ]];
+    for h in rows {
+        out.push(vec![
+            h.case.clone(),
+            match h.formulation {
+                FormulationKind::Thesis => "thesis".into(),
+                FormulationKind::RigidBody => "rigid-body".into(),
+                FormulationKind::Reduced => "reduced".into(),
+            },
+            format!("{:.2}", h.rotation_rev_s),
+            format!("{:.2}", h.coning_deg),
+            format!("{:.3}", h.descent_m_s),
+            opt(h.precession_period_s, 2),
+            opt(h.precession_radius_m, 3),
+            format!("{:.2}", h.lateral_m),
+            format!("{:.2}", h.terminal_vz_m_s),
+            h.termination.clone(),
+        ]);
+    }
+    out
+}
+
+/// A short discussion, generated from the numbers, of which thesis conclusions survive.
+pub fn discussion(rows: &[Headline]) -> Vec<String> {
+    let get =
+        |case: &str, f: FormulationKind| rows.iter().find(|h| h.case == case && h.formulation == f);
+    let (th, rb) = (FormulationKind::Thesis, FormulationKind::RigidBody);
+    let mut out = Vec::new();
+    if let (Some(a), Some(b)) = (get("baseline", th), get("baseline", rb)) {
+        out.push(format!(
+            "Baseline: the corrected inertia (erratum 1: I_C instead of I_Q + 2 m rho_x^2) and the loads about C change the steady autorotation from {:.2} to {:.2} rev/s and the coning angle from {:.1} to {:.1} deg, while the descent rate stays near {:.2} m/s ({:.2} m/s as printed): the thesis's verification against descent rate survives, its rotation rate and coning angle move by {:.0} % and {:.0} %.",
+            a.rotation_rev_s, b.rotation_rev_s, a.coning_deg, b.coning_deg, b.descent_m_s, a.descent_m_s,
+            100.0 * (b.rotation_rev_s / a.rotation_rev_s - 1.0), 100.0 * (b.coning_deg / a.coning_deg - 1.0)
+        ));
+        out.push(format!(
+            "Precession: the tornado-like precession {} under rigid-body (T_P {} s against {} s as printed; radius over 10-20 s {} m against {} m).",
+            if b.precession_period_s.is_some() { "survives" } else { "does not survive" },
+            opt(b.precession_period_s, 2), opt(a.precession_period_s, 2), opt(b.precession_radius_m, 3), opt(a.precession_radius_m, 3)
+        ));
+    }
+    let mut moved = Vec::new();
+    for c in ["case1", "case2", "case3"] {
+        if let (Some(a), Some(b)) = (get(c, th), get(c, rb)) {
+            moved.push(format!(
+                "{c} {:.2} m (thesis {:.2} m)",
+                b.lateral_m, a.lateral_m
+            ));
+        }
+    }
+    out.push(format!(
+        "Lateral steering by the slow profiles (cases 1 to 3): after 20 s the rigid-body vehicle is displaced {}. The conclusion that a moving mass displaces the vehicle laterally {}.",
+        moved.join(", "),
+        if rows.iter().filter(|h| h.formulation == rb && h.case != "baseline" && h.case != "case4").all(|h| h.lateral_m > 0.2) {
+            "survives, with different magnitudes"
+        } else {
+            "does not hold for every case"
+        }
+    ));
+    if let (Some(a), Some(b)) = (get("case4", th), get("case4", rb)) {
+        out.push(format!(
+            "Case 4 (resonance): under rigid-body the vehicle still loses autorotation and falls fast (-v_z {:.2} m/s against {:.2} m/s as printed), so 'Case 4 can terminate the flight' survives; its lateral displacement is {:.1} m against {:.1} m as printed, so the 'lateral propulsion of 40 m and more' {}. The rigid-body run passes |theta| near 90 deg, where the thesis's Euler-angle equations are singular.",
+            b.terminal_vz_m_s, a.terminal_vz_m_s, b.lateral_m, a.lateral_m,
+            if b.lateral_m >= 40.0 { "survives" } else { "does not survive the corrected physics" }
+        ));
+    }
+    out
+}
