@@ -114,6 +114,20 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
 
 type AnyErr = Box<dyn std::error::Error>;
 
+/// A compact tick label: at most four significant figures, no trailing zeros.
+fn tick(v: &f64) -> String {
+    if *v == 0.0 {
+        return "0".into();
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
@@ -151,7 +165,7 @@ where
         .caption(&p.title, ("sans-serif", 17))
         .margin(8)
         .x_label_area_size(38)
-        .y_label_area_size(62)
+        .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)?;
     chart
         .configure_mesh()
@@ -161,6 +175,8 @@ where
         .axis_desc_style(("sans-serif", 14))
         .x_labels(6)
         .y_labels(6)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     for (i, c) in p.curves.iter().enumerate() {
@@ -306,6 +322,15 @@ pub fn save(dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tick_labels_are_compact() {
+        assert_eq!(tick(&-20000.0), "-20000");
+        assert_eq!(tick(&0.05), "0.05");
+        assert_eq!(tick(&2.5), "2.5");
+        assert_eq!(tick(&0.0), "0");
+        assert_eq!(tick(&1234.5678), "1235");
+    }
 
     #[test]
     fn figure_files_are_valid_png_and_svg_with_the_title() {
