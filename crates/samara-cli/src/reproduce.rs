@@ -546,19 +546,23 @@ pub fn reproduce(out: &Path) -> Result<()> {
         "",
     );
     let theta_deg: Vec<f64> = col(bt, "theta").iter().map(|v| v.to_degrees()).collect();
-    let (i0, i1) = (
-        t.partition_point(|&s| s < 15.0),
-        t.partition_point(|&s| s < 20.0),
-    );
-    let (lo, hi) = theta_deg[i0..i1]
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    let ripple = |from: f64, to: f64| {
+        let (i0, i1) = (
+            t.partition_point(|&s| s < from),
+            t.partition_point(|&s| s < to),
+        );
+        let (lo, hi) = theta_deg[i0..i1]
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+        hi - lo
+    };
+    let (early, late) = (ripple(2.0, 5.0), ripple(15.0, 20.0));
     rep.claim(
-        "Coning-angle ripple, peak to peak",
+        "Coning-angle ripple, peak to peak (Figure 4-1a)",
         "roughly 4 deg",
-        format!("{:.2} deg (15-20 s)", hi - lo),
-        Some((hi - lo - 4.0).abs() < 1.5),
-        "",
+        format!("{early:.2} deg (2-5 s), {late:.2} deg (15-20 s)"),
+        Some((late - 4.0).abs() < 1.5),
+        "the ripple rides on the precession and decays with it (Figure 4-4a); the thesis does not say over which interval it read 4 deg, so the verdict uses the steady 15-20 s window",
     );
     for &(t1, published) in PUBLISHED_TPHI.iter().chain(PUBLISHED_TP.iter().skip(1)) {
         let v = phi_rev_at(bt, t1).unwrap_or(f64::NAN);
@@ -763,7 +767,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
                 glides[3].1 / other_max
             ),
             Some(glides[3].1 >= 2.0 * other_max),
-            "glide ratio = net horizontal displacement / altitude lost over 20 s",
+            "glide ratio = net horizontal displacement / altitude lost over 20 s; the thesis does not define it, and Case 3's long straight glide (the largest of cases 1-3) sets the comparison",
         );
     }
 
