@@ -14,6 +14,35 @@ use crate::planform::SpanQuadrature;
 /// Nodes evaluated together in [`BladeElement::loads`].
 pub const LANES: usize = 4;
 
+/// 1/|U| for a lane of squared speeds. At |U| = 0 the result is finite (the smallest normal
+/// number is added, which changes no other u2), so the element's sin, cos and load are 0, not
+/// NaN. On x86-64 two lanes at a time with SSE2 (always present there).
+#[inline(always)]
+fn inverse_magnitude(u2: &[f64; LANES]) -> [f64; LANES] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{
+            _mm_add_pd, _mm_div_pd, _mm_loadu_pd, _mm_set1_pd, _mm_sqrt_pd, _mm_storeu_pd,
+        };
+        let mut out = [0.0; LANES];
+        // SAFETY: SSE2 is part of the x86-64 baseline; loads and stores are unaligned and
+        // stay within the LANES-long arrays (LANES is even).
+        unsafe {
+            let one = _mm_set1_pd(1.0);
+            let tiny = _mm_set1_pd(f64::MIN_POSITIVE);
+            for k in (0..LANES).step_by(2) {
+                let v = _mm_add_pd(_mm_loadu_pd(u2.as_ptr().add(k)), tiny);
+                _mm_storeu_pd(out.as_mut_ptr().add(k), _mm_div_pd(one, _mm_sqrt_pd(v)));
+            }
+        }
+        out
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        u2.map(|x| 1.0 / (x + f64::MIN_POSITIVE).sqrt())
+    }
+}
+
 /// A lift and drag law: coefficients from the angle of attack, given as (sin alpha, cos alpha).
 pub trait LiftDrag: Send + Sync {
     /// (C_L, C_D) at the angle of attack alpha.
@@ -108,29 +137,34 @@ impl<L: LiftDrag> BladeElement<L> {
         {
             let rs: &[f64; LANES] = rs.try_into().expect("chunks_exact yields LANES");
             let hws: &[f64; LANES] = hws.try_into().expect("chunks_exact yields LANES");
+            let mut lever = [0.0; LANES];
+            let mut vpy = [0.0; LANES];
+            let mut vpz = [0.0; LANES];
+            let mut u2 = [0.0; LANES];
             for k in 0..LANES {
-                let lever = rs[k] - offset;
+                lever[k] = rs[k] - offset;
                 // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
-                let vpy = v_ref[1] + omega[2] * lever;
-                let vpz = v_ref[2] - omega[1] * lever;
+                vpy[k] = v_ref[1] + omega[2] * lever[k];
+                vpz[k] = v_ref[2] - omega[1] * lever[k];
                 // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
-                let u2 = vpy * vpy + vpz * vpz;
+                u2[k] = vpy[k] * vpy[k] + vpz[k] * vpz[k];
+            }
+            let inv_u = inverse_magnitude(&u2);
+            for k in 0..LANES {
                 // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
-                // with no trigonometric call. At |U| = 0 both are 0 and the load is 0, no NaN
-                // (adding the smallest normal number changes no other u2).
-                let inv_u = 1.0 / (u2 + f64::MIN_POSITIVE).sqrt();
-                let sin_a = -vpz * inv_u;
-                let cos_a = vpy * inv_u;
+                // with no trigonometric call
+                let sin_a = -vpz[k] * inv_u[k];
+                let cos_a = vpy[k] * inv_u[k];
                 let (cl, cd) = self.law.coefficients(sin_a, cos_a);
                 // eq 3-22: q w dr (sin a C_L - cos a C_D), q w dr (cos a C_L + sin a C_D)
-                let q = hws[k] * u2;
+                let q = hws[k] * u2[k];
                 let dfy = q * (sin_a * cl - cos_a * cd);
                 let dfz = q * (cos_a * cl + sin_a * cd);
                 fy[k] += dfy;
                 fz[k] += dfz;
                 // eq 3-26
-                my[k] -= lever * dfz;
-                mz[k] += lever * dfy;
+                my[k] -= lever[k] * dfz;
+                mz[k] += lever[k] * dfy;
             }
         }
         let sum = |a: [f64; LANES]| a.iter().sum::<f64>();

@@ -22,6 +22,7 @@ pub mod aero;
 pub mod analysis;
 pub mod environment;
 pub mod formulation;
+pub mod integrator;
 pub mod kinematics;
 pub mod planform;
 pub mod propagate;

@@ -2,38 +2,20 @@
 //! mass's breakpoints, with fixed-interval output from the dense output, a located ground
 //! event and health checks.
 //!
-//! The integrator itself comes from the `differential-equations` crate (pinned to 0.7.0),
-//! wrapped here so the rest of samara never sees its types. Its built-in output and event
-//! handlers are not used: [`Recorder`] samples at exactly t0 + k dt from the dense output,
-//! never emits a sample past an event, locates the ground crossing by the Illinois method on
-//! the interpolant, and stops with a message when the state turns unusable.
+//! Stepping is done by [`crate::integrator::Stepper`]. After every accepted step the
+//! [`Recorder`] checks the state's health, looks for the ground crossing (located by the
+//! Illinois method on the interpolant), and emits the samples at exactly t0 + k dt that fall in
+//! the step, never one past an event. Dense output is built only for steps that hold a sample
+//! or an event.
 
-use std::cell::Cell;
-
-use differential_equations::control::ControlFlag;
-use differential_equations::error::Error as OdeError;
-use differential_equations::interpolate::Interpolation;
-use differential_equations::methods::ExplicitRungeKutta;
-use differential_equations::ode::{solve_ode, OrdinaryNumericalMethod, ODE};
-use differential_equations::solout::Solout;
-use differential_equations::solution::Solution;
 use serde::{Deserialize, Serialize};
 
 use crate::actuator::{MassLaw, MovingMassProfile};
 use crate::formulation::Dynamics;
+pub use crate::integrator::Method;
+use crate::integrator::{StepError, Stepper};
 use crate::kinematics::unwrap_angle;
 use crate::trajectory::Trajectory;
-
-/// The Runge-Kutta pair.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// Dormand-Prince 5(4) with 4th-order dense output.
-    Dopri5,
-    /// Dormand-Prince 8(5,3) with 7th-order dense output.
-    #[default]
-    Dop853,
-}
 
 /// Integrator settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -114,21 +96,6 @@ pub struct Propagation<const N: usize> {
     pub steps: u64,
 }
 
-/// The ODE of one segment: the dynamics with the segment's moving-mass law, counting calls.
-struct SegmentOde<'a, D, const N: usize> {
-    dynamics: &'a D,
-    law: MassLaw,
-    calls: Cell<u64>,
-}
-
-impl<D: Dynamics<N>, const N: usize> ODE<f64, [f64; N]> for SegmentOde<'_, D, N> {
-    #[inline]
-    fn diff(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N]) {
-        self.calls.set(self.calls.get() + 1);
-        self.dynamics.derivative(t, y, &self.law, dydt);
-    }
-}
-
 /// Output and event handling shared by all segments of one run.
 struct Recorder<'a, D, const N: usize> {
     dynamics: &'a D,
@@ -140,8 +107,6 @@ struct Recorder<'a, D, const N: usize> {
     trajectory: Trajectory,
     row: Vec<f64>,
     unwrap_last: Vec<f64>,
-    last_t: f64,
-    last_y: [f64; N],
     stop: Option<(Termination, f64, [f64; N])>,
     steps: u64,
 }
@@ -174,8 +139,6 @@ impl<'a, D: Dynamics<N>, const N: usize> Recorder<'a, D, N> {
             trajectory: Trajectory::new(cols),
             row,
             unwrap_last,
-            last_t: t0,
-            last_y: y0,
             stop: None,
             steps: 0,
         }
@@ -195,16 +158,17 @@ impl<'a, D: Dynamics<N>, const N: usize> Recorder<'a, D, N> {
         self.trajectory.push_row(&self.row);
     }
 
-    /// Emits every sample time t_k <= `upto` (and < `upto` when `strict`), interpolating.
-    fn emit_samples<I>(
+    /// Emits every sample time t_k <= `upto` (and < `upto` when `strict`) inside the last
+    /// step, interpolating; `y_at_upto` is the state at `upto`.
+    fn emit_samples<F>(
         &mut self,
         upto: f64,
         strict: bool,
-        t_prev: f64,
         y_at_upto: &[f64; N],
-        interp: &mut I,
+        stepper: &mut Stepper<N>,
+        f: &F,
     ) where
-        I: Interpolation<f64, [f64; N]> + ?Sized,
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
     {
         let Some(dt) = self.dt else { return };
         loop {
@@ -221,44 +185,35 @@ impl<'a, D: Dynamics<N>, const N: usize> Recorder<'a, D, N> {
             let y = if (tk - upto).abs() <= slack {
                 *y_at_upto
             } else {
-                interp
-                    .interpolate(tk.clamp(t_prev, upto))
-                    .unwrap_or(*y_at_upto)
+                stepper.interpolate(f, tk.clamp(stepper.t_prev(), upto))
             };
             self.record(tk.min(upto), &y);
             self.next_k += 1;
         }
     }
 
-    /// Illinois (modified regula falsi) on the interpolant for altitude = ground.
-    fn locate_ground<I>(
-        &self,
-        ground: f64,
-        t_a: f64,
-        y_a: &[f64; N],
-        t_b: f64,
-        y_b: &[f64; N],
-        interp: &mut I,
-    ) -> (f64, [f64; N])
+    /// Illinois (modified regula falsi) on the interpolant for altitude = ground within the
+    /// last step.
+    fn locate_ground<F>(&self, ground: f64, stepper: &mut Stepper<N>, f: &F) -> (f64, [f64; N])
     where
-        I: Interpolation<f64, [f64; N]> + ?Sized,
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
     {
         let g = |y: &[f64; N]| self.dynamics.altitude(y) - ground;
-        let (mut a, mut fa) = (t_a, g(y_a));
-        let (mut b, mut fb) = (t_b, g(y_b));
-        let mut yb = *y_b;
+        let (mut a, mut fa) = (stepper.t_prev(), g(stepper.y_prev()));
+        let (mut b, mut fb) = (stepper.t(), g(stepper.y()));
+        let mut yb = *stepper.y();
         if fb == 0.0 {
             return (b, yb);
         }
         let mut side = 0;
         for _ in 0..200 {
             let c = (a * fb - b * fa) / (fb - fa);
-            let c = if c.is_finite() && c > a && c < b {
+            let c = if c.is_finite() && c > a.min(b) && c < a.max(b) {
                 c
             } else {
                 0.5 * (a + b)
             };
-            let yc = interp.interpolate(c).unwrap_or(yb);
+            let yc = stepper.interpolate(f, c);
             let fc = g(&yc);
             if fc == 0.0 || (b - a).abs() < 1e-13 * (1.0 + b.abs()) {
                 return (c, yc);
@@ -282,88 +237,60 @@ impl<'a, D: Dynamics<N>, const N: usize> Recorder<'a, D, N> {
         }
         (b, yb)
     }
-}
 
-impl<D: Dynamics<N>, const N: usize> Solout<f64, [f64; N]> for Recorder<'_, D, N> {
-    fn solout<I>(
-        &mut self,
-        t_curr: f64,
-        t_prev: f64,
-        y_curr: &[f64; N],
-        y_prev: &[f64; N],
-        interpolator: &mut I,
-        _solution: &mut Solution<f64, [f64; N]>,
-    ) -> ControlFlag<f64, [f64; N]>
+    /// Handles one accepted step: health, ground event, samples. Returns true to stop.
+    fn on_step<F>(&mut self, stepper: &mut Stepper<N>, f: &F) -> bool
     where
-        I: Interpolation<f64, [f64; N]> + ?Sized,
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
     {
-        if t_curr == t_prev {
-            // Start of a segment: emit a sample that falls exactly here.
-            self.emit_samples(t_curr, false, t_curr, y_curr, interpolator);
-            return ControlFlag::Continue;
-        }
         self.steps += 1;
-        if let Err(cause) = self.dynamics.health(y_curr) {
+        let (t_prev, t_curr) = (stepper.t_prev(), stepper.t());
+        let y_curr = *stepper.y();
+        if let Err(cause) = self.dynamics.health(&y_curr) {
             self.stop = Some((
                 Termination::Failed {
                     t: t_prev,
                     cause: format!("stopped at t = {t_prev:.6} s: {cause}"),
                 },
                 t_prev,
-                *y_prev,
+                *stepper.y_prev(),
             ));
-            return ControlFlag::Terminate;
+            return true;
         }
         if let Some(ground) = self.ground {
-            if self.dynamics.altitude(y_prev) > ground && self.dynamics.altitude(y_curr) <= ground {
-                let (te, ye) =
-                    self.locate_ground(ground, t_prev, y_prev, t_curr, y_curr, interpolator);
-                self.emit_samples(te, true, t_prev, &ye, interpolator);
+            if self.dynamics.altitude(stepper.y_prev()) > ground
+                && self.dynamics.altitude(&y_curr) <= ground
+            {
+                let (te, ye) = self.locate_ground(ground, stepper, f);
+                self.emit_samples(te, true, &ye, stepper, f);
                 self.stop = Some((Termination::Ground, te, ye));
-                return ControlFlag::Terminate;
+                return true;
             }
         }
-        self.emit_samples(t_curr, false, t_prev, y_curr, interpolator);
+        self.emit_samples(t_curr, false, &y_curr, stepper, f);
         if self.dt.is_none() && !self.dynamics.unwrapped_columns().is_empty() {
             // keep the unwrapping continuous even without samples
-            self.fill_row(t_curr, y_curr);
+            self.fill_row(t_curr, &y_curr);
         }
-        self.last_t = t_curr;
-        self.last_y = *y_curr;
-        ControlFlag::Continue
+        false
     }
 }
 
-fn solve_segment<D, M, const N: usize>(
-    mut method: M,
-    ode: &SegmentOde<'_, D, N>,
-    ta: f64,
-    tb: f64,
-    y: &[f64; N],
-    recorder: &mut Recorder<'_, D, N>,
-) -> Result<(), OdeError<f64, [f64; N]>>
-where
-    D: Dynamics<N>,
-    M: OrdinaryNumericalMethod<f64, [f64; N]> + Interpolation<f64, [f64; N]>,
-{
-    solve_ode(&mut method, ode, ta, tb, y, recorder).map(|_| ())
-}
-
-fn describe(
-    e: &OdeError<f64, impl differential_equations::traits::State<f64>>,
-) -> (Option<f64>, String) {
-    match e {
-        OdeError::MaxSteps { t, .. } => (
-            Some(*t),
+fn describe(e: &StepError) -> (f64, String) {
+    match *e {
+        StepError::MaxSteps { t } => (
+            t,
             "the integrator reached integrator.max_steps; raise it or relax the tolerances".into(),
         ),
-        OdeError::StepSize { t, .. } => (
-            Some(*t),
-            "the step size fell below the smallest allowed: the dynamics are near a singularity or diverging".into(),
+        StepError::StepSize { t } => (
+            t,
+            "the step size fell below round-off: the dynamics are near a singularity or diverging"
+                .into(),
         ),
-        OdeError::Stiffness { t, .. } => (Some(*t), "the problem became stiff".into()),
-        OdeError::BadInput { msg } => (None, format!("bad integrator input: {msg}")),
-        _ => (None, "the integrator failed".into()),
+        StepError::NotFinite { t } => (
+            t,
+            "the right-hand side returned a non-finite value: the simulation diverged".into(),
+        ),
     }
 }
 
@@ -387,7 +314,12 @@ pub fn propagate<D: Dynamics<N>, const N: usize>(
 
     let law0 = profile.law_on(settings.t0, edges[1], dynamics.revolution(&y0).0);
     let mut rec = Recorder::new(dynamics, law0, settings.t0, y0, settings);
-    let mut evals = 0u64;
+    let mut stepper = Stepper::<N>::new(
+        integrator.method,
+        integrator.rtol,
+        integrator.atol,
+        integrator.max_steps,
+    );
     let mut termination = Termination::EndTime;
     let (mut t_final, mut y) = (settings.t0, y0);
 
@@ -401,55 +333,31 @@ pub fn propagate<D: Dynamics<N>, const N: usize>(
         rec.record(settings.t0, &y0);
     }
 
-    for seg in edges.windows(2) {
+    'segments: for seg in edges.windows(2) {
         let (ta, tb) = (seg[0], seg[1]);
-        rec.law = profile.law_on(ta, tb, dynamics.revolution(&y).0);
-        let ode = SegmentOde {
-            dynamics,
-            law: rec.law,
-            calls: Cell::new(0),
-        };
-        let result = match integrator.method {
-            Method::Dop853 => solve_segment(
-                ExplicitRungeKutta::dop853()
-                    .rtol(integrator.rtol)
-                    .atol(integrator.atol)
-                    .max_steps(integrator.max_steps),
-                &ode,
-                ta,
-                tb,
-                &y,
-                &mut rec,
-            ),
-            Method::Dopri5 => solve_segment(
-                ExplicitRungeKutta::dopri5()
-                    .rtol(integrator.rtol)
-                    .atol(integrator.atol)
-                    .max_steps(integrator.max_steps),
-                &ode,
-                ta,
-                tb,
-                &y,
-                &mut rec,
-            ),
-        };
-        evals += ode.calls.get();
-        if let Some((term, t, ys)) = rec.stop.take() {
-            (termination, t_final, y) = (term, t, ys);
-            break;
+        let law = profile.law_on(ta, tb, dynamics.revolution(&y).0);
+        rec.law = law;
+        let f = |t: f64, yy: &[f64; N], dy: &mut [f64; N]| dynamics.derivative(t, yy, &law, dy);
+        stepper.init(&f, ta, &y, tb);
+        // a sample that falls exactly on the segment start
+        rec.emit_samples(ta, false, &y, &mut stepper, &f);
+        while stepper.t() < tb {
+            if let Err(e) = stepper.step(&f, tb) {
+                let (t_err, what) = describe(&e);
+                termination = Termination::Failed {
+                    t: stepper.t(),
+                    cause: format!("stopped at t = {t_err:.6} s: {what}"),
+                };
+                (t_final, y) = (stepper.t(), *stepper.y());
+                break 'segments;
+            }
+            if rec.on_step(&mut stepper, &f) {
+                let (term, t, ys) = rec.stop.take().expect("on_step sets the stop");
+                (termination, t_final, y) = (term, t, ys);
+                break 'segments;
+            }
         }
-        (t_final, y) = (rec.last_t, rec.last_y);
-        if let Err(e) = result {
-            let (t_err, what) = describe(&e);
-            termination = Termination::Failed {
-                t: rec.last_t,
-                cause: format!(
-                    "stopped at t = {:.6} s: {what}",
-                    t_err.unwrap_or(rec.last_t)
-                ),
-            };
-            break;
-        }
+        (t_final, y) = (stepper.t(), *stepper.y());
     }
 
     // The final state closes the record unless a sample already sits on it.
@@ -466,7 +374,7 @@ pub fn propagate<D: Dynamics<N>, const N: usize>(
         y_final: y,
         final_row,
         termination,
-        rhs_evaluations: evals,
+        rhs_evaluations: stepper.evaluations(),
         steps: rec.steps,
     }
 }

@@ -1,0 +1,562 @@
+//! Adaptive Dormand-Prince integration (DOPRI5 and DOP853) with lazily built dense output.
+//!
+//! Why samara steps these methods itself instead of calling a crate's solver: the maintained
+//! crate with both methods, `differential-equations` 0.7.0, evaluates DOP853's three extra
+//! dense-output stages on every step whether or not anything is interpolated (20 % of the
+//! right-hand-side evaluations of a run with output off), evaluates DOPRI5's last stage twice
+//! (FSAL unused), controls the error in a per-component maximum norm (about 12 % more steps
+//! than Hairer's RMS norm at equal tolerance), and its DOPRI5 dense output drops the
+//! fourth-order term. This module keeps that crate for the coefficient tables only (its public
+//! `ButcherTableau`) and implements the stepping of Hairer & Wanner's DOPRI5 and DOP853
+//! (Solving ODEs I, 2nd ed., section II.5 and the codes `dopri5.f`, `dop853.f`): RMS error
+//! norm, their step-size controllers (DOPRI5 with the PI stabilisation, beta = 0.04), their
+//! initial-step heuristic, FSAL, and dense output built only for the steps that need it.
+
+// The kernels below walk several parallel arrays by index; iterator chains would hide that.
+#![allow(clippy::needless_range_loop)]
+
+use differential_equations::tableau::ButcherTableau;
+use serde::{Deserialize, Serialize};
+
+/// The Runge-Kutta pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Dormand-Prince 5(4), 7 stages (FSAL), 4th-order dense output.
+    Dopri5,
+    /// Dormand-Prince 8(5,3), 12 stages + 1 (FSAL), 7th-order dense output from 3 more stages.
+    #[default]
+    Dop853,
+}
+
+const MAX_STAGES: usize = 16;
+
+/// Coefficients and controller constants of one method.
+#[derive(Debug, Clone)]
+struct Scheme {
+    stages: usize,
+    dense_stages: usize,
+    c: [f64; MAX_STAGES],
+    a: [[f64; MAX_STAGES]; MAX_STAGES],
+    b: [f64; MAX_STAGES],
+    er: [f64; MAX_STAGES],
+    bh: Option<[f64; MAX_STAGES]>,
+    /// Dense-output weights: DOPRI5 uses row 0 (Hairer's d), DOP853 rows 4 to 7.
+    bi: [[f64; MAX_STAGES]; MAX_STAGES],
+    order: usize,
+    expo: f64,
+    beta: f64,
+    fac1: f64,
+    fac2: f64,
+}
+
+fn pad<const K: usize>(v: [f64; K]) -> [f64; MAX_STAGES] {
+    let mut out = [0.0; MAX_STAGES];
+    out[..K].copy_from_slice(&v);
+    out
+}
+
+fn pad2<const K: usize>(m: [[f64; K]; K]) -> [[f64; MAX_STAGES]; MAX_STAGES] {
+    let mut out = [[0.0; MAX_STAGES]; MAX_STAGES];
+    for (o, r) in out.iter_mut().zip(m) {
+        o[..K].copy_from_slice(&r);
+    }
+    out
+}
+
+impl Scheme {
+    fn of(method: Method) -> Self {
+        match method {
+            Method::Dopri5 => {
+                let t = ButcherTableau::<f64, 7, 7>::dopri5();
+                Self {
+                    stages: 7,
+                    dense_stages: 7,
+                    c: pad(t.c),
+                    a: pad2(t.a),
+                    b: pad(t.b),
+                    er: pad(t.er.expect("DOPRI5 error weights")),
+                    bh: None,
+                    bi: pad2(t.bi.expect("DOPRI5 dense weights")),
+                    order: 5,
+                    // dopri5.f: expo1 = 0.2 - beta * 0.75, beta = 0.04, fac1 = 0.2, fac2 = 10
+                    expo: 0.2 - 0.04 * 0.75,
+                    beta: 0.04,
+                    fac1: 0.2,
+                    fac2: 10.0,
+                }
+            }
+            Method::Dop853 => {
+                let t = ButcherTableau::<f64, 12, 16>::dop853();
+                Self {
+                    stages: 12,
+                    dense_stages: 16,
+                    c: t.c,
+                    a: t.a,
+                    b: pad(t.b),
+                    er: pad(t.er.expect("DOP853 error weights")),
+                    bh: t.bh.map(pad),
+                    bi: t.bi.expect("DOP853 dense weights"),
+                    order: 8,
+                    // dop853.f: expo1 = 1/8 - beta * 0.2 with beta = 0, fac1 = 0.333, fac2 = 6
+                    expo: 1.0 / 8.0,
+                    beta: 0.0,
+                    fac1: 0.333,
+                    fac2: 6.0,
+                }
+            }
+        }
+    }
+}
+
+/// Why an integration could not go on.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    /// More than the allowed number of steps.
+    MaxSteps {
+        /// Time reached (s).
+        t: f64,
+    },
+    /// The step size fell below round-off of t.
+    StepSize {
+        /// Time reached (s).
+        t: f64,
+    },
+    /// The error estimate is not a number (the right-hand side returned NaN or infinity).
+    NotFinite {
+        /// Time reached (s).
+        t: f64,
+    },
+}
+
+/// out += a * x, skipped when a = 0 (the Dormand-Prince tableaux are sparse).
+#[inline(always)]
+fn axpy<const N: usize>(out: &mut [f64; N], a: f64, x: &[f64; N]) {
+    if a != 0.0 {
+        for (o, xi) in out.iter_mut().zip(x) {
+            *o += a * xi;
+        }
+    }
+}
+
+/// The argument of a stage: y + h sum_j a_j k_j.
+#[inline(always)]
+fn stage_state<const N: usize>(
+    out: &mut [f64; N],
+    y: &[f64; N],
+    h: f64,
+    a: &[f64],
+    k: &[[f64; N]; MAX_STAGES],
+) {
+    let mut acc = [0.0; N];
+    for (aj, kj) in a.iter().zip(k) {
+        axpy(&mut acc, *aj, kj);
+    }
+    for n in 0..N {
+        out[n] = y[n] + h * acc[n];
+    }
+}
+
+/// An adaptive Dormand-Prince stepper over a fixed-size state.
+#[derive(Debug, Clone)]
+pub struct Stepper<const N: usize> {
+    scheme: Scheme,
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+    /// Current time and state (after the last accepted step).
+    t: f64,
+    y: [f64; N],
+    /// Start of the last accepted step.
+    t_prev: f64,
+    y_prev: [f64; N],
+    h: f64,
+    h_used: f64,
+    facold: f64,
+    last_rejected: bool,
+    steps: usize,
+    evaluations: u64,
+    /// Stage derivatives of the last accepted step; k[0] = f(t_prev, y_prev).
+    k: [[f64; N]; MAX_STAGES],
+    /// f(t, y) at the current point (FSAL).
+    f_now: [f64; N],
+    cont: [[f64; N]; 8],
+    dense_ready: bool,
+}
+
+impl<const N: usize> Stepper<N> {
+    /// A stepper for `method` with relative and absolute tolerances, at most `max_steps`
+    /// accepted or rejected steps between calls to [`Stepper::init`].
+    pub fn new(method: Method, rtol: f64, atol: f64, max_steps: usize) -> Self {
+        Self {
+            scheme: Scheme::of(method),
+            rtol,
+            atol,
+            max_steps,
+            t: 0.0,
+            y: [0.0; N],
+            t_prev: 0.0,
+            y_prev: [0.0; N],
+            h: 0.0,
+            h_used: 0.0,
+            facold: 1e-4,
+            last_rejected: false,
+            steps: 0,
+            evaluations: 0,
+            k: [[0.0; N]; MAX_STAGES],
+            f_now: [0.0; N],
+            cont: [[0.0; N]; 8],
+            dense_ready: false,
+        }
+    }
+
+    /// Current time.
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+    /// Current state.
+    pub fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+    /// Start time of the last accepted step.
+    pub fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    /// State at the start of the last accepted step.
+    pub fn y_prev(&self) -> &[f64; N] {
+        &self.y_prev
+    }
+    /// Right-hand-side evaluations so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    fn sk(&self, a: f64, b: f64) -> f64 {
+        self.atol + self.rtol * a.abs().max(b.abs())
+    }
+
+    /// Starts (or restarts) at (t0, y0) heading for `t_end`, choosing the first step by
+    /// Hairer's heuristic.
+    pub fn init<F>(&mut self, f: &F, t0: f64, y0: &[f64; N], t_end: f64)
+    where
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
+    {
+        self.t = t0;
+        self.y = *y0;
+        self.t_prev = t0;
+        self.y_prev = *y0;
+        self.steps = 0;
+        self.facold = 1e-4;
+        self.last_rejected = false;
+        self.dense_ready = false;
+        f(t0, y0, &mut self.f_now);
+        self.evaluations += 1;
+        // hinit of dopri5.f / dop853.f
+        let hmax = (t_end - t0).abs();
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..N {
+            let sk = self.sk(y0[i], y0[i]);
+            dnf += (self.f_now[i] / sk).powi(2);
+            dny += (y0[i] / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(hmax);
+        let mut y1 = [0.0; N];
+        for i in 0..N {
+            y1[i] = y0[i] + h * self.f_now[i];
+        }
+        let mut f1 = [0.0; N];
+        f(t0 + h, &y1, &mut f1);
+        self.evaluations += 1;
+        let mut der2 = 0.0;
+        for i in 0..N {
+            der2 += ((f1[i] - self.f_now[i]) / self.sk(y0[i], y0[i])).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / self.scheme.order as f64)
+        };
+        self.h = (100.0 * h).min(h1).min(hmax);
+    }
+
+    /// Takes one accepted step towards `t_end` (never past it), retrying rejected ones.
+    pub fn step<F>(&mut self, f: &F, t_end: f64) -> Result<(), StepError>
+    where
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
+    {
+        let sc = &self.scheme;
+        let s = sc.stages;
+        loop {
+            if self.steps >= self.max_steps {
+                return Err(StepError::MaxSteps { t: self.t });
+            }
+            self.steps += 1;
+            let mut h = self.h;
+            let last = self.t + h >= t_end - 1e-12 * t_end.abs().max(1.0);
+            if last {
+                h = t_end - self.t;
+            }
+            if h.abs() <= 10.0 * f64::EPSILON * self.t.abs().max(1e-300) {
+                return Err(StepError::StepSize { t: self.t });
+            }
+            // stages
+            self.k[0] = self.f_now;
+            let mut ystage = [0.0; N];
+            for i in 1..s {
+                stage_state(&mut ystage, &self.y, h, &sc.a[i][..i], &self.k);
+                f(self.t + sc.c[i] * h, &ystage, &mut self.k[i]);
+            }
+            self.evaluations += (s - 1) as u64;
+            // new state, error estimates (RMS norm)
+            // weighted sums over the stages, one axpy per non-zero coefficient
+            let (mut yseg, mut e1, mut e2) = ([0.0; N], [0.0; N], [0.0; N]);
+            for j in 0..s {
+                axpy(&mut yseg, sc.b[j], &self.k[j]);
+                axpy(&mut e1, sc.er[j], &self.k[j]);
+                if let Some(bh) = &sc.bh {
+                    axpy(&mut e2, bh[j], &self.k[j]);
+                }
+            }
+            let mut y_new = [0.0; N];
+            let (mut err, mut err2) = (0.0, 0.0);
+            for n in 0..N {
+                y_new[n] = self.y[n] + h * yseg[n];
+                let sk = self.sk(self.y[n], y_new[n]);
+                err += (e1[n] / sk).powi(2);
+                err2 += ((yseg[n] - e2[n]) / sk).powi(2);
+            }
+            if sc.stages == 7 {
+                // DOPRI5: the 7th stage is evaluated at y_new itself (FSAL)
+                y_new = ystage;
+            }
+            let mut deno = if sc.bh.is_some() {
+                err + 0.01 * err2
+            } else {
+                err
+            };
+            if deno <= 0.0 {
+                deno = 1.0;
+            }
+            let err = h.abs() * err * (1.0 / (N as f64 * deno)).sqrt();
+            if !err.is_finite() {
+                return Err(StepError::NotFinite { t: self.t });
+            }
+            let fac11 = err.powf(sc.expo);
+            if err <= 1.0 {
+                // accepted
+                let fac = fac11 / self.facold.powf(sc.beta);
+                let fac = (fac / 0.9).clamp(1.0 / sc.fac2, 1.0 / sc.fac1);
+                let mut h_new = h / fac;
+                self.facold = err.max(1e-4);
+                if sc.stages == 7 {
+                    self.f_now = self.k[6];
+                } else {
+                    f(self.t + h, &y_new, &mut self.f_now);
+                    self.evaluations += 1;
+                }
+                if self.last_rejected {
+                    h_new = h_new.min(h);
+                }
+                self.last_rejected = false;
+                self.t_prev = self.t;
+                self.y_prev = self.y;
+                self.t = if last { t_end } else { self.t + h };
+                self.y = y_new;
+                self.h_used = h;
+                self.h = h_new;
+                self.dense_ready = false;
+                return Ok(());
+            }
+            // rejected
+            self.h = h / (1.0 / sc.fac1).min(fac11 / 0.9);
+            self.last_rejected = true;
+        }
+    }
+
+    fn build_dense<F>(&mut self, f: &F)
+    where
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
+    {
+        let sc = &self.scheme;
+        let h = self.h_used;
+        for n in 0..N {
+            let ydiff = self.y[n] - self.y_prev[n];
+            let bspl = h * self.k[0][n] - ydiff;
+            self.cont[0][n] = self.y_prev[n];
+            self.cont[1][n] = ydiff;
+            self.cont[2][n] = bspl;
+            self.cont[3][n] = ydiff - h * self.f_now[n] - bspl;
+        }
+        if sc.stages == 7 {
+            // dopri5.f: rcont5 = h (d1 k1 + d3 k3 + ... + d7 k7)
+            for n in 0..N {
+                let mut acc = 0.0;
+                for j in 0..7 {
+                    acc += sc.bi[0][j] * self.k[j][n];
+                }
+                self.cont[4][n] = h * acc;
+            }
+        } else {
+            // dop853.f: f at the new point, three more stages, then the four dense terms
+            self.k[sc.stages] = self.f_now;
+            let mut ystage = [0.0; N];
+            for i in sc.stages + 1..sc.dense_stages {
+                stage_state(&mut ystage, &self.y_prev, h, &sc.a[i][..i], &self.k);
+                f(self.t_prev + sc.c[i] * h, &ystage, &mut self.k[i]);
+            }
+            self.evaluations += (sc.dense_stages - sc.stages - 1) as u64;
+            for i in 4..8 {
+                for n in 0..N {
+                    let mut acc = 0.0;
+                    for j in 0..sc.dense_stages {
+                        acc += sc.bi[i][j] * self.k[j][n];
+                    }
+                    self.cont[i][n] = h * acc;
+                }
+            }
+        }
+        self.dense_ready = true;
+    }
+
+    /// The state at `t` within the last accepted step [t_prev, t], from the dense output
+    /// (built on the first call after a step; DOP853 spends three evaluations on it).
+    pub fn interpolate<F>(&mut self, f: &F, t: f64) -> [f64; N]
+    where
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
+    {
+        if t == self.t {
+            return self.y;
+        }
+        if !self.dense_ready {
+            self.build_dense(f);
+        }
+        let s = ((t - self.t_prev) / self.h_used).clamp(0.0, 1.0);
+        let s1 = 1.0 - s;
+        let mut out = [0.0; N];
+        let c = &self.cont;
+        for n in 0..N {
+            out[n] = if self.scheme.stages == 7 {
+                // y = r1 + s (r2 + s1 (r3 + s (r4 + s1 r5)))
+                c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * c[4][n])))
+            } else {
+                let inner = c[4][n] + s * (c[5][n] + s1 * (c[6][n] + s * c[7][n]));
+                c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * inner)))
+            };
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y'' = -y as a first-order system; exact solution (sin t, cos t).
+    fn oscillator(_t: f64, y: &[f64; 2], d: &mut [f64; 2]) {
+        d[0] = y[1];
+        d[1] = -y[0];
+    }
+
+    fn run(method: Method, tol: f64, t_end: f64) -> (Stepper<2>, [f64; 2]) {
+        let mut s = Stepper::<2>::new(method, tol, tol, 1_000_000);
+        s.init(&oscillator, 0.0, &[0.0, 1.0], t_end);
+        while s.t() < t_end {
+            s.step(&oscillator, t_end).unwrap();
+        }
+        let y = *s.y();
+        (s, y)
+    }
+
+    #[test]
+    fn global_error_follows_the_tolerance_and_the_end_is_hit_exactly() {
+        for method in [Method::Dopri5, Method::Dop853] {
+            let mut last_err = f64::INFINITY;
+            for tol in [1e-4, 1e-7, 1e-10] {
+                let (s, y) = run(method, tol, 20.0);
+                assert_eq!(s.t(), 20.0);
+                let err = (y[0] - 20f64.sin()).abs().max((y[1] - 20f64.cos()).abs());
+                assert!(err < 200.0 * tol, "{method:?} tol {tol}: error {err}");
+                assert!(
+                    err < last_err,
+                    "{method:?}: error must fall with the tolerance"
+                );
+                last_err = err;
+            }
+        }
+    }
+
+    #[test]
+    fn dense_output_matches_the_exact_solution_inside_steps() {
+        for (method, tol, bound) in [(Method::Dopri5, 1e-9, 2e-7), (Method::Dop853, 1e-10, 1e-8)] {
+            let mut s = Stepper::<2>::new(method, tol, tol, 1_000_000);
+            s.init(&oscillator, 0.0, &[0.0, 1.0], 10.0);
+            let mut worst: f64 = 0.0;
+            while s.t() < 10.0 {
+                s.step(&oscillator, 10.0).unwrap();
+                for k in 1..5 {
+                    let t = s.t_prev() + (s.t() - s.t_prev()) * k as f64 / 5.0;
+                    let y = s.interpolate(&oscillator, t);
+                    worst = worst
+                        .max((y[0] - t.sin()).abs())
+                        .max((y[1] - t.cos()).abs());
+                }
+            }
+            assert!(worst < bound, "{method:?}: dense output error {worst}");
+        }
+    }
+
+    #[test]
+    fn dop853_spends_twelve_evaluations_per_step_without_dense_output() {
+        let mut s = Stepper::<2>::new(Method::Dop853, 1e-8, 1e-8, 1_000_000);
+        s.init(&oscillator, 0.0, &[0.0, 1.0], 10.0);
+        let after_init = s.evaluations();
+        let mut steps = 0;
+        while s.t() < 10.0 {
+            s.step(&oscillator, 10.0).unwrap();
+            steps += 1;
+        }
+        // no rejections on this smooth problem
+        assert_eq!(s.evaluations() - after_init, 12 * steps);
+        let mut d = Stepper::<2>::new(Method::Dopri5, 1e-8, 1e-8, 1_000_000);
+        d.init(&oscillator, 0.0, &[0.0, 1.0], 10.0);
+        let a = d.evaluations();
+        let mut n = 0;
+        while d.t() < 10.0 {
+            d.step(&oscillator, 10.0).unwrap();
+            n += 1;
+        }
+        assert_eq!(
+            d.evaluations() - a,
+            6 * n,
+            "DOPRI5 is FSAL: six new evaluations a step"
+        );
+    }
+
+    #[test]
+    fn max_steps_and_non_finite_right_hand_sides_are_reported() {
+        let mut s = Stepper::<2>::new(Method::Dop853, 1e-10, 1e-10, 3);
+        s.init(&oscillator, 0.0, &[0.0, 1.0], 100.0);
+        let mut r = Ok(());
+        for _ in 0..4 {
+            r = s.step(&oscillator, 100.0);
+            if r.is_err() {
+                break;
+            }
+        }
+        assert!(matches!(r, Err(StepError::MaxSteps { .. })));
+        let bad = |_t: f64, _y: &[f64; 2], d: &mut [f64; 2]| *d = [f64::NAN, 0.0];
+        let mut s = Stepper::<2>::new(Method::Dopri5, 1e-8, 1e-8, 100);
+        s.init(&bad, 0.0, &[0.0, 1.0], 1.0);
+        assert!(matches!(
+            s.step(&bad, 1.0),
+            Err(StepError::NotFinite { .. })
+        ));
+    }
+}
