@@ -252,6 +252,29 @@ impl Report {
         self.figures.push((stem.to_string(), fig.title));
         Ok(())
     }
+
+    /// The trajectory, inertial and rotational figures of one study, numbered `first` to
+    /// `first + 2` and titled "Figure 4-N. {subject} trajectory{suffix}" and so on.
+    fn study_figures(
+        &mut self,
+        out: &Path,
+        first: usize,
+        subject: &str,
+        suffix: &str,
+        runs: &[Done],
+    ) -> Result<()> {
+        let title = |n: usize, kind: &str| format!("Figure 4-{n}. {subject} {kind}{suffix}");
+        let figs = [
+            trajectory_figure(&title(first, "trajectory"), runs, &[]),
+            inertial_figure(&title(first + 1, "inertial kinematics"), runs),
+            rotational_figure(&title(first + 2, "rotational kinematics"), runs),
+        ];
+        for (n, fig) in (first..).zip(figs) {
+            self.figure(out, &format!("fig-4-{n}"), fig, runs)?;
+        }
+        Ok(())
+    }
+
     fn claim(
         &mut self,
         what: &str,
@@ -440,24 +463,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     }
     // 4-2 .. 4-4: baseline 60 s.
     let b60s = std::slice::from_ref(&b60);
-    rep.figure(
-        out,
-        "fig-4-2",
-        trajectory_figure("Figure 4-2. Baseline case trajectory (60 s)", b60s, &[]),
-        b60s,
-    )?;
-    rep.figure(
-        out,
-        "fig-4-3",
-        inertial_figure("Figure 4-3. Baseline case inertial kinematics", b60s),
-        b60s,
-    )?;
-    rep.figure(
-        out,
-        "fig-4-4",
-        rotational_figure("Figure 4-4. Baseline case rotational kinematics", b60s),
-        b60s,
-    )?;
+    rep.study_figures(out, 2, "Baseline case", " (60 s)", b60s)?;
 
     // 4-5: precession analysis.
     let (t, x, y, vx, vy, vz) = (
@@ -595,34 +601,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     ));
 
     // 4-6 .. 4-8: baseline mass sweep.
-    rep.figure(
-        out,
-        "fig-4-6",
-        trajectory_figure(
-            "Figure 4-6. Baseline trajectory, varying moving-mass size",
-            &sweep,
-            &[],
-        ),
-        &sweep,
-    )?;
-    rep.figure(
-        out,
-        "fig-4-7",
-        inertial_figure(
-            "Figure 4-7. Baseline inertial kinematics, varying moving-mass size",
-            &sweep,
-        ),
-        &sweep,
-    )?;
-    rep.figure(
-        out,
-        "fig-4-8",
-        rotational_figure(
-            "Figure 4-8. Baseline rotational kinematics, varying moving-mass size",
-            &sweep,
-        ),
-        &sweep,
-    )?;
+    rep.study_figures(out, 6, "Baseline", ", varying moving-mass size", &sweep)?;
 
     // The four cases.
     let cases = [
@@ -673,35 +652,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
                 "varying trigger time about the precession cycle (T_P)",
             ),
         ] {
-            let f = first_fig + k;
-            rep.figure(
-                out,
-                &format!("fig-4-{f}"),
-                trajectory_figure(
-                    &format!("Figure 4-{f}. {name} trajectory, {what}"),
-                    block,
-                    &[],
-                ),
-                block,
-            )?;
-            rep.figure(
-                out,
-                &format!("fig-4-{}", f + 1),
-                inertial_figure(
-                    &format!("Figure 4-{}. {name} inertial kinematics, {what}", f + 1),
-                    block,
-                ),
-                block,
-            )?;
-            rep.figure(
-                out,
-                &format!("fig-4-{}", f + 2),
-                rotational_figure(
-                    &format!("Figure 4-{}. {name} rotational kinematics, {what}", f + 2),
-                    block,
-                ),
-                block,
-            )?;
+            rep.study_figures(out, first_fig + k, name, &format!(", {what}"), block)?;
         }
         let failed: Vec<&str> = mass_runs
             .iter()

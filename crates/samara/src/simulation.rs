@@ -9,6 +9,7 @@ use crate::aero::{BladeElement, ThinAirfoil};
 use crate::formulation::reduced::Reduced;
 use crate::formulation::rigid_body::RigidBody;
 use crate::formulation::thesis::Thesis;
+use crate::formulation::Dynamics;
 use crate::planform::{Planform, SpanQuadrature};
 use crate::propagate::{propagate, PropagationSettings, Termination};
 use crate::scenario::{FormulationKind, Scenario};
@@ -147,53 +148,47 @@ pub fn simulate(scenario: &Scenario, planform: &Planform) -> Result<RunOutput, S
             .then_some(scenario.run.output_interval_s),
         ground_altitude: scenario.run.ground_altitude_m,
     };
-    let start = Instant::now();
-    macro_rules! finish {
-        ($p:expr) => {{
-            let p = $p;
-            RunOutput {
-                trajectory: p.trajectory,
-                termination: p.termination,
-                final_row: p.final_row,
-                rhs_evaluations: p.rhs_evaluations,
-                steps: p.steps,
-                wall_time_s: start.elapsed().as_secs_f64(),
-            }
-        }};
-    }
     Ok(match scenario.formulation {
-        FormulationKind::Thesis => {
-            let model = thesis_model(scenario, planform)?;
-            finish!(propagate(
-                &model,
-                &scenario.actuator,
-                scenario.initial.state(),
-                &scenario.integrator,
-                &settings
-            ))
-        }
+        FormulationKind::Thesis => run(
+            &thesis_model(scenario, planform)?,
+            scenario.initial.state(),
+            scenario,
+            &settings,
+        ),
         FormulationKind::RigidBody => {
             let model = rigid_body_model(scenario, planform)?;
             let y0 = rigid_body_initial_state(scenario, &model);
-            finish!(propagate(
-                &model,
-                &scenario.actuator,
-                y0,
-                &scenario.integrator,
-                &settings
-            ))
+            run(&model, y0, scenario, &settings)
         }
         FormulationKind::Reduced => {
-            let model = reduced_model(scenario, planform)?;
             let s = scenario.initial.state();
             let y0 = [s[2], s[5], s[6], s[7], s[9], s[10]];
-            finish!(propagate(
-                &model,
-                &scenario.actuator,
-                y0,
-                &scenario.integrator,
-                &settings
-            ))
+            run(&reduced_model(scenario, planform)?, y0, scenario, &settings)
         }
     })
+}
+
+/// Propagates one model from `y0` and times it.
+fn run<D: Dynamics<N>, const N: usize>(
+    model: &D,
+    y0: [f64; N],
+    scenario: &Scenario,
+    settings: &PropagationSettings,
+) -> RunOutput {
+    let start = Instant::now();
+    let p = propagate(
+        model,
+        &scenario.actuator,
+        y0,
+        &scenario.integrator,
+        settings,
+    );
+    RunOutput {
+        trajectory: p.trajectory,
+        termination: p.termination,
+        final_row: p.final_row,
+        rhs_evaluations: p.rhs_evaluations,
+        steps: p.steps,
+        wall_time_s: start.elapsed().as_secs_f64(),
+    }
 }

@@ -3,6 +3,16 @@
 
 use crate::actuator::MassLaw;
 
+/// The output columns of the 6-DoF formulations, optionally followed by more.
+macro_rules! six_dof_columns {
+    ($($extra:literal),*) => {
+        &[
+            "t", "x", "y", "z", "vx", "vy", "vz", "theta", "phi", "psi", "theta_dot", "phi_dot",
+            "psi_dot", "s", "s_dot" $(, $extra)*
+        ]
+    };
+}
+
 pub mod reduced;
 pub mod rigid_body;
 pub mod thesis;

@@ -28,26 +28,7 @@ use crate::vehicle::{MassProperties, Vehicle};
 
 /// Output columns: those of the thesis formulation (for the seed centre Q), then the position
 /// of the centre of mass C.
-pub const COLUMNS: &[&str] = &[
-    "t",
-    "x",
-    "y",
-    "z",
-    "vx",
-    "vy",
-    "vz",
-    "theta",
-    "phi",
-    "psi",
-    "theta_dot",
-    "phi_dot",
-    "psi_dot",
-    "s",
-    "s_dot",
-    "x_c",
-    "y_c",
-    "z_c",
-];
+pub const COLUMNS: &[&str] = six_dof_columns!("x_c", "y_c", "z_c");
 
 /// Rate (1/s) at which the quaternion's norm is pulled back to 1: q' gains
 /// QUAT_NORM_GAIN (1 - |q|^2) q, a constraint stabilisation too slow to stiffen the system.

@@ -15,23 +15,7 @@ use crate::kinematics::{
 use crate::vehicle::{MassProperties, Vehicle};
 
 /// Output columns of the 6-DoF formulations.
-pub const COLUMNS: &[&str] = &[
-    "t",
-    "x",
-    "y",
-    "z",
-    "vx",
-    "vy",
-    "vz",
-    "theta",
-    "phi",
-    "psi",
-    "theta_dot",
-    "phi_dot",
-    "psi_dot",
-    "s",
-    "s_dot",
-];
+pub const COLUMNS: &[&str] = six_dof_columns!();
 
 /// The thesis's 6-DoF model.
 #[derive(Debug, Clone)]
