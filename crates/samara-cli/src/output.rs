@@ -80,21 +80,9 @@ pub fn parquet_bytes(
 
 /// The summary of a run as pretty JSON, with the end state as an object.
 pub fn summary_json(run: &RunOutput) -> Result<String> {
-    let s = run.summary();
-    let mut v = serde_json::to_value(&s)?;
-    if let Some(obj) = v.as_object_mut() {
-        // keep the file small and flat: the typed failure is in `failure`, text in `error`
-        obj.retain(|_, x| !x.is_null());
-    }
-    let end: serde_json::Map<String, serde_json::Value> = s
-        .end_state
-        .iter()
-        .map(|(k, x)| (k.clone(), serde_json::json!(x)))
-        .collect();
-    v["end_state"] = serde_json::Value::Object(end);
-    // every event that fired, with the observation at its located crossing (SI, radians)
-    v["events"] = serde_json::to_value(&run.events)?;
-    Ok(serde_json::to_string_pretty(&v)?)
+    Ok(serde_json::to_string_pretty(
+        &samara::summary_record::summary_document(run),
+    )?)
 }
 
 /// Writes trajectory.csv, trajectory.parquet, scenario.toml and summary.json into `dir`.

@@ -4,8 +4,7 @@
 use std::path::Path;
 
 use anyhow::Result;
-use samara::planform::{Planform, PlanformSource};
-use samara::scenario::{Scenario, PRESETS};
+use samara::scenario::Scenario;
 use serde_json::Value;
 
 /// Bad user input: reported with exit code 2.
@@ -25,72 +24,24 @@ pub fn input_error<T>(msg: impl Into<String>) -> Result<T> {
     Err(InputError(msg.into()).into())
 }
 
-/// Fails naming the full key path of the first NaN or infinite number in `v` (they cannot be
-/// valid scenario values, and the library's value tree has no room for them).
-fn reject_non_finite(v: &toml::Value, path: &str) -> Result<()> {
-    match v {
-        toml::Value::Float(x) if !x.is_finite() => input_error(format!(
-            "invalid value for `{path}`: {x} (allowed: a finite number)"
-        )),
-        toml::Value::Array(a) => a
-            .iter()
-            .enumerate()
-            .try_for_each(|(i, x)| reject_non_finite(x, &format!("{path}[{i}]"))),
-        toml::Value::Table(t) => t.iter().try_for_each(|(k, x)| {
-            let p = if path.is_empty() {
-                k.clone()
-            } else {
-                format!("{path}.{k}")
-            };
-            reject_non_finite(x, &p)
-        }),
-        _ => Ok(()),
-    }
+/// Reads a file's text for the library's readers (which take the error as text).
+pub fn read_text(path: &Path) -> std::result::Result<String, String> {
+    std::fs::read_to_string(path).map_err(|e| e.to_string())
 }
 
-/// Parses the text of a `--set` value as a TOML value (number, bool, string, array, inline
-/// table); anything that is not valid TOML is taken as a bare string.
-pub fn parse_value(text: &str) -> Value {
-    let doc = format!("v = {text}");
-    match toml::from_str::<toml::Table>(&doc) {
-        Ok(mut t) => t
-            .remove("v")
-            .and_then(|v| serde_json::to_value(v).ok())
-            .unwrap_or(Value::String(text.into())),
-        Err(_) => Value::String(text.to_string()),
-    }
+/// The library's input error as the command line's (exit code 2).
+pub fn from_library(e: samara::scenario_file::InputError) -> anyhow::Error {
+    InputError(e.message).into()
 }
 
 /// Splits `key=value` overrides into (key, value) pairs.
 pub fn parse_overrides(sets: &[String]) -> Result<Vec<(String, Value)>> {
-    sets.iter()
-        .map(|s| match s.split_once('=') {
-            Some((k, v)) => {
-                let (k, v) = (k.trim(), v.trim());
-                if let Ok(mut t) = toml::from_str::<toml::Table>(&format!("v = {v}")) {
-                    if let Some(x) = t.remove("v") {
-                        reject_non_finite(&x, k)?;
-                    }
-                }
-                Ok((k.to_string(), parse_value(v)))
-            }
-            None => input_error(format!("--set `{s}`: expected section.key=value")),
-        })
-        .collect()
+    samara::scenario_file::parse_overrides(sets).map_err(from_library)
 }
 
 /// A built-in preset by name, or an error listing them.
 pub fn preset(name: &str) -> Result<Scenario> {
-    match Scenario::preset(name) {
-        Some(s) => Ok(s),
-        None => {
-            let names: Vec<&str> = PRESETS.iter().map(|p| p.0).collect();
-            input_error(format!(
-                "unknown preset `{name}`; the presets are: {}",
-                names.join(", ")
-            ))
-        }
-    }
+    samara::scenario_file::preset(name).map_err(from_library)
 }
 
 /// Reads a scenario file: a TOML table that may say `preset = "NAME"` and give only the keys
@@ -99,45 +50,9 @@ pub fn preset(name: &str) -> Result<Scenario> {
 pub fn read_file(path: &Path) -> Result<Scenario> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("cannot read scenario {}: {e}", path.display())))?;
-    let mut table: toml::Table =
-        toml::from_str(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))?;
-    let base = match table.remove("preset") {
-        None => Scenario::default(),
-        Some(toml::Value::String(name)) => preset(&name)?,
-        Some(other) => {
-            return input_error(format!(
-                "{}: key `preset`: expected a preset name, found {other}",
-                path.display()
-            ))
-        }
-    };
     let dir = path.parent().unwrap_or(Path::new("."));
-    let beside = |p: &mut String| {
-        if Path::new(p.as_str()).is_relative() {
-            *p = dir.join(p.as_str()).display().to_string();
-        }
-    };
-    if let Some(toml::Value::Table(aero)) = table.get_mut("aero") {
-        if let Some(toml::Value::String(p)) = aero.get_mut("planform") {
-            if p != "builtin" {
-                beside(p);
-            }
-        }
-    }
-    if let Some(toml::Value::Table(env)) = table.get_mut("environment") {
-        if let Some(toml::Value::Array(winds)) = env.get_mut("wind") {
-            for w in winds {
-                if let Some(toml::Value::String(p)) = w.get_mut("file") {
-                    beside(p);
-                }
-            }
-        }
-    }
-    reject_non_finite(&toml::Value::Table(table.clone()), "")
-        .map_err(|e| InputError(format!("{}: {e}", path.display())))?;
-    let overlay = serde_json::to_value(&table)?;
-    base.overlaid(&overlay)
-        .map_err(|e| InputError(format!("{}: {e}", path.display())).into())
+    samara::scenario_file::scenario_from_text(&text, dir, &path.display().to_string())
+        .map_err(from_library)
 }
 
 /// Loads a preset or a TOML file, applies overrides and reads a planform file if one is named.
@@ -157,71 +72,16 @@ pub fn load(preset_name: Option<&str>, file: Option<&Path>, sets: &[String]) -> 
     resolve_files(s)
 }
 
-/// Reads a wind table file: CSV `at,vx,vy,vz` (a header line; `#` comments).
-fn read_wind_table(path: &str, key: &str) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| InputError(format!("{key} = `{path}`: cannot read the wind table: {e}")))?;
-    let (mut at, mut v) = (Vec::new(), Vec::new());
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let nums: Vec<Result<f64, _>> = line.split(',').map(|c| c.trim().parse::<f64>()).collect();
-        match nums.as_slice() {
-            [Ok(a), Ok(x), Ok(y), Ok(z)] => {
-                at.push(*a);
-                v.push([*x, *y, *z]);
-            }
-            _ if at.is_empty() && i == 0 => {} // the header
-            _ => {
-                return input_error(format!(
-                    "{key} = `{path}` line {}: expected four numbers `at,vx,vy,vz`, found `{line}`",
-                    i + 1
-                ))
-            }
-        }
-    }
-    Ok((at, v))
-}
-
 /// Replaces file paths (the planform, wind tables) by the tables they hold, so the scenario is
 /// self-contained and what ran is what its `scenario.toml` says.
-pub fn resolve_files(mut s: Scenario) -> Result<Scenario> {
-    for (i, w) in s.environment.wind.iter_mut().enumerate() {
-        if let samara::wind::WindSpec::Table {
-            at,
-            velocity_m_s,
-            file,
-            ..
-        } = w
-        {
-            if let Some(path) = file.take() {
-                let key = format!("environment.wind[{i}].file");
-                (*at, *velocity_m_s) = read_wind_table(&path, &key)?;
-            }
-        }
-    }
-    s.validate().map_err(|e| InputError(e.to_string()))?;
-    let Some(path) = s.aero.planform.file().map(str::to_string) else {
-        return Ok(s);
-    };
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        InputError(format!(
-            "aero.planform = `{path}`: cannot read the planform table: {e}"
-        ))
-    })?;
-    let table = Planform::parse_csv(&text)
-        .map_err(|e| InputError(format!("aero.planform = `{path}`: {e}")))?;
-    s.aero.planform = PlanformSource::table(&table);
-    s.validate()
-        .map_err(|e| InputError(format!("aero.planform = `{path}`: {e}")))?;
-    Ok(s)
+pub fn resolve_files(s: Scenario) -> Result<Scenario> {
+    samara::scenario_file::resolve_files(s, &read_text).map_err(from_library)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use samara::scenario::PRESETS;
 
     fn with(preset_name: &str, sets: &[&str]) -> Result<Scenario> {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

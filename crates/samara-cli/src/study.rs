@@ -24,61 +24,13 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use samara::study::{self, value_text, Mode, RunError, RunSpec, Shard, Study, StudyDefinition};
+use samara::study::{self, value_text, RunError, RunSpec, Shard, Study};
 use samara::termination::TerminationKind;
 use serde::{Deserialize, Serialize};
 
 use crate::output::{parquet_bytes, progress_bar, write_atomic, write_run};
 use crate::scenario_file::{self, input_error, InputError};
 use crate::summaries;
-
-/// One swept key as the study file writes it.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct SweepFile {
-    /// Dotted scenario key, e.g. `actuator.t1_s`.
-    pub key: String,
-    /// Values, any TOML type the key takes.
-    pub values: Vec<toml::Value>,
-    /// Optional legend labels, one per value.
-    #[serde(default)]
-    pub labels: Vec<String>,
-}
-
-/// A study file.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct StudyFile {
-    /// Study name.
-    pub name: String,
-    /// Base preset.
-    #[serde(default)]
-    pub preset: Option<String>,
-    /// Base scenario file (relative to the study file).
-    #[serde(default)]
-    pub scenario: Option<PathBuf>,
-    /// Overrides of the base, `key=value`.
-    #[serde(default)]
-    pub set: Vec<String>,
-    /// How sweeps combine.
-    #[serde(default)]
-    pub mode: Mode,
-    /// The sweeps.
-    #[serde(default)]
-    pub sweep: Vec<SweepFile>,
-    /// Monte Carlo: cases per sweep point (with `[[disperse]]`).
-    #[serde(default)]
-    pub samples: Option<usize>,
-    /// Monte Carlo: the study seed; case k's draws come from (seed, k).
-    #[serde(default)]
-    pub seed: Option<u64>,
-    /// Monte Carlo: `random`, `lhs` or `sobol`.
-    #[serde(default)]
-    pub sampling: Option<samara::dispersion::Sampling>,
-    /// Monte Carlo: the dispersed keys.
-    #[serde(default)]
-    pub disperse: Vec<samara::dispersion::DisperseSpec>,
-}
 
 /// The record kept in `DIR/study.json`.
 #[derive(Debug, Serialize, Deserialize, PartialEq)]
@@ -122,77 +74,8 @@ pub fn load(path: &Path) -> Result<(Study, StoredDefinition)> {
 
 /// Expands a study file's text; relative paths resolve against `dir`.
 pub fn from_text(text: &str, dir: &Path, origin: &str) -> Result<Study> {
-    let path = Path::new(origin);
-    let file: StudyFile = {
-        let de = toml::Deserializer::parse(text)
-            .map_err(|e| InputError(format!("{}: {e}", path.display())))?;
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            InputError(format!(
-                "{}: key `{}`: {}",
-                path.display(),
-                e.path(),
-                e.inner()
-            ))
-        })?
-    };
-    let base_dir = dir;
-    let base = match (&file.preset, &file.scenario) {
-        (Some(name), None) => scenario_file::preset(name)?,
-        (None, Some(p)) => scenario_file::read_file(&base_dir.join(p))?,
-        (Some(_), Some(_)) => {
-            return input_error(format!(
-                "{}: give either `preset` or `scenario`, not both",
-                path.display()
-            ))
-        }
-        (None, None) => {
-            return input_error(format!(
-                "{}: give the base as `preset = \"NAME\"` or `scenario = \"FILE.toml\"`",
-                path.display()
-            ))
-        }
-    };
-    let dispersion = match (&file.samples, file.disperse.is_empty()) {
-        (None, true) => None,
-        (None, false) => {
-            return input_error(format!(
-                "{}: key `samples`: [[disperse]] needs the number of cases, e.g. samples = 1000",
-                path.display()
-            ))
-        }
-        (Some(n), _) => Some(
-            samara::dispersion::Dispersion::new(
-                &file.disperse,
-                file.sampling.unwrap_or_default(),
-                *n,
-                file.seed.unwrap_or(0),
-            )
-            .map_err(|e| InputError(format!("{}: {e}", path.display())))?,
-        ),
-    };
-    let def = StudyDefinition {
-        dispersion,
-        name: file.name.clone(),
-        base: scenario_file::resolve_files(base)?,
-        overrides: scenario_file::parse_overrides(&file.set)?,
-        mode: file.mode,
-        sweep: file
-            .sweep
-            .iter()
-            .map(|s| {
-                Ok(study::Sweep {
-                    key: s.key.clone(),
-                    values: s
-                        .values
-                        .iter()
-                        .map(serde_json::to_value)
-                        .collect::<Result<_, _>>()?,
-                    labels: s.labels.clone(),
-                })
-            })
-            .collect::<Result<_>>()?,
-    };
-    Study::new(&def).map_err(|e| InputError(format!("{}: {e}", path.display())).into())
+    samara::scenario_file::study_from_text(text, dir, origin, &scenario_file::read_text)
+        .map_err(scenario_file::from_library)
 }
 
 /// Case `case` of the study stored in `dir/study.json`, rebuilt from its definition and
@@ -396,35 +279,13 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         }
         let rows: Vec<summaries::Row> = study::run_parallel(
             &chunk,
-            |&i| {
-                let spec = study.spec(i)?;
-                let (summary, invalid) = match study::summarize(&spec) {
-                    Ok(s) => (Some(s), None),
-                    Err(e) => (None, Some(e.to_string())),
-                };
-                Some(summaries::Row {
-                    case: spec.index as u64,
-                    seed: spec.seed,
-                    values: spec.point.into_iter().map(|(_, v)| v).collect(),
-                    run: spec.id,
-                    label: spec.label,
-                    summary,
-                    invalid,
-                })
-            },
+            |&i| samara::summary_record::case_row(study, i),
             || bar.inc(1),
         )
         .into_iter()
         .flatten()
         .collect();
-        failed += rows
-            .iter()
-            .filter(|r| {
-                r.summary
-                    .as_ref()
-                    .is_none_or(|s| s.termination.is_failure())
-            })
-            .count();
+        failed += rows.iter().filter(|r| r.failed()).count();
         outcome.computed += rows.len();
         summaries::write_part(out, &rows, &keys)?;
     }

@@ -19,51 +19,13 @@ use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
 use samara::study::value_text;
-use samara::summary::FlightSummary;
+use samara::summary_record::{COUNT_COLUMNS, FLOAT_COLUMNS};
 use serde_json::Value;
 
 use crate::output::{write_atomic, writer_properties};
 
-/// One case's row.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// Case index, from 0.
-    pub case: u64,
-    /// Run id, `run-0001` ...
-    pub run: String,
-    /// Legend label.
-    pub label: String,
-    /// The case's seed, for dispersed studies.
-    pub seed: Option<u64>,
-    /// Swept and drawn values, in the table's key order.
-    pub values: Vec<Value>,
-    /// The flight summary, or None for a case refused before integrating.
-    pub summary: Option<FlightSummary>,
-    /// `invalid` rows carry the reason here.
-    pub invalid: Option<String>,
-}
-
-/// Float columns of a summary, with units: (name, unit, getter).
-type Getter = fn(&FlightSummary) -> Option<f64>;
-const FLOATS: &[(&str, &str, Getter)] = &[
-    ("t_final_s", "s", |f| Some(f.t_final_s)),
-    ("impact_x_m", "m", |f| f.impact_x_m),
-    ("impact_y_m", "m", |f| f.impact_y_m),
-    ("impact_t_s", "s", |f| f.impact_t_s),
-    ("impact_speed_m_s", "m/s", |f| f.impact_speed_m_s),
-    ("final_x_m", "m", |f| Some(f.final_position_m[0])),
-    ("final_y_m", "m", |f| Some(f.final_position_m[1])),
-    ("final_z_m", "m", |f| Some(f.final_position_m[2])),
-    ("mean_rotation_rate_rev_s", "rev/s", |f| {
-        f.mean_rotation_rate_rev_s
-    }),
-    ("mean_coning_angle_deg", "deg", |f| f.mean_coning_angle_deg),
-    ("descent_rate_m_s", "m/s", |f| f.descent_rate_m_s),
-    ("horizontal_displacement_m", "m", |f| {
-        Some(f.horizontal_displacement_m)
-    }),
-    ("wall_time_s", "s", |f| Some(f.wall_time_s)),
-];
+/// One case's row (the library's).
+pub use samara::summary_record::CaseRow as Row;
 
 fn field(name: &str, t: DataType, nullable: bool, unit: &str) -> Field {
     let f = Field::new(name, t, nullable);
@@ -120,21 +82,12 @@ pub fn batch(rows: &[Row], keys: &Keys) -> Result<RecordBatch> {
         Arc::new(StringArray::from(rows.iter().map(f).collect::<Vec<_>>()))
     };
     fields.push(field("termination", DataType::Utf8, false, ""));
-    cols.push(text(&|r| {
-        Some(match &r.summary {
-            Some(s) => s.termination.as_str().to_string(),
-            None => "invalid".to_string(),
-        })
-    }));
+    cols.push(text(&|r| Some(r.termination().to_string())));
     fields.push(field("event", DataType::Utf8, true, ""));
     cols.push(text(&|r| r.summary.as_ref().and_then(|s| s.event.clone())));
     fields.push(field("error", DataType::Utf8, true, ""));
-    cols.push(text(&|r| {
-        r.invalid
-            .clone()
-            .or_else(|| r.summary.as_ref().and_then(|s| s.error.clone()))
-    }));
-    for (name, unit, get) in FLOATS {
+    cols.push(text(&|r| r.error().map(str::to_string)));
+    for (name, unit, get) in FLOAT_COLUMNS {
         fields.push(field(name, DataType::Float64, true, unit));
         cols.push(Arc::new(Float64Array::from(
             rows.iter()
@@ -142,13 +95,7 @@ pub fn batch(rows: &[Row], keys: &Keys) -> Result<RecordBatch> {
                 .collect::<Vec<_>>(),
         )));
     }
-    for (name, get) in [
-        (
-            "rhs_evaluations",
-            (|s: &FlightSummary| s.rhs_evaluations) as fn(&FlightSummary) -> u64,
-        ),
-        ("steps", |s: &FlightSummary| s.steps),
-    ] {
+    for (name, get) in COUNT_COLUMNS {
         fields.push(field(name, DataType::UInt64, true, ""));
         cols.push(Arc::new(UInt64Array::from(
             rows.iter()

@@ -1,0 +1,76 @@
+"""Batches and studies: one table, in order, bit-identical to `samara sweep --summaries-only`."""
+
+import numpy as np
+import pyarrow as pa
+import pytest
+
+import samara
+from conftest import cli_sweep, without_wall_time
+
+
+def test_a_list_of_scenarios_gives_one_row_each_in_order():
+    scenarios = [samara.Scenario.preset("case2").set("run.duration_s", d) for d in (0.6, 0.2, 0.4)]
+    table = samara.run_batch(scenarios, threads=2)
+    assert isinstance(table, pa.Table) and table.num_rows == 3
+    assert table.column("t_final_s").to_pylist() == [0.6, 0.2, 0.4]
+    assert table.column("case").to_pylist() == [0, 1, 2]
+    solo = [samara.run(s, record=False) for s in scenarios]
+    # the same flight: the end state of the full run and the row agree exactly
+    assert table.column("final_z_m").to_pylist() == [r.summary["end_state"]["z"] for r in solo]
+
+
+def test_threads_do_not_change_a_bit(study_file):
+    one = samara.run_batch(study_file, threads=1)
+    two = samara.run_batch(str(study_file), threads=2)
+    assert without_wall_time(one).equals(without_wall_time(two))
+
+
+def test_a_study_equals_the_command_lines_table(cli, study_file, tmp_path):
+    import pyarrow.parquet as pq
+
+    table = samara.run_batch(study_file, threads=2)
+    out = cli_sweep(cli, study_file, tmp_path / "out")
+    theirs = pq.read_table(out / "summaries.parquet")
+    assert table.schema.names == theirs.schema.names
+    assert without_wall_time(table).equals(without_wall_time(theirs), check_metadata=True)
+    # the invalid case is a row with its error, not an exception
+    bad = table.filter(pa.compute.equal(table.column("termination"), "invalid"))
+    assert bad.num_rows == 3 and "actuator.t1_s" in bad.column("error")[0].as_py()
+    assert without_wall_time(samara.load_study(out)).equals(without_wall_time(table))
+
+
+def test_a_dispersed_study_carries_seeds_and_drawn_values(cli, monte_carlo_file, tmp_path):
+    import pyarrow.parquet as pq
+
+    table = samara.run_batch(monte_carlo_file.read_text(), threads=2)
+    assert table.num_rows == 24
+    assert table.column("seed").null_count == 0
+    theta = table.column("initial.theta_deg").to_numpy()
+    assert 2.0 < np.std(theta) < 8.0
+    assert table.column("impact_t_s").null_count == 0
+    out = cli_sweep(cli, monte_carlo_file, tmp_path / "mc")
+    assert without_wall_time(table).equals(without_wall_time(pq.read_table(out / "summaries.parquet")))
+
+
+def test_load_study_gathers_shards_without_rerunning(cli, monte_carlo_file, tmp_path):
+    out = tmp_path / "sharded"
+    for i in range(3):
+        cli_sweep(cli, monte_carlo_file, out, "--shard", f"{i}/3")
+    table = samara.load_study(out)
+    assert table.column("case").to_pylist() == list(range(24))
+    serial = samara.run_batch(monte_carlo_file, threads=2)
+    assert without_wall_time(table).equals(without_wall_time(serial))
+
+
+def test_a_bad_study_is_a_validation_error(tmp_path):
+    with pytest.raises(samara.ValidationError, match="swep"):
+        samara.run_batch('name = "x"\npreset = "case2"\nswep = []\n')
+    with pytest.raises(TypeError):
+        samara.run_batch([1, 2])
+
+
+def test_trajectories_come_back_on_request():
+    scenarios = [samara.Scenario.preset("baseline").set("run.duration_s", d) for d in (0.3, 0.5)]
+    table, results = samara.run_batch(scenarios, threads=2, trajectories=True)
+    assert [r.trajectory["t"][-1] for r in results] == [0.3, 0.5]
+    assert table.num_rows == 2

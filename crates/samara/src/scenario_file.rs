@@ -1,0 +1,538 @@
+//! Scenario and study files read from their TOML text: presets by name, partial files over a
+//! preset, `key=value` overrides, relative paths, planform and wind-table files, and study
+//! files expanded into a [`Study`]. The command line and the Python bindings both read files
+//! through this module; the caller supplies the contents of any file a text names (a
+//! [`Reader`]), so nothing here touches a file.
+//!
+//! ```
+//! use std::path::Path;
+//! use samara::scenario_file::{scenario_from_text, study_from_text};
+//!
+//! let s = scenario_from_text("preset = \"case2\"\n[vehicle]\nmoving_mass_fraction = 0.5\n",
+//!                            Path::new("."), "inline").unwrap();
+//! assert_eq!(s.vehicle.moving_mass_fraction, 0.5);
+//! let no_files = |p: &Path| Err(format!("{} is not here", p.display()));
+//! let study = study_from_text(
+//!     "name = \"t\"\npreset = \"case1\"\n[[sweep]]\nkey = \"actuator.t1_s\"\nvalues = [3.0, 4.0]\n",
+//!     Path::new("."), "inline", &no_files).unwrap();
+//! assert_eq!(study.len(), 2);
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use thiserror::Error;
+
+use crate::planform::{Planform, PlanformSource};
+use crate::scenario::{Scenario, ScenarioError, PRESETS};
+use crate::study::{self, Mode, Study, StudyDefinition};
+use crate::validate::InvalidValue;
+
+/// Gives the text of the file at a path, or why it cannot.
+pub type Reader<'a> = &'a dyn Fn(&Path) -> Result<String, String>;
+
+/// Bad input in a scenario or study text. The message names the key; when the problem is one
+/// key's value, `key`, `value` and `allowed` say which, what it was and what is allowed.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{message}")]
+pub struct InputError {
+    /// The whole message, as the command line prints it.
+    pub message: String,
+    /// The full key path, where one key is at fault.
+    pub key: Option<String>,
+    /// The offending value as text, for a value out of range.
+    pub value: Option<String>,
+    /// The allowed range, for a value out of range.
+    pub allowed: Option<String>,
+}
+
+impl InputError {
+    /// An error that names no single key.
+    pub fn new(message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+            key: None,
+            value: None,
+            allowed: None,
+        }
+    }
+
+    /// A value out of range, its message prefixed by `origin: ` unless `origin` is empty.
+    pub fn invalid(origin: &str, e: &InvalidValue) -> Self {
+        Self {
+            message: prefixed(origin, e),
+            key: Some(e.key.clone()),
+            value: Some(e.value.clone()),
+            allowed: Some(e.allowed.clone()),
+        }
+    }
+
+    /// A scenario error, its message prefixed by `origin: ` unless `origin` is empty.
+    pub fn scenario(origin: &str, e: &ScenarioError) -> Self {
+        match e {
+            ScenarioError::Invalid(v) => Self::invalid(origin, v),
+            ScenarioError::Key { key, .. } => Self {
+                key: Some(key.clone()),
+                ..Self::new(prefixed(origin, e))
+            },
+        }
+    }
+
+    /// This error with `origin: ` before its message.
+    fn within(mut self, origin: &str) -> Self {
+        self.message = prefixed(origin, &self.message);
+        self
+    }
+}
+
+fn prefixed(origin: &str, e: &dyn std::fmt::Display) -> String {
+    if origin.is_empty() {
+        e.to_string()
+    } else {
+        format!("{origin}: {e}")
+    }
+}
+
+/// Fails naming the full key path of the first NaN or infinite number in `v` (they cannot be
+/// valid scenario values, and the library's value tree has no room for them).
+fn reject_non_finite(v: &toml::Value, path: &str) -> Result<(), InputError> {
+    match v {
+        toml::Value::Float(x) if !x.is_finite() => Err(InputError::invalid(
+            "",
+            &InvalidValue {
+                key: path.to_string(),
+                value: x.to_string(),
+                allowed: "a finite number".into(),
+            },
+        )),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, x)| reject_non_finite(x, &format!("{path}[{i}]"))),
+        toml::Value::Table(t) => t.iter().try_for_each(|(k, x)| {
+            let p = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
+            reject_non_finite(x, &p)
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Parses the text of an override value as a TOML value (number, bool, string, array, inline
+/// table); anything that is not valid TOML is taken as a bare string.
+pub fn parse_value(text: &str) -> Value {
+    let doc = format!("v = {text}");
+    match toml::from_str::<toml::Table>(&doc) {
+        Ok(mut t) => t
+            .remove("v")
+            .and_then(|v| serde_json::to_value(v).ok())
+            .unwrap_or(Value::String(text.into())),
+        Err(_) => Value::String(text.to_string()),
+    }
+}
+
+/// Splits `key=value` overrides into (key, value) pairs, values read by [`parse_value`].
+///
+/// # Errors
+/// A text without `=`, or a NaN or infinite number (naming the key).
+pub fn parse_overrides(sets: &[String]) -> Result<Vec<(String, Value)>, InputError> {
+    sets.iter()
+        .map(|s| match s.split_once('=') {
+            Some((k, v)) => {
+                let (k, v) = (k.trim(), v.trim());
+                if let Ok(mut t) = toml::from_str::<toml::Table>(&format!("v = {v}")) {
+                    if let Some(x) = t.remove("v") {
+                        reject_non_finite(&x, k)?;
+                    }
+                }
+                Ok((k.to_string(), parse_value(v)))
+            }
+            None => Err(InputError::new(format!(
+                "--set `{s}`: expected section.key=value"
+            ))),
+        })
+        .collect()
+}
+
+/// A built-in preset by name, or an error listing them.
+///
+/// # Errors
+/// An unknown name.
+pub fn preset(name: &str) -> Result<Scenario, InputError> {
+    Scenario::preset(name).ok_or_else(|| {
+        let names: Vec<&str> = PRESETS.iter().map(|p| p.0).collect();
+        InputError {
+            key: Some("preset".into()),
+            ..InputError::new(format!(
+                "unknown preset `{name}`; the presets are: {}",
+                names.join(", ")
+            ))
+        }
+    })
+}
+
+/// Reads a scenario file's text: a TOML table that may say `preset = "NAME"` and give only
+/// the keys that differ from it (without `preset`, from the defaults, which are the
+/// baseline). Relative planform and wind-table paths are joined to `dir`, the file's folder;
+/// the files themselves are read by [`resolve_files`]. Messages start with `origin`.
+///
+/// # Errors
+/// Malformed TOML, an unknown preset, key or type, a non-finite number or a value out of
+/// range, naming the key.
+pub fn scenario_from_text(text: &str, dir: &Path, origin: &str) -> Result<Scenario, InputError> {
+    let mut table: toml::Table =
+        toml::from_str(text).map_err(|e| InputError::new(format!("{origin}: {e}")))?;
+    let base = match table.remove("preset") {
+        None => Scenario::default(),
+        Some(toml::Value::String(name)) => preset(&name)?,
+        Some(other) => {
+            return Err(InputError {
+                key: Some("preset".into()),
+                ..InputError::new(format!(
+                    "{origin}: key `preset`: expected a preset name, found {other}"
+                ))
+            })
+        }
+    };
+    let beside = |p: &mut String| {
+        if Path::new(p.as_str()).is_relative() {
+            *p = dir.join(p.as_str()).display().to_string();
+        }
+    };
+    if let Some(toml::Value::Table(aero)) = table.get_mut("aero") {
+        if let Some(toml::Value::String(p)) = aero.get_mut("planform") {
+            if p != "builtin" {
+                beside(p);
+            }
+        }
+    }
+    if let Some(toml::Value::Table(env)) = table.get_mut("environment") {
+        if let Some(toml::Value::Array(winds)) = env.get_mut("wind") {
+            for w in winds {
+                if let Some(toml::Value::String(p)) = w.get_mut("file") {
+                    beside(p);
+                }
+            }
+        }
+    }
+    reject_non_finite(&toml::Value::Table(table.clone()), "").map_err(|e| e.within(origin))?;
+    let overlay =
+        serde_json::to_value(&table).map_err(|e| InputError::new(format!("{origin}: {e}")))?;
+    base.overlaid(&overlay)
+        .map_err(|e| InputError::scenario(origin, &e))
+}
+
+/// The scenario as the TOML text of a scenario file (every key resolved; reading it back
+/// with [`scenario_from_text`] gives the same scenario).
+pub fn scenario_to_text(s: &Scenario) -> String {
+    toml::to_string(s).expect("a scenario serialises to TOML")
+}
+
+/// Reads a wind table's text: CSV `at,vx,vy,vz` (a header line; `#` comments).
+fn parse_wind_table(text: &str, path: &str, key: &str) -> Result<WindTable, InputError> {
+    let (mut at, mut v) = (Vec::new(), Vec::new());
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let nums: Vec<Result<f64, _>> = line.split(',').map(|c| c.trim().parse::<f64>()).collect();
+        match nums.as_slice() {
+            [Ok(a), Ok(x), Ok(y), Ok(z)] => {
+                at.push(*a);
+                v.push([*x, *y, *z]);
+            }
+            _ if at.is_empty() && i == 0 => {} // the header
+            _ => return Err(InputError {
+                key: Some(key.to_string()),
+                ..InputError::new(format!(
+                    "{key} = `{path}` line {}: expected four numbers `at,vx,vy,vz`, found `{line}`",
+                    i + 1
+                ))
+            }),
+        }
+    }
+    Ok((at, v))
+}
+
+type WindTable = (Vec<f64>, Vec<[f64; 3]>);
+
+/// Replaces file paths (the planform, wind tables) by the tables they hold, read through
+/// `read`, so the scenario is self-contained and what ran is what its TOML says.
+///
+/// # Errors
+/// A file that cannot be read or parsed, or a table out of range, naming the key.
+pub fn resolve_files(mut s: Scenario, read: Reader<'_>) -> Result<Scenario, InputError> {
+    for (i, w) in s.environment.wind.iter_mut().enumerate() {
+        if let crate::wind::WindSpec::Table {
+            at,
+            velocity_m_s,
+            file,
+            ..
+        } = w
+        {
+            if let Some(path) = file.take() {
+                let key = format!("environment.wind[{i}].file");
+                let text = read(Path::new(&path)).map_err(|e| InputError {
+                    key: Some(key.clone()),
+                    ..InputError::new(format!("{key} = `{path}`: cannot read the wind table: {e}"))
+                })?;
+                (*at, *velocity_m_s) = parse_wind_table(&text, &path, &key)?;
+            }
+        }
+    }
+    s.validate().map_err(|e| InputError::invalid("", &e))?;
+    let Some(path) = s.aero.planform.file().map(str::to_string) else {
+        return Ok(s);
+    };
+    let origin = format!("aero.planform = `{path}`");
+    let with_key = |message: String| InputError {
+        key: Some("aero.planform".into()),
+        ..InputError::new(message)
+    };
+    let text = read(Path::new(&path))
+        .map_err(|e| with_key(format!("{origin}: cannot read the planform table: {e}")))?;
+    let table = Planform::parse_csv(&text).map_err(|e| with_key(format!("{origin}: {e}")))?;
+    s.aero.planform = PlanformSource::table(&table);
+    s.validate().map_err(|e| InputError::invalid(&origin, &e))?;
+    Ok(s)
+}
+
+/// One swept key as the study file writes it.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Dotted scenario key, e.g. `actuator.t1_s`.
+    pub key: String,
+    /// Values, any TOML type the key takes.
+    pub values: Vec<toml::Value>,
+    /// Optional legend labels, one per value.
+    #[serde(default)]
+    pub labels: Vec<String>,
+}
+
+/// A study file.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StudyFile {
+    /// Study name.
+    pub name: String,
+    /// Base preset.
+    #[serde(default)]
+    pub preset: Option<String>,
+    /// Base scenario file (relative to the study file).
+    #[serde(default)]
+    pub scenario: Option<PathBuf>,
+    /// Overrides of the base, `key=value`.
+    #[serde(default)]
+    pub set: Vec<String>,
+    /// How sweeps combine.
+    #[serde(default)]
+    pub mode: Mode,
+    /// The sweeps.
+    #[serde(default)]
+    pub sweep: Vec<SweepFile>,
+    /// Monte Carlo: cases per sweep point (with `[[disperse]]`).
+    #[serde(default)]
+    pub samples: Option<usize>,
+    /// Monte Carlo: the study seed; case k's draws come from (seed, k).
+    #[serde(default)]
+    pub seed: Option<u64>,
+    /// Monte Carlo: `random`, `lhs` or `sobol`.
+    #[serde(default)]
+    pub sampling: Option<crate::dispersion::Sampling>,
+    /// Monte Carlo: the dispersed keys.
+    #[serde(default)]
+    pub disperse: Vec<crate::dispersion::DisperseSpec>,
+}
+
+/// Expands a study file's text into its study; a base `scenario` file and the files it names
+/// are read through `read`, relative to `dir`. Messages start with `origin`.
+///
+/// # Errors
+/// Malformed TOML, unknown keys, a missing or doubled base, bad sweeps or dispersions, or an
+/// invalid base scenario, naming the key.
+pub fn study_from_text(
+    text: &str,
+    dir: &Path,
+    origin: &str,
+    read: Reader<'_>,
+) -> Result<Study, InputError> {
+    let file: StudyFile = {
+        let de = toml::Deserializer::parse(text)
+            .map_err(|e| InputError::new(format!("{origin}: {e}")))?;
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let key = e.path().to_string();
+            InputError {
+                key: Some(key.clone()),
+                ..InputError::new(format!("{origin}: key `{key}`: {}", e.inner()))
+            }
+        })?
+    };
+    let base = match (&file.preset, &file.scenario) {
+        (Some(name), None) => preset(name)?,
+        (None, Some(p)) => {
+            let path = dir.join(p);
+            let text = read(&path).map_err(|e| {
+                InputError::new(format!("cannot read scenario {}: {e}", path.display()))
+            })?;
+            let folder = path.parent().unwrap_or(Path::new("."));
+            scenario_from_text(&text, folder, &path.display().to_string())?
+        }
+        (Some(_), Some(_)) => {
+            return Err(InputError::new(format!(
+                "{origin}: give either `preset` or `scenario`, not both"
+            )))
+        }
+        (None, None) => {
+            return Err(InputError::new(format!(
+                "{origin}: give the base as `preset = \"NAME\"` or `scenario = \"FILE.toml\"`"
+            )))
+        }
+    };
+    let dispersion = match (&file.samples, file.disperse.is_empty()) {
+        (None, true) => None,
+        (None, false) => {
+            return Err(InputError {
+                key: Some("samples".into()),
+                ..InputError::new(format!(
+                    "{origin}: key `samples`: [[disperse]] needs the number of cases, e.g. samples = 1000"
+                ))
+            })
+        }
+        (Some(n), _) => Some(
+            crate::dispersion::Dispersion::new(
+                &file.disperse,
+                file.sampling.unwrap_or_default(),
+                *n,
+                file.seed.unwrap_or(0),
+            )
+            .map_err(|e| InputError::new(format!("{origin}: {e}")))?,
+        ),
+    };
+    let sweep = file
+        .sweep
+        .iter()
+        .map(|s| {
+            Ok(study::Sweep {
+                key: s.key.clone(),
+                values: s
+                    .values
+                    .iter()
+                    .map(serde_json::to_value)
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| InputError::new(format!("{origin}: {e}")))?,
+                labels: s.labels.clone(),
+            })
+        })
+        .collect::<Result<_, InputError>>()?;
+    let def = StudyDefinition {
+        dispersion,
+        name: file.name.clone(),
+        base: resolve_files(base, read)?,
+        overrides: parse_overrides(&file.set)?,
+        mode: file.mode,
+        sweep,
+    };
+    Study::new(&def).map_err(|e| match e {
+        study::StudyError::Base(s) => {
+            InputError::scenario(&format!("{origin}: the study's base scenario"), &s)
+        }
+        other => InputError::new(format!("{origin}: {other}")),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn none(p: &Path) -> Result<String, String> {
+        Err(format!("no file {}", p.display()))
+    }
+
+    #[test]
+    fn an_invalid_value_carries_its_key_value_and_range() {
+        let e = scenario_from_text(
+            "preset = \"case1\"\n[vehicle]\nmoving_mass_fraction = 0.9\n",
+            Path::new("."),
+            "s.toml",
+        )
+        .unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("vehicle.moving_mass_fraction"));
+        assert_eq!(e.value.as_deref(), Some("0.9"));
+        assert!(
+            e.allowed.as_deref().unwrap().starts_with("[0, 0.85)"),
+            "{e:?}"
+        );
+        assert!(e.message.starts_with("s.toml: invalid value for"), "{e}");
+    }
+
+    #[test]
+    fn a_relative_planform_is_joined_to_the_folder_and_read_through_the_reader() {
+        let s = scenario_from_text(
+            "[aero]\nplanform = \"wing.csv\"\n",
+            Path::new("/some/dir"),
+            "s.toml",
+        )
+        .unwrap();
+        let seen = std::cell::RefCell::new(Vec::new());
+        let read = |p: &Path| {
+            seen.borrow_mut().push(p.to_path_buf());
+            Ok("r_over_R,w_over_b\n0.0,0.5\n1.0,0.5\n".to_string())
+        };
+        let s = resolve_files(s, &read).unwrap();
+        assert_eq!(
+            seen.borrow().as_slice(),
+            [PathBuf::from("/some/dir/wing.csv")]
+        );
+        assert_eq!(s.aero.planform.resolve().unwrap().widths(), &[0.5, 0.5]);
+        let e = resolve_files(
+            scenario_from_text("[aero]\nplanform = \"x.csv\"\n", Path::new("."), "s").unwrap(),
+            &none,
+        )
+        .unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("aero.planform"));
+    }
+
+    #[test]
+    fn a_study_text_expands_and_names_bad_keys() {
+        let st = study_from_text(
+            "name = \"g\"\npreset = \"case2\"\nset = [\"run.duration_s=1\"]\n[[sweep]]\nkey = \"actuator.t1_s\"\nvalues = [3.0, 4.0, 5.0]\n",
+            Path::new("."),
+            "g.toml",
+            &none,
+        )
+        .unwrap();
+        assert_eq!(st.len(), 3);
+        let sc = st.spec(1).unwrap().scenario.unwrap();
+        assert_eq!(sc.run.duration_s, 1.0);
+        let e = study_from_text(
+            "name = \"g\"\npreset = \"case2\"\nswep = []\n",
+            Path::new("."),
+            "g.toml",
+            &none,
+        )
+        .unwrap_err();
+        assert!(e.message.contains("swep"), "{e}");
+        let e = study_from_text(
+            "name = \"g\"\npreset = \"case2\"\nset = [\"integrator.rtol=-1\"]\n",
+            Path::new("."),
+            "g.toml",
+            &none,
+        )
+        .unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("integrator.rtol"));
+        assert_eq!(e.value.as_deref(), Some("-1"));
+    }
+
+    #[test]
+    fn overrides_reject_non_finite_numbers_by_key() {
+        let e = parse_overrides(&["run.duration_s=nan".into()]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("run.duration_s"));
+        assert!(e.message.contains("finite"), "{e}");
+    }
+}

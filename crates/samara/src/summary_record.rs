@@ -1,0 +1,161 @@
+//! How a flight's summary is recorded, the same wherever it is written: the columns of a
+//! study's summaries table (names, units and getters, in order) and the `summary.json`
+//! document of one run. The command line writes them to Parquet, CSV and JSON; the Python
+//! bindings hand them to Arrow and dicts.
+
+use serde_json::Value;
+
+use crate::simulation::RunOutput;
+use crate::study::{self, Study};
+use crate::summary::FlightSummary;
+
+/// One case's row of a study's summaries table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseRow {
+    /// Case index, from 0.
+    pub case: u64,
+    /// Run id, `run-0001` ...
+    pub run: String,
+    /// Legend label.
+    pub label: String,
+    /// The case's seed, for dispersed studies.
+    pub seed: Option<u64>,
+    /// Swept and drawn values, in the order of [`Study::keys`].
+    pub values: Vec<Value>,
+    /// The flight summary, or None for a case refused before integrating.
+    pub summary: Option<FlightSummary>,
+    /// `invalid` rows carry the reason here.
+    pub invalid: Option<String>,
+}
+
+/// Builds and flies case `index` of `study` keeping no trajectory (a pure function of the
+/// study and the index, wherever it runs); None past the end.
+pub fn case_row(study: &Study, index: usize) -> Option<CaseRow> {
+    let spec = study.spec(index)?;
+    let (summary, invalid) = match study::summarize(&spec) {
+        Ok(s) => (Some(s), None),
+        Err(e) => (None, Some(e.to_string())),
+    };
+    Some(CaseRow {
+        case: spec.index as u64,
+        seed: spec.seed,
+        values: spec.point.into_iter().map(|(_, v)| v).collect(),
+        run: spec.id,
+        label: spec.label,
+        summary,
+        invalid,
+    })
+}
+
+impl CaseRow {
+    /// The `termination` column: the summary's, or `invalid` for a refused case.
+    pub fn termination(&self) -> &'static str {
+        self.summary
+            .as_ref()
+            .map_or("invalid", |s| s.termination.as_str())
+    }
+
+    /// The `error` column: why the case was refused, or its failure.
+    pub fn error(&self) -> Option<&str> {
+        self.invalid
+            .as_deref()
+            .or_else(|| self.summary.as_ref().and_then(|s| s.error.as_deref()))
+    }
+
+    /// True if the case was refused or its flight failed.
+    pub fn failed(&self) -> bool {
+        self.summary
+            .as_ref()
+            .is_none_or(|s| s.termination.is_failure())
+    }
+}
+
+/// A float column's getter.
+pub type FloatGetter = fn(&FlightSummary) -> Option<f64>;
+
+/// The float columns of a summaries-table row, with units: (name, unit, getter).
+pub const FLOAT_COLUMNS: &[(&str, &str, FloatGetter)] = &[
+    ("t_final_s", "s", |f| Some(f.t_final_s)),
+    ("impact_x_m", "m", |f| f.impact_x_m),
+    ("impact_y_m", "m", |f| f.impact_y_m),
+    ("impact_t_s", "s", |f| f.impact_t_s),
+    ("impact_speed_m_s", "m/s", |f| f.impact_speed_m_s),
+    ("final_x_m", "m", |f| Some(f.final_position_m[0])),
+    ("final_y_m", "m", |f| Some(f.final_position_m[1])),
+    ("final_z_m", "m", |f| Some(f.final_position_m[2])),
+    ("mean_rotation_rate_rev_s", "rev/s", |f| {
+        f.mean_rotation_rate_rev_s
+    }),
+    ("mean_coning_angle_deg", "deg", |f| f.mean_coning_angle_deg),
+    ("descent_rate_m_s", "m/s", |f| f.descent_rate_m_s),
+    ("horizontal_displacement_m", "m", |f| {
+        Some(f.horizontal_displacement_m)
+    }),
+    ("wall_time_s", "s", |f| Some(f.wall_time_s)),
+];
+
+/// A counter column's getter.
+pub type CountGetter = fn(&FlightSummary) -> u64;
+
+/// The counter columns of a summaries-table row, after the float columns: (name, getter).
+pub const COUNT_COLUMNS: &[(&str, CountGetter)] = &[
+    ("rhs_evaluations", |s| s.rhs_evaluations),
+    ("steps", |s| s.steps),
+];
+
+/// A run's `summary.json` document: the [`crate::summary::Summary`] without its empty
+/// fields, the end state as an object keyed by column name, and every event that fired with
+/// the observation at its located crossing (SI, radians).
+pub fn summary_document(run: &RunOutput) -> Value {
+    let s = run.summary();
+    let mut v = serde_json::to_value(&s).expect("a summary serialises");
+    if let Some(obj) = v.as_object_mut() {
+        // keep the file small and flat: the typed failure is in `failure`, text in `error`
+        obj.retain(|_, x| !x.is_null());
+    }
+    let end: serde_json::Map<String, Value> = s
+        .end_state
+        .iter()
+        .map(|(k, x)| (k.clone(), serde_json::json!(x)))
+        .collect();
+    v["end_state"] = Value::Object(end);
+    v["events"] = serde_json::to_value(&run.events).expect("events serialise");
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+    use crate::simulation::simulate;
+
+    #[test]
+    fn the_document_holds_the_end_state_by_column_and_no_nulls() {
+        let s = Scenario::preset("baseline")
+            .unwrap()
+            .with("run.duration_s", 0.5)
+            .unwrap();
+        let run = simulate(&s).unwrap();
+        let v = summary_document(&run);
+        let z = *run
+            .trajectory
+            .column(crate::column::Column::Z)
+            .unwrap()
+            .last()
+            .unwrap();
+        assert_eq!(v["end_state"]["z"].as_f64(), Some(z));
+        assert_eq!(v["termination"], "end-time");
+        assert!(v.as_object().unwrap().values().all(|x| !x.is_null()));
+        assert!(v["events"].is_array());
+    }
+
+    #[test]
+    fn column_names_are_unique() {
+        let mut names: Vec<&str> = FLOAT_COLUMNS.iter().map(|c| c.0).collect();
+        names.extend(COUNT_COLUMNS.iter().map(|c| c.0));
+        let n = names.len();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), n);
+    }
+}
