@@ -67,6 +67,7 @@ fn verdict(v: Verdict) -> Inline {
         Verdict::Disagrees => vec![Span::Strong("no".into())],
         Verdict::NotQuantified => text("n/a"),
         Verdict::Calibration => text("calibration"),
+        Verdict::ThesisInconsistent => vec![Span::Strong("thesis inconsistent".into())],
     }
 }
 
@@ -93,7 +94,14 @@ pub fn build(inp: &Inputs) -> Vec<Block> {
         ]),
         Block::Heading(2, "Quantitative statements of the thesis".into()),
         Block::Table(
-            ["statement", "thesis", "samara", "agrees", "note"]
+            [
+                "statement",
+                "thesis (verbatim)",
+                "samara",
+                "criterion (window)",
+                "agrees",
+                "note",
+            ]
                 .map(String::from)
                 .to_vec(),
             inp.claims
@@ -101,10 +109,15 @@ pub fn build(inp: &Inputs) -> Vec<Block> {
                 .map(|c| {
                     vec![
                         text(&c.statement),
-                        text(&c.thesis_says),
+                        text(&format!("\u{201c}{}\u{201d} ({})", c.thesis_says, c.source)),
                         text(&c.samara_text),
+                        text(&format!("{} ({})", c.criterion, c.window)),
                         verdict(c.verdict),
-                        text(&c.note),
+                        text(&if c.rests_on_calibration {
+                            format!("rests on the planform calibration. {}", c.note)
+                        } else {
+                            c.note.clone()
+                        }),
                     ]
                 })
                 .collect(),

@@ -58,18 +58,19 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let b60s = std::slice::from_ref(b60);
     sink.study(2, "Baseline case", " (60 s)", b60s)?;
     sink.save("fig-4-5", figs::precession(b60, &base), b60s)?;
-    notes.push(studies::trigger_note(&base));
+    notes.push(studies::trigger_note(b60.trajectory(), &base)?);
     sink.study(6, "Baseline", ", varying moving-mass size", &sweep)?;
 
     // Section 4.3: each case's mass, T_phi and T_P sweeps.
     let mut mass_sweeps = Vec::new();
+    let mut case4_trigger_sweeps = (Vec::new(), Vec::new());
     for case in &CASES {
         let mut all = run(
             &format!("{} studies", case.name),
             [
                 studies::case_mass_sweep(case),
-                studies::case_tphi_sweep(case, &base),
-                studies::case_tp_sweep(case, &base),
+                studies::case_tphi_sweep(case),
+                studies::case_tp_sweep(case),
             ],
         )?;
         let tp_runs = all.split_off(13);
@@ -100,13 +101,10 @@ pub fn reproduce(out: &Path) -> Result<()> {
             all.iter().chain(&tphi_runs).chain(&tp_runs),
         ));
         mass_sweeps.push(all);
+        if case.index == 3 {
+            case4_trigger_sweeps = (tphi_runs, tp_runs);
+        }
     }
-    let claims = claims(&ClaimInputs {
-        baseline_60s: b60,
-        baseline: &base,
-        reduced,
-        case_mass_sweeps: std::array::from_fn(|k| mass_sweeps[k].as_slice()),
-    })?;
     let chosen: Vec<Run> = CASES
         .iter()
         .zip(&mass_sweeps)
@@ -119,6 +117,16 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let triggers = studies::programmed_triggers(base.t_p);
     let obstacles = studies::obstacles(ch5[1].trajectory(), &triggers)?;
     notes.extend(studies::chapter5_notes(&triggers, &obstacles));
+    let claims = claims(&ClaimInputs {
+        baseline_60s: b60,
+        baseline: &base,
+        reduced,
+        baseline_mass_sweep: &sweep,
+        case_mass_sweeps: std::array::from_fn(|k| mass_sweeps[k].as_slice()),
+        case4_tphi_sweep: &case4_trigger_sweeps.0,
+        case4_tp_sweep: &case4_trigger_sweeps.1,
+        case2_long: &ch5[0],
+    })?;
     let title = "Figure 5-1. Case 2 with the moving mass extended 6x longer";
     sink.save(
         "fig-5-1",

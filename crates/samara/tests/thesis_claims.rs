@@ -1,15 +1,17 @@
 //! Every claim of the reproduction report, verdict by verdict. `oracle_*` tests check samara
-//! against the numbers the thesis publishes; `regress_*` tests pin samara's own results
-//! (known disagreements, unquantified statements, the calibration row, study definitions).
-//! The studies the claims need run once, in parallel, and are shared by all tests.
+//! against what the thesis publishes or states; `regress_*` tests pin samara's own results
+//! (known disagreements with their reason, unquantified statements, the calibration row, the
+//! thesis's own inconsistency, study definitions). The studies the claims need run once, in
+//! parallel, and are shared by all tests.
 
 use std::sync::OnceLock;
 
+use samara::analysis;
 use samara::column::Column;
 use samara::scenario::Scenario;
 use samara::thesis::claims::{claims, Claim, ClaimInputs, Verdict};
 use samara::thesis::published::{self, CHOSEN_MASS_FRACTION, MASS_SWEEP};
-use samara::thesis::studies::{self, BaselineAnalysis, CASES};
+use samara::thesis::studies::{self, BaselineAnalysis, Study, CASES};
 use samara::thesis::{run_all, Run};
 
 struct Runs {
@@ -17,33 +19,53 @@ struct Runs {
     reduced: Run,
     analysis: BaselineAnalysis,
     case_mass_sweeps: Vec<Vec<Run>>,
+    case4_tp: Vec<Run>,
     claims: Vec<Claim>,
 }
 
 fn runs() -> &'static Runs {
     static RUNS: OnceLock<Runs> = OnceLock::new();
     RUNS.get_or_init(|| {
-        let mut jobs: Vec<_> = [studies::baseline_60s(), studies::reduced_model()]
+        let long = studies::chapter5(published::PRECESSION_PERIOD_S)
+            .runs
+            .remove(0);
+        let studies: Vec<Study> = [studies::baseline_60s(), studies::reduced_model()]
             .into_iter()
+            .chain([studies::baseline_mass_sweep()])
             .chain(CASES.iter().map(studies::case_mass_sweep))
+            .chain([
+                studies::case_tphi_sweep(&CASES[3]),
+                studies::case_tp_sweep(&CASES[3]),
+            ])
+            .collect();
+        let sizes: Vec<usize> = studies.iter().map(|s| s.runs.len()).collect();
+        let jobs: Vec<_> = studies
+            .into_iter()
             .flat_map(|s| s.runs)
+            .chain([long])
             .collect();
-        let n = jobs.len();
-        assert_eq!(n, 2 + 4 * MASS_SWEEP.len());
-        let mut done = run_all(std::mem::take(&mut jobs), &|| {}).expect("thesis studies run");
-        let case_mass_sweeps: Vec<Vec<Run>> = done
-            .split_off(2)
-            .chunks(MASS_SWEEP.len())
-            .map(|c| c.to_vec())
-            .collect();
-        let reduced = done.pop().unwrap();
-        let baseline_60s = done.pop().unwrap();
+        let mut done = run_all(jobs, &|| {})
+            .expect("thesis studies run")
+            .into_iter();
+        let mut take = |n: usize| done.by_ref().take(n).collect::<Vec<Run>>();
+        let mut blocks: Vec<Vec<Run>> = sizes.iter().map(|&n| take(n)).collect();
+        let case2_long = take(1).remove(0);
+        let case4_tp = blocks.pop().unwrap();
+        let case4_tphi = blocks.pop().unwrap();
+        let case_mass_sweeps = blocks.split_off(3);
+        let baseline_mass_sweep = blocks.pop().unwrap();
+        let reduced = blocks.pop().unwrap().remove(0);
+        let baseline_60s = blocks.pop().unwrap().remove(0);
         let analysis = studies::analyse_baseline(baseline_60s.trajectory()).expect("6-DoF columns");
         let claims = claims(&ClaimInputs {
             baseline_60s: &baseline_60s,
             baseline: &analysis,
             reduced: &reduced,
+            baseline_mass_sweep: &baseline_mass_sweep,
             case_mass_sweeps: std::array::from_fn(|k| case_mass_sweeps[k].as_slice()),
+            case4_tphi_sweep: &case4_tphi,
+            case4_tp_sweep: &case4_tp,
+            case2_long: &case2_long,
         })
         .expect("6-DoF columns");
         Runs {
@@ -51,6 +73,7 @@ fn runs() -> &'static Runs {
             reduced,
             analysis,
             case_mass_sweeps,
+            case4_tp,
             claims,
         }
     })
@@ -138,79 +161,156 @@ fn oracle_phi_table_4_6_t5_7823_agrees() {
     verdict("phi-table-4-6-t5.7823", Verdict::Agrees);
 }
 
+/// The Table 4-6 triggers spread the trigger phase over the revolution as the thesis's phi
+/// values say (0.99/0.38/0.77/0.15/0.52 rev), in samara's baseline too; samara's own quarter
+/// steps of its T_P would keep it within 0.99-0.15 rev.
 #[test]
-fn oracle_precession_period_near_2_36_s_agrees() {
-    verdict("precession-period", Verdict::Agrees);
+fn oracle_table_4_6_triggers_spread_the_trigger_phase() {
+    let expected = [0.99, 0.38, 0.77, 0.15, 0.52];
+    for (p, e) in published::TABLE_4_6.iter().zip(expected) {
+        assert!((p.phi_rev.rem_euclid(1.0) - e).abs() < 0.01, "{}", p.t1_s);
+    }
+    let r = runs();
+    let t1 = published::TABLE_4_6.map(|p| p.t1_s);
+    let ours = studies::trigger_phases(r.baseline_60s.trajectory(), &t1).unwrap();
+    for (o, e) in ours.iter().zip(expected) {
+        assert!((o - e).abs() < 0.015, "phi1 mod 1 = {ours:?}");
+    }
+    // the T_P sweep flies exactly those triggers
+    let fl: Vec<f64> = r
+        .case4_tp
+        .iter()
+        .map(|run| match run.scenario.actuator {
+            samara::actuator::MovingMassProfile::Case4 { t1_s, .. } => t1_s,
+            _ => f64::NAN,
+        })
+        .collect();
+    assert_eq!(fl, t1);
+    // samara's own quarter steps stay within a 0.2-rev arc about the whole revolution
+    let own =
+        studies::trigger_phases(r.baseline_60s.trajectory(), &r.analysis.tp_triggers).unwrap();
+    for p in &own {
+        let from_whole = (p - p.round()).abs();
+        assert!(from_whole < 0.2, "own-T_P phase {p} (all {own:?})");
+    }
 }
 
-#[test]
-fn oracle_trajectory_speed_near_0_8_m_s_agrees() {
-    verdict("trajectory-speed", Verdict::Agrees);
+macro_rules! verdicts {
+    ($($(#[$doc:meta])* $name:ident: $id:literal => $v:ident;)*) => {
+        $(
+            $(#[$doc])*
+            #[test]
+            fn $name() {
+                verdict($id, Verdict::$v);
+            }
+        )*
+    };
 }
 
-#[test]
-fn oracle_baseline_falls_about_16_m_in_20_s_agrees() {
-    verdict("fall-20s", Verdict::Agrees);
+verdicts! {
+    oracle_precession_converges_agrees: "precession-converges" => Agrees;
+    oracle_precession_period_near_2_36_s_agrees: "precession-period" => Agrees;
+    oracle_precession_rate_remarkably_constant_agrees: "precession-rate-constant" => Agrees;
+    oracle_trajectory_speed_near_0_8_m_s_agrees: "trajectory-speed" => Agrees;
+    oracle_trajectory_speed_decreases_over_first_20_s_agrees: "trajectory-speed-decreases" => Agrees;
+    oracle_heavier_moving_mass_smaller_precession_radius_agrees: "baseline-mass-precession-radius" => Agrees;
+    oracle_case1_cycle_about_6_s_agrees: "case1-cycle-6s" => Agrees;
+    oracle_every_case_1_to_3_run_falls_about_16_m_agrees: "fall-20s" => Agrees;
+    oracle_case3_straightest_at_80_percent_agrees: "case3-straightest-heaviest" => Agrees;
+    oracle_case3_roll_differential_grows_with_mass_agrees: "case3-roll-differential" => Agrees;
+    oracle_case3_does_not_raise_descent_rate_agrees: "case3-no-faster-descent" => Agrees;
+    oracle_case4_medium_masses_fall_quickest_agrees: "case4-medium-masses-fall-fastest" => Agrees;
+    oracle_case4_lateral_displacement_upwards_of_40_m_agrees: "case4-lateral-displacement" => Agrees;
+    oracle_case4_quarter_revolution_turns_a_quarter_agrees: "case4-quarter-turn" => Agrees;
+    oracle_case4_tp_direction_follows_phi1_agrees: "case4-tp-follows-phi1" => Agrees;
+    oracle_lateral_ranking_case3_case1_case2_agrees: "lateral-ranking" => Agrees;
+    regress_verification_rotation_rate_is_not_quantified: "verification-rotation-rate" => NotQuantified;
+    regress_coning_deviation_from_norberg_is_not_quantified: "verification-coning-norberg" => NotQuantified;
+    /// The ripple decays with the precession: 4 deg at 2-5 s, 1.7 deg in steady descent.
+    regress_coning_ripple_in_steady_descent_disagrees_with_4_deg: "coning-ripple" => Disagrees;
+    /// Newton's law at Q (erratum 2): Q's ripple comes from the loads, not the Q-C offset.
+    regress_q_c_ripple_is_smaller_than_the_offset: "q-c-ripple" => Disagrees;
+    regress_case1_largest_displacement_not_at_chosen_mass: "case1-mass-split" => Disagrees;
+    regress_case2_lightest_near_optimal_mass_not_0_4: "case2-mass-split" => Disagrees;
+    regress_case3_largest_displacement_not_at_chosen_mass: "case3-mass-split" => Disagrees;
+    /// samara's Case 4 displacement grows with the moving mass (docs/model.md).
+    regress_case4_largest_displacement_not_at_chosen_mass: "case4-mass-split" => Disagrees;
+    /// samara's lighter Case 2 masses leave the precession cycle too.
+    regress_case2_light_masses_break_out_too: "case2-breaks-from-40" => Disagrees;
+    /// samara's lateral speed grows most on the ramp down to R_final, then eases.
+    regress_case3_lateral_speed_grows_most_on_the_ramp_down: "case3-lateral-speed-final" => Disagrees;
+    regress_case4_terminal_velocity_short_of_7_m_s: "case4-terminal-velocity" => Disagrees;
+    regress_case4_glide_ratio_short_of_twice_the_others: "case4-glide-ratio" => Disagrees;
+    regress_mass_budget_differs: "mass-budget" => Disagrees;
+    regress_case4_nearly_1g_is_the_thesis_contradicting_itself: "case4-terminal-1g" => ThesisInconsistent;
+    /// samara's path holds its heading about 15 s with the mass extended.
+    regress_case2_extended_mass_deviates_later_than_8_s: "case2-extended-5-8s" => Disagrees;
 }
-
-#[test]
-fn oracle_case4_terminal_velocity_near_7_m_s_agrees() {
-    verdict("case4-terminal-velocity", Verdict::Agrees);
-}
-
-#[test]
-fn oracle_case4_lateral_displacement_upwards_of_40_m_agrees() {
-    verdict("case4-lateral-displacement", Verdict::Agrees);
-}
-
-// ---- regression pins: known disagreements, unquantified statements, calibration -----------
 
 #[test]
 fn regress_phi_at_first_trigger_is_the_calibration_row() {
     verdict("phi-table-4-5-t3.4263", Verdict::Calibration);
-    let v = claim("phi-table-4-5-t3.4263").samara_value.unwrap();
+    let c = claim("phi-table-4-5-t3.4263");
     let published = published::TABLE_4_5[0].phi_rev;
-    assert!((v - published).abs() < 0.002, "phi(3.4263 s) = {v} rev");
+    assert!((c.samara_value.unwrap() - published).abs() < 0.002);
+    assert!(!c.rests_on_calibration && c.note.contains("0.64616"));
+    // the agreements on absolute numbers are marked as resting on it
+    for id in [
+        "precession-period",
+        "trajectory-speed",
+        "fall-20s",
+        "coning-ripple",
+        "phi-table-4-6-t4.0153",
+        "case4-lateral-displacement",
+    ] {
+        assert!(claim(id).rests_on_calibration, "{id}");
+    }
 }
 
+/// No run of the Case 4 mass sweep reaches 7 m/s (computed here from the trajectories).
 #[test]
-fn regress_verification_rotation_rate_is_not_quantified() {
-    verdict("verification-rotation-rate", Verdict::NotQuantified);
+fn regress_no_case4_run_reaches_7_m_s() {
+    for r in &runs().case_mass_sweeps[3] {
+        let tr = r.trajectory();
+        let (t, vz) = (
+            tr.column(Column::T).unwrap(),
+            tr.column(Column::Vz).unwrap(),
+        );
+        let v = -analysis::window_mean(t, vz, 15.0, 20.0).unwrap();
+        assert!(v > 0.0 && v < 6.6, "{}: {v} m/s", r.label);
+    }
 }
 
+/// Tolerances are data: every `|samara - target| < tolerance` verdict follows from the
+/// claim's own `samara_value`, `target` and `tolerance`, and every tested claim states its
+/// window and the thesis's words.
 #[test]
-fn regress_verification_coning_angle_is_not_quantified() {
-    verdict("verification-coning-angle", Verdict::NotQuantified);
-}
-
-#[test]
-fn regress_coning_ripple_over_15_20_s_disagrees_with_4_deg() {
-    verdict("coning-ripple", Verdict::Disagrees);
-}
-
-#[test]
-fn regress_case1_largest_displacement_not_at_chosen_mass() {
-    verdict("case1-mass-split", Verdict::Disagrees);
-}
-
-#[test]
-fn regress_case2_largest_displacement_not_at_chosen_mass() {
-    verdict("case2-mass-split", Verdict::Disagrees);
-}
-
-#[test]
-fn regress_case3_largest_displacement_not_at_chosen_mass() {
-    verdict("case3-mass-split", Verdict::Disagrees);
-}
-
-#[test]
-fn regress_case4_largest_displacement_not_at_chosen_mass() {
-    verdict("case4-mass-split", Verdict::Disagrees);
-}
-
-#[test]
-fn regress_case4_glide_ratio_short_of_twice_the_others() {
-    verdict("case4-glide-ratio", Verdict::Disagrees);
+fn regress_verdicts_follow_from_the_stated_tolerances() {
+    for c in &runs().claims {
+        assert!(
+            !c.thesis_says.is_empty() && !c.source.is_empty(),
+            "{}",
+            c.id
+        );
+        assert!(!c.window.is_empty(), "{} has no window", c.id);
+        if c.criterion.starts_with("|samara") {
+            let (v, t, tol) = (
+                c.samara_value.unwrap(),
+                c.target.unwrap(),
+                c.tolerance.unwrap(),
+            );
+            let agrees = (v - t).abs() < tol;
+            let expected = if agrees {
+                Verdict::Agrees
+            } else {
+                Verdict::Disagrees
+            };
+            assert_eq!(c.verdict, expected, "{}", c.id);
+        }
+        if matches!(c.verdict, Verdict::Agrees | Verdict::Disagrees) {
+            assert!(!c.criterion.starts_with("none"), "{}", c.id);
+        }
+    }
 }
 
 /// The report's rows: every claim id, once, in report order.
@@ -221,11 +321,15 @@ fn regress_claim_ids_are_complete_and_in_report_order() {
         ids,
         [
             "verification-rotation-rate",
-            "verification-coning-angle",
-            "precession-period",
-            "trajectory-speed",
-            "fall-20s",
+            "verification-coning-norberg",
             "coning-ripple",
+            "precession-converges",
+            "q-c-ripple",
+            "precession-period",
+            "precession-rate-constant",
+            "trajectory-speed",
+            "trajectory-speed-decreases",
+            "baseline-mass-precession-radius",
             "phi-table-4-5-t3.4263",
             "phi-table-4-5-t3.4467",
             "phi-table-4-5-t3.4667",
@@ -236,31 +340,48 @@ fn regress_claim_ids_are_complete_and_in_report_order() {
             "phi-table-4-6-t5.1933",
             "phi-table-4-6-t5.7823",
             "case1-mass-split",
+            "case1-cycle-6s",
             "case2-mass-split",
+            "case2-breaks-from-40",
             "case3-mass-split",
+            "fall-20s",
+            "case3-straightest-heaviest",
+            "case3-lateral-speed-final",
+            "case3-roll-differential",
+            "case3-no-faster-descent",
             "case4-mass-split",
             "case4-terminal-velocity",
+            "case4-medium-masses-fall-fastest",
             "case4-lateral-displacement",
             "case4-glide-ratio",
+            "case4-quarter-turn",
+            "case4-tp-follows-phi1",
+            "mass-budget",
+            "lateral-ranking",
+            "case4-terminal-1g",
+            "case2-extended-5-8s",
         ]
     );
 }
 
 /// Numbers behind the verdicts, pinned loosely (a change of physics shows here first).
 #[test]
-fn regress_headline_values_of_the_baseline() {
+fn regress_headline_values() {
     let r = runs();
     let v = |id: &str| claim(id).samara_value.unwrap();
     assert!((v("precession-period") - 2.246).abs() < 0.01);
     assert!((v("trajectory-speed") - 0.809).abs() < 0.005);
-    assert!((v("fall-20s") - 16.31).abs() < 0.05);
+    assert!((v("fall-20s") - 16.58).abs() < 0.05);
     assert!((v("coning-ripple") - 1.66).abs() < 0.05);
+    assert!((v("verification-coning-norberg") + 0.87).abs() < 0.05);
+    assert!((v("case4-terminal-velocity") - 6.15).abs() < 0.05);
+    assert!((v("case4-mass-split") - 0.8).abs() < 1e-9);
     assert!((r.analysis.t_p - v("precession-period")).abs() < 1e-12);
     assert!(r.reduced.run.summary().mean_rotation_rate_rev_s.unwrap() > 12.0);
 }
 
 /// The study definitions: the presets carry the thesis's chosen mass fractions, the sweeps
-/// the fractions of Table 4-3, and the trigger sweeps start at t1 = 3.4263 s.
+/// the fractions of Table 4-3, and the trigger sweeps the times of Tables 4-5 and 4-6.
 #[test]
 fn regress_studies_use_published_mass_fractions_and_triggers() {
     let r = runs();
@@ -273,6 +394,11 @@ fn regress_studies_use_published_mass_fractions_and_triggers() {
             .collect();
         assert_eq!(fracs, MASS_SWEEP);
         assert!(studies::chosen_run(case, &r.case_mass_sweeps[case.index]).is_some());
+        let t1 = |st: Study| -> Vec<String> { st.runs.iter().map(|l| l.label.clone()).collect() };
+        let tphi = t1(studies::case_tphi_sweep(case));
+        for (label, p) in tphi.iter().zip(published::TABLE_4_5) {
+            assert!(label.contains(&format!("{:.4}", p.t1_s)), "{label}");
+        }
     }
     assert_eq!(r.analysis.tphi_triggers[0], published::TABLE_4_5[0].t1_s);
     assert_eq!(r.analysis.tp_triggers[0], published::TABLE_4_6[0].t1_s);
@@ -284,7 +410,10 @@ fn regress_studies_use_published_mass_fractions_and_triggers() {
         );
     }
     assert_eq!(
-        studies::case_tp_sweep(&CASES[0], &r.analysis).figures,
+        studies::case_tp_sweep(&CASES[0]).figures,
         ["4-16", "4-17", "4-18"]
     );
+    assert!(studies::case_tp_sweep_own(&CASES[0], &r.analysis)
+        .figures
+        .is_empty());
 }

@@ -1,5 +1,7 @@
 //! The chapter 4 and 5 studies as data: labelled scenarios and the figures they feed.
-//! Studies whose trigger times come from samara's own baseline take a [`BaselineAnalysis`].
+//! The trigger sweeps use the thesis's own trigger times (Tables 4-5 and 4-6); the studies
+//! that need samara's own precession period (chapter 5, the extra T_P sweep) take it from a
+//! [`BaselineAnalysis`].
 
 use std::f64::consts::TAU;
 
@@ -174,9 +176,11 @@ pub struct BaselineAnalysis {
     pub t_p: f64,
     /// Trajectory speed, smoothed over `t_phi` (m/s), one value per sample.
     pub speed: Vec<f64>,
-    /// Trigger times a quarter revolution apart from phi(3.4263 s) (the T_phi sweep, Table 4-5).
+    /// samara's own trigger times a quarter revolution apart from phi(3.4263 s); they agree
+    /// with Table 4-5's to 0.002 s (the studies use Table 4-5's).
     pub tphi_triggers: Vec<f64>,
-    /// Trigger times a quarter precession cycle apart from 3.4263 s (the T_P sweep, Table 4-6).
+    /// samara's own trigger times a quarter of its precession period apart from 3.4263 s
+    /// (only [`case_tp_sweep_own`] uses them; the thesis's T_P sweeps use Table 4-6's).
     pub tp_triggers: Vec<f64>,
 }
 
@@ -219,40 +223,66 @@ pub fn analyse_baseline(bt: &Trajectory) -> Result<BaselineAnalysis, MissingColu
     })
 }
 
-/// A case's trigger-time sweep about the autorotation (sections 4.3.x.2).
-pub fn case_tphi_sweep(case: &Case, base: &BaselineAnalysis) -> Study {
+/// A case's trigger-time sweep about the autorotation (sections 4.3.x.2) on the thesis's own
+/// Table 4-5 times, a quarter revolution apart (samara's baseline reaches the published phi at
+/// them to within 0.001 rev).
+pub fn case_tphi_sweep(case: &Case) -> Study {
     let sc = preset(case.preset);
     Study {
         name: format!("{}-tphi-sweep", case.preset),
         figures: case.figures(3),
-        runs: base
-            .tphi_triggers
+        runs: published::TABLE_4_5
             .iter()
             .enumerate()
-            .map(|(k, t1)| {
+            .map(|(k, p)| {
                 Labelled::new(
-                    format!("run {}: t1 = {t1:.4} s", k + 1),
-                    with_trigger(&sc, *t1),
+                    format!("run {}: t1 = {:.4} s", k + 1, p.t1_s),
+                    with_trigger(&sc, p.t1_s),
                 )
             })
             .collect(),
     }
 }
 
-/// A case's trigger-time sweep about the precession cycle (sections 4.3.x.3).
-pub fn case_tp_sweep(case: &Case, base: &BaselineAnalysis) -> Study {
+/// A case's trigger-time sweep about the precession cycle (sections 4.3.x.3) on the thesis's
+/// own Table 4-6 times, 0.589 s apart. These spread the trigger phase phi1 mod 1 over
+/// 0.99, 0.38, 0.77, 0.15 and 0.52 rev, which Case 4 (steered by phi1) responds to.
+pub fn case_tp_sweep(case: &Case) -> Study {
+    tp_sweep(
+        case,
+        format!("{}-tp-sweep", case.preset),
+        case.figures(6),
+        &published::TABLE_4_6.map(|p| p.t1_s),
+        "",
+    )
+}
+
+/// An extra beside the thesis: a case's T_P sweep stepped by quarters of samara's own
+/// precession period (from the 60-s baseline), labelled "samara T_P". samara's T_P is almost
+/// exactly 7 revolutions, so these triggers keep phi1 mod 1 within 0.99-0.15 rev: it is not the
+/// thesis's experiment, and feeds no thesis figure.
+pub fn case_tp_sweep_own(case: &Case, base: &BaselineAnalysis) -> Study {
+    tp_sweep(
+        case,
+        format!("{}-tp-sweep-samara-tp", case.preset),
+        Vec::new(),
+        &base.tp_triggers,
+        ", samara T_P",
+    )
+}
+
+fn tp_sweep(case: &Case, name: String, figures: Vec<String>, t1: &[f64], tag: &str) -> Study {
     let sc = preset(case.preset);
     Study {
-        name: format!("{}-tp-sweep", case.preset),
-        figures: case.figures(6),
-        runs: base
-            .tp_triggers
+        name,
+        figures,
+        runs: t1
             .iter()
             .enumerate()
             .map(|(k, t1)| {
                 Labelled::new(
                     format!(
-                        "run {}: t1 = {t1:.4} s ({:.2} T_P)",
+                        "run {}: t1 = {t1:.4} s ({:.2} T_P{tag})",
                         k + 1,
                         1.0 + 0.25 * k as f64
                     ),
@@ -261,6 +291,19 @@ pub fn case_tp_sweep(case: &Case, base: &BaselineAnalysis) -> Study {
             })
             .collect(),
     }
+}
+
+/// phi(t1) mod 1 (rev) of the baseline trajectory at each trigger time: the trigger phase
+/// within the revolution, which steers Case 4 (eq 4-4). NaN outside the samples.
+///
+/// # Errors
+/// A trajectory without a phi column.
+pub fn trigger_phases(bt: &Trajectory, t1: &[f64]) -> Result<Vec<f64>, MissingColumn> {
+    let (t, phi) = (bt.column(Column::T)?, bt.column(Column::Phi)?);
+    Ok(t1
+        .iter()
+        .map(|&at| analysis::value_at(t, phi, at).map_or(f64::NAN, |p| (p / TAU).rem_euclid(1.0)))
+        .collect())
 }
 
 /// The three trigger times of Figure 5-2: t1, 5 T_P later, and 4.5 T_P after that.
@@ -388,21 +431,31 @@ pub fn comparison() -> Study {
     study("comparison", &["cmp-1", "cmp-2"], runs)
 }
 
-/// The note on how the trigger times were computed, against the thesis's.
-pub fn trigger_note(base: &BaselineAnalysis) -> String {
+/// The note on the trigger times: the thesis's own, and what samara's own would have been.
+///
+/// # Errors
+/// A trajectory without a phi column.
+pub fn trigger_note(bt: &Trajectory, base: &BaselineAnalysis) -> Result<String, MissingColumn> {
     let r4 = |v: &[f64]| {
         v.iter()
             .map(|v| (v * 1e4).round() / 1e4)
             .collect::<Vec<_>>()
     };
-    format!(
-        "Trigger times were computed from samara's own baseline: T_phi sweep (quarter revolutions after phi(3.4263 s)) = {:?} s; T_P sweep (quarter precession cycles of T_P = {:.4} s) = {:?} s. The thesis used {:?} and {:?}.",
-        r4(&base.tphi_triggers),
+    let r2 = |v: &[f64]| {
+        v.iter()
+            .map(|v| (v * 100.0).round() / 100.0)
+            .collect::<Vec<_>>()
+    };
+    let thesis_tp = published::TABLE_4_6.map(|p| p.t1_s);
+    Ok(format!(
+        "Trigger times are the thesis's own: Table 4-5 {:?} s (T_phi sweeps) and Table 4-6 {:?} s (T_P sweeps); samara's baseline reaches the published phi at them to within 0.005 rev. At the Table 4-6 times phi1 mod 1 = {:?} rev. samara's own quarter steps of its precession period (T_P = {:.4} s) would trigger at {:?} s with phi1 mod 1 = {:?} rev (T_P is almost a whole number of revolutions), a different experiment; the library keeps it as an extra (studies::case_tp_sweep_own), not used for the thesis's figures.",
+        published::TABLE_4_5.map(|p| p.t1_s),
+        thesis_tp,
+        r2(&trigger_phases(bt, &thesis_tp)?),
         base.t_p,
         r4(&base.tp_triggers),
-        published::TABLE_4_5.map(|p| p.t1_s),
-        published::TABLE_4_6.map(|p| p.t1_s)
-    )
+        r2(&trigger_phases(bt, &base.tp_triggers)?),
+    ))
 }
 
 /// The notes on the chapter 5 choices, given Figure 5-2's triggers and obstacles.
