@@ -16,9 +16,9 @@ pub struct Curve {
 }
 
 /// One 3-D path: a label and (x, y, z) points.
+#[derive(Debug, Clone)]
 pub struct Path3 {
-    /// Legend text (the overhead panel carries the legend).
-    #[allow(dead_code)]
+    /// Legend text (the overhead panel carries the legend; the report's views use it).
     pub label: String,
     /// Points (x, y, z) in metres.
     pub points: Vec<(f64, f64, f64)>,

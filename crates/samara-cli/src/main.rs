@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 use samara::scenario::PRESETS;
 use samara::simulation::simulate;
 
+mod captions;
 mod figures;
 mod output;
 mod report;

@@ -26,16 +26,27 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
-/// A table as CSV text with a header row.
+/// `v` in its shortest round-trip form (`ryu`: `1.8608695025355e-11`, not 28 digits of
+/// zeros); whole numbers below 2^53 without a fraction (`3`, not `3.0`).
+pub fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
+    if v.fract() == 0.0 && v.abs() < 9.0e15 {
+        // exact: |v| < 2^53, so the integer is the same number
+        return buf.format(v).trim_end_matches(".0");
+    }
+    buf.format(v)
+}
+
+/// A table as CSV text with a header row; floats in shortest round-trip form.
 pub fn csv_bytes(names: &[&str], columns: &[Vec<f64>]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(names)?;
     let n = columns.first().map_or(0, Vec::len);
-    let mut rec = Vec::with_capacity(names.len());
+    let mut buf = ryu::Buffer::new();
     for i in 0..n {
-        rec.clear();
-        rec.extend(columns.iter().map(|c| c[i].to_string()));
-        w.write_record(&rec)?;
+        for c in columns {
+            w.write_field(shortest(c[i], &mut buf))?;
+        }
+        w.write_record(None::<&[u8]>)?;
     }
     Ok(w.into_inner()?)
 }

@@ -8,10 +8,14 @@ use samara::thesis::claims::{Claim, Verdict};
 pub enum Span {
     /// Plain text.
     Text(String),
-    /// Emphasised text (a "no" verdict).
-    Strong(String),
     /// A command, file or formulation name.
     Code(String),
+    /// A verdict, coloured in HTML.
+    Verdict(Verdict),
+    /// A link: text and target (a relative file or `#anchor`).
+    Link(String, String),
+    /// An anchor others link to (`#id`); renders no text.
+    Anchor(String),
 }
 
 /// Inline content: a sequence of spans.
@@ -21,24 +25,45 @@ fn text(s: impl Into<String>) -> Inline {
     vec![Span::Text(s.into())]
 }
 
+/// The 3-D paths of one trajectory figure, for the report's rotatable view.
+#[derive(Debug, Clone, PartialEq)]
+pub struct View3d {
+    /// Each run: its label and its (x, y, z) points in metres.
+    pub runs: Vec<(String, Vec<[f64; 3]>)>,
+}
+
+/// One figure of the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FigureEntry {
+    /// File stem: the image is `{stem}.png`, the HTML anchor `#{stem}`.
+    pub stem: String,
+    /// The title drawn on the figure.
+    pub title: String,
+    /// The thesis's own caption of the figure it redraws, verbatim.
+    pub thesis_caption: Option<String>,
+    /// Stem of the CSV with the data behind it (`{data}.csv`, runs in `{data}.runs.csv`).
+    pub data: Option<String>,
+    /// The claims this figure tests: id and verdict.
+    pub claims: Vec<(String, Verdict)>,
+    /// A rotatable 3-D view of its paths (HTML only).
+    pub view: Option<View3d>,
+}
+
 /// A block of the document.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Block {
-    /// A heading of level 1 to 3.
+    /// A heading of level 1 to 3; level-2 headings are listed in the table of contents.
     Heading(u8, String),
+    /// The table of contents: every level-2 heading, linked.
+    Contents,
     /// A paragraph.
     Paragraph(Inline),
     /// A table: header cells, then rows of cells.
     Table(Vec<String>, Vec<Vec<Inline>>),
     /// A bullet list.
     Bullets(Vec<String>),
-    /// An image with its caption (rendered with a level-3 heading in markdown).
-    Figure {
-        /// Image path, relative to the report.
-        src: String,
-        /// Caption and alt text.
-        caption: String,
-    },
+    /// A figure with its caption, claims, data and (HTML) 3-D view.
+    Figure(FigureEntry),
 }
 
 /// What the report is built from.
@@ -55,19 +80,115 @@ pub struct Inputs<'a> {
     pub footprint: (Vec<String>, Vec<Vec<String>>),
     /// Choices samara made where the thesis is silent.
     pub notes: &'a [String],
-    /// `(file stem, title)` of each figure.
-    pub figures: &'a [(String, String)],
+    /// Every figure, in order.
+    pub figures: &'a [FigureEntry],
     /// Wall time of the reproduction (s).
     pub elapsed_s: f64,
 }
 
-fn verdict(v: Verdict) -> Inline {
+/// The figure numbers ("4-1", "4-10") a claim's `source` names ("section 4.1, Figure 4-1c").
+pub fn figures_named(source: &str) -> Vec<String> {
+    source
+        .match_indices("Figure")
+        .filter_map(|(i, _)| {
+            let rest = source[i + "Figure".len()..].trim_start_matches(['s', ' ']);
+            let chapter: String = rest.chars().take_while(char::is_ascii_digit).collect();
+            let rest = rest[chapter.len()..].strip_prefix('-')?;
+            let number: String = rest.chars().take_while(char::is_ascii_digit).collect();
+            (!chapter.is_empty() && !number.is_empty()).then(|| format!("{chapter}-{number}"))
+        })
+        .collect()
+}
+
+/// The ids and verdicts of the claims whose source names figure `number` ("4-1").
+pub fn claims_of_figure(claims: &[Claim], number: &str) -> Vec<(String, Verdict)> {
+    claims
+        .iter()
+        .filter(|c| figures_named(c.source).iter().any(|n| n == number))
+        .map(|c| (c.id.to_string(), c.verdict))
+        .collect()
+}
+
+fn verdict_word(v: Verdict) -> &'static str {
     match v {
-        Verdict::Agrees => text("yes"),
-        Verdict::Disagrees => vec![Span::Strong("no".into())],
-        Verdict::NotQuantified => text("n/a"),
-        Verdict::Calibration => text("calibration"),
+        Verdict::Agrees => "yes",
+        Verdict::Disagrees => "no",
+        Verdict::NotQuantified => "n/a",
+        Verdict::Calibration => "calibration",
     }
+}
+
+fn verdict_class(v: Verdict) -> &'static str {
+    match v {
+        Verdict::Agrees => "v-yes",
+        Verdict::Disagrees => "v-no",
+        Verdict::NotQuantified => "v-na",
+        Verdict::Calibration => "v-cal",
+    }
+}
+
+/// The anchor of claim `id` in the claims table.
+fn claim_anchor(id: &str) -> String {
+    format!("claim-{id}")
+}
+
+/// The table of every claim: statement, thesis, samara, verdict, note.
+fn claims_table(claims: &[Claim]) -> Block {
+    Block::Table(
+        ["statement", "thesis", "samara", "agrees", "note"]
+            .map(String::from)
+            .to_vec(),
+        claims
+            .iter()
+            .map(|c| {
+                vec![
+                    vec![
+                        Span::Anchor(claim_anchor(c.id)),
+                        Span::Text(c.statement.clone()),
+                    ],
+                    text(&c.thesis_says),
+                    text(&c.samara_text),
+                    vec![Span::Verdict(c.verdict)],
+                    text(&c.note),
+                ]
+            })
+            .collect(),
+    )
+}
+
+/// The figure index: each figure linked, with the thesis's caption, the claims it tests and
+/// its data.
+fn figure_index(figures: &[FigureEntry]) -> Block {
+    let rows = figures
+        .iter()
+        .map(|f| {
+            let claims = claim_links(&f.claims);
+            let data = match &f.data {
+                Some(d) => vec![
+                    Span::Link(format!("{d}.csv"), format!("{d}.csv")),
+                    Span::Text(" ".into()),
+                    Span::Link("runs".into(), format!("{d}.runs.csv")),
+                ],
+                None => text("-"),
+            };
+            vec![
+                vec![Span::Link(f.title.clone(), format!("#{}", f.stem))],
+                text(
+                    f.thesis_caption
+                        .as_deref()
+                        .unwrap_or("(not a thesis figure)"),
+                ),
+                claims,
+                data,
+            ]
+        })
+        .collect();
+    Block::Table(
+        ["figure", "thesis caption", "claims it tests", "data"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    )
 }
 
 /// The document.
@@ -91,24 +212,9 @@ pub fn build(inp: &Inputs) -> Vec<Block> {
             code("fig-*.runs.csv"),
             t(")."),
         ]),
+        Block::Contents,
         Block::Heading(2, "Quantitative statements of the thesis".into()),
-        Block::Table(
-            ["statement", "thesis", "samara", "agrees", "note"]
-                .map(String::from)
-                .to_vec(),
-            inp.claims
-                .iter()
-                .map(|c| {
-                    vec![
-                        text(&c.statement),
-                        text(&c.thesis_says),
-                        text(&c.samara_text),
-                        verdict(c.verdict),
-                        text(&c.note),
-                    ]
-                })
-                .collect(),
-        ),
+        claims_table(inp.claims),
     ];
     let (head, rows) = &inp.comparison;
     doc.push(Block::Heading(
@@ -152,23 +258,45 @@ pub fn build(inp: &Inputs) -> Vec<Block> {
         "Choices samara made where the thesis is silent".into(),
     ));
     doc.push(Block::Bullets(inp.notes.to_vec()));
+    doc.push(Block::Heading(2, "Figure index".into()));
+    doc.push(figure_index(inp.figures));
     doc.push(Block::Heading(2, "Figures".into()));
-    for (stem, title) in inp.figures {
-        doc.push(Block::Figure {
-            src: format!("{stem}.png"),
-            caption: title.clone(),
-        });
-    }
+    doc.extend(inp.figures.iter().cloned().map(Block::Figure));
     doc
+}
+
+/// The anchor of a heading: lower case, runs of other characters as one `-`.
+pub fn slug(s: &str) -> String {
+    let mut out = String::new();
+    for c in s.chars() {
+        if c.is_ascii_alphanumeric() {
+            out.push(c.to_ascii_lowercase());
+        } else if !out.ends_with('-') {
+            out.push('-');
+        }
+    }
+    out.trim_matches('-').to_string()
+}
+
+fn contents(doc: &[Block]) -> Vec<&str> {
+    doc.iter()
+        .filter_map(|b| match b {
+            Block::Heading(2, t) => Some(t.as_str()),
+            _ => None,
+        })
+        .collect()
 }
 
 fn md_inline(spans: &[Span]) -> String {
     spans
         .iter()
         .map(|s| match s {
-            Span::Text(t) => t.clone(),
-            Span::Strong(t) => format!("**{t}**"),
+            Span::Text(t) => t.replace('|', "\\|"),
             Span::Code(t) => format!("`{t}`"),
+            Span::Verdict(Verdict::Disagrees) => "**no**".into(),
+            Span::Verdict(v) => verdict_word(*v).into(),
+            Span::Link(t, href) => format!("[{t}]({href})"),
+            Span::Anchor(id) => format!("<a id=\"{id}\"></a>"),
         })
         .collect()
 }
@@ -180,6 +308,11 @@ pub fn markdown(doc: &[Block]) -> String {
         match b {
             Block::Heading(level, t) => {
                 md += &format!("{} {t}\n", "#".repeat(*level as usize));
+            }
+            Block::Contents => {
+                for t in contents(doc) {
+                    md += &format!("- [{t}](#{})\n", slug(t));
+                }
             }
             Block::Paragraph(p) => md += &format!("{}\n", md_inline(p)),
             Block::Table(head, rows) => {
@@ -194,8 +327,16 @@ pub fn markdown(doc: &[Block]) -> String {
                     md += &format!("- {i}\n");
                 }
             }
-            Block::Figure { src, caption } => {
-                md += &format!("### {caption}\n\n![{caption}]({src})\n");
+            Block::Figure(f) => {
+                md += &format!("### {}\n\n![{}]({}.png)\n", f.title, f.title, f.stem);
+                if let Some(c) = &f.thesis_caption {
+                    md += &format!("\nThesis caption: {c}\n");
+                }
+                if let Some(d) = &f.data {
+                    md += &format!(
+                        "\nData: [{d}.csv]({d}.csv), runs in [{d}.runs.csv]({d}.runs.csv)\n"
+                    );
+                }
             }
         }
         md.push('\n');
@@ -216,18 +357,120 @@ fn html_inline(spans: &[Span]) -> String {
         .iter()
         .map(|s| match s {
             Span::Text(t) => escape(t),
-            Span::Strong(t) => format!("<b>{}</b>", escape(t)),
             Span::Code(t) => format!("<code>{}</code>", escape(t)),
+            Span::Verdict(v) => format!(
+                "<span class=\"verdict {}\">{}</span>",
+                verdict_class(*v),
+                verdict_word(*v)
+            ),
+            Span::Link(t, href) => format!("<a href=\"{}\">{}</a>", escape(href), escape(t)),
+            Span::Anchor(id) => format!("<span id=\"{}\"></span>", escape(id)),
         })
         .collect()
 }
 
-/// A standalone HTML page; all text escaped.
+const STYLE: &str = "body{font-family:sans-serif;max-width:1500px;margin:auto;padding:0 1em;line-height:1.4}\
+table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 8px;vertical-align:top}\
+th{background:#f3f3f3}img{max-width:100%}figure{margin:2em 0;border-top:1px solid #ddd;padding-top:1em}\
+figcaption{margin:.5em 0}.thesis-caption{color:#444;font-style:italic}\
+.verdict{display:inline-block;padding:0 .5em;border-radius:3px;font-weight:bold}\
+.v-yes{background:#c8ecc8;color:#135213}.v-no{background:#f6c4c4;color:#8a1010}\
+.v-na{background:#e4e4e4;color:#444}.v-cal{background:#fde7b0;color:#6b4a00}\
+nav.toc{background:#f8f8f8;border:1px solid #ddd;padding:.5em 1em;display:inline-block}\
+.view3d{display:flex;gap:1em;align-items:flex-start;margin:1em 0}.view3d canvas{border:1px solid #ccc;cursor:grab;touch-action:none}\
+.toggles label{display:block;white-space:nowrap;font-size:14px}.toggles .swatch{display:inline-block;width:1.5em;height:.4em;margin:0 .4em .15em 0}\
+.toggles button{margin:.2em .3em .6em 0}#viewer-status{color:#888;font-size:12px}";
+
+/// The 3-D paths of every figure with a view, as the JSON the viewer reads: per figure, the
+/// box `[x0, x1, y0, y1, z0, z1]` (m) and each run's label and points quantised to 0..=9999
+/// across the box.
+pub fn views_json(doc: &[Block]) -> String {
+    let mut figs = Vec::new();
+    for b in doc {
+        let Block::Figure(FigureEntry {
+            stem,
+            view: Some(v),
+            ..
+        }) = b
+        else {
+            continue;
+        };
+        let mut bounds = [
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for p in v.runs.iter().flat_map(|r| &r.1) {
+            for k in 0..3 {
+                if p[k].is_finite() {
+                    bounds[2 * k] = bounds[2 * k].min(p[k]);
+                    bounds[2 * k + 1] = bounds[2 * k + 1].max(p[k]);
+                }
+            }
+        }
+        for k in 0..3 {
+            if !bounds[2 * k].is_finite() {
+                (bounds[2 * k], bounds[2 * k + 1]) = (-1.0, 1.0);
+            } else if bounds[2 * k + 1] - bounds[2 * k] < 1e-9 {
+                bounds[2 * k] -= 1e-3;
+                bounds[2 * k + 1] += 1e-3;
+            }
+        }
+        let runs: Vec<String> = v
+            .runs
+            .iter()
+            .map(|(label, pts)| {
+                let q: Vec<String> = pts
+                    .iter()
+                    .filter(|p| p.iter().all(|c| c.is_finite()))
+                    .flat_map(|p| {
+                        (0..3).map(move |k| {
+                            let (lo, hi) = (bounds[2 * k], bounds[2 * k + 1]);
+                            ((p[k] - lo) / (hi - lo) * 9999.0).round().to_string()
+                        })
+                    })
+                    .collect();
+                format!(
+                    "{{\"label\":{},\"q\":[{}]}}",
+                    serde_json::Value::String(label.clone()),
+                    q.join(",")
+                )
+            })
+            .collect();
+        let b: Vec<String> = bounds.iter().map(|v| format!("{v:e}")).collect();
+        figs.push(format!(
+            "{}:{{\"box\":[{}],\"runs\":[{}]}}",
+            serde_json::Value::String(stem.clone()),
+            b.join(","),
+            runs.join(",")
+        ));
+    }
+    // `</` would end the script element that holds the JSON
+    format!("{{{}}}", figs.join(",")).replace("</", "<\\/")
+}
+
+/// The viewer: a small canvas renderer, no libraries, works from `file://` offline.
+const VIEWER_JS: &str = include_str!("report_viewer.js");
+
+/// A standalone HTML page (only the figures' PNGs beside it); all text escaped. Trajectory
+/// figures carry a rotatable 3-D view with a toggle per run.
 pub fn html(doc: &[Block]) -> String {
-    let mut h = String::from("<!doctype html><html><head><meta charset=\"utf-8\"><title>samara reproduction</title><style>body{font-family:sans-serif;max-width:1500px;margin:auto}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:4px 8px}img{max-width:100%}</style></head><body>");
+    let mut h = format!("<!doctype html><html><head><meta charset=\"utf-8\"><title>samara reproduction</title><style>{STYLE}</style></head><body>");
     for b in doc {
         match b {
-            Block::Heading(level, t) => h += &format!("<h{level}>{}</h{level}>", escape(t)),
+            Block::Heading(level, t) => {
+                h += &format!("<h{level} id=\"{}\">{}</h{level}>", slug(t), escape(t))
+            }
+            Block::Contents => {
+                h += "<nav class=\"toc\"><b>Contents</b><ol>";
+                for t in contents(doc) {
+                    h += &format!("<li><a href=\"#{}\">{}</a></li>", slug(t), escape(t));
+                }
+                h += "</ol></nav>";
+            }
             Block::Paragraph(p) => h += &format!("<p>{}</p>", html_inline(p)),
             Block::Table(head, rows) => {
                 h += "<table><tr>";
@@ -251,16 +494,61 @@ pub fn html(doc: &[Block]) -> String {
                 }
                 h += "</ul>";
             }
-            Block::Figure { src, caption } => {
-                let c = escape(caption);
-                h += &format!(
-                    "<figure><img src=\"{}\" alt=\"{c}\"><figcaption>{c}</figcaption></figure>",
-                    escape(src)
-                );
-            }
+            Block::Figure(f) => h += &html_figure(f),
         }
     }
+    h += "<p id=\"viewer-status\">viewer: not run</p>";
+    h += &format!(
+        "<script id=\"samara-paths\" type=\"application/json\">{}</script><script>{VIEWER_JS}</script>",
+        views_json(doc)
+    );
     h + "</body></html>"
+}
+
+fn html_figure(f: &FigureEntry) -> String {
+    let t = escape(&f.title);
+    let mut h = format!("<figure id=\"{}\"><figcaption><b>{t}</b>", escape(&f.stem));
+    if let Some(c) = &f.thesis_caption {
+        h += &format!(
+            "<br><span class=\"thesis-caption\">Thesis caption: {}</span>",
+            escape(c)
+        );
+    }
+    if !f.claims.is_empty() {
+        h += "<br>Claims tested: ";
+        h += &html_inline(&claim_links(&f.claims));
+    }
+    if let Some(d) = &f.data {
+        let d = escape(d);
+        h += &format!(
+            "<br>Data: <a href=\"{d}.csv\">{d}.csv</a> (runs: <a href=\"{d}.runs.csv\">{d}.runs.csv</a>)"
+        );
+    }
+    h += "</figcaption>";
+    if f.view.is_some() {
+        h += &format!(
+            "<div class=\"view3d\" data-fig=\"{}\"><canvas width=\"720\" height=\"560\"></canvas><div class=\"toggles\"><b>Rotatable 3-D view</b> (drag to rotate, wheel to zoom)<br></div></div>",
+            escape(&f.stem)
+        );
+    }
+    h += &format!(
+        "<img src=\"{}.png\" alt=\"{t}\" loading=\"lazy\"></figure>",
+        escape(&f.stem)
+    );
+    h
+}
+
+fn claim_links(claims: &[(String, Verdict)]) -> Inline {
+    let mut out = Vec::new();
+    for (k, (id, v)) in claims.iter().enumerate() {
+        if k > 0 {
+            out.push(Span::Text(", ".into()));
+        }
+        out.push(Span::Link(id.clone(), format!("#{}", claim_anchor(id))));
+        out.push(Span::Text(" ".into()));
+        out.push(Span::Verdict(*v));
+    }
+    out
 }
 
 #[cfg(test)]
@@ -273,7 +561,7 @@ mod tests {
             Block::Heading(2, "a < b".into()),
             Block::Table(
                 vec!["x".into()],
-                vec![vec![vec![Span::Strong("no".into())]]],
+                vec![vec![vec![Span::Verdict(Verdict::Disagrees)]]],
             ),
             Block::Bullets(vec!["\"q\" & r".into()]),
         ];
@@ -283,7 +571,7 @@ mod tests {
         );
         let h = html(&doc);
         assert!(h.contains("<h2>a &lt; b</h2>"));
-        assert!(h.contains("<td><b>no</b></td>"));
+        assert!(h.contains("<td><span class=\"verdict v-no\">no</span></td>"));
         assert!(h.contains("<li>&quot;q&quot; &amp; r</li>"));
     }
 }

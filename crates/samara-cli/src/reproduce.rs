@@ -12,6 +12,7 @@ use samara::thesis::claims::{claims, ClaimInputs};
 use samara::thesis::studies::{self, Study, CASES};
 use samara::thesis::{comparison, footprint, run_all, wind, Labelled, Run};
 
+use crate::captions;
 use crate::output::write_atomic;
 use crate::report;
 use crate::thesis_figures::{self as figs, Sink};
@@ -28,6 +29,41 @@ fn run(what: &str, studies: impl IntoIterator<Item = Study>) -> Result<Vec<Run>>
     let runs = run_all(jobs, &|| bar.inc(1))?;
     bar.finish();
     Ok(runs)
+}
+
+/// Points per run in the report's rotatable 3-D views.
+const VIEW_POINTS: usize = 700;
+
+/// The report's entry for a saved figure: the thesis caption and the claims of the figure it
+/// redraws (by number: `fig-4-2` redraws Figure 4-2), its data and its 3-D paths.
+fn figure_entry(f: &figs::Saved, claims: &[samara::thesis::claims::Claim]) -> report::FigureEntry {
+    let number = f.stem.strip_prefix("fig-").unwrap_or(&f.stem);
+    let thesis = number.starts_with(|c: char| c.is_ascii_digit());
+    report::FigureEntry {
+        stem: f.stem.clone(),
+        title: f.title.clone(),
+        thesis_caption: thesis
+            .then(|| captions::thesis_caption(number).map(String::from))
+            .flatten(),
+        data: f.data.clone(),
+        claims: if thesis {
+            report::claims_of_figure(claims, number)
+        } else {
+            Vec::new()
+        },
+        view: f.paths.as_ref().map(|paths| report::View3d {
+            runs: paths
+                .iter()
+                .map(|p| {
+                    let pts = crate::figures::thin(&p.points, VIEW_POINTS);
+                    (
+                        p.label.clone(),
+                        pts.iter().map(|q| [q.0, q.1, q.2]).collect(),
+                    )
+                })
+                .collect(),
+        }),
+    }
 }
 
 /// Runs the whole reproduction into `out`.
@@ -162,7 +198,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
         .into_iter()
         .zip(figs::footprint(&feet))
     {
-        sink.save(stem, fig, &[])?;
+        sink.save_linked(stem, fig, Some("fig-mc-1"))?;
     }
     let names = ["vehicle", "impact_x_m", "impact_y_m"];
     let mut cols: Vec<Vec<f64>> = vec![Vec::new(); 3];
@@ -179,6 +215,11 @@ pub fn reproduce(out: &Path) -> Result<()> {
     )?;
     let footprint_table = footprint::table(&feet);
 
+    let figures: Vec<report::FigureEntry> = sink
+        .saved
+        .iter()
+        .map(|f| figure_entry(f, &claims))
+        .collect();
     let elapsed_s = start.elapsed().as_secs_f64();
     let doc = report::build(&report::Inputs {
         claims: &claims,
@@ -190,7 +231,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
         wind: wind_table,
         footprint: footprint_table,
         notes: &notes,
-        figures: &sink.saved,
+        figures: &figures,
         elapsed_s,
     });
     write_atomic(&out.join("report.md"), report::markdown(&doc).as_bytes())?;

@@ -26,11 +26,27 @@ const PLOT_POINTS: usize = 6000;
 const DEG: f64 = 180.0 / PI;
 const REV: f64 = 1.0 / TAU;
 
-/// Saves figures into a directory and remembers `(stem, title)` of each, in order.
+/// A figure saved by a [`Sink`].
+#[derive(Debug, Clone)]
+pub struct Saved {
+    /// File stem (`fig-4-2`).
+    pub stem: String,
+    /// Title drawn on the figure.
+    pub title: String,
+    /// Stem of the CSV holding the data behind it (shared by the figures of one study).
+    pub data: Option<String>,
+    /// The runs' 3-D paths, for the report's rotatable views (trajectory figures only).
+    pub paths: Option<Vec<Path3>>,
+}
+
+/// Saves figures into a directory and remembers each, in order. The data behind a set of
+/// runs is written once: figures drawn from the same runs link to the same CSV.
 pub struct Sink {
     out: PathBuf,
-    /// `(file stem, title)` of every figure saved so far.
-    pub saved: Vec<(String, String)>,
+    /// Every figure saved so far.
+    pub saved: Vec<Saved>,
+    /// `(address, length)` of each run slice already written, and its data stem.
+    written: Vec<((usize, usize), String)>,
 }
 
 impl Sink {
@@ -39,16 +55,38 @@ impl Sink {
         Self {
             out: out.to_path_buf(),
             saved: Vec::new(),
+            written: Vec::new(),
         }
     }
 
-    /// Saves `fig` as `stem` with the data of `runs` beside it.
+    /// Saves `fig` as `stem` with the data of `runs` beside it (or a link to the same runs'
+    /// data written before).
     pub fn save(&mut self, stem: &str, fig: Figure, runs: &[Run]) -> Result<()> {
+        let data = if runs.is_empty() {
+            None
+        } else {
+            let key = (runs.as_ptr() as usize, runs.len());
+            match self.written.iter().find(|(k, _)| *k == key) {
+                Some((_, d)) => Some(d.clone()),
+                None => {
+                    write_data(&self.out, stem, runs)?;
+                    self.written.push((key, stem.to_string()));
+                    Some(stem.to_string())
+                }
+            }
+        };
+        self.save_linked(stem, fig, data.as_deref())
+    }
+
+    /// Saves `fig` as `stem`, its data in `data.csv` (written by the caller), if any.
+    pub fn save_linked(&mut self, stem: &str, fig: Figure, data: Option<&str>) -> Result<()> {
         figures::save(&self.out, stem, &fig)?;
-        if !runs.is_empty() {
-            write_data(&self.out, stem, runs)?;
-        }
-        self.saved.push((stem.to_string(), fig.title));
+        self.saved.push(Saved {
+            stem: stem.to_string(),
+            title: fig.title,
+            data: data.map(String::from),
+            paths: fig.view3d,
+        });
         Ok(())
     }
 
