@@ -403,12 +403,11 @@ pub fn views_json(doc: &[Block]) -> String {
             f64::INFINITY,
             f64::NEG_INFINITY,
         ];
-        for p in v.runs.iter().flat_map(|r| &r.1) {
+        let finite = |p: &&[f64; 3]| p.iter().all(|c| c.is_finite());
+        for p in v.runs.iter().flat_map(|r| &r.1).filter(finite) {
             for k in 0..3 {
-                if p[k].is_finite() {
-                    bounds[2 * k] = bounds[2 * k].min(p[k]);
-                    bounds[2 * k + 1] = bounds[2 * k + 1].max(p[k]);
-                }
+                bounds[2 * k] = bounds[2 * k].min(p[k]);
+                bounds[2 * k + 1] = bounds[2 * k + 1].max(p[k]);
             }
         }
         for k in 0..3 {
@@ -425,7 +424,7 @@ pub fn views_json(doc: &[Block]) -> String {
             .map(|(label, pts)| {
                 let q: Vec<String> = pts
                     .iter()
-                    .filter(|p| p.iter().all(|c| c.is_finite()))
+                    .filter(finite)
                     .flat_map(|p| {
                         (0..3).map(move |k| {
                             let (lo, hi) = (bounds[2 * k], bounds[2 * k + 1]);
@@ -570,8 +569,90 @@ mod tests {
             "## a < b\n\n| x |\n|---|\n| **no** |\n\n- \"q\" & r\n\n"
         );
         let h = html(&doc);
-        assert!(h.contains("<h2>a &lt; b</h2>"));
+        assert!(h.contains("<h2 id=\"a-b\">a &lt; b</h2>"));
         assert!(h.contains("<td><span class=\"verdict v-no\">no</span></td>"));
         assert!(h.contains("<li>&quot;q&quot; &amp; r</li>"));
+    }
+
+    #[test]
+    fn claim_sources_name_their_figures() {
+        assert_eq!(figures_named("section 4.1, Figure 4-1c"), ["4-1"]);
+        assert_eq!(figures_named("section 4.3.4.1, Figure 4-38"), ["4-38"]);
+        assert_eq!(
+            figures_named("Figures 4-10 and Figure 5-2"),
+            ["4-10", "5-2"]
+        );
+        assert!(figures_named("Tables 4-5 and 4-6").is_empty());
+        assert!(figures_named("Figure of merit").is_empty());
+    }
+
+    fn entry(view: Option<View3d>) -> FigureEntry {
+        FigureEntry {
+            stem: "fig-4-2".into(),
+            title: "Figure 4-2. Baseline".into(),
+            thesis_caption: Some("Baseline case trajectory: (a) 3-dimensional view".into()),
+            data: Some("fig-4-2".into()),
+            claims: vec![("fall-20s".into(), Verdict::Agrees)],
+            view,
+        }
+    }
+
+    #[test]
+    fn a_figure_carries_caption_claims_data_and_an_anchor() {
+        let doc = vec![
+            Block::Contents,
+            Block::Heading(2, "Figures".into()),
+            Block::Figure(entry(None)),
+        ];
+        let h = html(&doc);
+        assert!(h.contains("<a href=\"#figures\">Figures</a>"));
+        assert!(h.contains("<figure id=\"fig-4-2\">"));
+        assert!(h.contains("Thesis caption: Baseline case trajectory"));
+        assert!(h.contains(
+            "<a href=\"#claim-fall-20s\">fall-20s</a> <span class=\"verdict v-yes\">yes</span>"
+        ));
+        assert!(h.contains("<a href=\"fig-4-2.csv\">"));
+        assert!(!h.contains("class=\"view3d\""));
+        let md = markdown(&doc);
+        assert!(md.contains("- [Figures](#figures)"));
+        assert!(md.contains("[fig-4-2.csv](fig-4-2.csv)"));
+    }
+
+    #[test]
+    fn views_are_quantised_across_their_box_and_cannot_end_the_script() {
+        let v = View3d {
+            runs: vec![
+                (
+                    "a </script>".into(),
+                    vec![[0.0, 1.0, -2.0], [1.0, 3.0, 0.0]],
+                ),
+                ("b".into(), vec![[0.5, 2.0, -1.0], [f64::NAN, 0.0, 0.0]]),
+            ],
+        };
+        let doc = vec![Block::Figure(entry(Some(v)))];
+        let j = views_json(&doc);
+        assert!(!j.contains("</"));
+        let parsed: serde_json::Value = serde_json::from_str(&j).unwrap();
+        let f = &parsed["fig-4-2"];
+        let b: Vec<f64> = f["box"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        assert_eq!(b, [0.0, 1.0, 1.0, 3.0, -2.0, 0.0]);
+        let q = |k: usize| -> Vec<i64> {
+            f["runs"][k]["q"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_i64().unwrap())
+                .collect()
+        };
+        // corners of the box map to 0 and 9999, the middle to 5000 (rounded); NaN points dropped
+        assert_eq!(q(0), [0, 0, 0, 9999, 9999, 9999]);
+        assert_eq!(q(1), [5000, 5000, 5000]);
+        assert_eq!(f["runs"][0]["label"], "a </script>");
+        assert!(html(&doc).contains("class=\"view3d\" data-fig=\"fig-4-2\""));
     }
 }

@@ -9,11 +9,6 @@
   window.addEventListener("error", function (e) { report(String(e.message)); });
   var COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                  "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
-  // run colours, as RGB, to count the pixels the paths cover
-  var RGB = COLOURS.map(function (c) {
-    return [1, 3, 5].map(function (i) { return parseInt(c.substr(i, 2), 16); });
-  });
-
   function tick(v) {
     var s = Math.abs(v) < 1e-12 ? "0" : String(Number(v.toPrecision(3)));
     return s === "-0" ? "0" : s;
@@ -82,7 +77,7 @@
       axes();
       runs.forEach(function (p, i) {
         if (!st.on[i] || p.length < 2) { return; }
-        ctx.strokeStyle = COLOURS[i % COLOURS.length]; ctx.lineWidth = 1.3;
+        ctx.strokeStyle = COLOURS[i % COLOURS.length]; ctx.lineWidth = 1.5;
         ctx.beginPath();
         var a = proj(p[0]);
         ctx.moveTo(a[0], a[1]);
@@ -90,17 +85,11 @@
         ctx.stroke();
       });
     };
-    // pixels within 40 (per channel) of a run colour: the paths, not the grey box
+    // coloured pixels: the paths (the box, ticks and labels are grey or black)
     this.pathPixels = function () {
       var px = ctx.getImageData(0, 0, cv.width, cv.height).data, n = 0;
       for (var i = 0; i < px.length; i += 4) {
-        for (var c = 0; c < RGB.length; c++) {
-          var q = RGB[c];
-          if (Math.abs(px[i] - q[0]) < 40 && Math.abs(px[i + 1] - q[1]) < 40 && Math.abs(px[i + 2] - q[2]) < 40
-              && Math.max(px[i], px[i + 1], px[i + 2]) - Math.min(px[i], px[i + 1], px[i + 2]) > 30) {
-            n++; break;
-          }
-        }
+        if (Math.max(px[i], px[i + 1], px[i + 2]) - Math.min(px[i], px[i + 1], px[i + 2]) > 25) { n++; }
       }
       return n;
     };
