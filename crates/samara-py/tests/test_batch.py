@@ -74,3 +74,32 @@ def test_trajectories_come_back_on_request():
     table, results = samara.run_batch(scenarios, threads=2, trajectories=True)
     assert [r.trajectory["t"][-1] for r in results] == [0.3, 0.5]
     assert table.num_rows == 2
+
+
+def test_the_interpreter_is_released_while_a_batch_flies():
+    import threading
+    import time
+
+    scenarios = [samara.Scenario.preset("baseline").set("run.output_interval_s", 0.0) for _ in range(16)]
+    worker = threading.Thread(target=samara.run_batch, args=(scenarios,), kwargs={"threads": 1})
+    start = last = time.perf_counter()
+    longest = 0.0
+    worker.start()
+    while worker.is_alive():  # this loop stalls for the whole batch if the batch holds the GIL
+        now = time.perf_counter()
+        longest, last = max(longest, now - last), now
+    elapsed = time.perf_counter() - start
+    worker.join()
+    assert longest < 0.25 * elapsed, (longest, elapsed)
+
+
+def test_tasks_cover_every_case_once(study_file):
+    import samara.dask
+
+    study = samara.Study.from_toml(study_file.read_text(), str(study_file.parent))
+    for chunk in (1, 2, 4, 100, None):
+        ranges = samara.dask.plan_chunks(study, workers=2, chunk=chunk)
+        covered = [i for a, b in ranges for i in range(a, b)]
+        assert covered == list(range(len(study)))
+    with pytest.raises(ValueError):
+        samara.dask.plan_chunks(study, workers=2, chunk=0)

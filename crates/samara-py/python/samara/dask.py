@@ -68,7 +68,6 @@ def submit_study(study: Union[str, os.PathLike], client, chunk: Optional[int] = 
         client.submit(
             _run_range, text, base_dir, origin, a, b, threads_per_task,
             key=f"samara-{tag}-{a}-{b}-{threads_per_task}",
-            resources=None,
         )
         for a, b in ranges
     ]
