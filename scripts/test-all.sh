@@ -2,16 +2,19 @@
 # Every test: the Rust workspace, then the Python package in a virtual environment this script
 # creates (or reuses) at target/py-venv with the pinned dependencies of
 # crates/samara-py/requirements-test.txt, its pytest suite, and the Python examples.
+# `--python-only` skips the Rust tests; SAMARA_PY_VENV names another virtual environment.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-cargo test --release --workspace
+if [ "${1:-}" != "--python-only" ]; then
+    cargo test --release --workspace
+fi
 # the Python tests compare against the command line's own output
 cargo build --release -p samara-cli
 
 python=${PYTHON:-python3}
-venv="$root/target/py-venv"
+venv=${SAMARA_PY_VENV:-"$root/target/py-venv"}
 if [ ! -x "$venv/bin/python" ]; then
     "$python" -m venv "$venv"
 fi
