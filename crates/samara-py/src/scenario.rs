@@ -59,6 +59,22 @@ impl Scenario {
         Ok(Self { inner })
     }
 
+    /// From a scenario file: its TOML text, with relative paths taken from its folder.
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            validation_error(
+                py,
+                &InputError::new(format!("cannot read scenario {}: {e}", path.display())),
+            )
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let origin = path.display().to_string();
+        let s = scenario_file::scenario_from_text(&text, dir, &origin).map_err(input(py))?;
+        let inner = scenario_file::resolve_files(s, &read_text).map_err(input(py))?;
+        Ok(Self { inner })
+    }
+
     /// From a scenario tree (a dict shaped like the TOML file, all keys optional; `preset`
     /// names the base).
     #[staticmethod]

@@ -103,3 +103,13 @@ def test_scenarios_pickle_and_copy_as_their_text():
     c.set("run.duration_s", 3.0)
     assert s.to_dict()["run"]["duration_s"] == 2.0
     assert "case3" in repr(s)
+
+
+def test_a_file_reads_its_planform_beside_it(tmp_path):
+    (tmp_path / "wing.csv").write_text("r_over_R,w_over_b\n0.0,0.5\n1.0,0.5\n")
+    (tmp_path / "s.toml").write_text('preset = "case2"\n[aero]\nplanform = "wing.csv"\n')
+    s = samara.Scenario.from_file(tmp_path / "s.toml")
+    assert s.to_dict()["aero"]["planform"] == {"r_over_radius": [0.0, 1.0], "w_over_b": [0.5, 0.5]}
+    with pytest.raises(samara.ValidationError) as info:
+        samara.Scenario.from_toml('[aero]\nplanform = "nowhere.csv"\n', base_dir=str(tmp_path))
+    assert info.value.key == "aero.planform"
