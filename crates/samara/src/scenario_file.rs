@@ -247,13 +247,15 @@ fn parse_wind_table(text: &str, path: &str, key: &str) -> Result<WindTable, Inpu
                 v.push([*x, *y, *z]);
             }
             _ if at.is_empty() && i == 0 => {} // the header
-            _ => return Err(InputError {
-                key: Some(key.to_string()),
-                ..InputError::new(format!(
+            _ => {
+                return Err(InputError {
+                    key: Some(key.to_string()),
+                    ..InputError::new(format!(
                     "{key} = `{path}` line {}: expected four numbers `at,vx,vy,vz`, found `{line}`",
                     i + 1
                 ))
-            }),
+                })
+            }
         }
     }
     Ok((at, v))
