@@ -4,7 +4,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Result;
-use clap::{Parser, Subcommand};
+use clap::builder::PossibleValue;
+use clap::{CommandFactory, Parser, Subcommand};
 use samara::scenario::PRESETS;
 use samara::simulation::simulate;
 
@@ -12,29 +13,82 @@ mod figures;
 mod output;
 mod report;
 mod reproduce;
+mod run_folder;
 mod scenario_file;
 mod study;
 mod summaries;
 mod thesis_figures;
+mod version;
 
 use scenario_file::InputError;
 
+/// The exit codes, shown at the foot of `samara --help`.
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  success
+  1  a flight failed (divergence, singularity, too many steps; what was computed is written)
+     or an output file could not be written after the run started
+  2  bad input: an unknown key, a value out of range (the message names the key, the value
+     and the allowed range), an unreadable file, an output folder that exists or cannot be
+     written
+
+Threads: --threads N, or the RAYON_NUM_THREADS environment variable (default: every core).";
+
+/// Values `--set` accepts for the keys that take a name, shown by `run --help` and
+/// `show-scenario --help`.
+macro_rules! key_values {
+    () => {
+        "Keys that take a name:
+  formulation               thesis | reduced | rigid-body
+  actuator.kind             none | case1 | case2 | case3 | case4 | programmed
+  integrator.method         dop853 | dopri5
+  environment.atmosphere    constant | isa
+  environment.gravity_model constant | inverse-square
+  environment.wind[i].kind  steady | power-law | log-law | gust | table | turbulence
+  events[i].kind            altitude | time
+Every key and its unit: the README's \"Scenario reference\"."
+    };
+}
+
 /// Flight simulation of samara-inspired vehicles steered by a moving mass.
 #[derive(Parser)]
-#[command(name = "samara", version, about)]
+#[command(
+    name = "samara",
+    version = version::LONG,
+    about,
+    after_help = EXIT_CODES,
+    after_long_help = EXIT_CODES,
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Worker threads for studies and the reproduction (default: every core, or
+    /// RAYON_NUM_THREADS).
+    #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    threads: Option<u16>,
+    /// Print only errors (no progress bar, no summary line).
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Say more: what was read and every file written.
+    #[arg(short, long, global = true)]
+    verbose: bool,
+}
+
+/// The presets as clap's possible values, each with its description.
+fn preset_values() -> impl Iterator<Item = PossibleValue> {
+    PRESETS
+        .iter()
+        .map(|(name, what)| PossibleValue::new(*name).help(*what))
 }
 
 #[derive(clap::Args)]
 struct ScenarioArgs {
-    /// A scenario file (TOML).
+    /// A scenario file (TOML), or `-` to read it from standard input.
     file: Option<PathBuf>,
-    /// A built-in preset instead of a file (see `samara presets`).
-    #[arg(long)]
+    /// A built-in preset instead of a file.
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(preset_values()))]
     preset: Option<String>,
-    /// Override a key, e.g. --set actuator.t1_s=4.0 (repeatable).
+    /// Override a key, e.g. --set actuator.t1_s=4.0 (repeatable; values are TOML).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
 }
@@ -42,16 +96,33 @@ struct ScenarioArgs {
 #[derive(Subcommand)]
 enum Command {
     /// Run one flight and write trajectory.csv/.parquet, scenario.toml and summary.json.
+    #[command(after_help = concat!("Examples:
+  samara run --preset case2                       # writes out/case2
+  samara run --preset case1 --set actuator.t1_s=4.0 --set vehicle.moving_mass_fraction=0.5
+  samara run my-scenario.toml --out out/mine --force
+  samara show-scenario --preset case3 | samara run - --set run.duration_s=5 --out out/c3
+
+", key_values!()))]
     Run {
         #[command(flatten)]
         scenario: ScenarioArgs,
-        /// Output folder.
-        #[arg(long, default_value = "out")]
-        out: PathBuf,
+        /// Output folder [default: out/<scenario name>]; it must not exist or be empty.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write into an existing output folder, replacing the run files in it.
+        #[arg(long)]
+        force: bool,
     },
     /// List the built-in presets.
+    #[command(after_help = "Example:\n  samara presets")]
     Presets,
     /// Run a study (a base scenario and a sweep) in parallel; resumable and shardable.
+    #[command(after_help = "\
+Examples:
+  samara sweep studies/case2-grid.toml --out out/grid
+  samara sweep studies/case2-grid.toml --out out/grid --resume
+  samara sweep studies/drop-footprint.toml --out out/mc --summaries-only --threads 2
+  samara sweep study.toml --out out/s --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT")]
     Sweep {
         /// The study file (TOML): name, preset or scenario, set, mode, [[sweep]] key/values.
         file: PathBuf,
@@ -64,15 +135,13 @@ enum Command {
         /// Run only part of the study: i/N takes runs whose index modulo N is i.
         #[arg(long)]
         shard: Option<samara::study::Shard>,
-        /// Hide the progress bar.
-        #[arg(long)]
-        quiet: bool,
         /// Write no per-run folders: one summary table (summaries.parquet), streamed in part
         /// files as runs finish; for large and Monte Carlo studies.
         #[arg(long)]
         summaries_only: bool,
     },
     /// Run one case of a study again with full output (trajectory and all run files).
+    #[command(after_help = "Example:\n  samara rerun out/mc 17 --out out/mc-case-17")]
     Rerun {
         /// The study's output folder (it holds study.json).
         study_dir: PathBuf,
@@ -83,19 +152,60 @@ enum Command {
         out: Option<PathBuf>,
     },
     /// Regenerate every study, figure and table of the thesis's chapters 4 and 5.
+    #[command(after_help = "Example:\n  samara reproduce --out results --threads 2")]
     Reproduce {
         /// Output folder for figures, data and report.md/report.html.
         #[arg(long, default_value = "results")]
         out: PathBuf,
     },
     /// Print the fully resolved scenario as TOML.
+    #[command(after_help = concat!("Examples:
+  samara show-scenario --preset case3 > case3.toml
+  echo 'preset = \"case2\"' | samara show-scenario - --set vehicle.moving_mass_fraction=0.5
+
+", key_values!()))]
     ShowScenario {
         #[command(flatten)]
         scenario: ScenarioArgs,
     },
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
+    #[command(after_help = "\
+Examples:
+  samara completions bash > ~/.local/share/bash-completion/completions/samara
+  samara completions zsh > ~/.zfunc/_samara")]
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+}
+
+/// How much to say on standard error.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Verbosity {
+    Quiet,
+    Normal,
+    Verbose,
 }
 
 fn run(cli: Cli) -> Result<ExitCode> {
+    let say = match (cli.quiet, cli.verbose) {
+        (true, _) => Verbosity::Quiet,
+        (false, true) => Verbosity::Verbose,
+        (false, false) => Verbosity::Normal,
+    };
+    if let Some(n) = cli.threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n.into())
+            .build_global()
+            .map_err(|e| InputError(format!("--threads {n}: {e}")))?;
+    }
+    if say == Verbosity::Verbose {
+        eprintln!(
+            "samara {}, {} worker threads",
+            version::LONG,
+            rayon::current_num_threads()
+        );
+    }
     match cli.command {
         Command::Presets => {
             for (name, what) in PRESETS {
@@ -103,31 +213,36 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "samara", &mut std::io::stdout());
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Sweep {
             file,
             out,
             resume,
             shard,
-            quiet,
             summaries_only,
         } => {
             let (st, definition) = study::load(&file)?;
             let opts = study::Options {
                 resume,
                 shard,
-                progress: !quiet,
+                progress: say > Verbosity::Quiet,
                 summaries_only,
                 definition: Some(definition),
             };
             let o = study::run_study(&st, &out, &opts)?;
-            eprintln!(
-                "{}: {} runs computed, {} already finished, {} failed (see summaries.csv); wrote {}",
-                st.name,
-                o.computed,
-                o.skipped,
-                o.failed,
-                out.display()
-            );
+            if say > Verbosity::Quiet {
+                eprintln!(
+                    "{}: {} runs computed, {} already finished, {} failed (see summaries.csv); wrote {}",
+                    st.name,
+                    o.computed,
+                    o.skipped,
+                    o.failed,
+                    out.display()
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Rerun {
@@ -138,18 +253,22 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (spec, scenario) = study::case_of(&study_dir, case)?;
             let out =
                 out.unwrap_or_else(|| study_dir.join("rerun").join(format!("case-{case:06}")));
+            run_folder::prepare(&out, true)?;
             let result = simulate(&scenario).map_err(|e| InputError(e.to_string()))?;
             output::write_run(&out, &scenario, &result)?;
-            eprintln!(
-                "{} ({}): {}; wrote {}",
-                spec.id,
-                spec.label,
-                result.termination,
-                out.display()
-            );
+            if say > Verbosity::Quiet {
+                eprintln!(
+                    "{} ({}): {}; wrote {}",
+                    spec.id,
+                    spec.label,
+                    result.termination,
+                    out.display()
+                );
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Reproduce { out } => {
+            run_folder::prepare(&out, true)?;
             reproduce::reproduce(&out)?;
             Ok(ExitCode::SUCCESS)
         }
@@ -162,24 +281,38 @@ fn run(cli: Cli) -> Result<ExitCode> {
             print!("{}", toml::to_string(&s)?);
             Ok(ExitCode::SUCCESS)
         }
-        Command::Run { scenario, out } => {
+        Command::Run {
+            scenario,
+            out,
+            force,
+        } => {
             let s = scenario_file::load(
                 scenario.preset.as_deref(),
                 scenario.file.as_deref(),
                 &scenario.sets,
             )?;
+            let out = out.unwrap_or_else(|| run_folder::default_for(&s.name));
+            // the folder is checked (and taken) before the flight, so a bad one costs nothing
+            run_folder::prepare(&out, force)?;
             let result = simulate(&s).map_err(|e| InputError(e.to_string()))?;
             output::write_run(&out, &s, &result)?;
             let sum = result.summary();
-            eprintln!(
-                "{}: {} samples to t = {:.4} s, {} RHS evaluations, {:.1} ms; wrote {}",
-                s.name,
-                result.trajectory.len(),
-                sum.t_final_s,
-                result.rhs_evaluations,
-                1e3 * result.wall_time_s,
-                out.display()
-            );
+            if say > Verbosity::Quiet {
+                eprintln!(
+                    "{}: {} samples to t = {:.4} s, {} RHS evaluations, {:.1} ms; wrote {}",
+                    s.name,
+                    result.trajectory.len(),
+                    sum.t_final_s,
+                    result.rhs_evaluations,
+                    1e3 * result.wall_time_s,
+                    out.display()
+                );
+            }
+            if say == Verbosity::Verbose {
+                for f in output::RUN_FILES {
+                    eprintln!("  {}", out.join(f).display());
+                }
+            }
             if let Some(failure) = result.termination.failure() {
                 eprintln!("error: {failure} (what was computed up to then is written)");
                 return Ok(ExitCode::from(1));

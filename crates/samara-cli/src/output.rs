@@ -97,6 +97,14 @@ pub fn summary_json(run: &RunOutput) -> Result<String> {
     Ok(serde_json::to_string_pretty(&v)?)
 }
 
+/// The files of one run, in the order [`write_run`] writes them (summary.json last).
+pub const RUN_FILES: [&str; 4] = [
+    "trajectory.csv",
+    "trajectory.parquet",
+    "scenario.toml",
+    "summary.json",
+];
+
 /// Writes trajectory.csv, trajectory.parquet, scenario.toml and summary.json into `dir`.
 pub fn write_run(dir: &Path, scenario: &Scenario, run: &RunOutput) -> Result<()> {
     let scenario_toml = toml::to_string(scenario)?;
@@ -114,6 +122,7 @@ pub fn write_trajectory(dir: &Path, tr: &Trajectory, scenario_toml: &str) -> Res
     )?;
     let meta = [
         ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
+        ("samara.commit", crate::version::COMMIT.to_string()),
         ("samara.scenario", scenario_toml.to_string()),
     ];
     write_atomic(

@@ -99,19 +99,36 @@ pub fn preset(name: &str) -> Result<Scenario> {
 pub fn read_file(path: &Path) -> Result<Scenario> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("cannot read scenario {}: {e}", path.display())))?;
+    read_text(&text, &path.display().to_string(), path.parent())
+}
+
+/// Reads the scenario on standard input (`-` on the command line); relative paths in it are
+/// taken relative to the current folder.
+pub fn read_stdin() -> Result<Scenario> {
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
+        .map_err(|e| InputError(format!("cannot read the scenario on standard input: {e}")))?;
+    read_text(&text, "<stdin>", None)
+}
+
+/// Reads scenario `text` (from `origin`, named in errors) as [`read_file`] does, relative
+/// paths taken against `dir` (the current folder if None).
+pub fn read_text(text: &str, origin: &str, dir: Option<&Path>) -> Result<Scenario> {
     let mut table: toml::Table =
-        toml::from_str(&text).map_err(|e| InputError(format!("{}: {e}", path.display())))?;
+        toml::from_str(text).map_err(|e| InputError(format!("{origin}: {e}")))?;
     let base = match table.remove("preset") {
         None => Scenario::default(),
         Some(toml::Value::String(name)) => preset(&name)?,
         Some(other) => {
             return input_error(format!(
-                "{}: key `preset`: expected a preset name, found {other}",
-                path.display()
+                "{origin}: key `preset`: expected a preset name, found {other}"
             ))
         }
     };
-    let dir = path.parent().unwrap_or(Path::new("."));
+    let dir = match dir {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
     let beside = |p: &mut String| {
         if Path::new(p.as_str()).is_relative() {
             *p = dir.join(p.as_str()).display().to_string();
@@ -134,16 +151,17 @@ pub fn read_file(path: &Path) -> Result<Scenario> {
         }
     }
     reject_non_finite(&toml::Value::Table(table.clone()), "")
-        .map_err(|e| InputError(format!("{}: {e}", path.display())))?;
+        .map_err(|e| InputError(format!("{origin}: {e}")))?;
     let overlay = serde_json::to_value(&table)?;
     base.overlaid(&overlay)
-        .map_err(|e| InputError(format!("{}: {e}", path.display())).into())
+        .map_err(|e| InputError(format!("{origin}: {e}")).into())
 }
 
 /// Loads a preset or a TOML file, applies overrides and reads a planform file if one is named.
 pub fn load(preset_name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Scenario> {
     let (base, origin) = match (preset_name, file) {
         (Some(name), None) => (preset(name)?, format!("preset `{name}`")),
+        (None, Some(path)) if path == Path::new("-") => (read_stdin()?, "<stdin>".to_string()),
         (None, Some(path)) => (read_file(path)?, path.display().to_string()),
         (Some(_), Some(_)) => {
             return input_error("give either --preset NAME or FILE.toml, not both")

@@ -1,0 +1,83 @@
+//! Output folders: the default one of a run, and the checks made before any flight, so a
+//! folder that cannot be used fails at once with exit code 2 instead of after the integration.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+
+use crate::scenario_file::InputError;
+
+/// `out/<scenario name>`, the name reduced to letters, digits, `.`, `-` and `_` (anything else
+/// becomes `_`), so a name cannot climb out of `out/` or name a device.
+pub fn default_for(scenario_name: &str) -> PathBuf {
+    let safe: String = scenario_name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let safe = if safe.trim_matches('.').is_empty() {
+        "run".to_string()
+    } else {
+        safe
+    };
+    Path::new("out").join(safe)
+}
+
+/// Makes `dir` ready to receive files: it must be a folder (or not exist yet) that can be
+/// created and written; unless `replace`, it must not already hold anything.
+///
+/// # Errors
+/// An [`InputError`] naming the folder.
+pub fn prepare(dir: &Path, replace: bool) -> Result<()> {
+    let shown = dir.display();
+    if let Ok(meta) = fs::metadata(dir) {
+        if !meta.is_dir() {
+            return Err(InputError(format!(
+                "output folder `{shown}` exists and is not a folder; give another --out"
+            ))
+            .into());
+        }
+        let occupied = fs::read_dir(dir)
+            .map_err(|e| InputError(format!("cannot read output folder `{shown}`: {e}")))?
+            .next()
+            .is_some();
+        if occupied && !replace {
+            return Err(InputError(format!(
+                "output folder `{shown}` already exists and is not empty; give --force to \
+                 replace the run files in it, or another --out"
+            ))
+            .into());
+        }
+    }
+    fs::create_dir_all(dir)
+        .map_err(|e| InputError(format!("cannot create output folder `{shown}`: {e}")))?;
+    let probe = dir.join(format!(".samara-write-check.{}", std::process::id()));
+    fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(|e| InputError(format!("cannot write into output folder `{shown}`: {e}")))?;
+    fs::remove_file(&probe)
+        .map_err(|e| InputError(format!("cannot write into output folder `{shown}`: {e}")))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_folders_stay_inside_out() {
+        assert_eq!(default_for("case2"), Path::new("out/case2"));
+        assert_eq!(default_for("../../etc"), Path::new("out/.._.._etc"));
+        assert_eq!(default_for(".."), Path::new("out/run"));
+        assert_eq!(default_for(""), Path::new("out/run"));
+        assert_eq!(default_for("a b/c"), Path::new("out/a_b_c"));
+    }
+}

@@ -1,0 +1,257 @@
+//! Command-line conventions through the binary: help with examples and possible values, exit
+//! codes, `--version` with the commit, completions, a scenario on standard input, the default
+//! output folder and its protection, output folders checked before the flight, `-q`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+struct Out {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn samara_in(dir: &Path, args: &[&str], stdin: Option<&str>) -> Out {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_samara"))
+        .args(args)
+        .current_dir(dir)
+        .stdin(if stdin.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    if let Some(text) = stdin {
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(text.as_bytes())
+            .unwrap();
+    }
+    let o = child.wait_with_output().unwrap();
+    Out {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+    }
+}
+
+fn fresh_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("samara-cli-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const SHORT: &[&str] = &[
+    "--set",
+    "run.duration_s=0.2",
+    "--set",
+    "run.output_interval_s=0.05",
+];
+
+#[test]
+fn every_command_has_examples_and_the_help_lists_exit_codes_and_presets() {
+    let d = fresh_dir("help");
+    let top = samara_in(&d, &["--help"], None);
+    assert_eq!(top.code, 0);
+    for needle in [
+        "Exit codes:",
+        "0  success",
+        "1  a flight failed",
+        "2  bad input",
+    ] {
+        assert!(top.stdout.contains(needle), "{needle}: {}", top.stdout);
+    }
+    for cmd in [
+        "run",
+        "presets",
+        "sweep",
+        "rerun",
+        "reproduce",
+        "show-scenario",
+        "completions",
+    ] {
+        let h = samara_in(&d, &[cmd, "--help"], None);
+        assert_eq!(h.code, 0, "{cmd}");
+        assert!(h.stdout.contains("Example"), "{cmd} has no example");
+        assert!(h.stdout.contains(&format!("samara {cmd}")), "{cmd}");
+    }
+    let run = samara_in(&d, &["run", "--help"], None);
+    for needle in [
+        "baseline",
+        "case4",
+        "rigid-body",
+        "programmed",
+        "dopri5",
+        "--threads",
+        "--quiet",
+        "--force",
+    ] {
+        assert!(run.stdout.contains(needle), "{needle}: {}", run.stdout);
+    }
+    // a preset outside the list is refused by the parser with the list (exit 2)
+    let bad = samara_in(&d, &["run", "--preset", "case5"], None);
+    assert_eq!(bad.code, 2);
+    assert!(
+        bad.stderr.contains("case5") && bad.stderr.contains("case4"),
+        "{}",
+        bad.stderr
+    );
+}
+
+#[test]
+fn version_names_the_commit_and_completions_are_generated() {
+    let d = fresh_dir("version");
+    let v = samara_in(&d, &["--version"], None);
+    assert_eq!(v.code, 0);
+    assert!(
+        v.stdout
+            .starts_with(concat!("samara ", env!("CARGO_PKG_VERSION"), " (commit ")),
+        "{}",
+        v.stdout
+    );
+    let c = samara_in(&d, &["completions", "bash"], None);
+    assert_eq!(c.code, 0);
+    assert!(c.stdout.contains("complete") && c.stdout.contains("show-scenario"));
+    let z = samara_in(&d, &["completions", "zsh"], None);
+    assert!(z.stdout.contains("#compdef samara"), "{}", z.stdout);
+    let bad = samara_in(&d, &["completions", "tcsh"], None);
+    assert_eq!(bad.code, 2);
+}
+
+#[test]
+fn run_defaults_to_out_scenario_name_and_refuses_to_overwrite_without_force() {
+    let d = fresh_dir("default-out");
+    let mut args = vec!["run", "--preset", "case2"];
+    args.extend_from_slice(SHORT);
+    let first = samara_in(&d, &args, None);
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let folder = d.join("out").join("case2");
+    let summary = std::fs::read_to_string(folder.join("summary.json")).unwrap();
+    // a second run would replace it: refused, exit 2, naming the folder, nothing touched
+    let second = samara_in(&d, &args, None);
+    assert_eq!(second.code, 2, "{}", second.stderr);
+    assert!(
+        second.stderr.contains("out/case2") && second.stderr.contains("--force"),
+        "{}",
+        second.stderr
+    );
+    assert_eq!(
+        std::fs::read_to_string(folder.join("summary.json")).unwrap(),
+        summary
+    );
+    args.push("--force");
+    let forced = samara_in(&d, &args, None);
+    assert_eq!(forced.code, 0, "{}", forced.stderr);
+    // the scenario's name picks the folder
+    let mut named = vec!["run", "--preset", "case1", "--set", "name=my-try"];
+    named.extend_from_slice(SHORT);
+    assert_eq!(samara_in(&d, &named, None).code, 0);
+    assert!(d.join("out/my-try/trajectory.parquet").is_file());
+}
+
+#[test]
+fn unusable_output_folders_exit_2_naming_the_path_before_any_flight() {
+    let d = fresh_dir("bad-out");
+    std::fs::write(d.join("afile"), "x").unwrap();
+    // a long flight: were the folder checked only afterwards, this test would take minutes
+    let long = [
+        "--set",
+        "run.duration_s=100000",
+        "--set",
+        "run.output_interval_s=0",
+    ];
+    for out in ["afile", "afile/sub"] {
+        let mut args = vec!["run", "--preset", "baseline", "--out", out];
+        args.extend_from_slice(&long);
+        let r = samara_in(&d, &args, None);
+        assert_eq!(r.code, 2, "{out}: {}", r.stderr);
+        assert!(r.stderr.contains(&format!("`{out}`")), "{}", r.stderr);
+    }
+    let r = samara_in(&d, &["reproduce", "--out", "afile"], None);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("`afile`"), "{}", r.stderr);
+}
+
+#[test]
+fn a_scenario_on_standard_input_and_the_resolved_scenario_beside_the_run() {
+    let d = fresh_dir("stdin");
+    std::fs::write(d.join("wing.csv"), "r_over_R,w_over_b\n0.0,0.4\n1.0,0.6\n").unwrap();
+    let partial = "preset = \"case2\"\nname = \"piped\"\n[vehicle]\nmoving_mass_fraction = 0.5\n\
+                   [aero]\nplanform = \"wing.csv\"\n";
+    let shown = samara_in(&d, &["show-scenario", "-"], Some(partial));
+    assert_eq!(shown.code, 0, "{}", shown.stderr);
+    assert!(shown.stdout.contains("moving_mass_fraction = 0.5"));
+    let mut args = vec!["run", "-", "--out", "o"];
+    args.extend_from_slice(SHORT);
+    let r = samara_in(&d, &args, Some(partial));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // the file written beside the run is the whole resolved scenario: it names no preset and
+    // no file, holds the planform as a table, and rerunning it gives the same flight
+    let written = std::fs::read_to_string(d.join("o/scenario.toml")).unwrap();
+    assert!(!written.contains("preset") && !written.contains("wing.csv"));
+    assert!(written.contains("w_over_b = [0.4, 0.6]"), "{written}");
+    assert!(written.contains("moving_mass_fraction = 0.5"));
+    assert!(written.contains("kind = \"case2\""));
+    let again = samara_in(&d, &["run", "o/scenario.toml", "--out", "o2"], None);
+    assert_eq!(again.code, 0, "{}", again.stderr);
+    assert_eq!(
+        std::fs::read(d.join("o/trajectory.csv")).unwrap(),
+        std::fs::read(d.join("o2/trajectory.csv")).unwrap()
+    );
+    // bad input on stdin is still a named-key error with exit 2
+    let bad = samara_in(
+        &d,
+        &["run", "-", "--out", "o3"],
+        Some("[vehicle]\nmoving_mass_fraction = 0.9\n"),
+    );
+    assert_eq!(bad.code, 2);
+    assert!(
+        bad.stderr.contains("<stdin>") && bad.stderr.contains("vehicle.moving_mass_fraction"),
+        "{}",
+        bad.stderr
+    );
+}
+
+#[test]
+fn quiet_says_nothing_verbose_says_more_and_threads_are_checked() {
+    let d = fresh_dir("quiet");
+    let mut args = vec!["-q", "run", "--preset", "baseline", "--out", "q"];
+    args.extend_from_slice(SHORT);
+    let q = samara_in(&d, &args, None);
+    assert_eq!(q.code, 0);
+    assert!(q.stderr.is_empty(), "{}", q.stderr);
+    let mut args = vec![
+        "run",
+        "--preset",
+        "baseline",
+        "--out",
+        "v",
+        "--verbose",
+        "--threads",
+        "1",
+    ];
+    args.extend_from_slice(SHORT);
+    let v = samara_in(&d, &args, None);
+    assert_eq!(v.code, 0, "{}", v.stderr);
+    assert!(
+        v.stderr.contains("1 worker threads") && v.stderr.contains("summary.json"),
+        "{}",
+        v.stderr
+    );
+    assert_eq!(samara_in(&d, &["--threads", "0", "presets"], None).code, 2);
+    // a failed flight exits 1 and still writes what it computed
+    let mut args = vec!["run", "--preset", "baseline", "--out", "f"];
+    args.extend_from_slice(&["--set", "integrator.max_steps=3"]);
+    args.extend_from_slice(SHORT);
+    let f = samara_in(&d, &args, None);
+    assert_eq!(f.code, 1, "{}", f.stderr);
+    assert!(f.stderr.contains("max_steps"), "{}", f.stderr);
+    assert!(d.join("f/summary.json").is_file());
+}
