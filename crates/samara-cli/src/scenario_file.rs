@@ -284,7 +284,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("integrator.rtol") && e.contains("-1") && e.contains("> 0"),
+            e.contains("integrator.rtol") && e.contains("-1") && e.contains("[1e-14, 0.5]"),
             "{e}"
         );
     }

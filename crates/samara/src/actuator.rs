@@ -165,21 +165,58 @@ impl MassLaw {
     }
 }
 
-/// A moving-mass profile as an [`Actuator`]: its breakpoints computed once, and the law of
-/// each segment from the profile (Case 4 latches phi1 from the observation at t1).
+/// Two times closer than this, relative to max(1, |t|), are one instant: the round-off of
+/// decimal times (`3.4263 + 2.0` against `5.4263`). Breakpoints that close merge, moves that
+/// touch within it are accepted, and the propagator skips boundaries that close to a segment's
+/// start.
+pub const TIME_ROUND_OFF: f64 = 1e-12;
+
+/// The shortest move, relative to max(1, |t|) at its start: a faster one is closer to a jump
+/// than the integrator can resolve in time, and its impulse on the rotation (the mass's
+/// momentum handed to the vehicle) would be lost. Moves down to this are integrated in equal
+/// sub-steps (`integrator::TINY_SEGMENT`).
+pub const SHORTEST_MOVE: f64 = 1e-11;
+
+/// Fails unless a move of `duration` (s) starting at `start` (s) is at least [`SHORTEST_MOVE`].
+fn resolvable(key: &str, duration: f64, start: f64) -> Result<(), InvalidValue> {
+    let min = SHORTEST_MOVE * start.abs().max(1.0);
+    crate::validate::check(
+        key,
+        duration,
+        duration.is_finite() && duration >= min,
+        &format!(
+            ">= {} s: a move starting at t = {} s must last at least 1e-11 max(1, t) for the \
+             integrator to resolve it",
+            crate::validate::compact(min),
+            crate::validate::compact(start)
+        ),
+    )
+}
+
+/// True if `a` and `b` are the same instant up to [`TIME_ROUND_OFF`].
+pub fn same_instant(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIME_ROUND_OFF * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A moving-mass profile as an [`Actuator`]: its breakpoints and pieces computed once (so a
+/// programme of n moves costs O(n log n) to fly, not O(n^2)), and the law of each segment from
+/// the profile (Case 4 latches phi1 from the observation at t1).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProfileActuator {
     profile: MovingMassProfile,
     breakpoints: Vec<f64>,
+    pieces: Option<Vec<Piece>>,
 }
 
 impl ProfileActuator {
     /// The actuator of `profile`.
     pub fn new(profile: MovingMassProfile) -> Self {
-        let breakpoints = profile.breakpoints();
+        let pieces = profile.pieces();
+        let breakpoints = profile.breakpoints_of(pieces.as_deref());
         Self {
             profile,
             breakpoints,
+            pieces,
         }
     }
 
@@ -196,17 +233,27 @@ impl Actuator<MassLaw> for ProfileActuator {
     }
 
     fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
-        self.profile.law_on(t_start, t_end, obs.phi())
+        self.profile
+            .law_in(self.pieces.as_deref(), t_start, t_end, obs.phi())
     }
 }
 
-/// A piece of a piecewise-linear profile: s = s0 + slope (t - start) on [start, end).
+/// A piece of a piecewise-linear profile: s = s0 + slope (t - start) on [start, end), ending at
+/// s1 (kept exactly, not recomputed from the slope, so a 1e-12-s ramp still ends on its value).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Piece {
     start: f64,
     end: f64,
     s0: f64,
+    s1: f64,
     slope: f64,
+}
+
+/// The piece holding time `t` among pieces sorted by start (a binary search).
+fn piece_at(pieces: &[Piece], t: f64) -> Option<Piece> {
+    let k = pieces.partition_point(|p| p.start <= t);
+    let p = pieces.get(k.checked_sub(1)?)?;
+    (t < p.end).then_some(*p)
 }
 
 impl MovingMassProfile {
@@ -239,19 +286,22 @@ impl MovingMassProfile {
         }
     }
 
-    /// Piecewise-linear pieces for the ramp-and-hold profiles; None for the others.
+    /// Piecewise-linear pieces for the ramp-and-hold profiles, sorted by start; None for the
+    /// others.
     fn pieces(&self) -> Option<Vec<Piece>> {
         let inf = f64::INFINITY;
         let ramp = |start: f64, dur: f64, from: f64, to: f64| Piece {
             start,
             end: start + dur,
             s0: from,
+            s1: to,
             slope: (to - from) / dur,
         };
         let hold = |start: f64, end: f64, at: f64| Piece {
             start,
             end,
             s0: at,
+            s1: at,
             slope: 0.0,
         };
         match *self {
@@ -307,21 +357,27 @@ impl MovingMassProfile {
                     t = mv.at_s + mv.over_s;
                 }
                 out.push(hold(t, inf, at));
+                // moves that touch within round-off may start a hair before the last ended
+                out.sort_by(|a, b| a.start.total_cmp(&b.start));
                 Some(out)
             }
             _ => None,
         }
     }
 
-    /// Times where the law changes (s' jumps), sorted and unique.
+    /// Times where the law changes (s' jumps), sorted, with times within [`TIME_ROUND_OFF`] of
+    /// each other merged into the first.
     pub fn breakpoints(&self) -> Vec<f64> {
-        let mut out: Vec<f64> = match *self {
-            MovingMassProfile::None => vec![],
-            MovingMassProfile::Case1 { t1_s, .. } | MovingMassProfile::Case4 { t1_s, .. } => {
-                vec![t1_s]
+        self.breakpoints_of(self.pieces().as_deref())
+    }
+
+    fn breakpoints_of(&self, pieces: Option<&[Piece]>) -> Vec<f64> {
+        let mut out: Vec<f64> = match (self, pieces) {
+            (MovingMassProfile::None, _) => vec![],
+            (MovingMassProfile::Case1 { t1_s, .. } | MovingMassProfile::Case4 { t1_s, .. }, _) => {
+                vec![*t1_s]
             }
-            _ => self
-                .pieces()
+            (_, pieces) => pieces
                 .unwrap_or_default()
                 .iter()
                 .map(|p| p.start)
@@ -329,13 +385,24 @@ impl MovingMassProfile {
                 .collect(),
         };
         out.sort_by(f64::total_cmp);
-        out.dedup();
+        out.dedup_by(|later, kept| same_instant(*later, *kept));
         out
     }
 
     /// The law valid on the segment [t_start, t_end) between consecutive breakpoints, given the
     /// revolution angle phi at t_start (Case 4 latches phi1 = phi(t1) from it).
     pub fn law_on(&self, t_start: f64, t_end: f64, phi_at_start: f64) -> MassLaw {
+        self.law_in(self.pieces().as_deref(), t_start, t_end, phi_at_start)
+    }
+
+    /// [`MovingMassProfile::law_on`] with the pieces already built.
+    fn law_in(
+        &self,
+        pieces: Option<&[Piece]>,
+        t_start: f64,
+        t_end: f64,
+        phi_at_start: f64,
+    ) -> MassLaw {
         let mid = if t_end.is_finite() {
             0.5 * (t_start + t_end)
         } else {
@@ -368,25 +435,14 @@ impl MovingMassProfile {
                     }
                 }
             }
-            _ => {
-                let pieces = self.pieces().unwrap_or_default();
-                let p = pieces
-                    .iter()
-                    .find(|p| p.start <= mid && mid < p.end)
-                    .copied()
-                    .unwrap_or(Piece {
-                        start: 0.0,
-                        end: f64::INFINITY,
-                        s0: 0.0,
-                        slope: 0.0,
-                    });
-                let t0 = if p.start.is_finite() { p.start } else { 0.0 };
-                MassLaw::Linear {
-                    t0,
+            _ => match pieces.and_then(|p| piece_at(p, mid)) {
+                None => rest,
+                Some(p) => MassLaw::Linear {
+                    t0: if p.start.is_finite() { p.start } else { 0.0 },
                     s0: p.s0,
                     slope: p.slope,
-                }
-            }
+                },
+            },
         }
     }
 
@@ -398,7 +454,8 @@ impl MovingMassProfile {
         phi_for_case4: f64,
         phi_dot_for_case4: f64,
     ) -> (f64, f64) {
-        let bps = self.breakpoints();
+        let pieces = self.pieces();
+        let bps = self.breakpoints_of(pieces.as_deref());
         let k = bps.partition_point(|&b| b <= t);
         let start = if k == 0 {
             f64::NEG_INFINITY
@@ -407,7 +464,7 @@ impl MovingMassProfile {
         };
         let end = bps.get(k).copied().unwrap_or(f64::INFINITY);
         let start_for_law = if start.is_finite() { start } else { t - 1.0 };
-        let law = self.law_on(start_for_law, end, 0.0);
+        let law = self.law_in(pieces.as_deref(), start_for_law, end, 0.0);
         law.eval(t, phi_for_case4, phi_dot_for_case4)
     }
 
@@ -418,33 +475,43 @@ impl MovingMassProfile {
             MovingMassProfile::Case1 { r_ub_m, .. } | MovingMassProfile::Case4 { r_ub_m, .. } => {
                 (0.0_f64.min(2.0 * r_ub_m), 0.0_f64.max(2.0 * r_ub_m))
             }
-            _ => {
-                let mut lo = f64::INFINITY;
-                let mut hi = f64::NEG_INFINITY;
-                for p in self.pieces().unwrap_or_default() {
-                    let end_val = if p.end.is_finite() && p.start.is_finite() {
-                        p.s0 + p.slope * (p.end - p.start)
-                    } else {
-                        p.s0
-                    };
-                    lo = lo.min(p.s0).min(end_val);
-                    hi = hi.max(p.s0).max(end_val);
-                }
-                (lo, hi)
-            }
+            _ => self
+                .pieces()
+                .unwrap_or_default()
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(p.s0).min(p.s1), hi.max(p.s0).max(p.s1))
+                }),
         }
     }
 
-    /// Checks the profile's own parameters and that it stays on the rail [0, `rail_end`].
+    /// Checks the profile's own parameters and that it stays on the rail [0, `rail_end`],
+    /// naming the key that puts it off (the position checks are exact: every commanded
+    /// position is a value of the scenario, never a sum that round-off could push out).
     pub fn validate(&self, rail_end: f64) -> Result<(), InvalidValue> {
-        use crate::validate::{check, finite_at_least, positive};
+        use crate::validate::{check, compact, finite_at_least, positive};
         let k = |name: &str| format!("actuator.{name}");
+        let rail = format!(
+            "rail positions within [0, {}] m (l/2 + a)",
+            compact(rail_end)
+        );
+        let on_rail = |key: &str, s: f64| check(key, s, (0.0..=rail_end).contains(&s), &rail);
         match self {
             MovingMassProfile::None => {}
             MovingMassProfile::Case1 { t1_s, r_ub_m }
             | MovingMassProfile::Case4 { t1_s, r_ub_m } => {
                 finite_at_least(&k("t1_s"), *t1_s, 0.0)?;
                 positive(&k("r_ub_m"), *r_ub_m)?;
+                // the sinusoid reaches 2 R_ub
+                check(
+                    &k("r_ub_m"),
+                    *r_ub_m,
+                    2.0 * r_ub_m <= rail_end,
+                    &format!(
+                        "(0, {}] m: the sinusoid reaches 2 r_ub_m, {rail}",
+                        compact(0.5 * rail_end)
+                    ),
+                )?;
             }
             MovingMassProfile::Case2 {
                 t1_s,
@@ -455,9 +522,12 @@ impl MovingMassProfile {
             } => {
                 finite_at_least(&k("t1_s"), *t1_s, 0.0)?;
                 positive(&k("r_ub_m"), *r_ub_m)?;
+                on_rail(&k("r_ub_m"), *r_ub_m)?;
                 positive(&k("ramp_up_s"), *ramp_up_s)?;
                 positive(&k("ramp_down_s"), *ramp_down_s)?;
                 finite_at_least(&k("t2_after_t1_s"), *t2_after_t1_s, *ramp_up_s)?;
+                resolvable(&k("ramp_up_s"), *ramp_up_s, *t1_s)?;
+                resolvable(&k("ramp_down_s"), *ramp_down_s, t1_s + t2_after_t1_s)?;
             }
             MovingMassProfile::Case3 {
                 t1_s,
@@ -466,17 +536,26 @@ impl MovingMassProfile {
                 ramp_up_s,
                 ramp_down_s,
                 t2_after_t1_s,
-                ..
+                printed_ramp,
             } => {
                 finite_at_least(&k("t1_s"), *t1_s, 0.0)?;
                 positive(&k("r_ub_m"), *r_ub_m)?;
+                on_rail(&k("r_ub_m"), *r_ub_m)?;
                 finite_at_least(&k("r_final_m"), *r_final_m, 0.0)?;
+                on_rail(&k("r_final_m"), *r_final_m)?;
                 positive(&k("ramp_up_s"), *ramp_up_s)?;
                 positive(&k("ramp_down_s"), *ramp_down_s)?;
                 finite_at_least(&k("t2_after_t1_s"), *t2_after_t1_s, *ramp_up_s)?;
+                resolvable(&k("ramp_up_s"), *ramp_up_s, *t1_s)?;
+                resolvable(&k("ramp_down_s"), *ramp_down_s, t1_s + t2_after_t1_s)?;
+                if *printed_ramp {
+                    // the printed ramp heads for 2 R_ub - R_final (erratum 4)
+                    on_rail(&k("printed_ramp"), 2.0 * r_ub_m - r_final_m)?;
+                }
             }
             MovingMassProfile::Programmed { start_m, moves } => {
                 finite_at_least(&k("start_m"), *start_m, 0.0)?;
+                on_rail(&k("start_m"), *start_m)?;
                 let mut free_from = f64::NEG_INFINITY;
                 for (i, mv) in moves.iter().enumerate() {
                     let key = |f: &str| format!("actuator.moves[{i}].{f}");
@@ -484,29 +563,21 @@ impl MovingMassProfile {
                     check(
                         &key("at_s"),
                         mv.at_s,
-                        mv.at_s.is_finite() && mv.at_s >= lower,
-                        &format!(">= {lower} s: moves must start at t >= 0, in order, without overlapping"),
+                        mv.at_s.is_finite() && (mv.at_s >= lower || same_instant(mv.at_s, lower)),
+                        &format!(
+                            ">= {} s: moves must start at t >= 0, in order, without overlapping",
+                            compact(lower)
+                        ),
                     )?;
                     positive(&key("over_s"), mv.over_s)?;
+                    resolvable(&key("over_s"), mv.over_s, mv.at_s)?;
                     finite_at_least(&key("to_m"), mv.to_m, 0.0)?;
+                    on_rail(&key("to_m"), mv.to_m)?;
                     free_from = mv.at_s + mv.over_s;
                 }
             }
         }
-        let (lo, hi) = self.position_range();
-        let key = match self {
-            MovingMassProfile::Programmed { .. } => "actuator.moves",
-            MovingMassProfile::Case3 {
-                printed_ramp: true, ..
-            } => "actuator.printed_ramp",
-            _ => "actuator.r_ub_m",
-        };
-        check(
-            key,
-            if hi > rail_end { hi } else { lo },
-            lo >= -1e-12 && hi <= rail_end + 1e-12, // round-off of the ramp end points
-            &format!("rail positions within [0, {rail_end:.6}] m (l/2 + a)"),
-        )
+        Ok(())
     }
 }
 
@@ -666,6 +737,9 @@ mod tests {
                 over_s: 2.0,
             }],
         };
-        assert_eq!(off_rail.validate(0.041).unwrap_err().key, "actuator.moves");
+        assert_eq!(
+            off_rail.validate(0.041).unwrap_err().key,
+            "actuator.moves[0].to_m"
+        );
     }
 }

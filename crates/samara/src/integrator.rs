@@ -62,6 +62,13 @@ impl Default for IntegratorSettings {
 
 const MAX_STAGES: usize = 16;
 
+/// Segments shorter than this, relative to max(1, |t|), are crossed in [`TINY_SEGMENT_STEPS`]
+/// equal steps without error control, which cannot resolve them (see [`Stepper::step`]).
+pub const TINY_SEGMENT: f64 = 1e-9;
+
+/// Equal steps across a tiny segment.
+pub const TINY_SEGMENT_STEPS: f64 = 64.0;
+
 /// Coefficients and controller constants of one method.
 #[derive(Debug, Clone)]
 struct Scheme {
@@ -213,6 +220,8 @@ pub struct Stepper<const N: usize> {
     f_now: [f64; N],
     cont: [[f64; N]; 8],
     dense_ready: bool,
+    /// The fixed step across a tiny segment, None for an ordinary one.
+    tiny_h: Option<f64>,
 }
 
 impl<const N: usize> Stepper<N> {
@@ -238,6 +247,7 @@ impl<const N: usize> Stepper<N> {
             f_now: [0.0; N],
             cont: [[0.0; N]; 8],
             dense_ready: false,
+            tiny_h: None,
         }
     }
 
@@ -280,6 +290,9 @@ impl<const N: usize> Stepper<N> {
         self.facold = 1e-4;
         self.last_rejected = false;
         self.dense_ready = false;
+        let span = t_end - t0;
+        self.tiny_h = (span > 0.0 && span <= TINY_SEGMENT * t_end.abs().max(1.0))
+            .then(|| span / TINY_SEGMENT_STEPS);
         f(t0, y0, &mut self.f_now);
         self.evaluations += 1;
         // hinit of dopri5.f / dop853.f
@@ -324,15 +337,26 @@ impl<const N: usize> Stepper<N> {
     {
         let sc = &self.scheme;
         let s = sc.stages;
+        let remaining = t_end - self.t;
+        // A tiny segment (see `init`) is crossed in TINY_SEGMENT_STEPS equal steps, accepted as
+        // they come: error control cannot resolve it, since stage times are quantised at
+        // round-off of t (a 1e-10-s ramp of the mass would otherwise be retried until
+        // max_steps or fail for a step-size underflow).
+        let whole = self.tiny_h;
         loop {
             if self.steps >= self.max_steps {
                 return Err(StepError::MaxSteps { t: self.t });
             }
             self.steps += 1;
-            let mut h = self.h;
-            let last = self.t + h >= t_end - 1e-12 * t_end.abs().max(1.0);
+            let mut h = whole.unwrap_or(self.h);
+            // stretch a step that ends within round-off of t_end onto it, unless the step
+            // has shrunk below half of what remains (then stretching would undo the shrinking)
+            let last = match whole {
+                Some(hw) => self.t + 1.5 * hw >= t_end,
+                None => self.t + h >= t_end - 1e-12 * t_end.abs().max(1.0) && h >= 0.5 * remaining,
+            };
             if last {
-                h = t_end - self.t;
+                h = remaining;
             }
             if h.abs() <= 10.0 * f64::EPSILON * self.t.abs().max(1e-300) {
                 return Err(StepError::StepSize { t: self.t });
@@ -380,7 +404,7 @@ impl<const N: usize> Stepper<N> {
                 return Err(StepError::NotFinite { t: self.t });
             }
             let fac11 = err.powf(sc.expo);
-            if err <= 1.0 {
+            if err <= 1.0 || whole.is_some() {
                 // accepted
                 let fac = fac11 / self.facold.powf(sc.beta);
                 let fac = (fac / 0.9).clamp(1.0 / sc.fac2, 1.0 / sc.fac1);

@@ -33,6 +33,14 @@ pub enum PlanformError {
         /// The allowed range.
         allowed: &'static str,
     },
+    /// The first line that is not a comment is not the header.
+    #[error("planform line {line}: expected the header `r_over_R,w_over_b`, found `{text}`")]
+    Header {
+        /// 1-based line number.
+        line: usize,
+        /// The text found.
+        text: String,
+    },
     /// Too few rows to interpolate.
     #[error("planform has {0} data rows; at least 2 are needed")]
     TooShort(usize),
@@ -49,15 +57,34 @@ pub struct Planform {
 }
 
 impl Planform {
-    /// Parses CSV text with a header `r_over_R,w_over_b`; lines starting with `#` are comments.
+    /// Parses CSV text: comment lines starting with `#`, then the header `r_over_R,w_over_b`
+    /// (required: a first row that does not parse is an error, never taken for a header),
+    /// then the data rows. A UTF-8 byte-order mark is skipped.
     pub fn parse_csv(text: &str) -> Result<Self, PlanformError> {
+        Self::parse_rows(text, true)
+    }
+
+    /// The rows of `text`, after the header if `with_header`.
+    fn parse_rows(text: &str, with_header: bool) -> Result<Self, PlanformError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut r = Vec::new();
         let mut w = Vec::new();
-        let mut header_seen = false;
+        let mut header_seen = !with_header;
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let t = raw.trim();
             if t.is_empty() || t.starts_with('#') {
+                continue;
+            }
+            if !header_seen {
+                let names: Vec<String> = t.split(',').map(|c| c.trim().to_lowercase()).collect();
+                if names != ["r_over_r", "w_over_b"] {
+                    return Err(PlanformError::Header {
+                        line,
+                        text: t.to_string(),
+                    });
+                }
+                header_seen = true;
                 continue;
             }
             let mut cols = t.split(',').map(str::trim);
@@ -72,10 +99,6 @@ impl Planform {
             };
             let (ra, wb) = match (a.parse::<f64>(), b.parse::<f64>()) {
                 (Ok(x), Ok(y)) => (x, y),
-                _ if !header_seen && r.is_empty() => {
-                    header_seen = true;
-                    continue;
-                }
                 _ => {
                     return Err(PlanformError::Malformed {
                         line,
@@ -129,7 +152,7 @@ impl Planform {
             .zip(w_over_b)
             .map(|(r, w)| format!("{r:?},{w:?}\n"))
             .collect();
-        Self::parse_csv(&text)
+        Self::parse_rows(&text, false)
     }
 
     /// The default planform (parsed once per process).
@@ -370,6 +393,28 @@ mod tests {
         assert!((p.w_over_b_at(0.6) - 0.64616).abs() < 1e-15);
         let mid = 0.5 * (0.549236 + 0.64616);
         assert!((p.w_over_b_at(0.5) - mid).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_header_is_required_and_a_byte_order_mark_is_skipped() {
+        // an unparsable first row is an error, not a header taken on trust
+        assert_eq!(
+            Planform::parse_csv("# wing\n0.0,abc\n0.5,0.2\n1.0,0.3\n"),
+            Err(PlanformError::Header {
+                line: 2,
+                text: "0.0,abc".into()
+            })
+        );
+        // nor is a table without its header read as one missing its first row
+        assert!(matches!(
+            Planform::parse_csv("0.0,0.1\n1.0,0.2\n"),
+            Err(PlanformError::Header { line: 1, .. })
+        ));
+        let with_bom =
+            Planform::parse_csv("\u{feff}r_over_R,w_over_b\n0.0,0.1\n1.0,0.2\n").unwrap();
+        assert_eq!(with_bom.widths(), &[0.1, 0.2]);
+        let spaced = Planform::parse_csv(" r_over_r , W_over_b \n0.0,0.1\n1.0,0.2\n").unwrap();
+        assert_eq!(spaced, with_bom);
     }
 
     #[test]

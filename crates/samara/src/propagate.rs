@@ -354,7 +354,13 @@ where
     }
 
     // The final state closes the record unless a sample already sits on it.
-    let tol = 1e-9 * settings.output_interval.unwrap_or(1.0);
+    // (relative to the interval, but never more than the flight: an interval of 1e9 times
+    // the duration must not hide the final state behind the first sample)
+    let tol = 1e-9
+        * settings
+            .output_interval
+            .unwrap_or(1.0)
+            .min((t - t0).abs().max(1e-300));
     if sampler.last_emitted.is_none_or(|ts| (ts - t).abs() > tol) {
         sampler.emit(t, &y, &input, observer);
     } else {

@@ -11,7 +11,7 @@ use crate::environment::Environment;
 use crate::event::EventSpec;
 use crate::integrator::IntegratorSettings;
 use crate::planform::PlanformSource;
-use crate::validate::{check, finite, finite_at_least, positive, within, InvalidValue};
+use crate::validate::{check, compact, finite, finite_at_least, positive, within, InvalidValue};
 use crate::vehicle::Vehicle;
 
 /// Gauss-Legendre nodes per planform panel used unless a scenario says otherwise (shown to be
@@ -267,6 +267,30 @@ pub fn parse_value(text: &str) -> Value {
     serde_json::from_str(text.trim()).unwrap_or_else(|_| Value::String(text.trim().to_string()))
 }
 
+/// The most dotted parts a key may have (the deepest scenario key has 4:
+/// `environment.wind[0].velocity_m_s[1]` counts as 3).
+pub const MAX_KEY_DEPTH: usize = 16;
+
+/// Fails naming `actuator.<key>` when an actuator of kind `none` carries any other key (it
+/// would be ignored: `--set actuator.t1_s=4.0` on the baseline would fly without a moving mass).
+fn reject_keys_of_no_actuator(tree: &Value) -> Result<(), ScenarioError> {
+    let Some(Value::Object(act)) = tree.get("actuator") else {
+        return Ok(());
+    };
+    if act.get("kind").and_then(Value::as_str) != Some("none") {
+        return Ok(());
+    }
+    match act.keys().find(|k| k.as_str() != "kind") {
+        None => Ok(()),
+        Some(extra) => Err(ScenarioError::Key {
+            key: format!("actuator.{extra}"),
+            message: "the actuator is of kind \"none\" (the mass stays at s = 0), which takes no \
+                      other key; set actuator.kind (case1, case2, case3, case4, programmed) first"
+                .into(),
+        }),
+    }
+}
+
 /// One part of a dotted key: a table key and the array indices after it (`wind[0]`).
 fn key_part(part: &str) -> Option<(&str, Vec<usize>)> {
     let (name, mut rest) = match part.find('[') {
@@ -294,6 +318,11 @@ fn set_path(tree: &mut Value, key: &str, value: Value) -> Result<(), ScenarioErr
     };
     let parts: Vec<&str> = key.split('.').collect();
     let n = parts.len();
+    if n > MAX_KEY_DEPTH {
+        return Err(bad(format!(
+            "{n} dotted parts; scenario keys have at most {MAX_KEY_DEPTH}"
+        )));
+    }
     let mut node = tree;
     let mut value = Some(value);
     for (k, part) in parts.iter().enumerate() {
@@ -309,7 +338,13 @@ fn set_path(tree: &mut Value, key: &str, value: Value) -> Result<(), ScenarioErr
         };
         let last = k + 1 == n;
         if last && indices.is_empty() {
-            map.insert(name.to_string(), value.take().unwrap_or(Value::Null));
+            let value = value.take().unwrap_or(Value::Null);
+            if name == "kind" && map.get("kind").is_some_and(|old| *old != value) {
+                // another kind of thing (an actuator of another case): its keys do not carry
+                // over, as when a file's table of another kind replaces the base's
+                map.clear();
+            }
+            map.insert(name.to_string(), value);
             return Ok(());
         }
         node = map
@@ -410,6 +445,7 @@ impl Scenario {
     /// [`ScenarioError::Key`] naming the full path of an unknown key, a missing one or a wrong
     /// type; [`ScenarioError::Invalid`] for a value out of range.
     pub fn from_value(value: Value) -> Result<Self, ScenarioError> {
+        reject_keys_of_no_actuator(&value)?;
         let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
             let key = e.path().to_string();
             ScenarioError::Key {
@@ -572,7 +608,10 @@ impl Scenario {
             "aero.rf_over_radius",
             a.rf_over_radius,
             a.rf_over_radius.is_finite() && a.rf_over_radius > a.r0_over_radius,
-            &format!("> aero.r0_over_radius = {} (r0 < rf)", a.r0_over_radius),
+            &format!(
+                "> aero.r0_over_radius = {} (r0 < rf)",
+                compact(a.r0_over_radius)
+            ),
         )?;
         check(
             "aero.nodes_per_panel",
@@ -622,7 +661,8 @@ impl Scenario {
         )?;
 
         let g = &self.integrator;
-        positive("integrator.rtol", g.rtol)?;
+        let (lo, hi) = crate::validate::RTOL_RANGE;
+        within("integrator.rtol", g.rtol, lo, hi)?;
         positive("integrator.atol", g.atol)?;
         check(
             "integrator.max_steps",
@@ -639,7 +679,10 @@ impl Scenario {
                 "run.ground_altitude_m",
                 z,
                 z < i.z_m,
-                &format!("below the initial altitude initial.z_m = {} m", i.z_m),
+                &format!(
+                    "below the initial altitude initial.z_m = {} m",
+                    compact(i.z_m)
+                ),
             )?;
         }
         if let Some(iyy) = self.reduced.iyy_kg_m2 {

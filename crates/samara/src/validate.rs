@@ -22,6 +22,21 @@ pub enum SetupError {
     Invalid(#[from] InvalidValue),
 }
 
+/// A number as short as round-trip allows, in exponent form when positional form would be long
+/// (`1e308`, `-3.2e-12`, not 301 digits or 20 zeros), for error messages.
+pub fn compact(value: f64) -> String {
+    let a = value.abs();
+    if value.is_finite() && a != 0.0 && !(1e-4..1e15).contains(&a) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+/// The allowed relative tolerances of the integrator: below about 10 machine epsilons the
+/// step-size control cannot meet the tolerance; at 1 and above it controls nothing.
+pub const RTOL_RANGE: (f64, f64) = (1e-14, 0.5);
+
 /// Fails with `allowed` unless `ok`.
 pub fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), InvalidValue> {
     if ok {
@@ -29,7 +44,7 @@ pub fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Inval
     } else {
         Err(InvalidValue {
             key: key.to_string(),
-            value: format!("{value}"),
+            value: compact(value),
             allowed: allowed.to_string(),
         })
     }
@@ -51,7 +66,7 @@ pub fn finite_at_least(key: &str, value: f64, min: f64) -> Result<(), InvalidVal
         key,
         value,
         value.is_finite() && value >= min,
-        &format!("finite and >= {min}"),
+        &format!("finite and >= {}", compact(min)),
     )
 }
 
@@ -61,11 +76,41 @@ pub fn within(key: &str, value: f64, lo: f64, hi: f64) -> Result<(), InvalidValu
         key,
         value,
         value.is_finite() && value >= lo && value <= hi,
-        &format!("[{lo}, {hi}]"),
+        &format!("[{}, {}]", compact(lo), compact(hi)),
     )
 }
 
 /// Requires a finite value.
 pub fn finite(key: &str, value: f64) -> Result<(), InvalidValue> {
     check(key, value, value.is_finite(), "a finite number")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_in_errors_are_short_and_round_trip() {
+        for x in [
+            1e308,
+            f64::MAX,
+            -2.152289294489272e-18,
+            5e-324,
+            0.9,
+            -0.25,
+            12345.5,
+            1e15,
+            0.0,
+            3.4263,
+        ] {
+            let text = compact(x);
+            assert!(text.len() <= 24, "{x}: {text}");
+            assert_eq!(text.parse::<f64>().unwrap(), x, "{text}");
+        }
+        assert_eq!(compact(0.9), "0.9");
+        assert_eq!(compact(1e308), "1e308");
+        let e = positive("integrator.rtol", -1e300).unwrap_err();
+        assert_eq!(e.value, "-1e300");
+        assert_eq!(compact(f64::INFINITY), "inf");
+    }
 }

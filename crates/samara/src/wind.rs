@@ -225,7 +225,10 @@ impl WindSpec {
                     &k("reference_height_m"),
                     *reference_height_m,
                     reference_height_m.is_finite() && reference_height_m > roughness_length_m,
-                    &format!("> roughness_length_m = {roughness_length_m} m"),
+                    &format!(
+                        "> roughness_length_m = {} m",
+                        crate::validate::compact(*roughness_length_m)
+                    ),
                 )?;
                 finite(&k("ground_altitude_m"), *ground_altitude_m)
             }
@@ -308,7 +311,10 @@ impl WindSpec {
                         &format!("{}[{}]", k("at"), j + 1),
                         w[1],
                         w[1] > w[0],
-                        &format!("> at[{j}] = {}: strictly increasing", w[0]),
+                        &format!(
+                            "> at[{j}] = {}: strictly increasing",
+                            crate::validate::compact(w[0])
+                        ),
                     )?;
                 }
                 finite_vec("at", at)?;
