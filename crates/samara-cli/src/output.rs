@@ -34,10 +34,20 @@ pub fn csv_bytes(names: &[&str], columns: &[Vec<f64>]) -> Result<Vec<u8>> {
     let mut rec = Vec::with_capacity(names.len());
     for i in 0..n {
         rec.clear();
-        rec.extend(columns.iter().map(|c| c[i].to_string()));
+        rec.extend(columns.iter().map(|c| shortest(c[i])));
         w.write_record(&rec)?;
     }
     Ok(w.into_inner()?)
+}
+
+/// A float in the shortest text that reads back to the same bits (`ryu`): `-2.152289294489272e-18`,
+/// not 35 digits of positional zeros; `0.5`, `1.0`, `NaN`, `inf`, `-inf` as such.
+pub fn shortest(x: f64) -> String {
+    if x.is_finite() {
+        ryu::Buffer::new().format_finite(x).to_string()
+    } else {
+        x.to_string()
+    }
 }
 
 /// samara's Parquet settings: zstd level 3 and the file's key-value metadata.
@@ -59,10 +69,31 @@ pub fn parquet_bytes(
     columns: &[Vec<f64>],
     metadata: &[(&str, String)],
 ) -> Result<Vec<u8>> {
+    parquet_bytes_with_units(names, &vec![None; names.len()], columns, metadata)
+}
+
+/// [`parquet_bytes`] with each column's unit in its field metadata (`unit`), so pyarrow shows
+/// it in `schema.field(name).metadata`.
+pub fn parquet_bytes_with_units(
+    names: &[&str],
+    units: &[Option<&str>],
+    columns: &[Vec<f64>],
+    metadata: &[(&str, String)],
+) -> Result<Vec<u8>> {
     let schema = Arc::new(Schema::new(
         names
             .iter()
-            .map(|n| Field::new(*n, DataType::Float64, false))
+            .zip(units)
+            .map(|(n, u)| {
+                let f = Field::new(*n, DataType::Float64, false);
+                match u {
+                    Some(u) => f.with_metadata(std::collections::HashMap::from([(
+                        "unit".to_string(),
+                        u.to_string(),
+                    )])),
+                    None => f,
+                }
+            })
             .collect::<Vec<_>>(),
     ));
     let arrays: Vec<ArrayRef> = columns
@@ -92,9 +123,25 @@ pub fn summary_json(run: &RunOutput) -> Result<String> {
         .map(|(k, x)| (k.clone(), serde_json::json!(x)))
         .collect();
     v["end_state"] = serde_json::Value::Object(end);
+    // the same final state keyed with units (`t_s`, `x_m`, `theta_rad`, `phi_dot_rad_s`);
+    // `end_state` keeps the trajectory's column names (SI units and radians)
+    let with_units: serde_json::Map<String, serde_json::Value> = run
+        .trajectory
+        .names
+        .iter()
+        .zip(&run.final_row)
+        .map(|(c, x)| (unit_key(c.name(), c.unit()), serde_json::json!(x)))
+        .collect();
+    v["end_state_si"] = serde_json::Value::Object(with_units);
     // every event that fired, with the observation at its located crossing (SI, radians)
     v["events"] = serde_json::to_value(&run.events)?;
     Ok(serde_json::to_string_pretty(&v)?)
+}
+
+/// A key with its unit in the name, as scenario keys carry them: `x` in `m` is `x_m`, `vx` in
+/// `m/s` is `vx_m_s`.
+pub fn unit_key(name: &str, unit: &str) -> String {
+    format!("{name}_{}", unit.replace('/', "_"))
 }
 
 /// The files of one run, in the order [`write_run`] writes them (summary.json last).
@@ -125,9 +172,10 @@ pub fn write_trajectory(dir: &Path, tr: &Trajectory, scenario_toml: &str) -> Res
         ("samara.commit", crate::version::COMMIT.to_string()),
         ("samara.scenario", scenario_toml.to_string()),
     ];
+    let units: Vec<Option<&str>> = tr.names.iter().map(|c| Some(c.unit())).collect();
     write_atomic(
         &dir.join("trajectory.parquet"),
-        &parquet_bytes(&tr.column_names(), &tr.columns, &meta)?,
+        &parquet_bytes_with_units(&tr.column_names(), &units, &tr.columns, &meta)?,
     )?;
     Ok(())
 }

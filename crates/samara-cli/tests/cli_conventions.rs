@@ -255,3 +255,76 @@ fn quiet_says_nothing_verbose_says_more_and_threads_are_checked() {
     assert!(f.stderr.contains("max_steps"), "{}", f.stderr);
     assert!(d.join("f/summary.json").is_file());
 }
+
+#[test]
+fn run_files_carry_units_and_shortest_round_trip_floats() {
+    let d = fresh_dir("units");
+    let r = samara_in(
+        &d,
+        &[
+            "run",
+            "--preset",
+            "case2",
+            "--out",
+            "o",
+            "--set",
+            "run.duration_s=4",
+            "--set",
+            "run.output_interval_s=0.01",
+        ],
+        None,
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // CSV: the column names are unchanged, every float is the shortest text of its bits
+    let csv = std::fs::read_to_string(d.join("o/trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,x,y,z,vx,vy,vz,theta,phi,psi,theta_dot,phi_dot,psi_dot,s,s_dot"
+    );
+    let mut fields = 0;
+    for line in lines {
+        for f in line.split(',') {
+            let x: f64 = f.parse().unwrap();
+            assert_eq!(f, ryu::Buffer::new().format(x), "{f}");
+            assert!(f.len() <= 24, "{f}");
+            fields += 1;
+        }
+    }
+    assert_eq!(fields, 401 * 15);
+    // Parquet: each field's unit in its metadata; the commit in the file's
+    let file = std::fs::File::open(d.join("o/trajectory.parquet")).unwrap();
+    let reader =
+        parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+    let schema = reader.schema().clone();
+    let unit = |name: &str| schema.field_with_name(name).unwrap().metadata()["unit"].clone();
+    assert_eq!(unit("t"), "s");
+    assert_eq!(unit("z"), "m");
+    assert_eq!(unit("vz"), "m/s");
+    assert_eq!(unit("theta"), "rad");
+    assert_eq!(unit("phi_dot"), "rad/s");
+    assert_eq!(unit("s_dot"), "m/s");
+    let kv = reader
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .unwrap()
+        .clone();
+    assert!(kv.iter().any(|k| k.key == "samara.commit"));
+    // summary.json: the old end_state keys and the same values keyed with units
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("o/summary.json")).unwrap()).unwrap();
+    let (old, si) = (&summary["end_state"], &summary["end_state_si"]);
+    for (name, key) in [
+        ("t", "t_s"),
+        ("z", "z_m"),
+        ("vz", "vz_m_s"),
+        ("phi", "phi_rad"),
+        ("phi_dot", "phi_dot_rad_s"),
+        ("s", "s_m"),
+    ] {
+        assert_eq!(old[name], si[key], "{name} / {key}");
+        assert!(si[key].is_f64(), "{key}");
+    }
+    assert_eq!(si["t_s"], 4.0);
+}
