@@ -328,3 +328,107 @@ fn run_files_carry_units_and_shortest_round_trip_floats() {
     }
     assert_eq!(si["t_s"], 4.0);
 }
+
+/// Hostile scenario files, `--set` lists and study files through the binary: each ends with
+/// exit 0, 1 or 2 (never a signal or a panic's 101), bad input with 2 and a message naming
+/// what is wrong. (The proptest fuzzer of the library, tests/fuzz_scenarios.rs of samara,
+/// covers the parse-validate-fly path with thousands of generated cases.)
+#[test]
+fn hostile_files_and_overrides_end_with_a_clear_exit_code() {
+    let d = fresh_dir("hostile");
+    let deep_toml = format!("x = {}1{}\n", "[".repeat(5000), "]".repeat(5000));
+    let deep_table = format!("{} = 1\n", vec!["a"; 5000].join("."));
+    let files: Vec<(&str, String, &str)> = vec![
+        ("bom.toml", "\u{feff}preset = \"case2\"\n".into(), ""),
+        ("deep.toml", deep_toml, "deep.toml"),
+        ("deeptable.toml", deep_table, "deeptable.toml"),
+        (
+            "huge.toml",
+            "[integrator]\nrtol = 1e308\n".into(),
+            "integrator.rtol",
+        ),
+        (
+            "nan.toml",
+            "[vehicle]\nmass_kg = nan\n".into(),
+            "vehicle.mass_kg",
+        ),
+        (
+            "none.toml",
+            "[actuator]\nkind = \"none\"\nt1_s = 4.0\n".into(),
+            "actuator.t1_s",
+        ),
+        ("binary.toml", "\u{0}\u{1}\u{2}".into(), "binary.toml"),
+        ("preset.toml", "preset = 3\n".into(), "preset"),
+        (
+            "tiny.toml",
+            "preset = \"case2\"\n[actuator]\nramp_down_s = 1e-13\n".into(),
+            "actuator.ramp_down_s",
+        ),
+    ];
+    for (name, text, needle) in &files {
+        std::fs::write(d.join(name), text).unwrap();
+        let r = samara_in(
+            &d,
+            &[
+                "run",
+                name,
+                "--out",
+                &format!("o-{name}"),
+                "--set",
+                "run.duration_s=0.1",
+            ],
+            None,
+        );
+        assert!(
+            matches!(r.code, 0 | 2),
+            "{name}: exit {} {}",
+            r.code,
+            r.stderr
+        );
+        if needle.is_empty() {
+            assert_eq!(r.code, 0, "{name}: {}", r.stderr);
+        } else {
+            assert_eq!(r.code, 2, "{name}");
+            assert!(r.stderr.contains(needle), "{name}: {}", r.stderr);
+        }
+    }
+    let deep_key = format!("{}=1", vec!["run"; 12_000].join("."));
+    for (set, needle) in [
+        (deep_key.as_str(), "at most"),
+        ("actuator.t1_s=4.0", "actuator.t1_s"),
+        ("run.output_interval_s=-1", "run.output_interval_s"),
+        ("integrator.rtol=1e308", "1e308"),
+        ("=", "is not a key"),
+        ("run.duration_s", "expected section.key=value"),
+    ] {
+        let r = samara_in(
+            &d,
+            &["run", "--preset", "baseline", "--set", set, "--out", "o"],
+            None,
+        );
+        assert_eq!(r.code, 2, "{set}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{set}: {}", r.stderr);
+        assert!(r.stderr.len() < 1000, "{}", r.stderr.len());
+    }
+    for (name, text) in [
+        (
+            "s1.toml",
+            "name = \"s\"\npreset = \"case1\"\n[[sweep]]\nkey = \"actuator.t1\"\nvalues = [1.0]\n",
+        ),
+        ("s2.toml", "name = \"s\"\npreset = \"nope\"\n"),
+        (
+            "s3.toml",
+            "name = \"s\"\npreset = \"case1\"\n[[sweep]]\nkey = \"run.duration_s\"\nvalues = []\n",
+        ),
+        ("s4.toml", "\u{feff}[[[\n"),
+    ] {
+        std::fs::write(d.join(name), text).unwrap();
+        let r = samara_in(&d, &["sweep", name, "--out", &format!("so-{name}")], None);
+        assert!(
+            matches!(r.code, 0..=2),
+            "{name}: exit {} {}",
+            r.code,
+            r.stderr
+        );
+    }
+}

@@ -291,6 +291,18 @@ fn reject_keys_of_no_actuator(tree: &Value) -> Result<(), ScenarioError> {
     }
 }
 
+/// A key as errors show it: the first 80 characters of a longer one, with how long it was.
+fn shortened(key: &str) -> String {
+    if key.len() <= 120 {
+        return key.to_string();
+    }
+    let mut end = 80;
+    while !key.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}… ({} characters)", &key[..end], key.len())
+}
+
 /// One part of a dotted key: a table key and the array indices after it (`wind[0]`).
 fn key_part(part: &str) -> Option<(&str, Vec<usize>)> {
     let (name, mut rest) = match part.find('[') {
@@ -313,7 +325,7 @@ fn key_part(part: &str) -> Option<(&str, Vec<usize>)> {
 /// i-th entry of an existing array (`environment.wind[0].velocity_m_s`, `actuator.moves[1]`).
 fn set_path(tree: &mut Value, key: &str, value: Value) -> Result<(), ScenarioError> {
     let bad = |why: String| ScenarioError::Key {
-        key: key.to_string(),
+        key: shortened(key),
         message: why,
     };
     let parts: Vec<&str> = key.split('.').collect();
@@ -523,7 +535,7 @@ impl Scenario {
             let s = s.as_ref();
             let Some((k, v)) = s.split_once('=') else {
                 return Err(ScenarioError::Key {
-                    key: s.to_string(),
+                    key: shortened(s),
                     message: "expected section.key=value".into(),
                 });
             };
