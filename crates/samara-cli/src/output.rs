@@ -70,10 +70,31 @@ pub fn parquet_bytes(
     columns: &[Vec<f64>],
     metadata: &[(&str, String)],
 ) -> Result<Vec<u8>> {
+    parquet_bytes_with_units(names, &vec![None; names.len()], columns, metadata)
+}
+
+/// [`parquet_bytes`] with each column's unit in its field metadata (`unit`), so pyarrow shows
+/// it in `schema.field(name).metadata`.
+pub fn parquet_bytes_with_units(
+    names: &[&str],
+    units: &[Option<&str>],
+    columns: &[Vec<f64>],
+    metadata: &[(&str, String)],
+) -> Result<Vec<u8>> {
     let schema = Arc::new(Schema::new(
         names
             .iter()
-            .map(|n| Field::new(*n, DataType::Float64, false))
+            .zip(units)
+            .map(|(n, u)| {
+                let f = Field::new(*n, DataType::Float64, false);
+                match u {
+                    Some(u) => f.with_metadata(std::collections::HashMap::from([(
+                        "unit".to_string(),
+                        u.to_string(),
+                    )])),
+                    None => f,
+                }
+            })
             .collect::<Vec<_>>(),
     ));
     let arrays: Vec<ArrayRef> = columns
@@ -96,6 +117,14 @@ pub fn summary_json(run: &RunOutput) -> Result<String> {
     )?)
 }
 
+/// The files of one run, in the order [`write_run`] writes them (summary.json last).
+pub const RUN_FILES: [&str; 4] = [
+    "trajectory.csv",
+    "trajectory.parquet",
+    "scenario.toml",
+    "summary.json",
+];
+
 /// Writes trajectory.csv, trajectory.parquet, scenario.toml and summary.json into `dir`.
 pub fn write_run(dir: &Path, scenario: &Scenario, run: &RunOutput) -> Result<()> {
     let scenario_toml = toml::to_string(scenario)?;
@@ -113,11 +142,13 @@ pub fn write_trajectory(dir: &Path, tr: &Trajectory, scenario_toml: &str) -> Res
     )?;
     let meta = [
         ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
+        ("samara.commit", crate::version::COMMIT.to_string()),
         ("samara.scenario", scenario_toml.to_string()),
     ];
+    let units: Vec<Option<&str>> = tr.names.iter().map(|c| Some(c.unit())).collect();
     write_atomic(
         &dir.join("trajectory.parquet"),
-        &parquet_bytes(&tr.column_names(), &tr.columns, &meta)?,
+        &parquet_bytes_with_units(&tr.column_names(), &units, &tr.columns, &meta)?,
     )?;
     Ok(())
 }

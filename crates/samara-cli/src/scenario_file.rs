@@ -50,15 +50,33 @@ pub fn preset(name: &str) -> Result<Scenario> {
 pub fn read_file(path: &Path) -> Result<Scenario> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("cannot read scenario {}: {e}", path.display())))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    samara::scenario_file::scenario_from_text(&text, dir, &path.display().to_string())
-        .map_err(from_library)
+    parse_text(&text, &path.display().to_string(), path.parent())
+}
+
+/// Reads the scenario on standard input (`-` on the command line); relative paths in it are
+/// taken relative to the current folder.
+pub fn read_stdin() -> Result<Scenario> {
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)
+        .map_err(|e| InputError(format!("cannot read the scenario on standard input: {e}")))?;
+    parse_text(&text, "<stdin>", None)
+}
+
+/// Parses scenario `text` (from `origin`, named in errors) as [`read_file`] does, relative
+/// paths taken against `dir` (the current folder if None).
+pub fn parse_text(text: &str, origin: &str, dir: Option<&Path>) -> Result<Scenario> {
+    let dir = match dir {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    samara::scenario_file::scenario_from_text(text, dir, origin).map_err(from_library)
 }
 
 /// Loads a preset or a TOML file, applies overrides and reads a planform file if one is named.
 pub fn load(preset_name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Scenario> {
     let (base, origin) = match (preset_name, file) {
         (Some(name), None) => (preset(name)?, format!("preset `{name}`")),
+        (None, Some(path)) if path == Path::new("-") => (read_stdin()?, "<stdin>".to_string()),
         (None, Some(path)) => (read_file(path)?, path.display().to_string()),
         (Some(_), Some(_)) => {
             return input_error("give either --preset NAME or FILE.toml, not both")
@@ -126,7 +144,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("integrator.rtol") && e.contains("-1") && e.contains("> 0"),
+            e.contains("integrator.rtol") && e.contains("-1") && e.contains("[1e-14, 0.5]"),
             "{e}"
         );
     }

@@ -103,8 +103,15 @@ pub const COUNT_COLUMNS: &[(&str, CountGetter)] = &[
     ("steps", |s| s.steps),
 ];
 
+/// A key with its unit in the name, as scenario keys carry them: `x` in `m` is `x_m`, `vx` in
+/// `m/s` is `vx_m_s`.
+pub fn unit_key(name: &str, unit: &str) -> String {
+    format!("{name}_{}", unit.replace('/', "_"))
+}
+
 /// A run's `summary.json` document: the [`crate::summary::Summary`] without its empty
-/// fields, the end state as an object keyed by column name, and every event that fired with
+/// fields, the end state as an object keyed by column name and again keyed with units
+/// (`end_state_si`), and every event that fired with
 /// the observation at its located crossing (SI, radians).
 pub fn summary_document(run: &RunOutput) -> Value {
     let s = run.summary();
@@ -119,6 +126,16 @@ pub fn summary_document(run: &RunOutput) -> Value {
         .map(|(k, x)| (k.clone(), serde_json::json!(x)))
         .collect();
     v["end_state"] = Value::Object(end);
+    // the same final state keyed with units (`t_s`, `x_m`, `theta_rad`, `phi_dot_rad_s`);
+    // `end_state` keeps the trajectory's column names (SI units and radians)
+    let with_units: serde_json::Map<String, Value> = run
+        .trajectory
+        .names
+        .iter()
+        .zip(&run.final_row)
+        .map(|(c, x)| (unit_key(c.name(), c.unit()), serde_json::json!(x)))
+        .collect();
+    v["end_state_si"] = Value::Object(with_units);
     v["events"] = serde_json::to_value(&run.events).expect("events serialise");
     v
 }
