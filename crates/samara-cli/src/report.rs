@@ -109,12 +109,14 @@ pub fn build(inp: &Inputs) -> Vec<Block> {
                 .map(|c| {
                     vec![
                         text(&c.statement),
-                        text(&format!("\u{201c}{}\u{201d} ({})", c.thesis_says, c.source)),
+                        text(format!("\u{201c}{}\u{201d} ({})", c.thesis_says, c.source)),
                         text(&c.samara_text),
-                        text(&format!("{} ({})", c.criterion, c.window)),
+                        text(format!("{} ({})", c.criterion, c.window)),
                         verdict(c.verdict),
                         text(&if c.rests_on_calibration {
                             format!("rests on the planform calibration. {}", c.note)
+                                .trim_end()
+                                .to_string()
                         } else {
                             c.note.clone()
                         }),

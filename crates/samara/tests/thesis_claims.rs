@@ -281,7 +281,7 @@ fn regress_no_case4_run_reaches_7_m_s() {
     }
 }
 
-/// Tolerances are data: every `|samara - target| < tolerance` verdict follows from the
+/// Tolerances are data: every "within tolerance of target" verdict follows from the
 /// claim's own `samara_value`, `target` and `tolerance`, and every tested claim states its
 /// window and the thesis's words.
 #[test]
@@ -293,7 +293,7 @@ fn regress_verdicts_follow_from_the_stated_tolerances() {
             c.id
         );
         assert!(!c.window.is_empty(), "{} has no window", c.id);
-        if c.criterion.starts_with("|samara") {
+        if c.criterion.starts_with("within ") {
             let (v, t, tol) = (
                 c.samara_value.unwrap(),
                 c.target.unwrap(),
