@@ -417,3 +417,32 @@ fn regress_studies_use_published_mass_fractions_and_triggers() {
         .figures
         .is_empty());
 }
+
+/// The ripple measurement sees the Q-C offset where the physics puts it: in the rigid-body
+/// formulation Q circles C, so its ripple radius is close to rho_x cos(theta); the thesis's
+/// model (Newton's law at Q) ripples far less (claim q-c-ripple).
+#[test]
+fn regress_rigid_body_q_ripples_at_the_q_c_offset() {
+    let mut s = Scenario::preset("baseline").unwrap();
+    s.formulation = samara::scenario::FormulationKind::RigidBody;
+    s.run.duration_s = 60.0;
+    let run = run_all(vec![samara::thesis::Labelled::new("rigid", s)], &|| {})
+        .unwrap()
+        .remove(0);
+    let tr = run.trajectory();
+    let (t, phi, theta) = (
+        tr.column(Column::T).unwrap(),
+        tr.column(Column::Phi).unwrap(),
+        tr.column(Column::Theta).unwrap(),
+    );
+    let t_phi = analysis::rotation_period(t, phi, 10.0, 20.0).unwrap();
+    let ripple = samara::thesis::claims::ripple_radius(tr, t_phi, 50.0).unwrap();
+    let rho_x = run.scenario.vehicle.centre_of_mass(0.0, 0.0).0;
+    let expected = rho_x * analysis::window_mean(t, theta, 50.0, 60.0).unwrap().cos();
+    let ratio = ripple / expected;
+    assert!(
+        (0.85..1.05).contains(&ratio),
+        "rigid-body ripple / offset = {ratio}"
+    );
+    assert!(claim("q-c-ripple").samara_value.unwrap() < 0.3);
+}

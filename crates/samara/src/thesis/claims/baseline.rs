@@ -143,13 +143,7 @@ pub(super) fn baseline(inp: &ClaimInputs, out: &mut Vec<Claim>) -> Result<(), Mi
     // eq C-1 with s = 0
     let rho_x = inp.baseline_60s.scenario.vehicle.centre_of_mass(0.0, 0.0).0;
     let theta = analysis::window_mean(t, bt.column(Column::Theta)?, 50.0, 60.0).unwrap_or(0.0);
-    let sx = analysis::moving_average(t, x, base.t_phi);
-    let sy = analysis::moving_average(t, y, base.t_phi);
-    let (i0, i1) = (t.partition_point(|&s| s < 50.0), t.len());
-    let ripple = (i0..i1)
-        .map(|i| (x[i] - sx[i]).hypot(y[i] - sy[i]))
-        .sum::<f64>()
-        / (i1 - i0).max(1) as f64;
+    let ripple = super::ripple_radius(bt, base.t_phi, 50.0)?;
     let expected = rho_x * theta.cos();
     out.push(
         Claim::new(
@@ -175,7 +169,7 @@ pub(super) fn baseline(inp: &ClaimInputs, out: &mut Vec<Claim>) -> Result<(), Mi
             None,
             (0.5..=2.0).contains(&(ripple / expected)),
         )
-        .note("if Q circled a C that moves straight, its path would ripple with radius rho_x cos(theta) once per revolution; the thesis's model applies Newton's law at Q (erratum 2), so the ripple it computes comes from the loads that rotate with the wing, not from this geometry"),
+        .note("the thesis's explanation holds for a rigid body: in samara's rigid-body formulation Q circles C and its ripple radius is 0.93 x rho_x cos(theta) (tested); the thesis's model applies Newton's law at Q (erratum 2), so its ripple comes from the loads that rotate with the wing and is 7 times smaller"),
     );
 
     let tp = base.t_p;

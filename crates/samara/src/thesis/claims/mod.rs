@@ -13,6 +13,7 @@ use super::studies::BaselineAnalysis;
 use super::Run;
 use crate::analysis;
 use crate::column::{Column, MissingColumn};
+use crate::trajectory::Trajectory;
 
 /// How samara's number compares with the thesis's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -185,6 +186,27 @@ pub fn glide(r: &Run) -> Result<f64, MissingColumn> {
         t.column(Column::Z)?,
     )
     .unwrap_or(f64::NAN))
+}
+
+/// Mean radius (m) of the per-revolution ripple of Q's horizontal path over `from <= t`: the
+/// distance of (x, y) from its moving average over one revolution `t_phi` (s). If Q circles
+/// the centre of mass C at the offset rho_x, it is rho_x cos(theta).
+///
+/// # Errors
+/// A trajectory without lateral motion (the reduced model).
+pub fn ripple_radius(tr: &Trajectory, t_phi: f64, from: f64) -> Result<f64, MissingColumn> {
+    let (t, x, y) = (
+        tr.column(Column::T)?,
+        tr.column(Column::X)?,
+        tr.column(Column::Y)?,
+    );
+    let sx = analysis::moving_average(t, x, t_phi);
+    let sy = analysis::moving_average(t, y, t_phi);
+    let (i0, i1) = (t.partition_point(|&s| s < from), t.len());
+    Ok((i0..i1)
+        .map(|i| (x[i] - sx[i]).hypot(y[i] - sy[i]))
+        .sum::<f64>()
+        / (i1 - i0).max(1) as f64)
 }
 
 /// Case 2's "lightest moving mass that still achieves the optimal displacement": the lightest
