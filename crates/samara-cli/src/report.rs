@@ -161,6 +161,8 @@ fn claims_table(claims: &[Claim]) -> Block {
                     vec![Span::Verdict(c.verdict)],
                     text(&if c.rests_on_calibration {
                         format!("rests on the planform calibration. {}", c.note)
+                            .trim_end()
+                            .to_string()
                     } else {
                         c.note.clone()
                     }),
