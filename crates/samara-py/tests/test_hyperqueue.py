@@ -21,7 +21,7 @@ def test_hyperqueue_tasks_shard_a_study(cli, monte_carlo_file, tmp_path):
         client = cluster.client()
         job = hq.Job()
         for _ in range(3):  # tasks 0, 1, 2: HQ_TASK_ID is each one's shard
-            job.program(["bash", str(script)], env=env)
+            job.program(["bash", str(script)], env=env, cwd=str(tmp_path))
         submitted = client.submit(job)
         client.wait_for_jobs([submitted])
     parts = sorted((out / "parts").glob("*.parquet"))
