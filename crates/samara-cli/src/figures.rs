@@ -45,6 +45,15 @@ pub struct Panel {
     pub scatter_stride: usize,
     /// A density map drawn under everything: a grid of counts over a box.
     pub heatmap: Option<samara::footprint::Histogram2d>,
+    /// Envelopes `(x, low, high)` drawn as faint bands; band i takes the colour of curve i.
+    pub envelopes: Vec<Vec<(f64, f64, f64)>>,
+    /// The y-range is set on the points with x at or after this (a start transient before it
+    /// is drawn, clipped, but does not set the range).
+    pub y_from_x: Option<f64>,
+    /// A logarithmic y-axis (points with y <= 0 are not drawn).
+    pub log_y: bool,
+    /// Mark each point with a dot (a value per cycle).
+    pub markers: bool,
 }
 
 impl Panel {
@@ -60,6 +69,10 @@ impl Panel {
             scatter: vec![],
             scatter_stride: 1,
             heatmap: None,
+            envelopes: vec![],
+            y_from_x: None,
+            log_y: false,
+            markers: false,
         }
     }
 }
@@ -131,18 +144,39 @@ fn tick(v: &f64) -> String {
     }
     let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
     let s = format!("{v:.digits$}");
-    if s.contains('.') {
+    let s = if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    // a tick a rounding error below zero
+    if s == "-0" {
+        "0".into()
     } else {
         s
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    p: &Panel,
-    legend: bool,
-) -> Result<(), AnyErr>
+/// A tick label on a log10 axis: the value 10^v.
+fn log_tick(v: &f64) -> String {
+    let x = 10f64.powf(*v);
+    if (-2.0..=3.0).contains(v) {
+        tick(&x)
+    } else {
+        format!("{x:.0e}")
+    }
+}
+
+/// The y-value a panel draws for `y` (its log10 on a log axis; `None`: not drawn).
+fn panel_y(p: &Panel, y: f64) -> Option<f64> {
+    if p.log_y {
+        (y > 0.0).then(|| y.log10())
+    } else {
+        Some(y)
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), AnyErr>
 where
     DB::ErrorType: 'static,
 {
@@ -150,10 +184,21 @@ where
         p.curves
             .iter()
             .chain(&p.scatter)
-            .flat_map(|c| c.points.iter())
+            .flat_map(|c| c.points.iter().copied())
+            .chain(
+                p.envelopes
+                    .iter()
+                    .flatten()
+                    .flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)]),
+            )
     };
     let (mut x0, mut x1) = range(all().map(|q| q.0));
-    let (mut y0, mut y1) = range(all().map(|q| q.1));
+    let from = p.y_from_x.unwrap_or(f64::NEG_INFINITY);
+    let (mut y0, mut y1) = range(
+        all()
+            .filter(|q| q.0 >= from)
+            .filter_map(|q| panel_y(p, q.1)),
+    );
     if let Some(h) = &p.heatmap {
         (x0, x1, y0, y1) = (x0.min(h.x0), x1.max(h.x1), y0.min(h.y0), y1.max(h.y1));
     }
@@ -186,6 +231,7 @@ where
         .x_label_area_size(38)
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)?;
+    let y_ticks: &dyn Fn(&f64) -> String = if p.log_y { &log_tick } else { &tick };
     chart
         .configure_mesh()
         .x_desc(&p.x_label)
@@ -195,7 +241,7 @@ where
         .x_labels(6)
         .y_labels(6)
         .x_label_formatter(&tick)
-        .y_label_formatter(&tick)
+        .y_label_formatter(&y_ticks)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     if let Some(h) = &p.heatmap {
@@ -218,28 +264,40 @@ where
                 }),
         )?;
     }
+    for (i, e) in p.envelopes.iter().enumerate() {
+        if e.len() < 2 {
+            continue;
+        }
+        // the band between the running minimum and maximum, as one polygon
+        let band: Vec<(f64, f64)> = e
+            .iter()
+            .map(|&(x, _, hi)| (x, hi))
+            .chain(e.iter().rev().map(|&(x, lo, _)| (x, lo)))
+            .collect();
+        chart.draw_series(std::iter::once(Polygon::new(
+            band,
+            colour(i).mix(0.16).filled(),
+        )))?;
+    }
     for (i, c) in p.scatter.iter().enumerate() {
         let col = colour(i * p.scatter_stride.max(1));
-        let s = chart.draw_series(
+        chart.draw_series(
             c.points
                 .iter()
                 .map(|&q| Circle::new(q, 2, col.mix(0.55).filled())),
         )?;
-        if legend && !c.label.is_empty() {
-            s.label(&c.label)
-                .legend(move |(x, y)| Circle::new((x + 8, y), 3, col.filled()));
-        }
     }
     for (i, c) in p.curves.iter().enumerate() {
         let col = colour(i);
-        let s = chart.draw_series(LineSeries::new(
-            c.points.iter().copied(),
-            col.stroke_width(1),
-        ))?;
-        if legend && !c.label.is_empty() {
-            s.label(&c.label).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2))
-            });
+        let pts = || {
+            c.points
+                .iter()
+                .filter_map(|&(x, y)| panel_y(p, y).map(|y| (x, y)))
+        };
+        let width = if p.envelopes.is_empty() { 1 } else { 2 };
+        chart.draw_series(LineSeries::new(pts(), col.stroke_width(width)))?;
+        if p.markers {
+            chart.draw_series(pts().map(|q| Circle::new(q, 3, col.filled())))?;
         }
     }
     for &(cx, cy, r) in &p.circles {
@@ -254,19 +312,84 @@ where
             RGBColor(120, 120, 120).mix(0.35).filled(),
         )))?;
     }
-    if legend
-        && p.curves
+    Ok(())
+}
+
+/// One legend entry: text, colour index, and whether it is a dot (a point cloud) or a line.
+struct LegendEntry {
+    label: String,
+    colour: usize,
+    dot: bool,
+}
+
+/// The legend of a figure: the labelled curves and clouds of its first labelled panel (the
+/// panels of a figure share their runs), or nothing.
+fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
+    let Some(p) = fig.panels.iter().find(|p| {
+        p.curves
             .iter()
             .chain(&p.scatter)
             .any(|c| !c.label.is_empty())
-    {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.4))
-            .label_font(("sans-serif", 12))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
+    }) else {
+        return Vec::new();
+    };
+    let clouds = p.scatter.iter().enumerate().map(|(i, c)| LegendEntry {
+        label: c.label.clone(),
+        colour: i * p.scatter_stride.max(1),
+        dot: true,
+    });
+    let lines = p.curves.iter().enumerate().map(|(i, c)| LegendEntry {
+        label: c.label.clone(),
+        colour: i,
+        dot: false,
+    });
+    clouds
+        .chain(lines)
+        .filter(|e| !e.label.is_empty())
+        .collect()
+}
+
+const LEGEND_ROW: i32 = 20;
+
+/// Lays legend entries out in rows across `width` pixels: `(x, row)` of each.
+fn legend_layout(entries: &[LegendEntry], width: i32) -> Vec<(i32, i32)> {
+    let (mut x, mut row) = (12, 0);
+    entries
+        .iter()
+        .map(|e| {
+            let w = 40 + 7 * e.label.chars().count() as i32;
+            if x + w > width - 12 && x > 12 {
+                (x, row) = (12, row + 1);
+            }
+            let at = (x, row);
+            x += w;
+            at
+        })
+        .collect()
+}
+
+/// The legend as a strip of its own under the title, so it hides no data.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+) -> Result<(), AnyErr>
+where
+    DB::ErrorType: 'static,
+{
+    let style = TextStyle::from(("sans-serif", 13).into_font()).color(&BLACK);
+    let width = area.dim_in_pixel().0 as i32;
+    for (e, (x, row)) in entries.iter().zip(legend_layout(entries, width)) {
+        let y = row * LEGEND_ROW + LEGEND_ROW / 2;
+        let col = colour(e.colour);
+        if e.dot {
+            area.draw(&Circle::new((x + 10, y), 4, col.filled()))?;
+        } else {
+            area.draw(&PathElement::new(
+                vec![(x, y), (x + 24, y)],
+                col.stroke_width(3),
+            ))?;
+        }
+        area.draw(&Text::new(e.label.as_str(), (x + 30, y - 7), style.clone()))?;
     }
     Ok(())
 }
@@ -297,6 +420,12 @@ where
         .label_style(("sans-serif", 11))
         .light_grid_style(RGBColor(230, 230, 230))
         .max_light_lines(3)
+        .x_labels(4)
+        .y_labels(5)
+        .z_labels(4)
+        .x_formatter(&tick)
+        .y_formatter(&tick)
+        .z_formatter(&tick)
         .draw()?;
     for (i, p) in paths.iter().enumerate() {
         chart.draw_series(LineSeries::new(
@@ -304,13 +433,20 @@ where
             colour(i).stroke_width(1),
         ))?;
     }
-    // axis names (plotters' 3-D axes carry no descriptions)
-    let style = TextStyle::from(("sans-serif", 13).into_font()).color(&BLACK);
-    area.draw(&Text::new(
-        "vertical axis: z (m); horizontal: x (m), y (m)",
-        (12, area.dim_in_pixel().1 as i32 - 22),
-        style,
-    ))?;
+    // axis titles beside the tick labels of each axis (plotters' 3-D axes carry none):
+    // x along the front-left bottom edge, y along the front-right one, z up the left side
+    let style = TextStyle::from(("sans-serif", 14).into_font()).color(&BLACK);
+    let (dx, dy, dz) = (x1 - x0, y1 - y0, z1 - z0);
+    let titles = [
+        ("x (m)", (0.5 * (x0 + x1), z0, y1 + 0.32 * dy)),
+        ("y (m)", (x1 + 0.3 * dx, z0, 0.5 * (y0 + y1))),
+        ("z (m)", (x0, z1 + 0.1 * dz, y1)),
+    ];
+    chart.draw_series(
+        titles
+            .into_iter()
+            .map(|(t, at)| Text::new(t, at, style.clone())),
+    )?;
     Ok(())
 }
 
@@ -333,12 +469,14 @@ where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE)?;
-    let (body, _) = {
-        let title_h = 34;
-        let (top, rest) = root.split_vertically(title_h);
-        top.titled(&fig.title, ("sans-serif", 20).into_font())?;
-        (rest, ())
-    };
+    let (top, rest) = root.split_vertically(34);
+    top.titled(&fig.title, ("sans-serif", 20).into_font())?;
+    let legend = legend_entries(fig);
+    let rows = legend_layout(&legend, fig.size.0 as i32)
+        .last()
+        .map_or(0, |&(_, r)| r + 1);
+    let (strip, body) = rest.split_vertically(rows * LEGEND_ROW + 4);
+    draw_legend(&strip, &legend)?;
     let n = fig.panels.len() + usize::from(fig.view3d.is_some());
     let cols = fig.columns.max(1).min(n.max(1));
     let rows = n.div_ceil(cols);
@@ -349,7 +487,7 @@ where
         k = 1;
     }
     for (j, p) in fig.panels.iter().enumerate() {
-        draw_panel(&areas[k + j], p, j == 0)?;
+        draw_panel(&areas[k + j], p)?;
     }
     root.present()?;
     Ok(())

@@ -23,6 +23,9 @@ use crate::figures::{self, thin, Curve, Figure, Panel, Path3};
 use crate::output::{csv_bytes, write_atomic};
 
 const PLOT_POINTS: usize = 6000;
+
+/// Said in the title of every figure whose rotation-rate signals are drawn as a mean and band.
+const BAND_NOTE: &str = " (lines: mean over one revolution; bands: range over it)";
 const DEG: f64 = 180.0 / PI;
 const REV: f64 = 1.0 / TAU;
 
@@ -165,6 +168,72 @@ fn time_panel(runs: &[Run], title: &str, c: &str, unit: &str, k: f64) -> Panel {
     Panel::new(title, "time t (s)", unit, curves(runs, "t", c, k))
 }
 
+/// Points per run of a revolution-mean curve and of its band.
+const CYCLE_POINTS: usize = 1500;
+
+/// The start transient (s) left out of the y-range of the rotational panels.
+const START_TRANSIENT_S: f64 = 1.0;
+
+/// Over one autorotation revolution centred on each of about `n` samples (the samples whose
+/// phi lies within pi of the centre's, on the running maximum of phi so a brief reversal
+/// cannot shrink the window): the time, the mean of `y`, and its minimum and maximum.
+pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64, f64, f64, f64)> {
+    let len = t.len().min(phi.len()).min(y.len());
+    let mut front = Vec::with_capacity(len);
+    let mut m = f64::NEG_INFINITY;
+    for &p in &phi[..len] {
+        m = m.max(p);
+        front.push(m);
+    }
+    let stride = len.div_ceil(n.max(1)).max(1);
+    let (mut lo, mut hi) = (0, 0);
+    let mut out = Vec::with_capacity(len / stride + 2);
+    for i in (0..len).step_by(stride) {
+        while front[lo] < front[i] - PI {
+            lo += 1;
+        }
+        hi = hi.max(i);
+        while hi + 1 < len && front[hi + 1] <= front[i] + PI {
+            hi += 1;
+        }
+        if hi + 1 == len && front[hi] < front[i] + PI {
+            // the last half revolution: its window would hold only the past
+            break;
+        }
+        let w = &y[lo..=hi];
+        let mean = w.iter().sum::<f64>() / w.len() as f64;
+        let (a, b) = w
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        out.push((t[i], mean, a, b));
+    }
+    out
+}
+
+/// A signal that oscillates at the rotation rate (12-60 Hz), drawn as its mean over one
+/// revolution (line) and its range over it (faint band) for each run; the y-range is set on
+/// the flight after the start transient.
+fn cycle_panel(runs: &[Run], title: &str, c: &str, unit: &str, k: f64) -> Panel {
+    let mut curves = Vec::new();
+    let mut bands = Vec::new();
+    for d in runs {
+        let t = d.trajectory();
+        let y: Vec<f64> = col(t, c).iter().map(|v| v * k).collect();
+        let stats = revolution_stats(col(t, "t"), col(t, "phi"), &y, CYCLE_POINTS);
+        curves.push(Curve {
+            label: d.label.clone(),
+            points: stats.iter().map(|s| (s.0, s.1)).collect(),
+        });
+        bands.push(stats.iter().map(|s| (s.0, s.2, s.3)).collect());
+    }
+    let mut p = Panel::new(title, "time t (s)", unit, curves);
+    p.envelopes = bands;
+    p.y_from_x = Some(START_TRANSIENT_S);
+    p
+}
+
 fn single(label: &str, points: Vec<(f64, f64)>) -> Vec<Curve> {
     vec![Curve {
         label: label.into(),
@@ -206,16 +275,17 @@ pub fn trajectory(title: &str, runs: &[Run], obstacles: &[(f64, f64, f64)]) -> F
 /// Positions and velocities against time.
 pub fn inertial(title: &str, runs: &[Run]) -> Figure {
     let p = |t: &str, c: &str, u: &str| time_panel(runs, t, c, u, 1.0);
+    let v = |t: &str, c: &str, u: &str| cycle_panel(runs, t, c, u, 1.0);
     Figure {
-        title: title.into(),
+        title: format!("{title}{BAND_NOTE}"),
         view3d: None,
         panels: vec![
             p("(a) x position", "x", "x (m)"),
             p("(b) y position", "y", "y (m)"),
             p("(c) z position", "z", "z (m)"),
-            p("(d) x velocity", "vx", "v_x (m/s)"),
-            p("(e) y velocity", "vy", "v_y (m/s)"),
-            p("(f) z velocity", "vz", "v_z (m/s)"),
+            v("(d) x velocity", "vx", "v_x (m/s)"),
+            v("(e) y velocity", "vy", "v_y (m/s)"),
+            v("(f) z velocity", "vz", "v_z (m/s)"),
         ],
         columns: 3,
         size: (1500, 820),
@@ -224,22 +294,23 @@ pub fn inertial(title: &str, runs: &[Run]) -> Figure {
 
 /// Euler angles and their rates against time.
 pub fn rotational(title: &str, runs: &[Run]) -> Figure {
-    let p = |t: &str, c: &str, u: &str, k: f64| time_panel(runs, t, c, u, k);
+    let p = |t: &str, c: &str, u: &str, k: f64| cycle_panel(runs, t, c, u, k);
     Figure {
-        title: title.into(),
+        title: format!("{title}{BAND_NOTE}"),
         view3d: None,
         panels: vec![
-            p("(a) coning angle", "theta", "theta (deg)", DEG),
-            p("(b) autorotational revolutions", "phi", "phi (rev)", REV),
-            p("(c) roll angle", "psi", "psi (deg)", DEG),
-            p(
-                "(d) coning angle rate",
-                "theta_dot",
-                "theta_dot (deg/s)",
-                DEG,
+            p("(a) coning angle", "theta", "θ (deg)", DEG),
+            time_panel(
+                runs,
+                "(b) autorotational revolutions",
+                "phi",
+                "φ (rev)",
+                REV,
             ),
-            p("(e) rotation frequency", "phi_dot", "phi_dot (rev/s)", REV),
-            p("(f) roll rate", "psi_dot", "psi_dot (deg/s)", DEG),
+            p("(c) roll angle", "psi", "ψ (deg)", DEG),
+            p("(d) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
+            p("(e) rotation frequency", "phi_dot", "φ̇ (rev/s)", REV),
+            p("(f) roll rate", "psi_dot", "ψ̇ (deg/s)", DEG),
         ],
         columns: 3,
         size: (1500, 820),
@@ -270,19 +341,14 @@ pub fn planform(planform: &Planform) -> Figure {
 
 /// Figure 4-1: the 6-DoF model's first 20 s against the reduced-order model.
 pub fn verification(pair: &[Run]) -> Figure {
-    let p = |t: &str, c: &str, u: &str, k: f64| time_panel(pair, t, c, u, k);
+    let p = |t: &str, c: &str, u: &str, k: f64| cycle_panel(pair, t, c, u, k);
     Figure {
-        title: "Figure 4-1. Model comparison with the reduced-order model".into(),
+        title: format!("Figure 4-1. Model comparison with the reduced-order model{BAND_NOTE}"),
         view3d: None,
         panels: vec![
-            p("(a) coning angle", "theta", "theta (deg)", DEG),
-            p(
-                "(b) coning angle rate",
-                "theta_dot",
-                "theta_dot (deg/s)",
-                DEG,
-            ),
-            p("(c) rate of revolution", "phi_dot", "phi_dot (rev/s)", REV),
+            p("(a) coning angle", "theta", "θ (deg)", DEG),
+            p("(b) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
+            p("(c) rate of revolution", "phi_dot", "φ̇ (rev/s)", REV),
             p("(d) vertical velocity", "vz", "v_z (m/s)", 1.0),
         ],
         columns: 2,
@@ -313,18 +379,28 @@ pub fn precession(b60: &Run, base: &BaselineAnalysis) -> Figure {
                 "cycles",
                 single("baseline", thin(&cyc, PLOT_POINTS)),
             ),
-            Panel::new(
-                "(b) trajectory speed",
-                "time t (s)",
-                "speed (m/s)",
-                single("", thin(&sp, PLOT_POINTS)),
-            ),
-            Panel::new(
-                "(c) distance between precession cycles",
-                "time t (s)",
-                "distance (m)",
-                single("", steps),
-            ),
+            {
+                let mut p = Panel::new(
+                    "(b) trajectory speed",
+                    "time t (s)",
+                    "speed (m/s)",
+                    single("", thin(&sp, PLOT_POINTS)),
+                );
+                p.y_from_x = Some(START_TRANSIENT_S);
+                p
+            },
+            {
+                // one value per cycle, falling by decades: dots on a log axis
+                let mut p = Panel::new(
+                    "(c) distance between precession cycles",
+                    "time t (s)",
+                    "distance (m, log scale)",
+                    single("", steps),
+                );
+                p.log_y = true;
+                p.markers = true;
+                p
+            },
         ],
         columns: 3,
         size: (1500, 480),
@@ -343,13 +419,38 @@ pub fn profiles(chosen: &[Run]) -> Figure {
         ])
         .map(|(d, title)| {
             let tr = d.trajectory();
-            let pts: Vec<(f64, f64)> = col(tr, "t")
-                .iter()
-                .zip(col(tr, "s"))
-                .filter(|(t, _)| **t <= 12.0)
-                .map(|(a, b)| (*a, b * 1000.0))
-                .collect();
-            Panel::new(title, "time t (s)", "s (mm)", single("", thin(&pts, 6000)))
+            let n = col(tr, "t").partition_point(|&t| t <= 12.0);
+            let stats = revolution_stats(
+                &col(tr, "t")[..n],
+                &col(tr, "phi")[..n],
+                &col(tr, "s")[..n]
+                    .iter()
+                    .map(|s| s * 1000.0)
+                    .collect::<Vec<_>>(),
+                CYCLE_POINTS,
+            );
+            // s(t) of Case 4 follows the rotation (12-60 Hz): its band over each revolution
+            // shows the stroke, which a line at this scale would draw as moire
+            let top = stats.iter().fold(0.0f64, |m, s| m.max(s.3.abs()));
+            let wide = stats.iter().filter(|s| s.3 - s.2 > 0.25 * top).count();
+            let oscillates = wide > stats.len() / 4;
+            if oscillates {
+                let mut p = Panel::new(
+                    &format!("{title} (band: range over one revolution)"),
+                    "time t (s)",
+                    "s (mm)",
+                    single("", stats.iter().map(|s| (s.0, s.1)).collect()),
+                );
+                p.envelopes = vec![stats.iter().map(|s| (s.0, s.2, s.3)).collect()];
+                p
+            } else {
+                let pts: Vec<(f64, f64)> = col(tr, "t")[..n]
+                    .iter()
+                    .zip(col(tr, "s"))
+                    .map(|(a, b)| (*a, b * 1000.0))
+                    .collect();
+                Panel::new(title, "time t (s)", "s (mm)", single("", thin(&pts, 6000)))
+            }
         })
         .collect();
     Figure {
@@ -381,11 +482,11 @@ pub fn comparison(runs: &[Run]) -> [Figure; 2] {
     let mut panels = Vec::new();
     for pair in &pairs {
         let name = &pair[0].scenario.name;
-        panels.push(time_panel(
+        panels.push(cycle_panel(
             pair,
             &format!("{name}: coning angle"),
             "theta",
-            "theta (deg)",
+            "θ (deg)",
             DEG,
         ));
         panels.push(time_panel(
@@ -405,8 +506,9 @@ pub fn comparison(runs: &[Run]) -> [Figure; 2] {
             size: (1500, 900),
         },
         Figure {
-            title: "Comparison 2. Coning angle and altitude, thesis formulation against rigid-body"
-                .into(),
+            title: format!(
+                "Comparison 2. Coning angle and altitude, thesis formulation against rigid-body{BAND_NOTE}"
+            ),
             view3d: None,
             panels,
             columns: 4,
@@ -444,7 +546,7 @@ pub fn wind(runs: &[Run], conditions: &[samara::thesis::wind::AirCondition]) -> 
                 }
             })
             .collect();
-        let mut p = Panel::new(&c.label, "x - x_baseline (m)", "y - y_baseline (m)", curves);
+        let mut p = Panel::new(&c.label, "x − x_baseline (m)", "y − y_baseline (m)", curves);
         p.equal_aspect = true;
         shown.push(p);
     }
