@@ -29,7 +29,7 @@
     function proj(p) {
       var cy = Math.cos(st.yaw), sy = Math.sin(st.yaw), cp = Math.cos(st.pitch), sp = Math.sin(st.pitch);
       var x1 = p[0] * cy - p[1] * sy, y1 = p[0] * sy + p[1] * cy;
-      var s = Math.min(cv.width, cv.height) * 0.3 * st.zoom;
+      var s = Math.min(cv.width, cv.height) * 0.28 * st.zoom;
       return [cv.width / 2 + s * x1, cv.height / 2 - s * (p[2] * cp + y1 * sp)];
     }
     function line(a, b, colour, width) {
@@ -58,17 +58,19 @@
       var names = ["x (m)", "y (m)", "z (m)"];
       for (k = 0; k < 3; k++) {
         var lo = b[2 * k], hi = b[2 * k + 1];
-        for (var j = 0; j <= 2; j++) {
+        // y and z start at their middle tick: their first would sit on the last of
+        // another axis, at a corner
+        for (var j = k === 0 ? 0 : 1; j <= 2; j++) {
           var u = -1 + j, at = [-1.12, -1.12, -1];
           at[k] = u;
-          if (k === 2) { at = [-1.15, 1.15, u]; }
+          if (k === 2) { at = [-1.08, 1.08, u]; }
           label(at, tick(lo + (hi - lo) * (u + 1) / 2), k === 2 ? "right" : "center");
         }
         var t = [-1.35, -1.35, -1];
         t[k] = 0;
-        if (k === 2) { t = [-1.4, 1.4, 0]; }
+        if (k === 2) { t = [-1, 1, 1.22]; }
         ctx.font = "bold 13px sans-serif";
-        label(t, names[k], k === 2 ? "right" : "center");
+        label(t, names[k], "center");
         ctx.font = "12px sans-serif";
       }
     }

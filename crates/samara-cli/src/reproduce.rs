@@ -215,6 +215,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     )?;
     let footprint_table = footprint::table(&feet);
 
+    sink.flush()?;
     let figures: Vec<report::FigureEntry> = sink
         .saved
         .iter()

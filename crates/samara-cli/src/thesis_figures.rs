@@ -50,7 +50,12 @@ pub struct Sink {
     pub saved: Vec<Saved>,
     /// `(address, length)` of each run slice already written, and its data stem.
     written: Vec<((usize, usize), String)>,
+    /// Figures waiting to be drawn, in parallel, a few at a time.
+    pending: Vec<(String, Figure)>,
 }
+
+/// Figures drawn together in parallel (a bound on the memory they hold).
+const DRAW_BATCH: usize = 6;
 
 impl Sink {
     /// A sink writing into `out`.
@@ -59,7 +64,17 @@ impl Sink {
             out: out.to_path_buf(),
             saved: Vec::new(),
             written: Vec::new(),
+            pending: Vec::new(),
         }
+    }
+
+    /// Draws every pending figure (PNG and SVG), in parallel.
+    pub fn flush(&mut self) -> Result<()> {
+        use rayon::prelude::*;
+        let out = &self.out;
+        std::mem::take(&mut self.pending)
+            .par_iter()
+            .try_for_each(|(stem, fig)| figures::save(out, stem, fig))
     }
 
     /// Saves `fig` as `stem` with the data of `runs` beside it (or a link to the same runs'
@@ -82,14 +97,18 @@ impl Sink {
     }
 
     /// Saves `fig` as `stem`, its data in `data.csv` (written by the caller), if any.
+    /// The figure is drawn by the next [`Sink::flush`] (at the latest).
     pub fn save_linked(&mut self, stem: &str, fig: Figure, data: Option<&str>) -> Result<()> {
-        figures::save(&self.out, stem, &fig)?;
         self.saved.push(Saved {
             stem: stem.to_string(),
-            title: fig.title,
+            title: fig.title.clone(),
             data: data.map(String::from),
-            paths: fig.view3d,
+            paths: fig.view3d.clone(),
         });
+        self.pending.push((stem.to_string(), fig));
+        if self.pending.len() >= DRAW_BATCH {
+            self.flush()?;
+        }
         Ok(())
     }
 
