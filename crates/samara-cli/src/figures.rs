@@ -524,6 +524,33 @@ mod tests {
         assert_eq!(tick(&2.5), "2.5");
         assert_eq!(tick(&0.0), "0");
         assert_eq!(tick(&1234.5678), "1235");
+        // a tick a rounding error below zero reads 0, never -0
+        assert_eq!(tick(&-1.0e-17), "0");
+        assert_eq!(tick(&-0.0), "0");
+        assert_eq!(tick(&-0.00004), "-0.00004");
+        assert_eq!(log_tick(&-2.0), "0.01");
+        assert_eq!(log_tick(&-4.0), "1e-4");
+    }
+
+    #[test]
+    fn legend_entries_wrap_within_the_figure_width() {
+        let e = |l: &str| LegendEntry {
+            label: l.into(),
+            colour: 0,
+            dot: false,
+        };
+        let entries: Vec<LegendEntry> = (0..8)
+            .map(|k| e(&format!("run {k}: m_m = 0.{k}m")))
+            .collect();
+        let one_row = legend_layout(&entries, 2000);
+        assert!(one_row.iter().all(|&(_, r)| r == 0));
+        assert!(one_row.windows(2).all(|w| w[1].0 > w[0].0));
+        let wrapped = legend_layout(&entries, 600);
+        assert!(wrapped.last().unwrap().1 >= 2, "{wrapped:?}");
+        for (k, &(x, _)) in wrapped.iter().enumerate() {
+            let w = 40 + 7 * entries[k].label.chars().count() as i32;
+            assert!(x + w <= 600 - 12 || x == 12, "entry {k} at {x} overflows");
+        }
     }
 
     #[test]

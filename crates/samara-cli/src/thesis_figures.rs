@@ -706,3 +706,51 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
         },
     ]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Samples at 1 ms of a signal riding on a rotation phi(t).
+    fn sampled(phi: impl Fn(f64) -> f64, y: impl Fn(f64, f64) -> f64) -> [Vec<f64>; 3] {
+        let t: Vec<f64> = (0..5000).map(|i| i as f64 * 1e-3).collect();
+        let p: Vec<f64> = t.iter().map(|&t| phi(t)).collect();
+        let v: Vec<f64> = t.iter().zip(&p).map(|(&t, &p)| y(t, p)).collect();
+        [t, p, v]
+    }
+
+    #[test]
+    fn a_revolution_mean_removes_the_rotation_and_the_band_spans_it() {
+        // 12 rev/s, amplitude 3 about 1.5: mean 1.5, range [-1.5, 4.5]
+        let [t, p, v] = sampled(|t| TAU * 12.0 * t, |_, p| 1.5 + 3.0 * p.sin());
+        let s = revolution_stats(&t, &p, &v, 200);
+        assert!(s.len() > 150);
+        for &(ti, mean, lo, hi) in s.iter().filter(|s| s.0 > 0.05) {
+            // 83 samples per revolution: the discrete window leaves < 2 % of the amplitude
+            assert!((mean - 1.5).abs() < 0.06, "t {ti}: mean {mean}");
+            assert!(
+                (lo + 1.5).abs() < 0.01 && (hi - 4.5).abs() < 0.01,
+                "{lo} {hi}"
+            );
+        }
+        // no window reaches past the data: the last centre is half a revolution before the end
+        let last = s.last().unwrap().0;
+        assert!(last <= 4.999 - 0.5 / 12.0 + 1e-9, "{last}");
+        assert!(last > 4.999 - 0.5 / 12.0 - 0.03, "{last}");
+    }
+
+    #[test]
+    fn the_window_follows_a_rotation_that_speeds_up() {
+        // rate from 10 to 60 rev/s over 5 s; the signal's slow part is t itself
+        let [t, p, v] = sampled(|t| TAU * (10.0 * t + 5.0 * t * t), |t, p| t + 2.0 * p.cos());
+        let s = revolution_stats(&t, &p, &v, 300);
+        for &(ti, mean, lo, hi) in s.iter().filter(|s| s.0 > 0.1) {
+            let rate = 10.0 + 10.0 * ti;
+            // one revolution holds 1000 / rate samples: a few per cent of the amplitude
+            // stays in the mean where a revolution holds only ~17 samples
+            let tol = 2.0 * 2.5 * rate / 1000.0;
+            assert!((mean - ti).abs() < tol, "t {ti}: mean {mean}, tol {tol}");
+            assert!(lo < ti - 1.8 && hi > ti + 1.8, "t {ti}: [{lo}, {hi}]");
+        }
+    }
+}
