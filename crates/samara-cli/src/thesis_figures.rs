@@ -193,9 +193,11 @@ const CYCLE_POINTS: usize = 1500;
 /// The start transient (s) left out of the y-range of the rotational panels.
 const START_TRANSIENT_S: f64 = 1.0;
 
-/// Over one autorotation revolution centred on each of about `n` samples (the samples whose
-/// phi lies within pi of the centre's, on the running maximum of phi so a brief reversal
-/// cannot shrink the window): the time, the mean of `y`, and its minimum and maximum.
+/// Over one autorotation revolution centred on each of about `n` samples (phi within pi of the
+/// centre's, on the running maximum of phi so a brief reversal cannot shrink the window): the
+/// time, the mean of `y` over phi (the trapezoid rule in phi, the window's ends interpolated,
+/// so the mean does not jitter with the samples that fall inside), and its minimum and
+/// maximum over the samples in the window.
 pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64, f64, f64, f64)> {
     let len = t.len().min(phi.len()).min(y.len());
     let mut front = Vec::with_capacity(len);
@@ -204,6 +206,26 @@ pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64
         m = m.max(p);
         front.push(m);
     }
+    // running integral of y dphi, trapezoid rule
+    let mut cum = Vec::with_capacity(len);
+    let mut acc = 0.0;
+    for k in 0..len {
+        if k > 0 {
+            acc += 0.5 * (y[k] + y[k - 1]) * (front[k] - front[k - 1]);
+        }
+        cum.push(acc);
+    }
+    // the integral up to phi = x, linear between samples
+    let cum_at = |x: f64| {
+        let j = front.partition_point(|&f| f <= x).clamp(1, len.max(2) - 1) - 1;
+        let (f0, f1) = (front[j], front[(j + 1).min(len - 1)]);
+        let u = if f1 > f0 {
+            ((x - f0) / (f1 - f0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        cum[j] + u * (cum[(j + 1).min(len - 1)] - cum[j])
+    };
     let stride = len.div_ceil(n.max(1)).max(1);
     let (mut lo, mut hi) = (0, 0);
     let mut out = Vec::with_capacity(len / stride + 2);
@@ -220,13 +242,18 @@ pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64
             break;
         }
         let w = &y[lo..=hi];
-        let mean = w.iter().sum::<f64>() / w.len() as f64;
-        let (a, b) = w
+        let (a, b) = ((front[i] - PI).max(front[0]), front[i] + PI);
+        let mean = if b - a > 1e-9 {
+            (cum_at(b) - cum_at(a)) / (b - a)
+        } else {
+            w.iter().sum::<f64>() / w.len() as f64
+        };
+        let (mn, mx) = w
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
                 (a.min(v), b.max(v))
             });
-        out.push((t[i], mean, a, b));
+        out.push((t[i], mean, mn, mx));
     }
     out
 }
@@ -726,8 +753,8 @@ mod tests {
         let s = revolution_stats(&t, &p, &v, 200);
         assert!(s.len() > 150);
         for &(ti, mean, lo, hi) in s.iter().filter(|s| s.0 > 0.05) {
-            // 83 samples per revolution: the discrete window leaves < 2 % of the amplitude
-            assert!((mean - 1.5).abs() < 0.06, "t {ti}: mean {mean}");
+            // the mean over phi is exact but for the trapezoid rule: ~1e-3 of the amplitude
+            assert!((mean - 1.5).abs() < 0.005, "t {ti}: mean {mean}");
             assert!(
                 (lo + 1.5).abs() < 0.01 && (hi - 4.5).abs() < 0.01,
                 "{lo} {hi}"
@@ -746,9 +773,9 @@ mod tests {
         let s = revolution_stats(&t, &p, &v, 300);
         for &(ti, mean, lo, hi) in s.iter().filter(|s| s.0 > 0.1) {
             let rate = 10.0 + 10.0 * ti;
-            // one revolution holds 1000 / rate samples: a few per cent of the amplitude
-            // stays in the mean where a revolution holds only ~17 samples
-            let tol = 2.0 * 2.5 * rate / 1000.0;
+            // the mean over phi of t + 2 cos(phi) is t at the window's phi-centroid: the
+            // rate changes by 2 % within one revolution, so t moves by about 1e-4 s
+            let tol = 2e-3 * (rate / 10.0);
             assert!((mean - ti).abs() < tol, "t {ti}: mean {mean}, tol {tol}");
             assert!(lo < ti - 1.8 && hi > ti + 1.8, "t {ti}: [{lo}, {hi}]");
         }
