@@ -328,7 +328,10 @@ pub fn markdown(doc: &[Block]) -> String {
                 }
             }
             Block::Figure(f) => {
-                md += &format!("### {}\n\n![{}]({}.png)\n", f.title, f.title, f.stem);
+                md += &format!(
+                    "<a id=\"{}\"></a>\n\n### {}\n\n![{}]({}.png)\n",
+                    f.stem, f.title, f.title, f.stem
+                );
                 if let Some(c) = &f.thesis_caption {
                     md += &format!("\nThesis caption: {c}\n");
                 }
@@ -616,6 +619,8 @@ mod tests {
         let md = markdown(&doc);
         assert!(md.contains("- [Figures](#figures)"));
         assert!(md.contains("[fig-4-2.csv](fig-4-2.csv)"));
+        // the figure index's links land on the figure in markdown too
+        assert!(md.contains("<a id=\"fig-4-2\"></a>"));
     }
 
     #[test]
