@@ -223,6 +223,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     )?;
     let footprint_table = footprint::table(&feet);
 
+    sink.flush()?;
     let figures: Vec<report::FigureEntry> = sink
         .saved
         .iter()

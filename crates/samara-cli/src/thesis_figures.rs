@@ -23,6 +23,9 @@ use crate::figures::{self, thin, Curve, Figure, Panel, Path3};
 use crate::output::{csv_bytes, write_atomic};
 
 const PLOT_POINTS: usize = 6000;
+
+/// Said in the title of every figure whose rotation-rate signals are drawn as a mean and band.
+const BAND_NOTE: &str = " (lines: mean over one revolution; bands: range over it)";
 const DEG: f64 = 180.0 / PI;
 const REV: f64 = 1.0 / TAU;
 
@@ -47,7 +50,12 @@ pub struct Sink {
     pub saved: Vec<Saved>,
     /// `(address, length)` of each run slice already written, and its data stem.
     written: Vec<((usize, usize), String)>,
+    /// Figures waiting to be drawn, in parallel, a few at a time.
+    pending: Vec<(String, Figure)>,
 }
+
+/// Figures drawn together in parallel (a bound on the memory they hold).
+const DRAW_BATCH: usize = 6;
 
 impl Sink {
     /// A sink writing into `out`.
@@ -56,7 +64,17 @@ impl Sink {
             out: out.to_path_buf(),
             saved: Vec::new(),
             written: Vec::new(),
+            pending: Vec::new(),
         }
+    }
+
+    /// Draws every pending figure (PNG and SVG), in parallel.
+    pub fn flush(&mut self) -> Result<()> {
+        use rayon::prelude::*;
+        let out = &self.out;
+        std::mem::take(&mut self.pending)
+            .par_iter()
+            .try_for_each(|(stem, fig)| figures::save(out, stem, fig))
     }
 
     /// Saves `fig` as `stem` with the data of `runs` beside it (or a link to the same runs'
@@ -79,14 +97,18 @@ impl Sink {
     }
 
     /// Saves `fig` as `stem`, its data in `data.csv` (written by the caller), if any.
+    /// The figure is drawn by the next [`Sink::flush`] (at the latest).
     pub fn save_linked(&mut self, stem: &str, fig: Figure, data: Option<&str>) -> Result<()> {
-        figures::save(&self.out, stem, &fig)?;
         self.saved.push(Saved {
             stem: stem.to_string(),
-            title: fig.title,
+            title: fig.title.clone(),
             data: data.map(String::from),
-            paths: fig.view3d,
+            paths: fig.view3d.clone(),
         });
+        self.pending.push((stem.to_string(), fig));
+        if self.pending.len() >= DRAW_BATCH {
+            self.flush()?;
+        }
         Ok(())
     }
 
@@ -165,6 +187,99 @@ fn time_panel(runs: &[Run], title: &str, c: &str, unit: &str, k: f64) -> Panel {
     Panel::new(title, "time t (s)", unit, curves(runs, "t", c, k))
 }
 
+/// Points per run of a revolution-mean curve and of its band.
+const CYCLE_POINTS: usize = 1500;
+
+/// The start transient (s) left out of the y-range of the rotational panels.
+const START_TRANSIENT_S: f64 = 1.0;
+
+/// Over one autorotation revolution centred on each of about `n` samples (phi within pi of the
+/// centre's, on the running maximum of phi so a brief reversal cannot shrink the window): the
+/// time, the mean of `y` over phi (the trapezoid rule in phi, the window's ends interpolated,
+/// so the mean does not jitter with the samples that fall inside), and its minimum and
+/// maximum over the samples in the window.
+pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64, f64, f64, f64)> {
+    let len = t.len().min(phi.len()).min(y.len());
+    let mut front = Vec::with_capacity(len);
+    let mut m = f64::NEG_INFINITY;
+    for &p in &phi[..len] {
+        m = m.max(p);
+        front.push(m);
+    }
+    // running integral of y dphi, trapezoid rule
+    let mut cum = Vec::with_capacity(len);
+    let mut acc = 0.0;
+    for k in 0..len {
+        if k > 0 {
+            acc += 0.5 * (y[k] + y[k - 1]) * (front[k] - front[k - 1]);
+        }
+        cum.push(acc);
+    }
+    // the integral up to phi = x, linear between samples
+    let cum_at = |x: f64| {
+        let j = front.partition_point(|&f| f <= x).clamp(1, len.max(2) - 1) - 1;
+        let (f0, f1) = (front[j], front[(j + 1).min(len - 1)]);
+        let u = if f1 > f0 {
+            ((x - f0) / (f1 - f0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        cum[j] + u * (cum[(j + 1).min(len - 1)] - cum[j])
+    };
+    let stride = len.div_ceil(n.max(1)).max(1);
+    let (mut lo, mut hi) = (0, 0);
+    let mut out = Vec::with_capacity(len / stride + 2);
+    for i in (0..len).step_by(stride) {
+        while front[lo] < front[i] - PI {
+            lo += 1;
+        }
+        hi = hi.max(i);
+        while hi + 1 < len && front[hi + 1] <= front[i] + PI {
+            hi += 1;
+        }
+        if hi + 1 == len && front[hi] < front[i] + PI {
+            // the last half revolution: its window would hold only the past
+            break;
+        }
+        let w = &y[lo..=hi];
+        let (a, b) = ((front[i] - PI).max(front[0]), front[i] + PI);
+        let mean = if b - a > 1e-9 {
+            (cum_at(b) - cum_at(a)) / (b - a)
+        } else {
+            w.iter().sum::<f64>() / w.len() as f64
+        };
+        let (mn, mx) = w
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+                (a.min(v), b.max(v))
+            });
+        out.push((t[i], mean, mn, mx));
+    }
+    out
+}
+
+/// A signal that oscillates at the rotation rate (12-60 Hz), drawn as its mean over one
+/// revolution (line) and its range over it (faint band) for each run; the y-range is set on
+/// the flight after the start transient.
+fn cycle_panel(runs: &[Run], title: &str, c: &str, unit: &str, k: f64) -> Panel {
+    let mut curves = Vec::new();
+    let mut bands = Vec::new();
+    for d in runs {
+        let t = d.trajectory();
+        let y: Vec<f64> = col(t, c).iter().map(|v| v * k).collect();
+        let stats = revolution_stats(col(t, "t"), col(t, "phi"), &y, CYCLE_POINTS);
+        curves.push(Curve {
+            label: d.label.clone(),
+            points: stats.iter().map(|s| (s.0, s.1)).collect(),
+        });
+        bands.push(stats.iter().map(|s| (s.0, s.2, s.3)).collect());
+    }
+    let mut p = Panel::new(title, "time t (s)", unit, curves);
+    p.envelopes = bands;
+    p.y_from_x = Some(START_TRANSIENT_S);
+    p
+}
+
 fn single(label: &str, points: Vec<(f64, f64)>) -> Vec<Curve> {
     vec![Curve {
         label: label.into(),
@@ -206,16 +321,17 @@ pub fn trajectory(title: &str, runs: &[Run], obstacles: &[(f64, f64, f64)]) -> F
 /// Positions and velocities against time.
 pub fn inertial(title: &str, runs: &[Run]) -> Figure {
     let p = |t: &str, c: &str, u: &str| time_panel(runs, t, c, u, 1.0);
+    let v = |t: &str, c: &str, u: &str| cycle_panel(runs, t, c, u, 1.0);
     Figure {
-        title: title.into(),
+        title: format!("{title}{BAND_NOTE}"),
         view3d: None,
         panels: vec![
             p("(a) x position", "x", "x (m)"),
             p("(b) y position", "y", "y (m)"),
             p("(c) z position", "z", "z (m)"),
-            p("(d) x velocity", "vx", "v_x (m/s)"),
-            p("(e) y velocity", "vy", "v_y (m/s)"),
-            p("(f) z velocity", "vz", "v_z (m/s)"),
+            v("(d) x velocity", "vx", "v_x (m/s)"),
+            v("(e) y velocity", "vy", "v_y (m/s)"),
+            v("(f) z velocity", "vz", "v_z (m/s)"),
         ],
         columns: 3,
         size: (1500, 820),
@@ -224,22 +340,23 @@ pub fn inertial(title: &str, runs: &[Run]) -> Figure {
 
 /// Euler angles and their rates against time.
 pub fn rotational(title: &str, runs: &[Run]) -> Figure {
-    let p = |t: &str, c: &str, u: &str, k: f64| time_panel(runs, t, c, u, k);
+    let p = |t: &str, c: &str, u: &str, k: f64| cycle_panel(runs, t, c, u, k);
     Figure {
-        title: title.into(),
+        title: format!("{title}{BAND_NOTE}"),
         view3d: None,
         panels: vec![
-            p("(a) coning angle", "theta", "theta (deg)", DEG),
-            p("(b) autorotational revolutions", "phi", "phi (rev)", REV),
-            p("(c) roll angle", "psi", "psi (deg)", DEG),
-            p(
-                "(d) coning angle rate",
-                "theta_dot",
-                "theta_dot (deg/s)",
-                DEG,
+            p("(a) coning angle", "theta", "θ (deg)", DEG),
+            time_panel(
+                runs,
+                "(b) autorotational revolutions",
+                "phi",
+                "φ (rev)",
+                REV,
             ),
-            p("(e) rotation frequency", "phi_dot", "phi_dot (rev/s)", REV),
-            p("(f) roll rate", "psi_dot", "psi_dot (deg/s)", DEG),
+            p("(c) roll angle", "psi", "ψ (deg)", DEG),
+            p("(d) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
+            p("(e) rotation frequency", "phi_dot", "φ̇ (rev/s)", REV),
+            p("(f) roll rate", "psi_dot", "ψ̇ (deg/s)", DEG),
         ],
         columns: 3,
         size: (1500, 820),
@@ -270,19 +387,14 @@ pub fn planform(planform: &Planform) -> Figure {
 
 /// Figure 4-1: the 6-DoF model's first 20 s against the reduced-order model.
 pub fn verification(pair: &[Run]) -> Figure {
-    let p = |t: &str, c: &str, u: &str, k: f64| time_panel(pair, t, c, u, k);
+    let p = |t: &str, c: &str, u: &str, k: f64| cycle_panel(pair, t, c, u, k);
     Figure {
-        title: "Figure 4-1. Model comparison with the reduced-order model".into(),
+        title: format!("Figure 4-1. Model comparison with the reduced-order model{BAND_NOTE}"),
         view3d: None,
         panels: vec![
-            p("(a) coning angle", "theta", "theta (deg)", DEG),
-            p(
-                "(b) coning angle rate",
-                "theta_dot",
-                "theta_dot (deg/s)",
-                DEG,
-            ),
-            p("(c) rate of revolution", "phi_dot", "phi_dot (rev/s)", REV),
+            p("(a) coning angle", "theta", "θ (deg)", DEG),
+            p("(b) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
+            p("(c) rate of revolution", "phi_dot", "φ̇ (rev/s)", REV),
             p("(d) vertical velocity", "vz", "v_z (m/s)", 1.0),
         ],
         columns: 2,
@@ -313,18 +425,28 @@ pub fn precession(b60: &Run, base: &BaselineAnalysis) -> Figure {
                 "cycles",
                 single("baseline", thin(&cyc, PLOT_POINTS)),
             ),
-            Panel::new(
-                "(b) trajectory speed",
-                "time t (s)",
-                "speed (m/s)",
-                single("", thin(&sp, PLOT_POINTS)),
-            ),
-            Panel::new(
-                "(c) distance between precession cycles",
-                "time t (s)",
-                "distance (m)",
-                single("", steps),
-            ),
+            {
+                let mut p = Panel::new(
+                    "(b) trajectory speed",
+                    "time t (s)",
+                    "speed (m/s)",
+                    single("", thin(&sp, PLOT_POINTS)),
+                );
+                p.y_from_x = Some(START_TRANSIENT_S);
+                p
+            },
+            {
+                // one value per cycle, falling by decades: dots on a log axis
+                let mut p = Panel::new(
+                    "(c) distance between precession cycles",
+                    "time t (s)",
+                    "distance (m, log scale)",
+                    single("", steps),
+                );
+                p.log_y = true;
+                p.markers = true;
+                p
+            },
         ],
         columns: 3,
         size: (1500, 480),
@@ -343,13 +465,38 @@ pub fn profiles(chosen: &[Run]) -> Figure {
         ])
         .map(|(d, title)| {
             let tr = d.trajectory();
-            let pts: Vec<(f64, f64)> = col(tr, "t")
-                .iter()
-                .zip(col(tr, "s"))
-                .filter(|(t, _)| **t <= 12.0)
-                .map(|(a, b)| (*a, b * 1000.0))
-                .collect();
-            Panel::new(title, "time t (s)", "s (mm)", single("", thin(&pts, 6000)))
+            let n = col(tr, "t").partition_point(|&t| t <= 12.0);
+            let stats = revolution_stats(
+                &col(tr, "t")[..n],
+                &col(tr, "phi")[..n],
+                &col(tr, "s")[..n]
+                    .iter()
+                    .map(|s| s * 1000.0)
+                    .collect::<Vec<_>>(),
+                CYCLE_POINTS,
+            );
+            // s(t) of Case 4 follows the rotation (12-60 Hz): its band over each revolution
+            // shows the stroke, which a line at this scale would draw as moire
+            let top = stats.iter().fold(0.0f64, |m, s| m.max(s.3.abs()));
+            let wide = stats.iter().filter(|s| s.3 - s.2 > 0.25 * top).count();
+            let oscillates = wide > stats.len() / 4;
+            if oscillates {
+                let mut p = Panel::new(
+                    &format!("{title} (band: range over one revolution)"),
+                    "time t (s)",
+                    "s (mm)",
+                    single("", stats.iter().map(|s| (s.0, s.1)).collect()),
+                );
+                p.envelopes = vec![stats.iter().map(|s| (s.0, s.2, s.3)).collect()];
+                p
+            } else {
+                let pts: Vec<(f64, f64)> = col(tr, "t")[..n]
+                    .iter()
+                    .zip(col(tr, "s"))
+                    .map(|(a, b)| (*a, b * 1000.0))
+                    .collect();
+                Panel::new(title, "time t (s)", "s (mm)", single("", thin(&pts, 6000)))
+            }
         })
         .collect();
     Figure {
@@ -381,11 +528,11 @@ pub fn comparison(runs: &[Run]) -> [Figure; 2] {
     let mut panels = Vec::new();
     for pair in &pairs {
         let name = &pair[0].scenario.name;
-        panels.push(time_panel(
+        panels.push(cycle_panel(
             pair,
             &format!("{name}: coning angle"),
             "theta",
-            "theta (deg)",
+            "θ (deg)",
             DEG,
         ));
         panels.push(time_panel(
@@ -405,8 +552,9 @@ pub fn comparison(runs: &[Run]) -> [Figure; 2] {
             size: (1500, 900),
         },
         Figure {
-            title: "Comparison 2. Coning angle and altitude, thesis formulation against rigid-body"
-                .into(),
+            title: format!(
+                "Comparison 2. Coning angle and altitude, thesis formulation against rigid-body{BAND_NOTE}"
+            ),
             view3d: None,
             panels,
             columns: 4,
@@ -444,7 +592,7 @@ pub fn wind(runs: &[Run], conditions: &[samara::thesis::wind::AirCondition]) -> 
                 }
             })
             .collect();
-        let mut p = Panel::new(&c.label, "x - x_baseline (m)", "y - y_baseline (m)", curves);
+        let mut p = Panel::new(&c.label, "x − x_baseline (m)", "y − y_baseline (m)", curves);
         p.equal_aspect = true;
         shown.push(p);
     }
@@ -584,4 +732,52 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
             size: (1000, 600),
         },
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Samples at 1 ms of a signal riding on a rotation phi(t).
+    fn sampled(phi: impl Fn(f64) -> f64, y: impl Fn(f64, f64) -> f64) -> [Vec<f64>; 3] {
+        let t: Vec<f64> = (0..5000).map(|i| i as f64 * 1e-3).collect();
+        let p: Vec<f64> = t.iter().map(|&t| phi(t)).collect();
+        let v: Vec<f64> = t.iter().zip(&p).map(|(&t, &p)| y(t, p)).collect();
+        [t, p, v]
+    }
+
+    #[test]
+    fn a_revolution_mean_removes_the_rotation_and_the_band_spans_it() {
+        // 12 rev/s, amplitude 3 about 1.5: mean 1.5, range [-1.5, 4.5]
+        let [t, p, v] = sampled(|t| TAU * 12.0 * t, |_, p| 1.5 + 3.0 * p.sin());
+        let s = revolution_stats(&t, &p, &v, 200);
+        assert!(s.len() > 150);
+        for &(ti, mean, lo, hi) in s.iter().filter(|s| s.0 > 0.05) {
+            // the mean over phi is exact but for the trapezoid rule: ~1e-3 of the amplitude
+            assert!((mean - 1.5).abs() < 0.005, "t {ti}: mean {mean}");
+            assert!(
+                (lo + 1.5).abs() < 0.01 && (hi - 4.5).abs() < 0.01,
+                "{lo} {hi}"
+            );
+        }
+        // no window reaches past the data: the last centre is half a revolution before the end
+        let last = s.last().unwrap().0;
+        assert!(last <= 4.999 - 0.5 / 12.0 + 1e-9, "{last}");
+        assert!(last > 4.999 - 0.5 / 12.0 - 0.03, "{last}");
+    }
+
+    #[test]
+    fn the_window_follows_a_rotation_that_speeds_up() {
+        // rate from 10 to 60 rev/s over 5 s; the signal's slow part is t itself
+        let [t, p, v] = sampled(|t| TAU * (10.0 * t + 5.0 * t * t), |t, p| t + 2.0 * p.cos());
+        let s = revolution_stats(&t, &p, &v, 300);
+        for &(ti, mean, lo, hi) in s.iter().filter(|s| s.0 > 0.1) {
+            let rate = 10.0 + 10.0 * ti;
+            // the mean over phi of t + 2 cos(phi) is t at the window's phi-centroid: the
+            // rate changes by 2 % within one revolution, so t moves by about 1e-4 s
+            let tol = 2e-3 * (rate / 10.0);
+            assert!((mean - ti).abs() < tol, "t {ti}: mean {mean}, tol {tol}");
+            assert!(lo < ti - 1.8 && hi > ti + 1.8, "t {ti}: [{lo}, {hi}]");
+        }
+    }
 }
