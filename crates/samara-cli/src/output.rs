@@ -102,7 +102,14 @@ pub fn write_run(dir: &Path, scenario: &Scenario, run: &RunOutput) -> Result<()>
     let scenario_toml = toml::to_string(scenario)?;
     write_trajectory(dir, &run.trajectory, &scenario_toml)?;
     write_atomic(&dir.join("scenario.toml"), scenario_toml.as_bytes())?;
-    write_atomic(&dir.join("summary.json"), summary_json(run)?.as_bytes())?;
+    let mut summary = summary_json(run)?;
+    if let Some(miss) = samara::guidance::miss_distance(scenario, run) {
+        // the horizontal distance from the landing point to the [controller] target
+        let mut v: serde_json::Value = serde_json::from_str(&summary)?;
+        v["miss_distance_m"] = serde_json::json!(miss);
+        summary = serde_json::to_string_pretty(&v)?;
+    }
+    write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
     Ok(())
 }
 

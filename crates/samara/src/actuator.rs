@@ -120,6 +120,20 @@ pub enum MassLaw {
         /// R_ub (m).
         r_ub: f64,
     },
+    /// A rate-limited move (see `guidance::rail`): from s0, s'0 at t0, constant accelerations
+    /// `accel[i]` until the times `until[i]` (ascending), then s'' = 0.
+    Phased {
+        /// Start time (s).
+        t0: f64,
+        /// Position at t0 (m).
+        s0: f64,
+        /// Rate at t0 (m/s).
+        v0: f64,
+        /// Acceleration of each phase (m/s^2).
+        accel: [f64; 3],
+        /// End time of each phase (s), ascending, >= t0.
+        until: [f64; 3],
+    },
 }
 
 impl MassLaw {
@@ -155,6 +169,22 @@ impl MassLaw {
                 // eq 4-4, s' by the chain rule (model notes, item 5)
                 let (sn, cs) = (phi - phi1 + FRAC_PI_2).sin_cos();
                 (-r_ub * sn + r_ub, -r_ub * cs * phi_dot)
+            }
+            MassLaw::Phased {
+                t0,
+                s0,
+                v0,
+                accel,
+                until,
+            } => {
+                let (mut s, mut v, mut from) = (s0, v0, t0);
+                for (a, end) in accel.into_iter().zip(until) {
+                    let dt = (t.min(end) - from).max(0.0);
+                    s += v * dt + 0.5 * a * dt * dt;
+                    v += a * dt;
+                    from = from.max(end);
+                }
+                (s + v * (t - from).max(0.0), v)
             }
         }
     }

@@ -220,6 +220,13 @@ pub struct Scenario {
     /// Events to locate and record (`[[events]]`); terminal ones end the run.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub events: Vec<EventSpec>,
+    /// A guidance controller driving the moving mass (`[controller]`); it replaces
+    /// `[actuator]`, which must then be `"none"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<crate::guidance::ControllerSpec>,
+    /// The controller's sensors (`[sensors]`; absent: perfect).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<crate::sensors::SensorsSpec>,
 }
 
 fn custom() -> String {
@@ -240,6 +247,8 @@ impl Default for Scenario {
             run: RunSettings::default(),
             reduced: ReducedSettings::default(),
             events: Vec::new(),
+            controller: None,
+            sensors: None,
         }
     }
 }
@@ -652,6 +661,21 @@ impl Scenario {
                 value: "a moving-mass profile".into(),
                 allowed: "\"none\" with formulation = \"reduced\": the reduced-order model has no moving mass".into(),
             });
+        }
+        if let Some(c) = &self.controller {
+            c.validate(v.rail_end())?;
+            let ok = self.actuator == MovingMassProfile::None
+                && self.formulation != FormulationKind::Reduced;
+            if !ok {
+                return Err(InvalidValue {
+                    key: "controller.kind".into(),
+                    value: format!("{:?}", c.kind),
+                    allowed: "a controller needs a moving mass: formulation \"thesis\" or \"rigid-body\" and actuator.kind = \"none\" (the controller drives the mass)".into(),
+                });
+            }
+        }
+        if let Some(sn) = &self.sensors {
+            sn.validate()?;
         }
         self.actuator.validate(v.rail_end())
     }

@@ -159,7 +159,10 @@ impl<'a> Simulation<'a> {
         let mut actuator = Primed {
             inner: self
                 .actuator
-                .unwrap_or_else(|| Box::new(sc.actuator.actuator())),
+                .unwrap_or_else(|| match crate::guidance::GuidedActuator::of(sc) {
+                    Some(c) => Box::new(c),
+                    None => Box::new(sc.actuator.actuator()),
+                }),
             first: None,
         };
         // The mass's initial position sets the initial state of formulations that track the
