@@ -132,7 +132,10 @@ mod tests {
         assert!((v - 0.05).abs() < 1e-12);
         assert!((s - (0.0025 + 0.05 * 0.4)).abs() < 1e-12);
         let (s, v) = law.eval(5.0, 0.0, 0.0);
-        assert!((s - 0.04).abs() < 1e-12 && v.abs() < 1e-12, "at rest after: {s} {v}");
+        assert!(
+            (s - 0.04).abs() < 1e-12 && v.abs() < 1e-12,
+            "at rest after: {s} {v}"
+        );
     }
 
     #[test]
