@@ -66,7 +66,8 @@ struct Cli {
     /// RAYON_NUM_THREADS).
     #[arg(long, global = true, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     threads: Option<u16>,
-    /// Print only errors (no progress bar, no summary line).
+    /// Print only errors: no progress bar, no summary line (a sweep still prints its one-line
+    /// outcome: how many runs were computed and failed).
     #[arg(short, long, global = true, conflicts_with = "verbose")]
     quiet: bool,
     /// Say more: what was read and every file written.
@@ -233,16 +234,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 definition: Some(definition),
             };
             let o = study::run_study(&st, &out, &opts)?;
-            if say > Verbosity::Quiet {
-                eprintln!(
-                    "{}: {} runs computed, {} already finished, {} failed (see summaries.csv); wrote {}",
-                    st.name,
-                    o.computed,
-                    o.skipped,
-                    o.failed,
-                    out.display()
-                );
-            }
+            // the outcome line is the result of a sweep (how many runs failed), so -q keeps it
+            eprintln!(
+                "{}: {} runs computed, {} already finished, {} failed (see summaries.csv); wrote {}",
+                st.name,
+                o.computed,
+                o.skipped,
+                o.failed,
+                out.display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Rerun {
