@@ -130,6 +130,16 @@ pub enum StudyError {
     /// A dispersed key that names no scenario key.
     #[error("disperse key: {0}")]
     DisperseKey(ScenarioError),
+    /// More runs than [`MAX_RUNS`].
+    #[error("the study has {runs} runs ({what}), more than the {max} a study may have: split it or shorten the sweeps")]
+    TooLarge {
+        /// The number of runs (saturated at `usize::MAX`).
+        runs: usize,
+        /// How it comes about, e.g. `sweep lengths 1000 x 1000 x 1000 x 10, samples 1`.
+        what: String,
+        /// The limit.
+        max: usize,
+    },
 }
 
 /// One run of a study.
@@ -164,11 +174,19 @@ enum Plan {
     Generated {
         /// The base scenario as a value tree, serialised once for every run built on it.
         base: Value,
-        /// Each sweep point: its (key, value) pairs and its label.
-        points: Vec<(Vec<(String, Value)>, String)>,
+        /// The sweeps; sweep point p is decoded from p on demand (mixed radix for a grid), so
+        /// a study of 10^9 points holds its sweeps, not 10^9 points.
+        sweep: Vec<Sweep>,
+        mode: Mode,
+        /// Number of sweep points.
+        points: usize,
         dispersion: Option<Dispersion>,
     },
 }
+
+/// The most runs a study may have (10^9): beyond that the definition is refused before
+/// anything runs, as a mistake (a grid of many long sweeps) rather than a plan.
+pub const MAX_RUNS: usize = 1_000_000_000;
 
 /// Which part of a study one process runs: `i/N` takes the runs whose index modulo N is i.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -267,7 +285,7 @@ impl Study {
                 }
             }
         }
-        let combos: Vec<Vec<usize>> = match def.mode {
+        let points = match def.mode {
             Mode::Zip => {
                 let n = def.sweep.first().map_or(1, |s| s.values.len());
                 if let Some(s) = def.sweep.iter().find(|s| s.values.len() != n) {
@@ -277,48 +295,45 @@ impl Study {
                         first: n,
                     });
                 }
-                (0..n).map(|i| vec![i; def.sweep.len()]).collect()
+                Some(n)
             }
-            Mode::Grid => def.sweep.iter().fold(vec![vec![]], |acc, s| {
-                acc.into_iter()
-                    .flat_map(|c| {
-                        (0..s.values.len()).map(move |i| {
-                            let mut c = c.clone();
-                            c.push(i);
-                            c
-                        })
-                    })
-                    .collect()
-            }),
+            Mode::Grid => def
+                .sweep
+                .iter()
+                .try_fold(1usize, |acc, s| acc.checked_mul(s.values.len())),
         };
-        let points = combos
-            .into_iter()
-            .map(|combo| {
-                let mut point = Vec::with_capacity(combo.len());
-                let mut labels = Vec::with_capacity(combo.len());
-                for (s, &i) in def.sweep.iter().zip(&combo) {
-                    let v = s.values[i].clone();
-                    labels.push(
-                        s.labels
-                            .get(i)
-                            .cloned()
-                            .unwrap_or_else(|| format!("{} = {}", s.key, value_text(&v))),
-                    );
-                    point.push((s.key.clone(), v));
-                }
-                let label = if labels.is_empty() {
-                    "base".into()
-                } else {
-                    labels.join(", ")
-                };
-                (point, label)
-            })
-            .collect();
+        let samples = def.dispersion.as_ref().map_or(1, |d| d.samples());
+        let runs = points.and_then(|p| p.checked_mul(samples));
+        match runs {
+            Some(n) if n <= MAX_RUNS => {}
+            _ => {
+                let lengths: Vec<String> = def
+                    .sweep
+                    .iter()
+                    .map(|s| s.values.len().to_string())
+                    .collect();
+                return Err(StudyError::TooLarge {
+                    runs: runs.unwrap_or(usize::MAX),
+                    what: format!(
+                        "mode {:?}, sweep lengths {}, samples {samples}",
+                        def.mode,
+                        if lengths.is_empty() {
+                            "none".to_string()
+                        } else {
+                            lengths.join(" x ")
+                        }
+                    ),
+                    max: MAX_RUNS,
+                });
+            }
+        }
         Ok(Self {
             name: def.name.clone(),
             plan: Plan::Generated {
                 base: base.to_value(),
-                points,
+                sweep: def.sweep.clone(),
+                mode: def.mode,
+                points: points.unwrap_or(0),
                 dispersion: def.dispersion.clone(),
             },
         })
@@ -353,7 +368,7 @@ impl Study {
             Plan::Listed(r) => r.len(),
             Plan::Generated {
                 points, dispersion, ..
-            } => points.len() * dispersion.as_ref().map_or(1, |d| d.samples()),
+            } => points * dispersion.as_ref().map_or(1, |d| d.samples()),
         }
     }
 
@@ -369,22 +384,23 @@ impl Study {
             Plan::Listed(r) => r.get(index).cloned(),
             Plan::Generated {
                 base,
-                points,
+                sweep,
+                mode,
                 dispersion,
+                ..
             } => {
                 if index >= self.len() {
                     return None;
                 }
                 let samples = dispersion.as_ref().map_or(1, |d| d.samples());
                 let (p, k) = (index / samples, index % samples);
-                let (point, label) = &points[p];
-                let mut point = point.clone();
+                let (mut point, label) = sweep_point(sweep, *mode, p);
                 let (label, seed) = match dispersion {
                     Some(d) => {
                         point.extend(d.draw(k));
                         (format!("{label}, case {k}"), Some(d.case_seed(k)))
                     }
-                    None => (label.clone(), None),
+                    None => (label, None),
                 };
                 let id = format!("run-{:04}", index + 1);
                 let scenario = Scenario::from_value_with(
@@ -424,17 +440,12 @@ impl Study {
         match &self.plan {
             Plan::Listed(_) => Vec::new(),
             Plan::Generated {
-                points, dispersion, ..
+                sweep, dispersion, ..
             } => {
-                let mut out: Vec<(String, bool)> = points
-                    .first()
-                    .map(|(p, _)| p.iter().map(|(k, _)| (k.clone(), true)).collect())
-                    .unwrap_or_default();
-                for (j, slot) in out.iter_mut().enumerate() {
-                    slot.1 = points
-                        .iter()
-                        .all(|(p, _)| p.get(j).is_some_and(|(_, v)| v.is_number()));
-                }
+                let mut out: Vec<(String, bool)> = sweep
+                    .iter()
+                    .map(|s| (s.key.clone(), s.values.iter().all(Value::is_number)))
+                    .collect();
                 if let Some(d) = dispersion {
                     out.extend(d.draw(0).into_iter().map(|(k, v)| {
                         let numeric = v.is_number() && d.numeric(&k);
@@ -447,16 +458,13 @@ impl Study {
     }
 
     /// A fingerprint of the definition: FNV-1a over the name and, for listed runs, every run's
-    /// id and resolved scenario; for generated ones, the base scenario, the sweep points and
-    /// the dispersion, so any change to what would run changes it.
+    /// id and resolved scenario; for generated ones, the base scenario, the mode, the sweeps
+    /// (keys, values, labels) and the dispersion, so any change to what would run changes it.
+    /// It reads the definition, never its expansion: a study of 10^9 runs costs as little as
+    /// one of ten.
     pub fn fingerprint(&self) -> String {
-        let mut h: u64 = 0xcbf29ce484222325;
-        let mut eat = |bytes: &[u8]| {
-            for b in bytes {
-                h ^= u64::from(*b);
-                h = h.wrapping_mul(0x100000001b3);
-            }
-        };
+        let mut h = Fnv::default();
+        let mut eat = |bytes: &[u8]| h.eat(bytes);
         eat(self.name.as_bytes());
         match &self.plan {
             Plan::Listed(runs) => {
@@ -470,15 +478,23 @@ impl Study {
             }
             Plan::Generated {
                 base,
-                points,
+                sweep,
+                mode,
                 dispersion,
+                ..
             } => {
                 eat(base.to_string().as_bytes());
-                for (p, label) in points {
-                    eat(label.as_bytes());
-                    for (k, v) in p {
-                        eat(k.as_bytes());
+                eat(format!("{mode:?}").as_bytes());
+                for s in sweep {
+                    eat(s.key.as_bytes());
+                    eat(&[0]);
+                    for v in &s.values {
                         eat(v.to_string().as_bytes());
+                        eat(&[0]);
+                    }
+                    for l in &s.labels {
+                        eat(l.as_bytes());
+                        eat(&[0]);
                     }
                 }
                 if let Some(d) = dispersion {
@@ -486,7 +502,7 @@ impl Study {
                 }
             }
         }
-        format!("{h:016x}")
+        h.hex()
     }
 
     /// Runs every run in parallel (see [`run_parallel`]); `done` is called after each.
@@ -501,6 +517,97 @@ impl Study {
             done,
         )
     }
+}
+
+/// FNV-1a (64 bits), the hash of samara's fingerprints: fast, stable across platforms and
+/// versions, and enough to tell accidental changes apart (it is not a defence against forgery).
+#[derive(Debug, Clone, Copy)]
+pub struct Fnv(u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Self(0xcbf29ce484222325)
+    }
+}
+
+impl Fnv {
+    /// Feeds `bytes`.
+    pub fn eat(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 ^= u64::from(*b);
+            self.0 = self.0.wrapping_mul(0x100000001b3);
+        }
+    }
+
+    /// The hash of `bytes` as 16 hex digits.
+    pub fn of(bytes: &[u8]) -> String {
+        let mut h = Self::default();
+        h.eat(bytes);
+        h.hex()
+    }
+
+    /// The hash so far as 16 hex digits.
+    pub fn hex(&self) -> String {
+        format!("{:016x}", self.0)
+    }
+}
+
+impl RunSpec {
+    /// The fingerprint of what this run flies: its resolved scenario without its name (which
+    /// carries the run's id), or, for a refused one, its point and the reason. Two runs of
+    /// two versions of a study with one fingerprint fly the same flight, so a grown study
+    /// keeps the runs it already has.
+    pub fn fingerprint(&self) -> String {
+        let mut h = Fnv::default();
+        match &self.scenario {
+            Ok(s) => {
+                let mut v = s.to_value();
+                if let Some(o) = v.as_object_mut() {
+                    o.remove("name");
+                }
+                h.eat(v.to_string().as_bytes());
+            }
+            Err(e) => {
+                for (k, v) in &self.point {
+                    h.eat(k.as_bytes());
+                    h.eat(v.to_string().as_bytes());
+                }
+                h.eat(e.to_string().as_bytes());
+            }
+        }
+        h.hex()
+    }
+}
+
+/// Sweep point `p` (below the number of points): its (key, value) pairs and label. A grid
+/// decodes `p` in mixed radix, the first sweep varying slowest; a zip takes value `p` of each.
+fn sweep_point(sweep: &[Sweep], mode: Mode, p: usize) -> (Vec<(String, Value)>, String) {
+    let mut choice = vec![p; sweep.len()];
+    if mode == Mode::Grid {
+        let mut rest = p;
+        for (j, s) in sweep.iter().enumerate().rev() {
+            choice[j] = rest % s.values.len();
+            rest /= s.values.len();
+        }
+    }
+    let mut point = Vec::with_capacity(sweep.len());
+    let mut labels = Vec::with_capacity(sweep.len());
+    for (s, &i) in sweep.iter().zip(&choice) {
+        let v = s.values[i].clone();
+        labels.push(
+            s.labels
+                .get(i)
+                .cloned()
+                .unwrap_or_else(|| format!("{} = {}", s.key, value_text(&v))),
+        );
+        point.push((s.key.clone(), v));
+    }
+    let label = if labels.is_empty() {
+        "base".into()
+    } else {
+        labels.join(", ")
+    };
+    (point, label)
 }
 
 /// A run index past the end: cannot happen for indices below [`Study::len`].
@@ -618,6 +725,60 @@ mod tests {
         ))
         .unwrap_err();
         assert!(e.to_string().contains("empty"), "{e}");
+    }
+
+    #[test]
+    fn a_huge_grid_is_decoded_from_its_index_and_an_absurd_one_refused() {
+        let values: Vec<f64> = (0..1000).map(|i| 1.0 + i as f64 * 1e-3).collect();
+        let big = def(
+            Mode::Grid,
+            vec![
+                Sweep::new("actuator.t1_s", values.clone()),
+                Sweep::new("run.duration_s", values.clone()),
+                Sweep::new("actuator.r_ub_m", (1..=100).map(|i| i as f64 * 1e-4)),
+            ],
+        );
+        let study = Study::new(&big).unwrap();
+        assert_eq!(study.len(), 100_000_000);
+        // mixed radix, the first sweep slowest: index = (i0 * 1000 + i1) * 100 + i2
+        let spec = study.spec((7 * 1000 + 11) * 100 + 42).unwrap();
+        let want = vec![
+            ("actuator.t1_s".to_string(), Value::from(values[7])),
+            ("run.duration_s".to_string(), Value::from(values[11])),
+            ("actuator.r_ub_m".to_string(), Value::from(43.0 * 1e-4)),
+        ];
+        assert_eq!(spec.point, want);
+        assert_eq!(spec.id, format!("run-{:04}", (7 * 1000 + 11) * 100 + 43));
+        assert!(study.spec(study.len()).is_none());
+        // the fingerprint reads the definition: one more value changes it
+        let mut grown = big.clone();
+        grown.sweep[2].values.push(0.0101.into());
+        let grown = Study::new(&grown).unwrap();
+        assert_ne!(study.fingerprint(), grown.fingerprint());
+        // the same flight has the same run fingerprint in both
+        let (a, b) = (study.spec(150).unwrap(), grown.spec(150).unwrap());
+        assert_ne!(a.point, b.point); // index 150 moved: blocks of 100, then of 101
+        assert_eq!(
+            study.spec(100).unwrap().fingerprint(),
+            grown.spec(101).unwrap().fingerprint()
+        );
+        assert_ne!(a.fingerprint(), b.fingerprint());
+        let mut absurd = big;
+        absurd
+            .sweep
+            .push(Sweep::new("vehicle.moving_mass_fraction", [0.1; 11]));
+        let e = Study::new(&absurd).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                StudyError::TooLarge {
+                    runs: 1_100_000_000,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("1000 x 1000 x 100 x 11"), "{e}");
     }
 
     #[test]

@@ -65,38 +65,127 @@ impl Summary {
         stats: RunStats,
     ) -> Self {
         let tr = trajectory;
-        let t = tr.column(Column::T).unwrap_or(&[]);
-        let t_final = t.last().copied().unwrap_or(0.0);
-        type Stat = fn(&[f64], &[f64], f64, f64) -> Option<f64>;
-        let over_half = |c: Column, f: Stat| {
-            tr.column(c)
-                .ok()
-                .and_then(|y| f(t, y, 0.5 * t_final, t_final))
+        let t_final = tr
+            .column(Column::T)
+            .ok()
+            .and_then(|t| t.last().copied())
+            .unwrap_or(0.0);
+        let mut b = SummaryBuilder::new(&tr.names, t_final);
+        let mut row = vec![0.0; tr.names.len()];
+        for i in 0..tr.len() {
+            for (x, c) in row.iter_mut().zip(&tr.columns) {
+                *x = c[i];
+            }
+            b.push(&row);
+        }
+        b.finish(termination, final_row, stats)
+    }
+}
+
+/// Builds a [`Summary`] from the samples shown one at a time, in time order, so a run whose
+/// samples were streamed to a file (and are read back) needs no trajectory in memory. The
+/// window is the last half of the run, so the final time must be known: a first pass (the
+/// run itself) gives it, a second (reading the samples back) builds the summary.
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    names: Vec<Column>,
+    from: f64,
+    to: f64,
+    /// Positions of t, phi, theta, z, x, y among the columns.
+    at: [Option<usize>; 6],
+    /// First and last sample (all six, NaN where absent) of the whole run.
+    first: Option<[f64; 6]>,
+    last: [f64; 6],
+    /// First and last sample inside the window, their count, and the trapezoid area of theta.
+    first_in: Option<[f64; 6]>,
+    last_in: [f64; 6],
+    count_in: usize,
+    theta_area: f64,
+}
+
+impl SummaryBuilder {
+    /// A builder for samples with columns `names` of a run that ends at `t_final` (s).
+    pub fn new(names: &[Column], t_final: f64) -> Self {
+        let pos = |c: Column| names.iter().position(|&n| n == c);
+        Self {
+            names: names.to_vec(),
+            from: 0.5 * t_final,
+            to: t_final,
+            at: [
+                pos(Column::T),
+                pos(Column::Phi),
+                pos(Column::Theta),
+                pos(Column::Z),
+                pos(Column::X),
+                pos(Column::Y),
+            ],
+            first: None,
+            last: [f64::NAN; 6],
+            first_in: None,
+            last_in: [f64::NAN; 6],
+            count_in: 0,
+            theta_area: 0.0,
+        }
+    }
+
+    /// Shows the next sample (columns as given to [`SummaryBuilder::new`]).
+    pub fn push(&mut self, row: &[f64]) {
+        let v = self.at.map(|i| i.map_or(f64::NAN, |i| row[i]));
+        self.first.get_or_insert(v);
+        self.last = v;
+        let t = v[0];
+        if t >= self.from && t <= self.to {
+            if self.count_in > 0 {
+                // trapezoid rule, as analysis::window_mean
+                self.theta_area += 0.5 * (self.last_in[2] + v[2]) * (t - self.last_in[0]);
+            }
+            self.first_in.get_or_insert(v);
+            self.last_in = v;
+            self.count_in += 1;
+        }
+    }
+
+    /// The summary, given how the run ended, its final output row and its counters.
+    pub fn finish(&self, termination: &Termination, final_row: &[f64], stats: RunStats) -> Summary {
+        let has = |k: usize| self.at[k].is_some() && self.at[0].is_some();
+        let window = self
+            .first_in
+            .filter(|a| self.count_in >= 2 && self.last_in[0] > a[0]);
+        let slope = |k: usize| {
+            window
+                .filter(|_| has(k))
+                .map(|a| (self.last_in[k] - a[k]) / (self.last_in[0] - a[0]))
         };
-        let rotation =
-            over_half(Column::Phi, analysis::window_slope).map(|w| w / std::f64::consts::TAU);
-        let coning = over_half(Column::Theta, analysis::window_mean).map(f64::to_degrees);
-        let descent = over_half(Column::Z, analysis::window_slope).map(|v| -v);
-        let (x, y, z) = (
-            tr.column(Column::X),
-            tr.column(Column::Y),
-            tr.column(Column::Z),
-        );
-        let lateral = match (x, y) {
-            (Ok(x), Ok(y)) => analysis::lateral_displacement(x, y),
-            _ => None,
-        };
-        let glide = match (x, y, z) {
-            (Ok(x), Ok(y), Ok(z)) => analysis::glide_ratio(x, y, z),
-            _ => None,
-        };
+        let rotation = slope(1).map(|w| w / std::f64::consts::TAU);
+        let coning = window
+            .filter(|_| has(2))
+            .map(|a| (self.theta_area / (self.last_in[0] - a[0])).to_degrees());
+        let descent = slope(3).map(|v| -v);
+        // displacement and glide ratio between the first and the last sample (as
+        // analysis::lateral_displacement and analysis::glide_ratio)
+        let first = self.first.filter(|_| has(4) && has(5));
+        let lateral = first.map(|f| {
+            let (dx, dy) = (self.last[4] - f[4], self.last[5] - f[5]);
+            (dx.hypot(dy), dy.atan2(dx))
+        });
+        let glide = first
+            .filter(|_| has(3))
+            .and_then(|f| {
+                let drop = f[3] - self.last[3];
+                (drop > 0.0).then(|| lateral.map(|l| l.0 / drop))
+            })
+            .flatten();
         Summary {
             termination: termination.kind(),
             event: termination.event_name().map(str::to_string),
             failure: termination.failure().cloned(),
             error: termination.failure().map(ToString::to_string),
-            t_final_s: t_final,
-            end_state: tr
+            t_final_s: if self.first.is_some() {
+                self.last[0]
+            } else {
+                0.0
+            },
+            end_state: self
                 .names
                 .iter()
                 .zip(final_row)
@@ -228,5 +317,50 @@ impl SummaryObserver {
             steps: stats.steps,
             wall_time_s: stats.wall_time_s,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_streamed_summary_is_the_window_analysis_of_the_trajectory_bit_for_bit() {
+        let s = crate::scenario::Scenario::preset("case1")
+            .unwrap()
+            .with_overrides(&["run.duration_s=4.0", "run.output_interval_s=0.01"])
+            .unwrap();
+        let run = crate::simulation::simulate(&s).unwrap();
+        let tr = &run.trajectory;
+        let sum = run.summary();
+        let col = |c: Column| tr.column(c).unwrap();
+        let t = col(Column::T);
+        let tf = *t.last().unwrap();
+        assert_eq!(sum.t_final_s, tf);
+        let rot = analysis::window_slope(t, col(Column::Phi), 0.5 * tf, tf).unwrap();
+        assert_eq!(
+            sum.mean_rotation_rate_rev_s,
+            Some(rot / std::f64::consts::TAU)
+        );
+        let coning = analysis::window_mean(t, col(Column::Theta), 0.5 * tf, tf).unwrap();
+        assert_eq!(sum.mean_coning_angle_deg, Some(coning.to_degrees()));
+        let descent = analysis::window_slope(t, col(Column::Z), 0.5 * tf, tf).unwrap();
+        assert_eq!(sum.descent_rate_m_s, Some(-descent));
+        let (d, dir) = analysis::lateral_displacement(col(Column::X), col(Column::Y)).unwrap();
+        assert_eq!(sum.horizontal_displacement_m, Some(d));
+        assert_eq!(sum.lateral_direction_deg, Some(dir.to_degrees()));
+        assert_eq!(
+            sum.glide_ratio,
+            analysis::glide_ratio(col(Column::X), col(Column::Y), col(Column::Z))
+        );
+        assert!(sum.mean_rotation_rate_rev_s.unwrap() > 1.0);
+        // a reduced-model run has no x, y: no displacement, but the windows stand
+        let reduced = crate::scenario::Scenario::preset("reduced")
+            .unwrap()
+            .with("run.duration_s", 4.0)
+            .unwrap();
+        let r = crate::simulation::simulate(&reduced).unwrap().summary();
+        assert!(r.horizontal_displacement_m.is_none() && r.glide_ratio.is_none());
+        assert!(r.descent_rate_m_s.unwrap() > 0.0);
     }
 }
