@@ -6,9 +6,9 @@ use std::process::ExitCode;
 use anyhow::Result;
 use clap::{Parser, Subcommand};
 use samara::scenario::PRESETS;
-use samara::simulation::simulate;
 
 mod figures;
+mod flight;
 mod output;
 mod report;
 mod reproduce;
@@ -138,13 +138,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (spec, scenario) = study::case_of(&study_dir, case)?;
             let out =
                 out.unwrap_or_else(|| study_dir.join("rerun").join(format!("case-{case:06}")));
-            let result = simulate(&scenario).map_err(|e| InputError(e.to_string()))?;
-            output::write_run(&out, &scenario, &result)?;
+            let flown =
+                flight::fly(&out, &scenario, &[], &[])?.map_err(|e| InputError(e.to_string()))?;
             eprintln!(
                 "{} ({}): {}; wrote {}",
                 spec.id,
                 spec.label,
-                result.termination,
+                flown.termination,
                 out.display()
             );
             Ok(ExitCode::SUCCESS)
@@ -168,19 +168,19 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 scenario.file.as_deref(),
                 &scenario.sets,
             )?;
-            let result = simulate(&s).map_err(|e| InputError(e.to_string()))?;
-            output::write_run(&out, &s, &result)?;
-            let sum = result.summary();
+            // samples stream to the files as they are computed: memory stays flat
+            let flown = flight::fly(&out, &s, &[], &[])?.map_err(|e| InputError(e.to_string()))?;
+            let num = |k: &str| flown.summary[k].as_f64().unwrap_or(f64::NAN);
             eprintln!(
                 "{}: {} samples to t = {:.4} s, {} RHS evaluations, {:.1} ms; wrote {}",
                 s.name,
-                result.trajectory.len(),
-                sum.t_final_s,
-                result.rhs_evaluations,
-                1e3 * result.wall_time_s,
+                flown.samples,
+                num("t_final_s"),
+                num("rhs_evaluations"),
+                1e3 * num("wall_time_s"),
                 out.display()
             );
-            if let Some(failure) = result.termination.failure() {
+            if let Some(failure) = flown.termination.failure() {
                 eprintln!("error: {failure} (what was computed up to then is written)");
                 return Ok(ExitCode::from(1));
             }

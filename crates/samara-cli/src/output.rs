@@ -1,7 +1,8 @@
 //! Output files, each written atomically (temporary file, then rename).
 
 use std::fs;
-use std::path::Path;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result};
@@ -15,15 +16,64 @@ use samara::scenario::Scenario;
 use samara::simulation::RunOutput;
 use samara::trajectory::Trajectory;
 
-/// Writes `bytes` to `path` atomically: a temporary sibling, then a rename.
+/// Writes `bytes` to `path` atomically: a temporary sibling, synced, then a rename and a sync
+/// of the folder (so after a power loss the file is either whole or absent). A failed write
+/// removes its temporary file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let tmp = temp_path(path);
+    let written = (|| -> Result<()> {
+        let mut f = fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
+        f.write_all(bytes)
+            .with_context(|| format!("writing {}", tmp.display()))?;
+        if durable() {
+            f.sync_all()
+                .with_context(|| format!("syncing {}", tmp.display()))?;
+        }
+        fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
+        if durable() {
+            sync_dir(dir)?;
+        }
+        Ok(())
+    })();
+    if written.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    written
+}
+
+/// The temporary sibling `path` is written to before its rename: `.NAME.PID.tmp`.
+pub fn temp_path(path: &Path) -> PathBuf {
+    let dir = path.parent().unwrap_or(Path::new("."));
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
-    Ok(())
+    dir.join(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// True for the name of a temporary file of [`temp_path`] (of any process).
+pub fn is_temp(name: &str) -> bool {
+    name.starts_with('.') && name.ends_with(".tmp")
+}
+
+/// Removes this process's temporary files for `names` in `dir` (after a failed write).
+pub fn remove_temps_of(dir: &Path, names: &[&str]) {
+    for n in names {
+        let _ = fs::remove_file(temp_path(&dir.join(n)));
+    }
+}
+
+/// Whether finished files and their folders are synced to the disk (default yes;
+/// `SAMARA_NO_FSYNC=1` turns it off, for scratch file systems and to measure its cost).
+pub fn durable() -> bool {
+    static DURABLE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *DURABLE.get_or_init(|| std::env::var_os("SAMARA_NO_FSYNC").is_none_or(|v| v == "0"))
+}
+
+/// Syncs a folder, so the renames into it survive a power loss.
+pub fn sync_dir(dir: &Path) -> Result<()> {
+    fs::File::open(dir)
+        .and_then(|d| d.sync_all())
+        .with_context(|| format!("syncing the folder {}", dir.display()))
 }
 
 /// A table as CSV text with a header row.
@@ -80,8 +130,19 @@ pub fn parquet_bytes(
 
 /// The summary of a run as pretty JSON, with the end state as an object.
 pub fn summary_json(run: &RunOutput) -> Result<String> {
-    let s = run.summary();
-    let mut v = serde_json::to_value(&s)?;
+    Ok(serde_json::to_string_pretty(&summary_value(
+        &run.summary(),
+        &run.events,
+    )?)?)
+}
+
+/// A run's summary and its events as the JSON of `summary.json`, with the end state as an
+/// object.
+pub fn summary_value(
+    s: &samara::summary::Summary,
+    events: &[samara::event::EventRecord],
+) -> Result<serde_json::Value> {
+    let mut v = serde_json::to_value(s)?;
     if let Some(obj) = v.as_object_mut() {
         // keep the file small and flat: the typed failure is in `failure`, text in `error`
         obj.retain(|_, x| !x.is_null());
@@ -93,8 +154,8 @@ pub fn summary_json(run: &RunOutput) -> Result<String> {
         .collect();
     v["end_state"] = serde_json::Value::Object(end);
     // every event that fired, with the observation at its located crossing (SI, radians)
-    v["events"] = serde_json::to_value(&run.events)?;
-    Ok(serde_json::to_string_pretty(&v)?)
+    v["events"] = serde_json::to_value(events)?;
+    Ok(v)
 }
 
 /// Writes trajectory.csv, trajectory.parquet, scenario.toml and summary.json into `dir`.

@@ -155,10 +155,30 @@ pub struct RunSettings {
     /// Also output the wind at the vehicle (`wind_x`, `wind_y`, `wind_z`) and its airspeed.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub output_wind: bool,
+    /// The most output samples a run may write (duration over output interval, plus the
+    /// first and last states); a finer output is refused before integrating, so a typo such
+    /// as `output_interval_s = 1e-9` cannot fill the disk. Raise it to keep more.
+    #[serde(
+        default = "default_max_output_samples",
+        skip_serializing_if = "is_default_max_output_samples"
+    )]
+    pub max_output_samples: u64,
 }
 
 fn default_max_coning() -> f64 {
     89.0
+}
+
+/// The default limit on output samples: 10^7 (a 3-hour flight at 1 ms; about 1.2 GB of
+/// trajectory CSV).
+pub const DEFAULT_MAX_OUTPUT_SAMPLES: u64 = 10_000_000;
+
+fn default_max_output_samples() -> u64 {
+    DEFAULT_MAX_OUTPUT_SAMPLES
+}
+
+fn is_default_max_output_samples(n: &u64) -> bool {
+    *n == DEFAULT_MAX_OUTPUT_SAMPLES
 }
 
 impl Default for RunSettings {
@@ -169,6 +189,7 @@ impl Default for RunSettings {
             ground_altitude_m: None,
             max_coning_deg: default_max_coning(),
             output_wind: false,
+            max_output_samples: DEFAULT_MAX_OUTPUT_SAMPLES,
         }
     }
 }
@@ -633,6 +654,29 @@ impl Scenario {
 
         positive("run.duration_s", r.duration_s)?;
         finite_at_least("run.output_interval_s", r.output_interval_s, 0.0)?;
+        check(
+            "run.max_output_samples",
+            r.max_output_samples as f64,
+            r.max_output_samples >= 2,
+            ">= 2 (the first and the last state)",
+        )?;
+        if r.output_interval_s > 0.0 {
+            // samples at every multiple of the interval, plus the first and the last state
+            let samples = (r.duration_s / r.output_interval_s).floor() + 2.0;
+            let limit = r.max_output_samples as f64;
+            if samples > limit {
+                return Err(InvalidValue {
+                    key: "run.output_interval_s".into(),
+                    value: r.output_interval_s.to_string(),
+                    allowed: format!(
+                        ">= {:.3e} s: run.duration_s = {} s at this interval is {samples:.3e} samples, more than run.max_output_samples = {} (raise it to write more; 0 writes the first and last state only)",
+                        r.duration_s / (limit - 2.0).max(1.0),
+                        r.duration_s,
+                        r.max_output_samples
+                    ),
+                });
+            }
+        }
         if let Some(z) = r.ground_altitude_m {
             finite("run.ground_altitude_m", z)?;
             check(
