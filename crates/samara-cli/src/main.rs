@@ -58,9 +58,13 @@ enum Command {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
-        /// Continue an interrupted study in OUT, keeping every finished run.
+        /// Continue an interrupted study in OUT, keeping every finished run (a changed
+        /// study grows: runs that fly the same flight are kept).
         #[arg(long)]
         resume: bool,
+        /// With --resume: run again the runs that failed or were invalid.
+        #[arg(long)]
+        retry_failed: bool,
         /// Run only part of the study: i/N takes runs whose index modulo N is i.
         #[arg(long)]
         shard: Option<samara::study::Shard>,
@@ -107,6 +111,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             file,
             out,
             resume,
+            retry_failed,
             shard,
             quiet,
             summaries_only,
@@ -114,6 +119,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (st, definition) = study::load(&file)?;
             let opts = study::Options {
                 resume,
+                retry_failed,
                 shard,
                 progress: !quiet,
                 summaries_only,
@@ -121,14 +127,17 @@ fn run(cli: Cli) -> Result<ExitCode> {
             };
             let o = study::run_study(&st, &out, &opts)?;
             eprintln!(
-                "{}: {} runs computed, {} already finished, {} failed (see summaries.csv); wrote {}",
+                "{}: {} runs computed, {} already finished ({} kept from an earlier definition), {} failed ({} invalid; see summaries.csv); wrote {}",
                 st.name,
                 o.computed,
                 o.skipped,
+                o.reused,
                 o.failed,
+                o.invalid,
                 out.display()
             );
-            Ok(ExitCode::SUCCESS)
+            // 0: every run flew to its end; 1: some run failed; 2: every run was invalid
+            Ok(ExitCode::from(o.exit_code()))
         }
         Command::Rerun {
             study_dir,

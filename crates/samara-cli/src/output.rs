@@ -3,18 +3,11 @@
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::{Context, Result};
-use arrow_array::{ArrayRef, Float64Array, RecordBatch};
-use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, ZstdLevel};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
-use samara::scenario::Scenario;
-use samara::simulation::RunOutput;
-use samara::trajectory::Trajectory;
 
 /// Writes `bytes` to `path` atomically: a temporary sibling, synced, then a rename and a sync
 /// of the folder (so after a power loss the file is either whole or absent). A failed write
@@ -103,39 +96,6 @@ pub fn writer_properties(metadata: &[(&str, String)]) -> Result<WriterProperties
         .build())
 }
 
-/// A table as a Parquet file (zstd) with key-value metadata.
-pub fn parquet_bytes(
-    names: &[&str],
-    columns: &[Vec<f64>],
-    metadata: &[(&str, String)],
-) -> Result<Vec<u8>> {
-    let schema = Arc::new(Schema::new(
-        names
-            .iter()
-            .map(|n| Field::new(*n, DataType::Float64, false))
-            .collect::<Vec<_>>(),
-    ));
-    let arrays: Vec<ArrayRef> = columns
-        .iter()
-        .map(|c| Arc::new(Float64Array::from(c.clone())) as ArrayRef)
-        .collect();
-    let batch = RecordBatch::try_new(schema.clone(), arrays)?;
-    let props = writer_properties(metadata)?;
-    let mut buf = Vec::new();
-    let mut w = ArrowWriter::try_new(&mut buf, schema, Some(props))?;
-    w.write(&batch)?;
-    w.close()?;
-    Ok(buf)
-}
-
-/// The summary of a run as pretty JSON, with the end state as an object.
-pub fn summary_json(run: &RunOutput) -> Result<String> {
-    Ok(serde_json::to_string_pretty(&summary_value(
-        &run.summary(),
-        &run.events,
-    )?)?)
-}
-
 /// A run's summary and its events as the JSON of `summary.json`, with the end state as an
 /// object.
 pub fn summary_value(
@@ -156,32 +116,6 @@ pub fn summary_value(
     // every event that fired, with the observation at its located crossing (SI, radians)
     v["events"] = serde_json::to_value(events)?;
     Ok(v)
-}
-
-/// Writes trajectory.csv, trajectory.parquet, scenario.toml and summary.json into `dir`.
-pub fn write_run(dir: &Path, scenario: &Scenario, run: &RunOutput) -> Result<()> {
-    let scenario_toml = toml::to_string(scenario)?;
-    write_trajectory(dir, &run.trajectory, &scenario_toml)?;
-    write_atomic(&dir.join("scenario.toml"), scenario_toml.as_bytes())?;
-    write_atomic(&dir.join("summary.json"), summary_json(run)?.as_bytes())?;
-    Ok(())
-}
-
-/// Writes a trajectory as CSV and Parquet.
-pub fn write_trajectory(dir: &Path, tr: &Trajectory, scenario_toml: &str) -> Result<()> {
-    write_atomic(
-        &dir.join("trajectory.csv"),
-        &csv_bytes(&tr.column_names(), &tr.columns)?,
-    )?;
-    let meta = [
-        ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
-        ("samara.scenario", scenario_toml.to_string()),
-    ];
-    write_atomic(
-        &dir.join("trajectory.parquet"),
-        &parquet_bytes(&tr.column_names(), &tr.columns, &meta)?,
-    )?;
-    Ok(())
 }
 
 /// A progress bar titled `name` over `n` runs (hidden unless `show`).

@@ -12,9 +12,10 @@
 //! values = [0.8, 0.7, 0.6]
 //! labels = ["run 1", "run 2", "run 3"]   # optional
 //! ```
-//! Output: `DIR/study.json` (definition fingerprint and run list), `DIR/runs/run-NNNN/` with
-//! each run's files (`summary.json` last: its presence marks the run as finished), and
-//! `DIR/summaries.csv` / `.parquet` with one row per finished run.
+//! Output: `DIR/study.json` (the definition and its fingerprint), `DIR/runs/run-NNNN/` with
+//! each run's files (`summary.json` last, stamped with the study's and the run's
+//! fingerprints: its presence marks the run as finished), and `DIR/summaries.csv` /
+//! `.parquet` with one row per finished run, rewritten as runs finish.
 
 //!
 //! The study model, its expansion into runs, shards, fingerprints and the parallel runner are
@@ -24,11 +25,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use samara::study::{self, value_text, Mode, RunError, RunSpec, Shard, Study, StudyDefinition};
+use samara::study::{self, Mode, RunError, RunSpec, Shard, Study, StudyDefinition};
 use samara::termination::TerminationKind;
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
-use crate::output::{parquet_bytes, progress_bar, write_atomic, write_run};
+use crate::output::{progress_bar, write_atomic};
 use crate::scenario_file::{self, input_error, InputError};
 use crate::summaries;
 
@@ -84,14 +86,15 @@ pub struct StudyFile {
 #[derive(Debug, Serialize, Deserialize, PartialEq)]
 struct Manifest {
     name: String,
+    /// The fingerprint of the definition (not of its expansion).
     fingerprint: String,
     /// Number of runs.
     #[serde(default)]
     cases: usize,
-    /// (id, label) of each run; left out for summaries-only studies, which can be large.
+    /// Fingerprints of the earlier definitions this folder grew from, oldest first.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    runs: Vec<(String, String)>,
-    /// The study file's text and folder, so `samara rerun` can rebuild any case.
+    earlier: Vec<String>,
+    /// The study file as run (for `samara rerun`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     definition: Option<StoredDefinition>,
 }
@@ -103,12 +106,6 @@ pub struct StoredDefinition {
     pub text: String,
     /// The folder it was read from (relative paths in it resolve against this).
     pub dir: PathBuf,
-}
-
-/// What a finished run's `summary.json` says of its ending (all that resume reads).
-#[derive(Debug, Deserialize)]
-struct Finished {
-    termination: TerminationKind,
 }
 
 /// Reads and expands a study file.
@@ -234,19 +231,42 @@ pub fn case_of(dir: &Path, case: usize) -> Result<(RunSpec, samara::scenario::Sc
 /// What running a study did.
 #[derive(Debug, Default, PartialEq)]
 pub struct Outcome {
+    /// Runs in this process's part of the study (all of it, or its shard).
+    pub total: usize,
     /// Runs computed now.
     pub computed: usize,
-    /// Runs found finished and kept.
+    /// Runs found finished and kept (reused ones included).
     pub skipped: usize,
+    /// Of the kept runs, those found under an earlier definition of a grown study.
+    pub reused: usize,
     /// Runs that failed (invalid scenario or stopped early), computed now or before.
     pub failed: usize,
+    /// Of the failed runs, those whose scenario was refused before integrating.
+    pub invalid: usize,
+}
+
+impl Outcome {
+    /// The exit status: 0 if every run flew to its end, 2 if every run's input was invalid
+    /// (a study of bad values), 1 if some run failed.
+    pub fn exit_code(&self) -> u8 {
+        if self.total > 0 && self.invalid == self.total {
+            2
+        } else if self.failed > 0 {
+            1
+        } else {
+            0
+        }
+    }
 }
 
 /// How to run a study.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
-    /// Continue an interrupted study.
+    /// Continue an interrupted study (or grow it: a changed definition keeps the runs that
+    /// did not change).
     pub resume: bool,
+    /// With `resume`: run again the runs that failed or were invalid.
+    pub retry_failed: bool,
     /// Run only this part.
     pub shard: Option<Shard>,
     /// Show a progress bar.
@@ -257,19 +277,69 @@ pub struct Options {
     pub definition: Option<StoredDefinition>,
 }
 
-/// Takes the folder for `study`: writes `study.json`, or checks that the one there is the same
-/// study (refusing a changed definition, and an existing folder without --resume unless it is
-/// a shard of the same study).
-fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<()> {
-    let manifest = Manifest {
+/// The most runs of a study with per-run folders (10^7 folders); beyond, use
+/// `--summaries-only`.
+pub const MAX_FOLDER_RUNS: usize = 10_000_000;
+
+/// Runs per chunk: specs are built a chunk at a time, so memory does not grow with the study.
+const CHUNK: usize = 256;
+
+/// A study folder taken by this process: its lock is held until this is dropped.
+struct Taken {
+    _lock: std::fs::File,
+    /// The lock is exclusive (not a shard): nobody else writes the folder.
+    exclusive: bool,
+    /// The fingerprints of the earlier definitions this folder grew from, oldest first.
+    earlier: Vec<String>,
+}
+
+fn open_lock(path: &Path) -> Result<std::fs::File> {
+    std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| InputError(format!("cannot open the lock {}: {e}", path.display())).into())
+}
+
+/// Takes the folder for `study`. Every process holds `DIR/.lock` while it runs: exclusively,
+/// or shared by the shards of one study; a second study (or a whole-study run beside shards)
+/// is refused while one runs. Under the brief `DIR/.study.lock` it then writes `study.json`,
+/// or checks that the one there is the same study: a changed definition is refused without
+/// `--resume`, and with it grows the folder (recorded in `earlier`).
+fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
+    std::fs::create_dir_all(out).map_err(|e| {
+        InputError(format!(
+            "cannot create the output folder {}: {e}",
+            out.display()
+        ))
+    })?;
+    let guard = open_lock(&out.join(".study.lock"))?;
+    guard.lock()?;
+    let lock = open_lock(&out.join(".lock"))?;
+    let exclusive = opts.shard.is_none();
+    let got = if exclusive {
+        lock.try_lock()
+    } else {
+        lock.try_lock_shared()
+    };
+    match got {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            return input_error(format!(
+                "{} is in use by another `samara sweep` (it holds {}): wait for it to finish, or choose another --out",
+                out.display(),
+                out.join(".lock").display()
+            ))
+        }
+        Err(std::fs::TryLockError::Error(e)) => return Err(e.into()),
+    }
+    let mut manifest = Manifest {
         name: study.name.clone(),
         fingerprint: study.fingerprint(),
         cases: study.len(),
-        runs: if opts.summaries_only {
-            Vec::new()
-        } else {
-            study.runs().into_iter().map(|r| (r.id, r.label)).collect()
-        },
+        earlier: Vec::new(),
         definition: opts.definition.clone(),
     };
     let manifest_path = out.join("study.json");
@@ -286,13 +356,28 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<()> {
             ));
         }
         if old.fingerprint != manifest.fingerprint {
-            // (a changed definition is refused with or without --resume)
-            return input_error(format!(
-                "refusing to resume into {}: its study definition (fingerprint {}) differs from this one ({}); results would be mixed. Choose another --out",
-                out.display(),
-                old.fingerprint,
-                manifest.fingerprint
-            ));
+            if !exclusive || opts.summaries_only {
+                return input_error(format!(
+                    "refusing to resume into {}: its study definition (fingerprint {}) differs from this one ({}); {}. Choose another --out",
+                    out.display(),
+                    old.fingerprint,
+                    manifest.fingerprint,
+                    if opts.summaries_only {
+                        "a --summaries-only study cannot grow (its rows are indexed by case)"
+                    } else {
+                        "a study grows only when resumed whole, without --shard"
+                    }
+                ));
+            }
+            // a grown study: runs that fly the same flight are kept (by run fingerprint)
+            manifest.earlier = old.earlier;
+            manifest.earlier.push(old.fingerprint);
+            write_atomic(
+                &manifest_path,
+                serde_json::to_string_pretty(&manifest)?.as_bytes(),
+            )?;
+        } else {
+            manifest.earlier = old.earlier;
         }
     } else {
         write_atomic(
@@ -300,65 +385,358 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<()> {
             serde_json::to_string_pretty(&manifest)?.as_bytes(),
         )?;
     }
-    Ok(())
+    drop(guard);
+    Ok(Taken {
+        _lock: lock,
+        exclusive,
+        earlier: manifest.earlier,
+    })
+}
+
+/// Removes the temporary files that killed or failed writes left in a study folder.
+fn clean_temps(out: &Path) -> Result<usize> {
+    fn sweep(dir: &Path, depth: usize, n: &mut usize) -> Result<()> {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return Ok(());
+        };
+        for e in entries {
+            let e = e?;
+            let name = e.file_name();
+            let ty = e.file_type()?;
+            if ty.is_file() && name.to_str().is_some_and(crate::output::is_temp) {
+                std::fs::remove_file(e.path())?;
+                *n += 1;
+            } else if ty.is_dir() && depth > 0 {
+                sweep(&e.path(), depth - 1, n)?;
+            }
+        }
+        Ok(())
+    }
+    let mut n = 0;
+    sweep(out, 3, &mut n)?;
+    Ok(n)
+}
+
+/// Provenance of a study's tables: version, commit, study name, fingerprint, the study file
+/// and the base scenario.
+fn provenance(study: &Study, opts: &Options) -> Vec<(&'static str, String)> {
+    let mut meta = vec![
+        ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
+        (
+            "samara.commit",
+            option_env!("SAMARA_GIT_COMMIT")
+                .unwrap_or("unknown")
+                .to_string(),
+        ),
+        ("samara.study", study.name.clone()),
+        ("samara.fingerprint", study.fingerprint()),
+    ];
+    if let Some(d) = &opts.definition {
+        meta.push(("samara.definition", d.text.clone()));
+    }
+    if let Some(base) = study.base_scenario() {
+        if let Ok(text) = toml::to_string(&base) {
+            meta.push(("samara.scenario", text));
+        }
+    }
+    meta
+}
+
+/// The finished runs of earlier definitions of a grown study, by run fingerprint: every
+/// `DIR/previous/*/run-*` whose `summary.json` carries one.
+fn previous_runs(out: &Path) -> Result<std::collections::HashMap<String, PathBuf>> {
+    let mut map = std::collections::HashMap::new();
+    let Ok(generations) = std::fs::read_dir(out.join("previous")) else {
+        return Ok(map);
+    };
+    for g in generations {
+        let Ok(runs) = std::fs::read_dir(g?.path()) else {
+            continue;
+        };
+        for r in runs {
+            let dir = r?.path();
+            if let Some(v) = read_summary(&dir)? {
+                if let Some(fp) = v.get("run_fingerprint").and_then(Value::as_str) {
+                    map.insert(fp.to_string(), dir);
+                }
+            }
+        }
+    }
+    Ok(map)
+}
+
+/// A run folder's `summary.json`, if it has one.
+fn read_summary(dir: &Path) -> Result<Option<Value>> {
+    let path = dir.join("summary.json");
+    match std::fs::read_to_string(&path) {
+        Ok(text) => Ok(Some(
+            serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?,
+        )),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(e).with_context(|| format!("reading {}", path.display())),
+    }
+}
+
+fn is_failure(summary: &Value) -> (bool, bool) {
+    let t = summary.get("termination").and_then(Value::as_str);
+    (
+        matches!(t, Some("failed" | "invalid")),
+        t == Some("invalid"),
+    )
 }
 
 /// Runs `study` into `out`.
 pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
-    take_folder(study, out, opts)?;
+    if opts.retry_failed && opts.summaries_only {
+        return input_error(
+            "--retry-failed reruns per-run folders; a --summaries-only study keeps one row per case (fly a failed case again with `samara rerun DIR CASE`)",
+        );
+    }
+    if opts.retry_failed && !opts.resume {
+        return input_error("--retry-failed goes with --resume");
+    }
+    if !opts.summaries_only && study.len() > MAX_FOLDER_RUNS {
+        return input_error(format!(
+            "the study has {} runs, more than the {MAX_FOLDER_RUNS} a study with per-run folders may have: run it with --summaries-only",
+            study.len()
+        ));
+    }
+    let taken = take_folder(study, out, opts)?;
+    if taken.exclusive {
+        // only a process alone in the folder may remove temporary files (a shard's are live)
+        clean_temps(out)?;
+    }
     if opts.summaries_only {
         return run_summaries_only(study, out, opts);
     }
-    let (resume, shard, progress) = (opts.resume, opts.shard, opts.progress);
-    let specs = study.runs();
-    let mine: Vec<&RunSpec> = specs
-        .iter()
-        .filter(|r| shard.is_none_or(|sh| sh.takes(r.index)))
-        .collect();
-    // finished runs are kept: their summary.json says how they ended
-    let mut outcome = Outcome::default();
-    let mut todo = Vec::with_capacity(mine.len());
-    for r in mine {
-        let summary = out.join("runs").join(&r.id).join("summary.json");
-        if resume && summary.exists() {
-            let done: Finished = serde_json::from_str(&std::fs::read_to_string(&summary)?)
-                .with_context(|| format!("reading {}", summary.display()))?;
-            outcome.skipped += 1;
-            outcome.failed += usize::from(done.termination.is_failure());
-        } else {
-            todo.push(r);
-        }
+    let fingerprint = study.fingerprint();
+    let mut known = taken.earlier.clone();
+    known.push(fingerprint.clone());
+    let runs_dir = out.join("runs");
+    if !taken.earlier.is_empty() && runs_dir.exists() && !out.join("study.grown").exists() {
+        // a grown study: the runs so far move aside, and each comes back under its new id
+        // when the grown study has the same flight
+        let previous = out
+            .join("previous")
+            .join(&taken.earlier[taken.earlier.len() - 1]);
+        std::fs::create_dir_all(out.join("previous"))?;
+        std::fs::rename(&runs_dir, &previous)
+            .with_context(|| format!("moving {} aside", runs_dir.display()))?;
+        write_atomic(&out.join("study.grown"), fingerprint.as_bytes())?;
     }
-    let bar = progress_bar(todo.len(), &study.name, progress);
-    let results: Vec<Result<bool>> = study::run_parallel(
-        &todo,
-        |r| -> Result<bool> {
-            let dir = out.join("runs").join(&r.id);
-            match (study::run(r), &r.scenario) {
-                (Ok(run), Ok(sc)) => {
-                    // summary.json goes last: its presence marks the run as finished
-                    write_run(&dir, sc, &run)?;
-                    Ok(run.termination.failure().is_some())
+    let _ = std::fs::remove_file(out.join("study.grown"));
+    let mut previous = previous_runs(out)?;
+    let keys = study.keys();
+    let meta = provenance(study, opts);
+    let mut outcome = Outcome::default();
+    let mut indices = (0..study.len()).filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)));
+    outcome.total = (0..study.len())
+        .filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)))
+        .count();
+    let bar = progress_bar(outcome.total, &study.name, opts.progress);
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let mut rows: Vec<summaries::FolderRow> = Vec::new();
+    let mut table = TableClock::default();
+    let count = |outcome: &mut Outcome, summary: &Value| {
+        let (failed, invalid) = is_failure(summary);
+        outcome.failed += usize::from(failed);
+        outcome.invalid += usize::from(invalid);
+    };
+    loop {
+        let chunk: Vec<usize> = indices.by_ref().take(CHUNK).collect();
+        if chunk.is_empty() {
+            break;
+        }
+        let specs: Vec<RunSpec> = chunk.iter().filter_map(|&i| study.spec(i)).collect();
+        let mut done: Vec<Option<Value>> = Vec::with_capacity(specs.len());
+        for spec in &specs {
+            let dir = runs_dir.join(&spec.id);
+            let run_fp = spec.fingerprint();
+            let mut kept = match read_summary(&dir)? {
+                Some(v) if opts.resume || opts.shard.is_some() => {
+                    let study_fp = v.get("study_fingerprint").and_then(Value::as_str);
+                    if let Some(fp) = study_fp.filter(|fp| !known.iter().any(|k| k == fp)) {
+                        return input_error(format!(
+                            "{} was written by another study (fingerprint {fp}, not this folder's {}): results would be mixed; choose another --out",
+                            dir.display(),
+                            known.join(", ")
+                        ));
+                    }
+                    let same =
+                        v.get("run_fingerprint").and_then(Value::as_str) == Some(run_fp.as_str());
+                    (same && !(opts.retry_failed && is_failure(&v).0)).then_some(v)
                 }
-                (Err(e), _) => {
-                    write_invalid(&dir, &e)?;
-                    Ok(true)
-                }
-                (Ok(_), Err(e)) => {
-                    write_invalid(&dir, &RunError::Invalid(e.clone()))?;
-                    Ok(true)
+                _ => None,
+            };
+            if kept.is_none() {
+                if let Some(src) = previous.remove(&run_fp) {
+                    if let Some(v) = read_summary(&src)? {
+                        if !(opts.retry_failed && is_failure(&v).0) {
+                            std::fs::create_dir_all(&runs_dir)?;
+                            if dir.exists() {
+                                std::fs::remove_dir_all(&dir)?;
+                            }
+                            std::fs::rename(&src, &dir).with_context(|| {
+                                format!("moving {} to {}", src.display(), dir.display())
+                            })?;
+                            outcome.reused += 1;
+                            kept = Some(v);
+                        }
+                    }
                 }
             }
-        },
-        || bar.inc(1),
-    );
-    bar.finish_and_clear();
-    for r in results {
-        outcome.computed += 1;
-        outcome.failed += usize::from(r?);
+            if let Some(v) = &kept {
+                outcome.skipped += 1;
+                count(&mut outcome, v);
+                bar.inc(1);
+            }
+            done.push(kept);
+        }
+        let todo: Vec<&RunSpec> = specs
+            .iter()
+            .zip(&done)
+            .filter(|(_, d)| d.is_none())
+            .map(|(s, _)| s)
+            .collect();
+        let results: Vec<Option<Result<Value>>> = study::run_parallel(
+            &todo,
+            |spec| {
+                // the first I/O error stops the study: a full disk is not filled run by run
+                if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    return None;
+                }
+                let r = fly_run(spec, &runs_dir, &fingerprint, &meta);
+                if r.is_err() {
+                    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                }
+                Some(r)
+            },
+            || bar.inc(1),
+        );
+        let mut first_error = None;
+        let mut results = results.into_iter();
+        for (spec, d) in specs.iter().zip(done) {
+            let value = match d {
+                Some(v) => v,
+                None => match results.next().flatten() {
+                    Some(Ok(v)) => {
+                        outcome.computed += 1;
+                        count(&mut outcome, &v);
+                        v
+                    }
+                    Some(Err(e)) => {
+                        first_error.get_or_insert(e);
+                        continue;
+                    }
+                    None => continue,
+                },
+            };
+            rows.push(summaries::FolderRow {
+                case: spec.index as u64,
+                run: spec.id.clone(),
+                label: spec.label.clone(),
+                values: spec.point.iter().map(|(_, v)| v.clone()).collect(),
+                summary: value,
+            });
+        }
+        if let Some(e) = first_error {
+            bar.finish_and_clear();
+            summaries::write_folder_table(out, &rows, &keys, &meta)?;
+            return Err(e.context(format!(
+                "stopped at the first error writing the study's files ({} runs computed, {} kept); fix it and continue with --resume",
+                outcome.computed, outcome.skipped
+            )));
+        }
+        // the table is rewritten as runs finish, at most a tenth of the time on it
+        if table.due() {
+            table.time(|| summaries::write_folder_table(out, &rows, &keys, &meta))?;
+        }
     }
-    write_summaries(study, out)?;
+    bar.finish_and_clear();
+    if opts.shard.is_some() {
+        // the other shards' runs are in the folder, not in memory: the table reads them all
+        rows = folder_rows(study, &runs_dir)?;
+    }
+    summaries::write_folder_table(out, &rows, &keys, &meta)?;
     Ok(outcome)
+}
+
+/// When to rewrite a growing table: every 10 s, or less often if writing it takes over a
+/// tenth of the time.
+struct TableClock {
+    last: std::time::Instant,
+    cost: std::time::Duration,
+}
+
+impl Default for TableClock {
+    fn default() -> Self {
+        Self {
+            last: std::time::Instant::now(),
+            cost: std::time::Duration::ZERO,
+        }
+    }
+}
+
+impl TableClock {
+    fn due(&self) -> bool {
+        self.last.elapsed() > (10 * self.cost).max(std::time::Duration::from_secs(10))
+    }
+
+    fn time(&mut self, f: impl FnOnce() -> Result<()>) -> Result<()> {
+        let t = std::time::Instant::now();
+        f()?;
+        self.cost = t.elapsed();
+        self.last = std::time::Instant::now();
+        Ok(())
+    }
+}
+
+/// Every finished run's row, read from its folder (for shards, which share the folder).
+fn folder_rows(study: &Study, runs_dir: &Path) -> Result<Vec<summaries::FolderRow>> {
+    let mut rows = Vec::new();
+    for i in 0..study.len() {
+        let Some(spec) = study.spec(i) else { continue };
+        if let Some(v) = read_summary(&runs_dir.join(&spec.id))? {
+            rows.push(summaries::FolderRow {
+                case: i as u64,
+                run: spec.id,
+                label: spec.label,
+                values: spec.point.into_iter().map(|(_, v)| v).collect(),
+                summary: v,
+            });
+        }
+    }
+    Ok(rows)
+}
+
+/// Flies one run of a study into its folder, its summary stamped with the study's and the
+/// run's fingerprints; an invalid scenario is recorded as such. An older `summary.json` is
+/// removed first, so a kill mid-run leaves the run unfinished, not stale.
+fn fly_run(
+    spec: &RunSpec,
+    runs_dir: &Path,
+    study_fp: &str,
+    meta: &[(&str, String)],
+) -> Result<Value> {
+    let dir = runs_dir.join(&spec.id);
+    match std::fs::remove_file(dir.join("summary.json")) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(e).with_context(|| format!("clearing {}", dir.display())),
+    }
+    let stamp = [
+        ("study_fingerprint", Value::from(study_fp)),
+        ("run_fingerprint", Value::from(spec.fingerprint())),
+    ];
+    let mut meta = meta.to_vec();
+    meta.push(("samara.run_fingerprint", spec.fingerprint()));
+    match &spec.scenario {
+        Ok(sc) => match crate::flight::fly(&dir, sc, &meta, &stamp)? {
+            Ok(f) => Ok(f.summary),
+            Err(e) => write_invalid(&dir, &RunError::Setup(e), &stamp),
+        },
+        Err(e) => write_invalid(&dir, &RunError::Invalid(e.clone()), &stamp),
+    }
 }
 
 /// Summaries-only: every case's row streamed to part files (one per chunk of 512
@@ -425,102 +803,31 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
                     .is_none_or(|s| s.termination.is_failure())
             })
             .count();
+        outcome.invalid += rows.iter().filter(|r| r.summary.is_none()).count();
         outcome.computed += rows.len();
         summaries::write_part(out, &rows, &keys)?;
     }
     bar.finish_and_clear();
     outcome.failed = failed;
+    outcome.total = total;
     if summaries::count_rows(out)? == study.len() {
-        summaries::merge(
-            out,
-            &[
-                ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
-                ("samara.study", study.name.clone()),
-                ("samara.fingerprint", study.fingerprint()),
-            ],
-        )?;
+        summaries::merge(out, &provenance(study, opts))?;
     }
     Ok(outcome)
 }
 
 /// Records a run whose scenario was refused before integrating.
-fn write_invalid(dir: &Path, e: &RunError) -> Result<()> {
-    let v = serde_json::json!({
+fn write_invalid(dir: &Path, e: &RunError, stamp: &[(&str, Value)]) -> Result<Value> {
+    let mut v = serde_json::json!({
         "termination": TerminationKind::Invalid,
         "error": e.to_string(),
     });
+    for (k, x) in stamp {
+        v[*k] = x.clone();
+    }
     write_atomic(
         &dir.join("summary.json"),
         serde_json::to_string_pretty(&v)?.as_bytes(),
-    )
-}
-
-/// Writes `summaries.csv` and `summaries.parquet` from every finished run's summary.json.
-fn write_summaries(study: &Study, out: &Path) -> Result<()> {
-    const NUMERIC: &[&str] = &[
-        "t_final_s",
-        "mean_rotation_rate_rev_s",
-        "mean_coning_angle_deg",
-        "descent_rate_m_s",
-        "horizontal_displacement_m",
-        "lateral_direction_deg",
-        "glide_ratio",
-        "rhs_evaluations",
-        "wall_time_s",
-    ];
-    let mut text_rows: Vec<Vec<String>> = Vec::new();
-    let mut numbers: Vec<Vec<f64>> = vec![Vec::new(); NUMERIC.len()];
-    let mut index = Vec::new();
-    let specs = study.runs();
-    for (i, r) in specs.iter().enumerate() {
-        let path = out.join("runs").join(&r.id).join("summary.json");
-        let Ok(text) = std::fs::read_to_string(&path) else {
-            continue;
-        };
-        let v: serde_json::Value =
-            serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?;
-        index.push((i + 1) as f64);
-        let s = |k: &str| v.get(k).and_then(|x| x.as_str()).unwrap_or("").to_string();
-        let mut row = vec![r.id.clone(), r.label.clone(), s("termination"), s("error")];
-        row.extend(r.point.iter().map(|(_, v)| value_text(v)));
-        text_rows.push(row);
-        for (j, k) in NUMERIC.iter().enumerate() {
-            numbers[j].push(v.get(*k).and_then(|x| x.as_f64()).unwrap_or(f64::NAN));
-        }
-    }
-    // CSV with the text columns, Parquet with the numbers (run index ties them together)
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["run", "label", "termination", "error"];
-    if let Some(first) = specs.first() {
-        header.extend(first.point.iter().map(|(k, _)| k.as_str()));
-    }
-    header.extend(NUMERIC);
-    w.write_record(&header)?;
-    for (k, row) in text_rows.iter().enumerate() {
-        let mut rec: Vec<String> = row.clone();
-        rec.extend(numbers.iter().map(|c| c[k].to_string()));
-        w.write_record(&rec)?;
-    }
-    write_atomic(&out.join("summaries.csv"), &w.into_inner()?)?;
-    let mut names = vec!["run_index"];
-    names.extend(NUMERIC);
-    let mut cols = vec![index];
-    cols.extend(numbers);
-    let labels = text_rows
-        .iter()
-        .map(|r| format!("{}\t{}\t{}", r[0], r[1], r[2]))
-        .collect::<Vec<_>>()
-        .join("\n");
-    write_atomic(
-        &out.join("summaries.parquet"),
-        &parquet_bytes(
-            &names,
-            &cols,
-            &[
-                ("samara.study", study.name.clone()),
-                ("samara.runs", labels),
-            ],
-        )?,
     )?;
-    Ok(())
+    Ok(v)
 }

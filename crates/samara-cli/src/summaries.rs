@@ -65,13 +65,84 @@ const FLOATS: &[(&str, &str, Getter)] = &[
     ("wall_time_s", "s", |f| Some(f.wall_time_s)),
 ];
 
+/// A column with its unit in the field metadata (`unit`): an SI unit, `deg`, `rev/s`, `1` for
+/// a pure number, `-` for text and identifiers. Every column carries one.
 fn field(name: &str, t: DataType, nullable: bool, unit: &str) -> Field {
-    let f = Field::new(name, t, nullable);
-    if unit.is_empty() {
-        f
-    } else {
-        f.with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
+    let unit = if unit.is_empty() { "-" } else { unit };
+    Field::new(name, t, nullable)
+        .with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
+}
+
+/// The unit of a scenario key, from the suffix its name carries (`_m_s` is m/s, `_deg` deg;
+/// a key without one, such as a fraction or a tolerance, is a pure number).
+pub fn unit_of_key(key: &str) -> &'static str {
+    const SUFFIXES: &[(&str, &str)] = &[
+        ("_m_s2", "m/s^2"),
+        ("_kg_m3", "kg/m^3"),
+        ("_kg_m2", "kg m^2"),
+        ("_deg_s", "deg/s"),
+        ("_rev_s", "rev/s"),
+        ("_m_s", "m/s"),
+        ("_kg", "kg"),
+        ("_deg", "deg"),
+        ("_rev", "rev"),
+        ("_m", "m"),
+        ("_s", "s"),
+    ];
+    // a vector form's key ends in its component index, e.g. `velocity_m_s` or `x_m`
+    let name = key.rsplit('.').next().unwrap_or(key);
+    let name = name.split('[').next().unwrap_or(name);
+    SUFFIXES
+        .iter()
+        .find(|(s, _)| name.ends_with(s))
+        .map_or("1", |(_, u)| u)
+}
+
+/// The identifying and value columns every summaries table starts with: `case`, `run`,
+/// `label`, then (if `seed`) `seed`, then one column per swept or drawn key (numbers as
+/// Float64 with the key's unit, anything else as its JSON text).
+fn head_columns(
+    cases: Vec<u64>,
+    runs: Vec<&str>,
+    labels: Vec<&str>,
+    seeds: Option<Vec<Option<u64>>>,
+    values: &[&[Value]],
+    keys: &Keys,
+) -> (Vec<Field>, Vec<ArrayRef>) {
+    let mut fields = vec![
+        field("case", DataType::UInt64, false, "1"),
+        field("run", DataType::Utf8, false, ""),
+        field("label", DataType::Utf8, false, ""),
+    ];
+    let mut cols: Vec<ArrayRef> = vec![
+        Arc::new(UInt64Array::from(cases)),
+        Arc::new(StringArray::from(runs)),
+        Arc::new(StringArray::from(labels)),
+    ];
+    if let Some(seeds) = seeds {
+        fields.push(field("seed", DataType::UInt64, true, "1"));
+        cols.push(Arc::new(UInt64Array::from(seeds)));
     }
+    for (j, (k, numeric)) in keys.iter().enumerate() {
+        if *numeric {
+            fields.push(field(k, DataType::Float64, true, unit_of_key(k)));
+            cols.push(Arc::new(Float64Array::from(
+                values
+                    .iter()
+                    .map(|r| r.get(j).and_then(Value::as_f64))
+                    .collect::<Vec<_>>(),
+            )));
+        } else {
+            fields.push(field(k, DataType::Utf8, true, ""));
+            cols.push(Arc::new(StringArray::from(
+                values
+                    .iter()
+                    .map(|r| r.get(j).map(value_text))
+                    .collect::<Vec<_>>(),
+            )));
+        }
+    }
+    (fields, cols)
 }
 
 /// The value columns of a study: each key with whether all its values (over the whole study,
@@ -81,41 +152,15 @@ pub type Keys = [(String, bool)];
 /// The rows as one record batch with `keys` as value columns (numbers as Float64, anything
 /// else as its JSON text).
 pub fn batch(rows: &[Row], keys: &Keys) -> Result<RecordBatch> {
-    let mut fields = vec![
-        field("case", DataType::UInt64, false, ""),
-        field("run", DataType::Utf8, false, ""),
-        field("label", DataType::Utf8, false, ""),
-        field("seed", DataType::UInt64, true, ""),
-    ];
-    let mut cols: Vec<ArrayRef> = vec![
-        Arc::new(UInt64Array::from_iter_values(rows.iter().map(|r| r.case))),
-        Arc::new(StringArray::from_iter_values(
-            rows.iter().map(|r| r.run.as_str()),
-        )),
-        Arc::new(StringArray::from_iter_values(
-            rows.iter().map(|r| r.label.as_str()),
-        )),
-        Arc::new(UInt64Array::from(
-            rows.iter().map(|r| r.seed).collect::<Vec<_>>(),
-        )),
-    ];
-    for (j, (k, numeric)) in keys.iter().enumerate() {
-        if *numeric {
-            fields.push(field(k, DataType::Float64, true, ""));
-            cols.push(Arc::new(Float64Array::from(
-                rows.iter()
-                    .map(|r| r.values.get(j).and_then(Value::as_f64))
-                    .collect::<Vec<_>>(),
-            )));
-        } else {
-            fields.push(field(k, DataType::Utf8, true, ""));
-            cols.push(Arc::new(StringArray::from(
-                rows.iter()
-                    .map(|r| r.values.get(j).map(value_text))
-                    .collect::<Vec<_>>(),
-            )));
-        }
-    }
+    let values: Vec<&[Value]> = rows.iter().map(|r| r.values.as_slice()).collect();
+    let (mut fields, mut cols) = head_columns(
+        rows.iter().map(|r| r.case).collect(),
+        rows.iter().map(|r| r.run.as_str()).collect(),
+        rows.iter().map(|r| r.label.as_str()).collect(),
+        Some(rows.iter().map(|r| r.seed).collect()),
+        &values,
+        keys,
+    );
     let text = |f: &dyn Fn(&Row) -> Option<String>| -> ArrayRef {
         Arc::new(StringArray::from(rows.iter().map(f).collect::<Vec<_>>()))
     };
@@ -149,7 +194,7 @@ pub fn batch(rows: &[Row], keys: &Keys) -> Result<RecordBatch> {
         ),
         ("steps", |s: &FlightSummary| s.steps),
     ] {
-        fields.push(field(name, DataType::UInt64, true, ""));
+        fields.push(field(name, DataType::UInt64, true, "1"));
         cols.push(Arc::new(UInt64Array::from(
             rows.iter()
                 .map(|r| r.summary.as_ref().map(get))
@@ -157,6 +202,97 @@ pub fn batch(rows: &[Row], keys: &Keys) -> Result<RecordBatch> {
         )));
     }
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), cols)?)
+}
+
+/// One run's row of a per-run-folder study, read from its `summary.json`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FolderRow {
+    /// Run index, from 0.
+    pub case: u64,
+    /// Run id (its folder under `runs/`).
+    pub run: String,
+    /// Legend label.
+    pub label: String,
+    /// Swept values, in the table's key order.
+    pub values: Vec<Value>,
+    /// The summary as `summary.json` holds it.
+    pub summary: Value,
+}
+
+/// The metric columns of a per-run-folder summaries table, keys of `summary.json`, with
+/// units (`int`: a count, written as UInt64).
+const FOLDER_METRICS: &[(&str, &str)] = &[
+    ("t_final_s", "s"),
+    ("mean_rotation_rate_rev_s", "rev/s"),
+    ("mean_coning_angle_deg", "deg"),
+    ("descent_rate_m_s", "m/s"),
+    ("horizontal_displacement_m", "m"),
+    ("lateral_direction_deg", "deg"),
+    ("glide_ratio", "1"),
+    ("wall_time_s", "s"),
+];
+
+/// The rows of a per-run-folder study as one batch: case, run, label, the swept values,
+/// termination, event, error, every metric of the summary, RHS evaluations and steps.
+pub fn folder_batch(
+    rows: &[FolderRow],
+    keys: &Keys,
+    metadata: &[(&str, String)],
+) -> Result<RecordBatch> {
+    let values: Vec<&[Value]> = rows.iter().map(|r| r.values.as_slice()).collect();
+    let (mut fields, mut cols) = head_columns(
+        rows.iter().map(|r| r.case).collect(),
+        rows.iter().map(|r| r.run.as_str()).collect(),
+        rows.iter().map(|r| r.label.as_str()).collect(),
+        None,
+        &values,
+        keys,
+    );
+    let text = |k: &str| -> ArrayRef {
+        Arc::new(StringArray::from(
+            rows.iter()
+                .map(|r| r.summary.get(k).and_then(Value::as_str))
+                .collect::<Vec<_>>(),
+        ))
+    };
+    fields.push(field("termination", DataType::Utf8, true, ""));
+    cols.push(text("termination"));
+    fields.push(field("event", DataType::Utf8, true, ""));
+    cols.push(text("event"));
+    fields.push(field("error", DataType::Utf8, true, ""));
+    cols.push(text("error"));
+    for (name, unit) in FOLDER_METRICS {
+        fields.push(field(name, DataType::Float64, true, unit));
+        cols.push(Arc::new(Float64Array::from(
+            rows.iter()
+                .map(|r| r.summary.get(*name).and_then(Value::as_f64))
+                .collect::<Vec<_>>(),
+        )));
+    }
+    for name in ["rhs_evaluations", "steps"] {
+        fields.push(field(name, DataType::UInt64, true, "1"));
+        cols.push(Arc::new(UInt64Array::from(
+            rows.iter()
+                .map(|r| r.summary.get(name).and_then(Value::as_u64))
+                .collect::<Vec<_>>(),
+        )));
+    }
+    let schema = with_provenance(&Schema::new(fields), metadata);
+    Ok(RecordBatch::try_new(schema, cols)?)
+}
+
+/// Writes `summaries.parquet` and `summaries.csv` of a per-run-folder study, atomically.
+pub fn write_folder_table(
+    out: &Path,
+    rows: &[FolderRow],
+    keys: &Keys,
+    metadata: &[(&str, String)],
+) -> Result<()> {
+    let b = folder_batch(rows, keys, metadata)?;
+    let mut csv = CsvBatches::new(Vec::new());
+    csv.write(&b)?;
+    write_atomic(&out.join("summaries.csv"), &csv.finish()?)?;
+    write_atomic(&out.join("summaries.parquet"), &parquet_of(&[b], metadata)?)
 }
 
 fn parquet_of(batches: &[RecordBatch], metadata: &[(&str, String)]) -> Result<Vec<u8>> {
@@ -294,14 +430,18 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
     let csv_tmp = out.join(format!(".summaries.csv.{}.tmp", std::process::id()));
     let mut rows = 0usize;
     {
-        let schema = read_batches(&ranges[0].1)?
-            .first()
-            .context("an empty part")?
-            .schema();
-        let mut pq = ArrowWriter::try_new(fs::File::create(&pq_tmp)?, schema, Some(props))?;
+        // provenance on the Arrow schema too, so pyarrow's `schema.metadata` and pandas see it
+        let schema = with_provenance(
+            &read_batches(&ranges[0].1)?
+                .first()
+                .context("an empty part")?
+                .schema(),
+            metadata,
+        );
+        let mut pq = ArrowWriter::try_new(fs::File::create(&pq_tmp)?, schema.clone(), Some(props))?;
         let mut csv = CsvBatches::create(&csv_tmp)?;
         let mut write = |b: &RecordBatch| -> Result<()> {
-            pq.write(b)?;
+            pq.write(&b.clone().with_schema(schema.clone())?)?;
             csv.write(b)?;
             rows += b.num_rows();
             Ok(())
@@ -329,8 +469,12 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
                 &UInt32Array::from(order),
             )?)?;
         }
-        pq.close()?;
-        csv.finish()?;
+        let file = pq.into_inner()?;
+        let csv_file = csv.finish()?;
+        if crate::output::durable() {
+            file.sync_all()?;
+            csv_file.sync_all()?;
+        }
     }
     fs::rename(&pq_tmp, out.join("summaries.parquet"))?;
     if rows <= 100_000 {
@@ -341,18 +485,36 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
     Ok(rows)
 }
 
+/// `schema` with samara's provenance (version, commit, study, scenario) as its metadata.
+fn with_provenance(schema: &Schema, metadata: &[(&str, String)]) -> Arc<Schema> {
+    Arc::new(
+        schema.clone().with_metadata(
+            metadata
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.clone()))
+                .collect::<HashMap<_, _>>(),
+        ),
+    )
+}
+
 /// A CSV file written batch by batch: header once, floats in shortest round-trip form.
-struct CsvBatches {
-    w: csv::Writer<std::io::BufWriter<fs::File>>,
+struct CsvBatches<W: std::io::Write = fs::File> {
+    w: csv::Writer<std::io::BufWriter<W>>,
     header: bool,
 }
 
-impl CsvBatches {
+impl CsvBatches<fs::File> {
     fn create(path: &Path) -> Result<Self> {
-        Ok(Self {
-            w: csv::Writer::from_writer(std::io::BufWriter::new(fs::File::create(path)?)),
+        Ok(Self::new(fs::File::create(path)?))
+    }
+}
+
+impl<W: std::io::Write> CsvBatches<W> {
+    fn new(inner: W) -> Self {
+        Self {
+            w: csv::Writer::from_writer(std::io::BufWriter::new(inner)),
             header: false,
-        })
+        }
     }
 
     fn write(&mut self, b: &RecordBatch) -> Result<()> {
@@ -368,9 +530,12 @@ impl CsvBatches {
         Ok(())
     }
 
-    fn finish(mut self) -> Result<()> {
-        self.w.flush()?;
-        Ok(())
+    fn finish(self) -> Result<W> {
+        self.w
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("writing CSV: {e}"))?
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("writing CSV: {e}"))
     }
 }
 

@@ -57,7 +57,8 @@ fn failures_are_recorded_and_do_not_stop_the_others() {
         out.as_os_str(),
         "--quiet".as_ref(),
     ]);
-    assert_eq!(code, 0, "{err}");
+    // some runs failed: exit 1 (not 0, not 2: not every run was invalid)
+    assert_eq!(code, 1, "{err}");
     let rows = summaries(&out);
     assert_eq!(rows.len(), 4);
     // 0.6 with the 89-deg limit flies to the end; the 5-deg limit stops it early; 0.95 is invalid
@@ -94,8 +95,9 @@ fn resume_redoes_nothing_finished_and_loses_nothing() {
         a.extend(extra.iter().map(|x| x.into()));
         a
     };
+    // half the runs stop at the 5-deg coning limit: exit 1
     let first = samara().args(args(&[])).output().unwrap();
-    assert!(first.status.success());
+    assert_eq!(first.status.code(), Some(1));
     let kept: Vec<(PathBuf, Vec<u8>)> = (1..=6)
         .filter(|i| *i != 3)
         .map(|i| {
@@ -108,7 +110,7 @@ fn resume_redoes_nothing_finished_and_loses_nothing() {
     std::fs::remove_file(out.join("runs/run-0003/summary.json")).unwrap();
     let again = samara().args(args(&["--resume"])).output().unwrap();
     let err = String::from_utf8_lossy(&again.stderr);
-    assert!(again.status.success(), "{err}");
+    assert_eq!(again.status.code(), Some(1), "{err}");
     assert!(err.contains("1 runs computed, 5 already finished"), "{err}");
     for (p, bytes) in kept {
         assert_eq!(
@@ -133,35 +135,86 @@ fn resume_redoes_nothing_finished_and_loses_nothing() {
 }
 
 #[test]
-fn resuming_a_changed_study_is_refused() {
-    let d = temp("changed");
+fn a_grown_study_keeps_the_runs_that_did_not_change() {
+    let d = temp("grown");
     let out = d.join("out");
-    let s = study(&d, "[0.6]");
-    assert_eq!(
-        run(&[
+    let sweep = |s: &Path, extra: &[&str]| {
+        let mut a: Vec<&std::ffi::OsStr> = vec![
             "sweep".as_ref(),
             s.as_os_str(),
             "--out".as_ref(),
             out.as_os_str(),
-            "--quiet".as_ref()
-        ])
-        .0,
-        0
+            "--quiet".as_ref(),
+        ];
+        a.extend(extra.iter().map(|x| std::ffi::OsStr::new(*x)));
+        run(&a)
+    };
+    let s = study(&d, "[0.6]");
+    assert_eq!(sweep(&s, &[]).0, 1);
+    let before: Vec<Vec<u8>> = (1..=2)
+        .map(|i| std::fs::read(out.join(format!("runs/run-{i:04}/summary.json"))).unwrap())
+        .collect();
+    // one more value, in front: the two 0.6 runs become runs 3 and 4
+    let s = study(&d, "[0.5, 0.6]");
+    let (code, err) = sweep(&s, &[]);
+    assert_eq!(
+        code, 2,
+        "a changed study without --resume is refused: {err}"
     );
-    let s = study(&d, "[0.5]");
-    let (code, err) = run(&[
-        "sweep".as_ref(),
-        s.as_os_str(),
-        "--out".as_ref(),
-        out.as_os_str(),
-        "--resume".as_ref(),
-        "--quiet".as_ref(),
-    ]);
-    assert_eq!(code, 2);
-    assert!(err.contains("refusing to resume"), "{err}");
+    assert!(err.contains("--resume"), "{err}");
+    let (code, err) = sweep(&s, &["--resume", "--shard", "0/2"]);
+    assert_eq!(code, 2, "a study grows only whole: {err}");
+    let (code, err) = sweep(&s, &["--resume"]);
+    assert_eq!(code, 1, "{err}");
     assert!(
-        summaries(&out)[0].contains(",0.6,"),
-        "old results untouched"
+        err.contains("2 runs computed, 2 already finished (2 kept from an earlier definition)"),
+        "{err}"
+    );
+    for (i, bytes) in (3..=4).zip(&before) {
+        let now = std::fs::read(out.join(format!("runs/run-{i:04}/summary.json"))).unwrap();
+        assert_eq!(&now, bytes, "run {i} was recomputed, not kept");
+    }
+    let rows = summaries(&out);
+    assert_eq!(rows.len(), 4);
+    assert!(
+        rows[0].contains(",0.5,") && rows[2].contains(",0.6,"),
+        "{rows:?}"
+    );
+    // resumed again: nothing to do
+    let (code, err) = sweep(&s, &["--resume"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("0 runs computed, 4 already finished"), "{err}");
+}
+
+#[test]
+fn a_foreign_run_in_the_folder_is_refused_on_resume() {
+    let d = temp("foreign");
+    let out = d.join("out");
+    let s = study(&d, "[0.6]");
+    let args = |extra: &str| {
+        vec![
+            "sweep".into(),
+            s.clone().into_os_string(),
+            "--out".into(),
+            out.clone().into_os_string(),
+            "--quiet".into(),
+            extra.into(),
+        ]
+    };
+    let a: Vec<std::ffi::OsString> = args("--resume");
+    let argv: Vec<&std::ffi::OsStr> = a.iter().map(|x| x.as_os_str()).collect();
+    assert_eq!(run(&argv[..5]).0, 1);
+    // a run whose summary says another study wrote it (as two studies mixed in one folder)
+    let p = out.join("runs/run-0001/summary.json");
+    let text = std::fs::read_to_string(&p).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["study_fingerprint"] = "0123456789abcdef".into();
+    std::fs::write(&p, v.to_string()).unwrap();
+    let (code, err) = run(&argv);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("another study") && err.contains("0123456789abcdef"),
+        "{err}"
     );
 }
 
@@ -183,7 +236,14 @@ fn shards_together_cover_the_study_once() {
             i.as_ref(),
         ]);
         let o = c.output().unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // shard 1 holds the runs at the 5-deg coning limit, which fail
+        let want = if i == "0/2" { 0 } else { 1 };
+        assert_eq!(
+            o.status.code(),
+            Some(want),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains("2 runs computed"), "{err}");
     }

@@ -362,6 +362,15 @@ impl Study {
         }
     }
 
+    /// The base scenario every generated run starts from (with the study's overrides); None
+    /// for a study of listed scenarios.
+    pub fn base_scenario(&self) -> Option<Scenario> {
+        match &self.plan {
+            Plan::Listed(_) => None,
+            Plan::Generated { base, .. } => Scenario::from_value(base.clone()).ok(),
+        }
+    }
+
     /// Number of runs.
     pub fn len(&self) -> usize {
         match &self.plan {
