@@ -121,7 +121,10 @@ fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
     // six chunks of 512 cases (a part each), short enough runs that kills land between parts
     let s = study(&d, 3000);
     let clean = d.join("clean");
+    let started = std::time::Instant::now();
     assert!(sweep(&s, &clean, &[]).status().unwrap().success());
+    // kill moments are spread over the time a whole study takes on this machine now
+    let whole = started.elapsed().as_millis() as u64;
     let want = comparable(&table(&clean));
     assert_eq!(want.num_rows(), 3000);
 
@@ -136,7 +139,7 @@ fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
         state ^= state << 13;
         state ^= state >> 7;
         state ^= state << 17;
-        std::thread::sleep(Duration::from_millis(250 + state % 500));
+        std::thread::sleep(Duration::from_millis(whole / 10 + state % (whole * 4 / 5).max(1)));
         match child.try_wait().unwrap() {
             Some(status) => {
                 assert!(status.success());
