@@ -291,6 +291,8 @@ struct Taken {
     exclusive: bool,
     /// The fingerprints of the earlier definitions this folder grew from, oldest first.
     earlier: Vec<String>,
+    /// The definition changed now (the last of `earlier` is the one it grew from).
+    grown: bool,
 }
 
 fn open_lock(path: &Path) -> Result<std::fs::File> {
@@ -343,6 +345,7 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
         definition: opts.definition.clone(),
     };
     let manifest_path = out.join("study.json");
+    let mut grown = false;
     if manifest_path.exists() {
         let old: Manifest = serde_json::from_str(&std::fs::read_to_string(&manifest_path)?)
             .with_context(|| format!("reading {}", manifest_path.display()))?;
@@ -372,6 +375,7 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
             // a grown study: runs that fly the same flight are kept (by run fingerprint)
             manifest.earlier = old.earlier;
             manifest.earlier.push(old.fingerprint);
+            grown = true;
             write_atomic(
                 &manifest_path,
                 serde_json::to_string_pretty(&manifest)?.as_bytes(),
@@ -390,6 +394,7 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
         _lock: lock,
         exclusive,
         earlier: manifest.earlier,
+        grown,
     })
 }
 
@@ -513,18 +518,18 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
     let mut known = taken.earlier.clone();
     known.push(fingerprint.clone());
     let runs_dir = out.join("runs");
-    if !taken.earlier.is_empty() && runs_dir.exists() && !out.join("study.grown").exists() {
+    if taken.grown && runs_dir.exists() {
         // a grown study: the runs so far move aside, and each comes back under its new id
-        // when the grown study has the same flight
+        // when the grown study has the same flight (a kill before this move costs reuse,
+        // not correctness: each run's fingerprint is still checked)
+        let n = taken.earlier.len();
         let previous = out
             .join("previous")
-            .join(&taken.earlier[taken.earlier.len() - 1]);
+            .join(format!("{n}-{}", taken.earlier[n - 1]));
         std::fs::create_dir_all(out.join("previous"))?;
         std::fs::rename(&runs_dir, &previous)
             .with_context(|| format!("moving {} aside", runs_dir.display()))?;
-        write_atomic(&out.join("study.grown"), fingerprint.as_bytes())?;
     }
-    let _ = std::fs::remove_file(out.join("study.grown"));
     let mut previous = previous_runs(out)?;
     let keys = study.keys();
     let meta = provenance(study, opts);
@@ -552,8 +557,9 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
         for spec in &specs {
             let dir = runs_dir.join(&spec.id);
             let run_fp = spec.fingerprint();
-            let mut kept = match read_summary(&dir)? {
-                Some(v) if opts.resume || opts.shard.is_some() => {
+            let resuming = opts.resume || opts.shard.is_some();
+            let mut kept = match resuming.then(|| read_summary(&dir)).transpose()?.flatten() {
+                Some(v) => {
                     let study_fp = v.get("study_fingerprint").and_then(Value::as_str);
                     if let Some(fp) = study_fp.filter(|fp| !known.iter().any(|k| k == fp)) {
                         return input_error(format!(
@@ -566,7 +572,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
                         v.get("run_fingerprint").and_then(Value::as_str) == Some(run_fp.as_str());
                     (same && !(opts.retry_failed && is_failure(&v).0)).then_some(v)
                 }
-                _ => None,
+                None => None,
             };
             if kept.is_none() {
                 if let Some(src) = previous.remove(&run_fp) {

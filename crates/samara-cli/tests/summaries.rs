@@ -139,7 +139,9 @@ fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
         state ^= state << 13;
         state ^= state >> 7;
         state ^= state << 17;
-        std::thread::sleep(Duration::from_millis(whole / 10 + state % (whole * 4 / 5).max(1)));
+        std::thread::sleep(Duration::from_millis(
+            whole / 10 + state % (whole * 4 / 5).max(1),
+        ));
         match child.try_wait().unwrap() {
             Some(status) => {
                 assert!(status.success());
