@@ -22,6 +22,7 @@ use samara::summary::{RunStats, SummaryBuilder};
 use samara::termination::Termination;
 
 use crate::output::{remove_temps_of, summary_value, sync_dir, temp_path, write_atomic};
+use crate::scenario_file::InputFile;
 
 /// Rows buffered before they go to both writers.
 const BATCH_ROWS: usize = 8192;
@@ -256,14 +257,27 @@ fn summary_from_file(path: &Path, names: &[Column], t_final: f64) -> Result<Summ
 pub fn fly(
     dir: &Path,
     scenario: &Scenario,
+    inputs: &[InputFile],
     metadata: &[(&str, String)],
     stamp: &[(&str, serde_json::Value)],
 ) -> Result<std::result::Result<Flown, SetupError>> {
-    let scenario_toml = toml::to_string(scenario)?;
+    // the input files' contents are in the scenario (tables); their names and content
+    // hashes head scenario.toml and go into the Parquet metadata
+    let mut scenario_toml = String::new();
+    for f in inputs {
+        scenario_toml.push_str(&format!(
+            "# {} was read from `{}` (FNV-1a 64 of its bytes: {})\n",
+            f.key, f.path, f.fnv1a
+        ));
+    }
+    scenario_toml.push_str(&toml::to_string(scenario)?);
     let mut meta: Vec<(&str, String)> = vec![
         ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
         ("samara.scenario", scenario_toml.clone()),
     ];
+    if !inputs.is_empty() {
+        meta.push(("samara.inputs", serde_json::to_string(inputs)?));
+    }
     meta.extend(metadata.iter().cloned());
     let mut writer = TrajectoryWriter::new(dir, &meta);
     let run = match Simulation::new(scenario)

@@ -147,8 +147,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (spec, scenario) = study::case_of(&study_dir, case)?;
             let out =
                 out.unwrap_or_else(|| study_dir.join("rerun").join(format!("case-{case:06}")));
-            let flown =
-                flight::fly(&out, &scenario, &[], &[])?.map_err(|e| InputError(e.to_string()))?;
+            let flown = flight::fly(&out, &scenario, &[], &[], &[])?
+                .map_err(|e| InputError(e.to_string()))?;
             eprintln!(
                 "{} ({}): {}; wrote {}",
                 spec.id,
@@ -172,13 +172,16 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Run { scenario, out } => {
-            let s = scenario_file::load(
+            let mut inputs = Vec::new();
+            let s = scenario_file::load_recording(
                 scenario.preset.as_deref(),
                 scenario.file.as_deref(),
                 &scenario.sets,
+                &mut inputs,
             )?;
             // samples stream to the files as they are computed: memory stays flat
-            let flown = flight::fly(&out, &s, &[], &[])?.map_err(|e| InputError(e.to_string()))?;
+            let flown =
+                flight::fly(&out, &s, &inputs, &[], &[])?.map_err(|e| InputError(e.to_string()))?;
             let num = |k: &str| flown.summary[k].as_f64().unwrap_or(f64::NAN);
             eprintln!(
                 "{}: {} samples to t = {:.4} s, {} RHS evaluations, {:.1} ms; wrote {}",

@@ -140,8 +140,48 @@ pub fn read_file(path: &Path) -> Result<Scenario> {
         .map_err(|e| InputError(format!("{}: {e}", path.display())).into())
 }
 
+/// An input file read into a scenario (a planform or a wind table), identified by content.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct InputFile {
+    /// The scenario key that named it, e.g. `aero.planform`.
+    pub key: String,
+    /// The path as read (relative paths already resolved against the naming file).
+    pub path: String,
+    /// FNV-1a 64 of its bytes (`samara::study::Fnv`), 16 hex digits.
+    pub fnv1a: String,
+}
+
+impl InputFile {
+    fn read(key: &str, path: &str, inputs: &mut Vec<InputFile>) -> std::io::Result<String> {
+        let text = std::fs::read_to_string(path)?;
+        inputs.push(InputFile {
+            key: key.to_string(),
+            path: path.to_string(),
+            fnv1a: samara::study::Fnv::of(text.as_bytes()),
+        });
+        Ok(text)
+    }
+
+    /// The file's hash now, or None if it cannot be read.
+    pub fn current_hash(&self) -> Option<String> {
+        std::fs::read(&self.path)
+            .ok()
+            .map(|b| samara::study::Fnv::of(&b))
+    }
+}
+
 /// Loads a preset or a TOML file, applies overrides and reads a planform file if one is named.
 pub fn load(preset_name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Scenario> {
+    load_recording(preset_name, file, sets, &mut Vec::new())
+}
+
+/// As [`load`], also listing the input files read, with their content hashes.
+pub fn load_recording(
+    preset_name: Option<&str>,
+    file: Option<&Path>,
+    sets: &[String],
+    inputs: &mut Vec<InputFile>,
+) -> Result<Scenario> {
     let (base, origin) = match (preset_name, file) {
         (Some(name), None) => (preset(name)?, format!("preset `{name}`")),
         (None, Some(path)) => (read_file(path)?, path.display().to_string()),
@@ -154,12 +194,16 @@ pub fn load(preset_name: Option<&str>, file: Option<&Path>, sets: &[String]) -> 
     let s = base
         .with_all(pairs.iter().map(|(k, v)| (k.as_str(), v.clone())))
         .map_err(|e| InputError(format!("{origin}: {e}")))?;
-    resolve_files(s)
+    resolve_files_recording(s, inputs)
 }
 
 /// Reads a wind table file: CSV `at,vx,vy,vz` (a header line; `#` comments).
-fn read_wind_table(path: &str, key: &str) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
-    let text = std::fs::read_to_string(path)
+fn read_wind_table(
+    path: &str,
+    key: &str,
+    inputs: &mut Vec<InputFile>,
+) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
+    let text = InputFile::read(key, path, inputs)
         .map_err(|e| InputError(format!("{key} = `{path}`: cannot read the wind table: {e}")))?;
     let (mut at, mut v) = (Vec::new(), Vec::new());
     for (i, line) in text.lines().enumerate() {
@@ -187,7 +231,8 @@ fn read_wind_table(path: &str, key: &str) -> Result<(Vec<f64>, Vec<[f64; 3]>)> {
 
 /// Replaces file paths (the planform, wind tables) by the tables they hold, so the scenario is
 /// self-contained and what ran is what its `scenario.toml` says.
-pub fn resolve_files(mut s: Scenario) -> Result<Scenario> {
+/// The files read are listed in `inputs`, with their content hashes.
+pub fn resolve_files_recording(mut s: Scenario, inputs: &mut Vec<InputFile>) -> Result<Scenario> {
     for (i, w) in s.environment.wind.iter_mut().enumerate() {
         if let samara::wind::WindSpec::Table {
             at,
@@ -198,7 +243,7 @@ pub fn resolve_files(mut s: Scenario) -> Result<Scenario> {
         {
             if let Some(path) = file.take() {
                 let key = format!("environment.wind[{i}].file");
-                (*at, *velocity_m_s) = read_wind_table(&path, &key)?;
+                (*at, *velocity_m_s) = read_wind_table(&path, &key, inputs)?;
             }
         }
     }
@@ -206,7 +251,7 @@ pub fn resolve_files(mut s: Scenario) -> Result<Scenario> {
     let Some(path) = s.aero.planform.file().map(str::to_string) else {
         return Ok(s);
     };
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = InputFile::read("aero.planform", &path, inputs).map_err(|e| {
         InputError(format!(
             "aero.planform = `{path}`: cannot read the planform table: {e}"
         ))

@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::output::{progress_bar, write_atomic};
-use crate::scenario_file::{self, input_error, InputError};
+use crate::scenario_file::{self, input_error, InputError, InputFile};
 use crate::summaries;
 
 /// One swept key as the study file writes it.
@@ -106,6 +106,9 @@ pub struct StoredDefinition {
     pub text: String,
     /// The folder it was read from (relative paths in it resolve against this).
     pub dir: PathBuf,
+    /// The input files it read (planform, wind tables), by content hash.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inputs: Vec<InputFile>,
 }
 
 /// Reads and expands a study file.
@@ -113,12 +116,14 @@ pub fn load(path: &Path) -> Result<(Study, StoredDefinition)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| InputError(format!("cannot read study {}: {e}", path.display())))?;
     let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-    let study = from_text(&text, &dir, &path.display().to_string())?;
-    Ok((study, StoredDefinition { text, dir }))
+    let (study, inputs) = from_text(&text, &dir, &path.display().to_string())?;
+    Ok((study, StoredDefinition { text, dir, inputs }))
 }
 
-/// Expands a study file's text; relative paths resolve against `dir`.
-pub fn from_text(text: &str, dir: &Path, origin: &str) -> Result<Study> {
+/// Expands a study file's text; relative paths resolve against `dir`. Also returns the input
+/// files read, with their content hashes.
+pub fn from_text(text: &str, dir: &Path, origin: &str) -> Result<(Study, Vec<InputFile>)> {
+    let mut inputs = Vec::new();
     let path = Path::new(origin);
     let file: StudyFile = {
         let de = toml::Deserializer::parse(text)
@@ -170,7 +175,7 @@ pub fn from_text(text: &str, dir: &Path, origin: &str) -> Result<Study> {
     let def = StudyDefinition {
         dispersion,
         name: file.name.clone(),
-        base: scenario_file::resolve_files(base)?,
+        base: scenario_file::resolve_files_recording(base, &mut inputs)?,
         overrides: scenario_file::parse_overrides(&file.set)?,
         mode: file.mode,
         sweep: file
@@ -189,7 +194,8 @@ pub fn from_text(text: &str, dir: &Path, origin: &str) -> Result<Study> {
             })
             .collect::<Result<_>>()?,
     };
-    Study::new(&def).map_err(|e| InputError(format!("{}: {e}", path.display())).into())
+    let study = Study::new(&def).map_err(|e| InputError(format!("{}: {e}", path.display())))?;
+    Ok((study, inputs))
 }
 
 /// Case `case` of the study stored in `dir/study.json`, rebuilt from its definition and
@@ -206,7 +212,7 @@ pub fn case_of(dir: &Path, case: usize) -> Result<(RunSpec, samara::scenario::Sc
             path.display()
         ));
     };
-    let study = from_text(&def.text, &def.dir, &path.display().to_string())?;
+    let (study, _) = from_text(&def.text, &def.dir, &path.display().to_string())?;
     if study.fingerprint() != m.fingerprint {
         return input_error(format!(
             "the study in {} no longer expands to what ran (a file it reads has changed): fingerprint {} against {}",
@@ -349,6 +355,20 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
     if manifest_path.exists() {
         let old: Manifest = serde_json::from_str(&std::fs::read_to_string(&manifest_path)?)
             .with_context(|| format!("reading {}", manifest_path.display()))?;
+        // an input file edited since the study began would mix two wings in one study
+        for f in old.definition.iter().flat_map(|d| &d.inputs) {
+            let now = f.current_hash();
+            if now.as_deref() != Some(f.fnv1a.as_str()) {
+                return input_error(format!(
+                    "refusing to continue the study in {}: its input file {} = `{}` has changed since it began (content hash {}, now {}); restore it, or choose another --out",
+                    out.display(),
+                    f.key,
+                    f.path,
+                    f.fnv1a,
+                    now.as_deref().unwrap_or("unreadable")
+                ));
+            }
+        }
         // shards of one study share the folder; anything else must say --resume
         let sharing = opts.shard.is_some() && old.fingerprint == manifest.fingerprint;
         if !(opts.resume || sharing) {
@@ -438,6 +458,12 @@ fn provenance(study: &Study, opts: &Options) -> Vec<(&'static str, String)> {
     ];
     if let Some(d) = &opts.definition {
         meta.push(("samara.definition", d.text.clone()));
+        if !d.inputs.is_empty() {
+            meta.push((
+                "samara.inputs",
+                serde_json::to_string(&d.inputs).unwrap_or_default(),
+            ));
+        }
     }
     if let Some(base) = study.base_scenario() {
         if let Ok(text) = toml::to_string(&base) {
@@ -533,6 +559,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
     let mut previous = previous_runs(out)?;
     let keys = study.keys();
     let meta = provenance(study, opts);
+    let inputs: &[InputFile] = opts.definition.as_ref().map_or(&[], |d| &d.inputs);
     let mut outcome = Outcome::default();
     let mut indices = (0..study.len()).filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)));
     outcome.total = (0..study.len())
@@ -611,7 +638,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
                 if stop.load(std::sync::atomic::Ordering::Relaxed) {
                     return None;
                 }
-                let r = fly_run(spec, &runs_dir, &fingerprint, &meta);
+                let r = fly_run(spec, &runs_dir, &fingerprint, inputs, &meta);
                 if r.is_err() {
                     stop.store(true, std::sync::atomic::Ordering::Relaxed);
                 }
@@ -722,6 +749,7 @@ fn fly_run(
     spec: &RunSpec,
     runs_dir: &Path,
     study_fp: &str,
+    inputs: &[InputFile],
     meta: &[(&str, String)],
 ) -> Result<Value> {
     let dir = runs_dir.join(&spec.id);
@@ -737,7 +765,7 @@ fn fly_run(
     let mut meta = meta.to_vec();
     meta.push(("samara.run_fingerprint", spec.fingerprint()));
     match &spec.scenario {
-        Ok(sc) => match crate::flight::fly(&dir, sc, &meta, &stamp)? {
+        Ok(sc) => match crate::flight::fly(&dir, sc, inputs, &meta, &stamp)? {
             Ok(f) => Ok(f.summary),
             Err(e) => write_invalid(&dir, &RunError::Setup(e), &stamp),
         },

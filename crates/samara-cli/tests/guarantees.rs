@@ -434,3 +434,55 @@ fn the_summaries_table_describes_itself() {
         .unwrap();
     assert_eq!(v.values().to_vec(), vec![0.6, 0.95, 0.4, 0.3]);
 }
+
+#[test]
+fn input_files_are_known_by_content_and_an_edit_stops_a_resume() {
+    let d = temp("inputs");
+    std::fs::create_dir_all(d.join("wings")).unwrap();
+    std::fs::write(
+        d.join("wings/wing.csv"),
+        "r_over_R,w_over_b\n0.0,0.5\n0.5,0.7\n1.0,0.4\n",
+    )
+    .unwrap();
+    // the planform path is relative to the scenario file, which is relative to the study
+    std::fs::write(
+        d.join("wings/base.toml"),
+        "preset = \"case1\"\n[aero]\nplanform = \"wing.csv\"\n[run]\nduration_s = 0.3\noutput_interval_s = 0.01\n",
+    )
+    .unwrap();
+    let s = write_study(
+        &d,
+        "name = \"w\"\nscenario = \"wings/base.toml\"\n[[sweep]]\nkey = \"vehicle.moving_mass_fraction\"\nvalues = [0.6, 0.5]\n",
+    );
+    let out = d.join("out");
+    // run from another folder: nothing resolves against the current directory
+    let elsewhere = std::env::temp_dir();
+    let (code, err) = status(sweep(&s, &out, &[]).current_dir(&elsewhere));
+    assert_eq!(code, 0, "{err}");
+    let toml = std::fs::read_to_string(out.join("runs/run-0001/scenario.toml")).unwrap();
+    assert!(
+        toml.contains("aero.planform was read from") && toml.contains("wing.csv"),
+        "{toml}"
+    );
+    let f = std::fs::File::open(out.join("runs/run-0001/trajectory.parquet")).unwrap();
+    let b = ParquetRecordBatchReaderBuilder::try_new(f).unwrap();
+    let inputs = b.schema().metadata().get("samara.inputs").cloned().unwrap();
+    assert!(
+        inputs.contains("aero.planform") && inputs.contains("fnv1a"),
+        "{inputs}"
+    );
+    // the wing is edited between a kill and the resume: refused, naming the file
+    std::fs::remove_file(out.join("runs/run-0002/summary.json")).unwrap();
+    std::fs::write(
+        d.join("wings/wing.csv"),
+        "r_over_R,w_over_b\n0.0,0.5\n0.5,0.8\n1.0,0.4\n",
+    )
+    .unwrap();
+    let (code, err) = status(&mut sweep(&s, &out, &["--resume"]));
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("aero.planform") && err.contains("wing.csv") && err.contains("changed"),
+        "{err}"
+    );
+    assert!(!out.join("runs/run-0002/summary.json").exists());
+}
