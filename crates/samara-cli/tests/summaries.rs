@@ -123,7 +123,7 @@ fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
     let clean = d.join("clean");
     let started = std::time::Instant::now();
     assert!(sweep(&s, &clean, &[]).status().unwrap().success());
-    // kill moments are spread over the time a whole study takes on this machine now
+    // kill moments are scaled by the time a whole study takes on this machine now
     let whole = started.elapsed().as_millis() as u64;
     let want = comparable(&table(&clean));
     assert_eq!(want.num_rows(), 3000);
@@ -139,9 +139,14 @@ fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
         state ^= state << 13;
         state ^= state >> 7;
         state ^= state << 17;
-        std::thread::sleep(Duration::from_millis(
-            whole / 10 + state % (whole * 4 / 5).max(1),
-        ));
+        // wait for the next part (progress, whatever the machine's load), then kill at a
+        // random moment within about a chunk's time: between parts or inside one
+        let parts_now = || std::fs::read_dir(out.join("parts")).map_or(0, |d| d.count());
+        let before = parts_now();
+        while parts_now() <= before && child.try_wait().unwrap().is_none() {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        std::thread::sleep(Duration::from_millis(state % (whole / 6).max(1)));
         match child.try_wait().unwrap() {
             Some(status) => {
                 assert!(status.success());
