@@ -7,10 +7,10 @@ use anyhow::Result;
 use clap::builder::PossibleValue;
 use clap::{CommandFactory, Parser, Subcommand};
 use samara::scenario::PRESETS;
-use samara::simulation::simulate;
 
 mod captions;
 mod figures;
+mod flight;
 mod output;
 mod report;
 mod reproduce;
@@ -131,9 +131,13 @@ Examples:
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
-        /// Continue an interrupted study in OUT, keeping every finished run.
+        /// Continue an interrupted study in OUT, keeping every finished run (a changed
+        /// study grows: runs that fly the same flight are kept).
         #[arg(long)]
         resume: bool,
+        /// With --resume: run again the runs that failed or were invalid.
+        #[arg(long)]
+        retry_failed: bool,
         /// Run only part of the study: i/N takes runs whose index modulo N is i.
         #[arg(long)]
         shard: Option<samara::study::Shard>,
@@ -223,12 +227,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
             file,
             out,
             resume,
+            retry_failed,
             shard,
             summaries_only,
         } => {
             let (st, definition) = study::load(&file)?;
             let opts = study::Options {
                 resume,
+                retry_failed,
                 shard,
                 progress: say > Verbosity::Quiet,
                 summaries_only,
@@ -237,14 +243,17 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let o = study::run_study(&st, &out, &opts)?;
             // the outcome line is the result of a sweep (how many runs failed), so -q keeps it
             eprintln!(
-                "{}: {} runs computed, {} already finished, {} failed (see summaries.csv); wrote {}",
+                "{}: {} runs computed, {} already finished ({} kept from an earlier definition), {} failed ({} invalid; see summaries.csv); wrote {}",
                 st.name,
                 o.computed,
                 o.skipped,
+                o.reused,
                 o.failed,
+                o.invalid,
                 out.display()
             );
-            Ok(ExitCode::SUCCESS)
+            // 0: every run flew to its end; 1: some run failed; 2: every run was invalid
+            Ok(ExitCode::from(o.exit_code()))
         }
         Command::Rerun {
             study_dir,
@@ -255,14 +264,14 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let out =
                 out.unwrap_or_else(|| study_dir.join("rerun").join(format!("case-{case:06}")));
             run_folder::prepare(&out, true)?;
-            let result = simulate(&scenario).map_err(|e| InputError(e.to_string()))?;
-            output::write_run(&out, &scenario, &result)?;
+            let flown = flight::fly(&out, &scenario, &[], &[], &[])?
+                .map_err(|e| InputError(e.to_string()))?;
             if say > Verbosity::Quiet {
                 eprintln!(
                     "{} ({}): {}; wrote {}",
                     spec.id,
                     spec.label,
-                    result.termination,
+                    flown.termination,
                     out.display()
                 );
             }
@@ -287,34 +296,37 @@ fn run(cli: Cli) -> Result<ExitCode> {
             out,
             force,
         } => {
-            let s = scenario_file::load(
+            let mut inputs = Vec::new();
+            let s = scenario_file::load_recording(
                 scenario.preset.as_deref(),
                 scenario.file.as_deref(),
                 &scenario.sets,
+                &mut inputs,
             )?;
             let out = out.unwrap_or_else(|| run_folder::default_for(&s.name));
             // the folder is checked (and taken) before the flight, so a bad one costs nothing
             run_folder::prepare(&out, force)?;
-            let result = simulate(&s).map_err(|e| InputError(e.to_string()))?;
-            output::write_run(&out, &s, &result)?;
-            let sum = result.summary();
+            // samples stream to the files as they are computed: memory stays flat
+            let flown =
+                flight::fly(&out, &s, &inputs, &[], &[])?.map_err(|e| InputError(e.to_string()))?;
+            let num = |k: &str| flown.summary[k].as_f64().unwrap_or(f64::NAN);
             if say > Verbosity::Quiet {
                 eprintln!(
                     "{}: {} samples to t = {:.4} s, {} RHS evaluations, {:.1} ms; wrote {}",
                     s.name,
-                    result.trajectory.len(),
-                    sum.t_final_s,
-                    result.rhs_evaluations,
-                    1e3 * result.wall_time_s,
+                    flown.samples,
+                    num("t_final_s"),
+                    num("rhs_evaluations"),
+                    1e3 * num("wall_time_s"),
                     out.display()
                 );
             }
             if say == Verbosity::Verbose {
-                for f in output::RUN_FILES {
+                for f in flight::RUN_FILES {
                     eprintln!("  {}", out.join(f).display());
                 }
             }
-            if let Some(failure) = result.termination.failure() {
+            if let Some(failure) = flown.termination.failure() {
                 eprintln!("error: {failure} (what was computed up to then is written)");
                 return Ok(ExitCode::from(1));
             }

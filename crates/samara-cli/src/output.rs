@@ -1,29 +1,72 @@
 //! Output files, each written atomically (temporary file, then rename).
 
 use std::fs;
-use std::path::Path;
-use std::sync::Arc;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use arrow_array::{ArrayRef, Float64Array, RecordBatch};
-use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, ZstdLevel};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
-use samara::scenario::Scenario;
-use samara::simulation::RunOutput;
-use samara::trajectory::Trajectory;
 
-/// Writes `bytes` to `path` atomically: a temporary sibling, then a rename.
+/// Writes `bytes` to `path` atomically: a temporary sibling, synced, then a rename and a sync
+/// of the folder (so after a power loss the file is either whole or absent). A failed write
+/// removes its temporary file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let tmp = temp_path(path);
+    let written = (|| -> Result<()> {
+        let mut f = fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
+        f.write_all(bytes)
+            .with_context(|| format!("writing {}", tmp.display()))?;
+        if durable() {
+            f.sync_all()
+                .with_context(|| format!("syncing {}", tmp.display()))?;
+        }
+        fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
+        if durable() {
+            sync_dir(dir)?;
+        }
+        Ok(())
+    })();
+    if written.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    written
+}
+
+/// The temporary sibling `path` is written to before its rename: `.NAME.PID.tmp`.
+pub fn temp_path(path: &Path) -> PathBuf {
+    let dir = path.parent().unwrap_or(Path::new("."));
     let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
-    Ok(())
+    dir.join(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// True for the name of a temporary file of [`temp_path`] (of any process).
+pub fn is_temp(name: &str) -> bool {
+    name.starts_with('.') && name.ends_with(".tmp")
+}
+
+/// Removes this process's temporary files for `names` in `dir` (after a failed write).
+pub fn remove_temps_of(dir: &Path, names: &[&str]) {
+    for n in names {
+        let _ = fs::remove_file(temp_path(&dir.join(n)));
+    }
+}
+
+/// Whether finished files and their folders are synced to the disk (default yes;
+/// `SAMARA_NO_FSYNC=1` turns it off, for scratch file systems and to measure its cost).
+pub fn durable() -> bool {
+    static DURABLE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *DURABLE.get_or_init(|| std::env::var_os("SAMARA_NO_FSYNC").is_none_or(|v| v == "0"))
+}
+
+/// Syncs a folder, so the renames into it survive a power loss.
+pub fn sync_dir(dir: &Path) -> Result<()> {
+    fs::File::open(dir)
+        .and_then(|d| d.sync_all())
+        .with_context(|| format!("syncing the folder {}", dir.display()))
 }
 
 /// `v` in its shortest round-trip form (`ryu`: `1.8608695025355e-11`, not 28 digits of
@@ -62,102 +105,6 @@ pub fn writer_properties(metadata: &[(&str, String)]) -> Result<WriterProperties
                 .collect(),
         ))
         .build())
-}
-
-/// A table as a Parquet file (zstd) with key-value metadata.
-pub fn parquet_bytes(
-    names: &[&str],
-    columns: &[Vec<f64>],
-    metadata: &[(&str, String)],
-) -> Result<Vec<u8>> {
-    parquet_bytes_with_units(names, &vec![None; names.len()], columns, metadata)
-}
-
-/// [`parquet_bytes`] with each column's unit in its field metadata (`unit`), so pyarrow shows
-/// it in `schema.field(name).metadata`.
-pub fn parquet_bytes_with_units(
-    names: &[&str],
-    units: &[Option<&str>],
-    columns: &[Vec<f64>],
-    metadata: &[(&str, String)],
-) -> Result<Vec<u8>> {
-    let schema = Arc::new(Schema::new(
-        names
-            .iter()
-            .zip(units)
-            .map(|(n, u)| {
-                let f = Field::new(*n, DataType::Float64, false);
-                match u {
-                    Some(u) => f.with_metadata(std::collections::HashMap::from([(
-                        "unit".to_string(),
-                        u.to_string(),
-                    )])),
-                    None => f,
-                }
-            })
-            .collect::<Vec<_>>(),
-    ));
-    let arrays: Vec<ArrayRef> = columns
-        .iter()
-        .map(|c| Arc::new(Float64Array::from(c.clone())) as ArrayRef)
-        .collect();
-    let batch = RecordBatch::try_new(schema.clone(), arrays)?;
-    let props = writer_properties(metadata)?;
-    let mut buf = Vec::new();
-    let mut w = ArrowWriter::try_new(&mut buf, schema, Some(props))?;
-    w.write(&batch)?;
-    w.close()?;
-    Ok(buf)
-}
-
-/// The summary of a run as pretty JSON, with the end state as an object.
-pub fn summary_json(run: &RunOutput) -> Result<String> {
-    Ok(serde_json::to_string_pretty(
-        &samara::summary_record::summary_document(run),
-    )?)
-}
-
-/// The files of one run, in the order [`write_run`] writes them (summary.json last).
-pub const RUN_FILES: [&str; 4] = [
-    "trajectory.csv",
-    "trajectory.parquet",
-    "scenario.toml",
-    "summary.json",
-];
-
-/// Writes trajectory.csv, trajectory.parquet, scenario.toml and summary.json into `dir`.
-pub fn write_run(dir: &Path, scenario: &Scenario, run: &RunOutput) -> Result<()> {
-    let scenario_toml = toml::to_string(scenario)?;
-    write_trajectory(dir, &run.trajectory, &scenario_toml)?;
-    write_atomic(&dir.join("scenario.toml"), scenario_toml.as_bytes())?;
-    let mut summary = summary_json(run)?;
-    if let Some(miss) = samara::guidance::miss_distance(scenario, run) {
-        // the horizontal distance from the landing point to the [controller] target
-        let mut v: serde_json::Value = serde_json::from_str(&summary)?;
-        v["miss_distance_m"] = serde_json::json!(miss);
-        summary = serde_json::to_string_pretty(&v)?;
-    }
-    write_atomic(&dir.join("summary.json"), summary.as_bytes())?;
-    Ok(())
-}
-
-/// Writes a trajectory as CSV and Parquet.
-pub fn write_trajectory(dir: &Path, tr: &Trajectory, scenario_toml: &str) -> Result<()> {
-    write_atomic(
-        &dir.join("trajectory.csv"),
-        &csv_bytes(&tr.column_names(), &tr.columns)?,
-    )?;
-    let meta = [
-        ("samara.version", env!("CARGO_PKG_VERSION").to_string()),
-        ("samara.commit", crate::version::COMMIT.to_string()),
-        ("samara.scenario", scenario_toml.to_string()),
-    ];
-    let units: Vec<Option<&str>> = tr.names.iter().map(|c| Some(c.unit())).collect();
-    write_atomic(
-        &dir.join("trajectory.parquet"),
-        &parquet_bytes_with_units(&tr.column_names(), &units, &tr.columns, &meta)?,
-    )?;
-    Ok(())
 }
 
 /// A progress bar titled `name` over `n` runs (hidden unless `show`).

@@ -25,8 +25,22 @@ pub fn input_error<T>(msg: impl Into<String>) -> Result<T> {
 }
 
 /// Reads a file's text for the library's readers (which take the error as text).
-pub fn read_text(path: &Path) -> std::result::Result<String, String> {
+pub fn read_text(_key: &str, path: &Path) -> std::result::Result<String, String> {
     std::fs::read_to_string(path).map_err(|e| e.to_string())
+}
+
+/// A reader for the library that also records each file it reads (key, path, content hash)
+/// into `inputs`; the base scenario file of a study is read but not listed.
+pub fn recording_reader(
+    inputs: &std::cell::RefCell<Vec<InputFile>>,
+) -> impl Fn(&str, &Path) -> std::result::Result<String, String> + '_ {
+    move |key: &str, path: &Path| {
+        let shown = path.display().to_string();
+        if key == "scenario" {
+            return read_text(key, path);
+        }
+        InputFile::read(key, &shown, &mut inputs.borrow_mut()).map_err(|e| e.to_string())
+    }
 }
 
 /// The library's input error as the command line's (exit code 2).
@@ -72,8 +86,48 @@ pub fn parse_text(text: &str, origin: &str, dir: Option<&Path>) -> Result<Scenar
     samara::scenario_file::scenario_from_text(text, dir, origin).map_err(from_library)
 }
 
+/// An input file read into a scenario (a planform or a wind table), identified by content.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct InputFile {
+    /// The scenario key that named it, e.g. `aero.planform`.
+    pub key: String,
+    /// The path as read (relative paths already resolved against the naming file).
+    pub path: String,
+    /// FNV-1a 64 of its bytes (`samara::study::Fnv`), 16 hex digits.
+    pub fnv1a: String,
+}
+
+impl InputFile {
+    fn read(key: &str, path: &str, inputs: &mut Vec<InputFile>) -> std::io::Result<String> {
+        let text = std::fs::read_to_string(path)?;
+        inputs.push(InputFile {
+            key: key.to_string(),
+            path: path.to_string(),
+            fnv1a: samara::study::Fnv::of(text.as_bytes()),
+        });
+        Ok(text)
+    }
+
+    /// The file's hash now, or None if it cannot be read.
+    pub fn current_hash(&self) -> Option<String> {
+        std::fs::read(&self.path)
+            .ok()
+            .map(|b| samara::study::Fnv::of(&b))
+    }
+}
+
 /// Loads a preset or a TOML file, applies overrides and reads a planform file if one is named.
 pub fn load(preset_name: Option<&str>, file: Option<&Path>, sets: &[String]) -> Result<Scenario> {
+    load_recording(preset_name, file, sets, &mut Vec::new())
+}
+
+/// As [`load`], also listing the input files read, with their content hashes.
+pub fn load_recording(
+    preset_name: Option<&str>,
+    file: Option<&Path>,
+    sets: &[String],
+    inputs: &mut Vec<InputFile>,
+) -> Result<Scenario> {
     let (base, origin) = match (preset_name, file) {
         (Some(name), None) => (preset(name)?, format!("preset `{name}`")),
         (None, Some(path)) if path == Path::new("-") => (read_stdin()?, "<stdin>".to_string()),
@@ -87,13 +141,19 @@ pub fn load(preset_name: Option<&str>, file: Option<&Path>, sets: &[String]) -> 
     let s = base
         .with_all(pairs.iter().map(|(k, v)| (k.as_str(), v.clone())))
         .map_err(|e| InputError(format!("{origin}: {e}")))?;
-    resolve_files(s)
+    resolve_files_recording(s, inputs)
 }
 
 /// Replaces file paths (the planform, wind tables) by the tables they hold, so the scenario is
-/// self-contained and what ran is what its `scenario.toml` says.
-pub fn resolve_files(s: Scenario) -> Result<Scenario> {
-    samara::scenario_file::resolve_files(s, &read_text).map_err(from_library)
+/// self-contained and what ran is what its `scenario.toml` says; lists the files read in
+/// `inputs`, with their content hashes.
+pub fn resolve_files_recording(s: Scenario, inputs: &mut Vec<InputFile>) -> Result<Scenario> {
+    let read = std::cell::RefCell::new(Vec::new());
+    let reader = recording_reader(&read);
+    let resolved = samara::scenario_file::resolve_files(s, &reader).map_err(from_library);
+    drop(reader);
+    inputs.extend(read.into_inner());
+    resolved
 }
 
 #[cfg(test)]

@@ -286,7 +286,14 @@ fn run_files_carry_units_and_shortest_round_trip_floats() {
     for line in lines {
         for f in line.split(',') {
             let x: f64 = f.parse().unwrap();
-            assert_eq!(f, ryu::Buffer::new().format(x), "{f}");
+            // ryu's text, with whole numbers written without ".0" (`0`, `3`)
+            let want = ryu::Buffer::new().format(x).to_string();
+            let want = if x.fract() == 0.0 && x.abs() < 9.0e15 {
+                want.trim_end_matches(".0").to_string()
+            } else {
+                want
+            };
+            assert_eq!(f, want, "{f}");
             assert!(f.len() <= 24, "{f}");
             fields += 1;
         }

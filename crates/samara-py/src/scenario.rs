@@ -12,7 +12,7 @@ use samara::scenario_file::{self, InputError};
 use crate::convert::{scenario_error, to_python, to_value, validation_error};
 
 /// Reads a file's text for the library's readers.
-pub fn read_text(path: &Path) -> Result<String, String> {
+pub fn read_text(_key: &str, path: &Path) -> Result<String, String> {
     std::fs::read_to_string(path).map_err(|e| e.to_string())
 }
 

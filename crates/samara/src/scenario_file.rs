@@ -11,7 +11,7 @@
 //! let s = scenario_from_text("preset = \"case2\"\n[vehicle]\nmoving_mass_fraction = 0.5\n",
 //!                            Path::new("."), "inline").unwrap();
 //! assert_eq!(s.vehicle.moving_mass_fraction, 0.5);
-//! let no_files = |p: &Path| Err(format!("{} is not here", p.display()));
+//! let no_files = |_key: &str, p: &Path| Err(format!("{} is not here", p.display()));
 //! let study = study_from_text(
 //!     "name = \"t\"\npreset = \"case1\"\n[[sweep]]\nkey = \"actuator.t1_s\"\nvalues = [3.0, 4.0]\n",
 //!     Path::new("."), "inline", &no_files).unwrap();
@@ -29,8 +29,10 @@ use crate::scenario::{Scenario, ScenarioError, PRESETS};
 use crate::study::{self, Mode, Study, StudyDefinition};
 use crate::validate::InvalidValue;
 
-/// Gives the text of the file at a path, or why it cannot.
-pub type Reader<'a> = &'a dyn Fn(&Path) -> Result<String, String>;
+/// Gives the text of the file at a path, or why it cannot; the first argument is the key that
+/// names the file (`aero.planform`, `environment.wind[0].file`, `scenario` for a study's base),
+/// so a caller can record what it read.
+pub type Reader<'a> = &'a dyn Fn(&str, &Path) -> Result<String, String>;
 
 /// Bad input in a scenario or study text. The message names the key; when the problem is one
 /// key's value, `key`, `value` and `allowed` say which, what it was and what is allowed.
@@ -279,7 +281,7 @@ pub fn resolve_files(mut s: Scenario, read: Reader<'_>) -> Result<Scenario, Inpu
         {
             if let Some(path) = file.take() {
                 let key = format!("environment.wind[{i}].file");
-                let text = read(Path::new(&path)).map_err(|e| InputError {
+                let text = read(&key, Path::new(&path)).map_err(|e| InputError {
                     key: Some(key.clone()),
                     ..InputError::new(format!("{key} = `{path}`: cannot read the wind table: {e}"))
                 })?;
@@ -296,7 +298,7 @@ pub fn resolve_files(mut s: Scenario, read: Reader<'_>) -> Result<Scenario, Inpu
         key: Some("aero.planform".into()),
         ..InputError::new(message)
     };
-    let text = read(Path::new(&path))
+    let text = read("aero.planform", Path::new(&path))
         .map_err(|e| with_key(format!("{origin}: cannot read the planform table: {e}")))?;
     let table = Planform::parse_csv(&text).map_err(|e| with_key(format!("{origin}: {e}")))?;
     s.aero.planform = PlanformSource::table(&table);
@@ -379,7 +381,7 @@ pub fn study_from_text(
         (Some(name), None) => preset(name)?,
         (None, Some(p)) => {
             let path = dir.join(p);
-            let text = read(&path).map_err(|e| {
+            let text = read("scenario", &path).map_err(|e| {
                 InputError::new(format!("cannot read scenario {}: {e}", path.display()))
             })?;
             let folder = path.parent().unwrap_or(Path::new("."));
@@ -452,7 +454,7 @@ pub fn study_from_text(
 mod tests {
     use super::*;
 
-    fn none(p: &Path) -> Result<String, String> {
+    fn none(_key: &str, p: &Path) -> Result<String, String> {
         Err(format!("no file {}", p.display()))
     }
 
@@ -482,7 +484,7 @@ mod tests {
         )
         .unwrap();
         let seen = std::cell::RefCell::new(Vec::new());
-        let read = |p: &Path| {
+        let read = |_key: &str, p: &Path| {
             seen.borrow_mut().push(p.to_path_buf());
             Ok("r_over_R,w_over_b\n0.0,0.5\n1.0,0.5\n".to_string())
         };

@@ -5,9 +5,13 @@
 
 use serde_json::Value;
 
+use crate::column::Column;
+use crate::event::EventRecord;
+use crate::scenario::Scenario;
 use crate::simulation::RunOutput;
 use crate::study::{self, Study};
 use crate::summary::FlightSummary;
+use crate::summary::Summary;
 
 /// One case's row of a study's summaries table.
 #[derive(Debug, Clone, PartialEq)]
@@ -111,16 +115,33 @@ pub fn unit_key(name: &str, unit: &str) -> String {
 
 /// A run's `summary.json` document: the [`crate::summary::Summary`] without its empty
 /// fields, the end state as an object keyed by column name and again keyed with units
-/// (`end_state_si`), and every event that fired with
-/// the observation at its located crossing (SI, radians).
-pub fn summary_document(run: &RunOutput) -> Value {
-    let s = run.summary();
-    let mut v = serde_json::to_value(&s).expect("a summary serialises");
+/// (`end_state_si`), every event that fired with the observation at its located crossing
+/// (SI, radians), and `miss_distance_m` when the scenario's `[controller]` sets a target.
+pub fn summary_document(scenario: &Scenario, run: &RunOutput) -> Value {
+    summary_value(
+        &run.summary(),
+        &run.events,
+        &run.trajectory.names,
+        &run.final_row,
+        scenario,
+    )
+}
+
+/// [`summary_document`] from its parts, for a flight whose samples were not kept (streamed
+/// to files): the summary, the events, the output columns and the final row.
+pub fn summary_value(
+    summary: &Summary,
+    events: &[EventRecord],
+    names: &[Column],
+    final_row: &[f64],
+    scenario: &Scenario,
+) -> Value {
+    let mut v = serde_json::to_value(summary).expect("a summary serialises");
     if let Some(obj) = v.as_object_mut() {
         // keep the file small and flat: the typed failure is in `failure`, text in `error`
         obj.retain(|_, x| !x.is_null());
     }
-    let end: serde_json::Map<String, Value> = s
+    let end: serde_json::Map<String, Value> = summary
         .end_state
         .iter()
         .map(|(k, x)| (k.clone(), serde_json::json!(x)))
@@ -128,15 +149,17 @@ pub fn summary_document(run: &RunOutput) -> Value {
     v["end_state"] = Value::Object(end);
     // the same final state keyed with units (`t_s`, `x_m`, `theta_rad`, `phi_dot_rad_s`);
     // `end_state` keeps the trajectory's column names (SI units and radians)
-    let with_units: serde_json::Map<String, Value> = run
-        .trajectory
-        .names
+    let with_units: serde_json::Map<String, Value> = names
         .iter()
-        .zip(&run.final_row)
+        .zip(final_row)
         .map(|(c, x)| (unit_key(c.name(), c.unit()), serde_json::json!(x)))
         .collect();
     v["end_state_si"] = Value::Object(with_units);
-    v["events"] = serde_json::to_value(&run.events).expect("events serialise");
+    v["events"] = serde_json::to_value(events).expect("events serialise");
+    if let Some(miss) = crate::guidance::miss_distance_at(scenario, names, final_row) {
+        // the horizontal distance from the landing point to the [controller] target
+        v["miss_distance_m"] = serde_json::json!(miss);
+    }
     v
 }
 
@@ -153,7 +176,7 @@ mod tests {
             .with("run.duration_s", 0.5)
             .unwrap();
         let run = simulate(&s).unwrap();
-        let v = summary_document(&run);
+        let v = summary_document(&s, &run);
         let z = *run
             .trajectory
             .column(crate::column::Column::Z)

@@ -393,13 +393,17 @@ impl Actuator<MassLaw> for GuidedActuator {
 /// Horizontal distance from the landing (final) point of `run` to the scenario's
 /// `[controller]` target (m); None without a controller or without x, y columns.
 pub fn miss_distance(scenario: &Scenario, run: &RunOutput) -> Option<f64> {
+    miss_distance_at(scenario, &run.trajectory.names, &run.final_row)
+}
+
+/// [`miss_distance`] from a flight's output columns and final row.
+pub fn miss_distance_at(scenario: &Scenario, names: &[Column], final_row: &[f64]) -> Option<f64> {
     let c = scenario.controller.as_ref()?;
     let at = |col: Column| {
-        run.trajectory
-            .names
+        names
             .iter()
             .position(|&n| n == col)
-            .and_then(|i| run.final_row.get(i).copied())
+            .and_then(|i| final_row.get(i).copied())
     };
     let (x, y) = (at(Column::X)?, at(Column::Y)?);
     Some((x - c.target_x_m).hypot(y - c.target_y_m))
