@@ -195,7 +195,17 @@ fn a_scenario_on_standard_input_and_the_resolved_scenario_beside_the_run() {
     // the file written beside the run is the whole resolved scenario: it names no preset and
     // no file, holds the planform as a table, and rerunning it gives the same flight
     let written = std::fs::read_to_string(d.join("o/scenario.toml")).unwrap();
-    assert!(!written.contains("preset") && !written.contains("wing.csv"));
+    // (the file read is named, with its content hash, only in the comment lines at the top)
+    let settings: String = written
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(!settings.contains("preset") && !settings.contains("wing.csv"));
+    assert!(
+        written.starts_with("# aero.planform was read from"),
+        "{written}"
+    );
     assert!(written.contains("w_over_b = [0.4, 0.6]"), "{written}");
     assert!(written.contains("moving_mass_fraction = 0.5"));
     assert!(written.contains("kind = \"case2\""));

@@ -66,7 +66,7 @@ fn a_target_gives_the_miss_distance_of_the_landing_point() {
     // no target, no miss distance
     let mut args = vec!["run", "--preset", "baseline"];
     args.extend(DROP);
-    args.extend(["--out", o]);
+    args.extend(["--out", o, "--force"]);
     assert_eq!(samara(&args).0, 0);
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

@@ -728,11 +728,11 @@ impl Scenario {
             if samples > limit {
                 return Err(InvalidValue {
                     key: "run.output_interval_s".into(),
-                    value: r.output_interval_s.to_string(),
+                    value: crate::validate::compact(r.output_interval_s),
                     allowed: format!(
                         ">= {:.3e} s: run.duration_s = {} s at this interval is {samples:.3e} samples, more than run.max_output_samples = {} (raise it to write more; 0 writes the first and last state only)",
                         r.duration_s / (limit - 2.0).max(1.0),
-                        r.duration_s,
+                        crate::validate::compact(r.duration_s),
                         r.max_output_samples
                     ),
                 });
