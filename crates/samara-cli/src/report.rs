@@ -155,9 +155,9 @@ fn claims_table(claims: &[Claim]) -> Block {
                         Span::Anchor(claim_anchor(c.id)),
                         Span::Text(c.statement.clone()),
                     ],
-                    text(&format!("\u{201c}{}\u{201d} ({})", c.thesis_says, c.source)),
+                    text(format!("\u{201c}{}\u{201d} ({})", c.thesis_says, c.source)),
                     text(&c.samara_text),
-                    text(&format!("{} ({})", c.criterion, c.window)),
+                    text(format!("{} ({})", c.criterion, c.window)),
                     vec![Span::Verdict(c.verdict)],
                     text(&if c.rests_on_calibration {
                         format!("rests on the planform calibration. {}", c.note)
