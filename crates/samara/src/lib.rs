@@ -38,6 +38,7 @@ pub mod integrator;
 pub mod kinematics;
 pub mod observation;
 pub mod observer;
+pub mod optimise;
 pub mod planform;
 pub mod propagate;
 pub mod scenario;
