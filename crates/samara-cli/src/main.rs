@@ -11,6 +11,7 @@ use samara::simulation::simulate;
 
 mod captions;
 mod figures;
+mod optimise;
 mod output;
 mod report;
 mod reproduce;
@@ -114,6 +115,21 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Choose scenario values (trigger times, pulse sizes) to hit a target or pass obstacles.
+    #[command(after_help = "\
+Examples:
+  samara optimise studies/fig-5-2-obstacles.toml --out out/fig-5-2
+Writes best.toml (the best scenario, resolved), history.csv (every flight: cost, best cost,
+variables), result.json (best values, landing point, clearance of each obstacle) and
+optimise.png/.svg (convergence, best path in plan view with obstacles and target).
+The study file's form is in docs/guidance.md.")]
+    Optimise {
+        /// The optimisation study file (TOML).
+        file: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// List the built-in presets.
     #[command(after_help = "Example:\n  samara presets")]
     Presets,
@@ -208,6 +224,13 @@ fn run(cli: Cli) -> Result<ExitCode> {
         );
     }
     match cli.command {
+        Command::Optimise { file, out } => {
+            let line = optimise::run(&file, &out)?;
+            if say > Verbosity::Quiet {
+                eprintln!("{line}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Presets => {
             for (name, what) in PRESETS {
                 println!("{name:<10} {what}");

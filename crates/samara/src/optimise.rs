@@ -482,7 +482,7 @@ pub fn minimise(
     let best = history
         .iter()
         .min_by(|a, b| a.cost.total_cmp(&b.cost))
-        .map(|s| s.clone())
+        .cloned()
         .unwrap_or(Step {
             x: start.to_vec(),
             cost: FAILED_COST,

@@ -1,0 +1,105 @@
+//! `samara optimise` through the binary: the Figure 5-2 study reaches its target and clears
+//! each obstacle by the stated margin; bad input exits 2 naming the key.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn samara(args: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_samara"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn study_file() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies/fig-5-2-obstacles.toml")
+}
+
+fn tmp(tag: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("samara-optcli-{tag}-{}", std::process::id()))
+}
+
+#[test]
+fn the_figure_5_2_study_passes_its_obstacles_and_reaches_the_target() {
+    let out = tmp("fig52");
+    let (code, err) = samara(&[
+        "optimise",
+        study_file().to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    let margin = r["required_clearance_m"].as_f64().unwrap();
+    assert_eq!(margin, 0.03);
+    let clear = r["clearance_m"].as_array().unwrap();
+    assert_eq!(clear.len(), 2);
+    for c in clear {
+        assert!(
+            c.as_f64().unwrap() >= margin,
+            "clearance {c} below {margin} m"
+        );
+    }
+    // the landing is within 2 cm of the target (0.8, 0): the straight line to it is blocked
+    let (x, y) = (
+        r["landing_x_m"].as_f64().unwrap(),
+        r["landing_y_m"].as_f64().unwrap(),
+    );
+    assert!((x - 0.8).hypot(y) < 0.02, "landed at ({x}, {y})");
+    // best.toml is a scenario the CLI runs, with the chosen triggers in it
+    let best = std::fs::read_to_string(out.join("best.toml")).unwrap();
+    let t0 = r["best"]["actuator.moves[0].at_s"].as_f64().unwrap();
+    assert!((2.0..=5.0).contains(&t0));
+    assert!(best.contains("programmed"));
+    let history = std::fs::read_to_string(out.join("history.csv")).unwrap();
+    assert!(history.starts_with("evaluation,cost,best_cost,actuator.moves[0].at_s"));
+    assert!(out.join("optimise.png").exists());
+    let (code, err) = samara(&[
+        "run",
+        out.join("best.toml").to_str().unwrap(),
+        "--out",
+        out.join("rerun").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn bad_optimisation_input_exits_2_naming_the_key() {
+    let dir = tmp("bad");
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = std::fs::read_to_string(study_file()).unwrap();
+    for (from, to, key) in [
+        (
+            "radius_m = 0.06",
+            "radius_m = -0.06",
+            "obstacle[0].radius_m",
+        ),
+        ("high = 5.0", "high = 1.0", "variable[0].high"),
+        ("max_iters = 150", "max_iters = 0", "solver.max_iters"),
+        ("moves[0].at_s", "moves[0].nope_s", "nope_s"),
+        ("clearance_m = 0.03", "clearance_m = -1", "clearance_m"),
+        (
+            "kind = \"nelder-mead\"",
+            "kind = \"simplex\"",
+            "solver.kind",
+        ),
+    ] {
+        let f = dir.join("study.toml");
+        std::fs::write(&f, good.replacen(from, to, 1)).unwrap();
+        let (code, err) = samara(&[
+            "optimise",
+            f.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ]);
+        assert_eq!(code, 2, "{key}: {err}");
+        assert!(err.contains(key), "{key}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
