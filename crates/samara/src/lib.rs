@@ -41,6 +41,7 @@ pub mod observer;
 pub mod optimise;
 pub mod planform;
 pub mod propagate;
+pub mod reachable;
 pub mod scenario;
 pub mod scenario_file;
 pub mod sensors;
