@@ -13,6 +13,7 @@ mod captions;
 mod figures;
 mod optimise;
 mod output;
+mod reachable;
 mod report;
 mod reproduce;
 mod run_folder;
@@ -130,6 +131,42 @@ The study file's form is in docs/guidance.md.")]
         #[arg(long)]
         out: PathBuf,
     },
+    /// Landing points of one pulse over trigger phase x pulse size, and lateral authority.
+    #[command(after_help = "\
+Example:
+  samara reachable --preset baseline --set initial.z_m=30 --set run.ground_altitude_m=0 \\
+    --set run.duration_s=120 --set run.output_interval_s=0 --set integrator.rtol=1e-6 \\
+    --set integrator.atol=1e-6 --fractions 0.4,0.2,0.6 --out out/reachable
+Writes reachable.csv, authority.csv and reachable.png/.svg (plan view at the first fraction,
+authority against fraction). See docs/guidance.md.")]
+    Reachable {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Moving-mass fractions; the first is drawn in plan view.
+        #[arg(long, value_delimiter = ',', default_value = "0.4")]
+        fractions: Vec<f64>,
+        /// Trigger time of phase 0 (s).
+        #[arg(long, default_value_t = 3.4263)]
+        first_trigger_s: f64,
+        /// The cycle the trigger phase spans (s) [default: the thesis's precession period].
+        #[arg(long, default_value_t = samara::thesis::published::PRECESSION_PERIOD_S)]
+        cycle_s: f64,
+        /// Trigger phases per cycle.
+        #[arg(long, default_value_t = 12)]
+        phases: usize,
+        /// Pulse sizes: rail positions of the hold (m).
+        #[arg(long, value_delimiter = ',', default_value = "0.012,0.024,0.036")]
+        sizes_m: Vec<f64>,
+        /// Time to move out (s).
+        #[arg(long, default_value_t = 2.0)]
+        ramp_s: f64,
+        /// Hold at the pulse size (s).
+        #[arg(long, default_value_t = 3.0)]
+        hold_s: f64,
+    },
     /// List the built-in presets.
     #[command(after_help = "Example:\n  samara presets")]
     Presets,
@@ -228,6 +265,36 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let line = optimise::run(&file, &out)?;
             if say > Verbosity::Quiet {
                 eprintln!("{line}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Reachable {
+            scenario,
+            out,
+            fractions,
+            first_trigger_s,
+            cycle_s,
+            phases,
+            sizes_m,
+            ramp_s,
+            hold_s,
+        } => {
+            let s = scenario_file::load(
+                scenario.preset.as_deref(),
+                scenario.file.as_deref(),
+                &scenario.sets,
+            )?;
+            let grid = samara::reachable::ReachGrid {
+                first_trigger_s,
+                cycle_s,
+                phases,
+                sizes_m,
+                ramp_s,
+                hold_s,
+            };
+            let lines = reachable::run(&s, &grid, &fractions, &out)?;
+            if say > Verbosity::Quiet {
+                eprint!("{lines}");
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -103,3 +103,53 @@ fn bad_optimisation_input_exits_2_naming_the_key() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn reachable_writes_the_set_and_the_authority_and_rejects_a_bad_size() {
+    let out = tmp("reach");
+    let o = out.to_str().unwrap();
+    let base = [
+        "reachable",
+        "--preset",
+        "baseline",
+        "--set",
+        "initial.z_m=6",
+        "--set",
+        "run.ground_altitude_m=0",
+        "--set",
+        "run.output_interval_s=0",
+        "--set",
+        "integrator.rtol=1e-6",
+        "--set",
+        "integrator.atol=1e-6",
+        "--phases",
+        "4",
+        "--fractions",
+        "0.4,0.2",
+        "--out",
+        o,
+    ];
+    let (code, err) = samara(&base);
+    assert_eq!(code, 0, "{err}");
+    let points = std::fs::read_to_string(out.join("reachable.csv")).unwrap();
+    // 2 fractions x 3 default sizes x 4 phases, and a header
+    assert_eq!(points.lines().count(), 1 + 2 * 3 * 4);
+    let authority = std::fs::read_to_string(out.join("authority.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = authority
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        // reach per metre of fall is reach over the 6-m drop
+        assert!((r[3] * 6.0 - r[2]).abs() < 1e-12 && r[2] > 0.0, "{r:?}");
+    }
+    assert!(out.join("reachable.png").exists());
+    let mut bad = base.to_vec();
+    bad.push("--sizes-m=-0.01");
+    let (code, err) = samara(&bad);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("sizes_m") && err.contains("-0.01"), "{err}");
+    std::fs::remove_dir_all(&out).ok();
+}
