@@ -163,6 +163,13 @@ impl Problem {
                 return Err(invalid(format!("obstacle[{i}].x_m"), o.x_m, "finite"));
             }
         }
+        if !self.obstacles.is_empty() && self.base.run.output_interval_s == 0.0 {
+            return Err(invalid(
+                "run.output_interval_s".into(),
+                0,
+                "> 0 with obstacles (the clearance is measured on the sampled path)",
+            ));
+        }
         if !(self.clearance_m.is_finite() && self.clearance_m >= 0.0) {
             return Err(invalid("clearance_m".into(), self.clearance_m, ">= 0"));
         }

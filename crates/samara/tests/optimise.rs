@@ -161,6 +161,18 @@ fn bad_problems_name_the_key() {
         .unwrap_err()
         .to_string()
         .contains("obstacle[0].radius_m"));
+    let mut p = problem(Objective::MaxDisplacement);
+    p.obstacles = vec![Obstacle {
+        x_m: 0.0,
+        y_m: 0.0,
+        radius_m: 1.0,
+    }];
+    p.base.run.output_interval_s = 0.0;
+    assert!(p
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("run.output_interval_s"));
     let s = Solver {
         max_iters: 0,
         ..Solver::default()
