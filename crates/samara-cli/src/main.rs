@@ -11,7 +11,9 @@ use samara::scenario::PRESETS;
 mod captions;
 mod figures;
 mod flight;
+mod optimise;
 mod output;
+mod reachable;
 mod report;
 mod reproduce;
 mod run_folder;
@@ -115,6 +117,57 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Choose scenario values (trigger times, pulse sizes) to hit a target or pass obstacles.
+    #[command(after_help = "\
+Examples:
+  samara optimise studies/fig-5-2-obstacles.toml --out out/fig-5-2
+Writes best.toml (the best scenario, resolved), history.csv (every flight: cost, best cost,
+variables), result.json (best values, landing point, clearance of each obstacle) and
+optimise.png/.svg (convergence, best path in plan view with obstacles and target).
+The study file's form is in docs/guidance.md.")]
+    Optimise {
+        /// The optimisation study file (TOML).
+        file: PathBuf,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Landing points of one pulse over trigger phase x pulse size, and lateral authority.
+    #[command(after_help = "\
+Example:
+  samara reachable --preset baseline --set initial.z_m=30 --set run.ground_altitude_m=0 \\
+    --set run.duration_s=120 --set run.output_interval_s=0 --set integrator.rtol=1e-6 \\
+    --set integrator.atol=1e-6 --fractions 0.4,0.2,0.6 --out out/reachable
+Writes reachable.csv, authority.csv and reachable.png/.svg (plan view at the first fraction,
+authority against fraction). See docs/guidance.md.")]
+    Reachable {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+        /// Moving-mass fractions; the first is drawn in plan view.
+        #[arg(long, value_delimiter = ',', default_value = "0.4")]
+        fractions: Vec<f64>,
+        /// Trigger time of phase 0 (s).
+        #[arg(long, default_value_t = 3.4263)]
+        first_trigger_s: f64,
+        /// The cycle the trigger phase spans (s) [default: the thesis's precession period].
+        #[arg(long, default_value_t = samara::thesis::published::PRECESSION_PERIOD_S)]
+        cycle_s: f64,
+        /// Trigger phases per cycle.
+        #[arg(long, default_value_t = 12)]
+        phases: usize,
+        /// Pulse sizes: rail positions of the hold (m).
+        #[arg(long, value_delimiter = ',', default_value = "0.012,0.024,0.036")]
+        sizes_m: Vec<f64>,
+        /// Time to move out (s).
+        #[arg(long, default_value_t = 2.0)]
+        ramp_s: f64,
+        /// Hold at the pulse size (s).
+        #[arg(long, default_value_t = 3.0)]
+        hold_s: f64,
+    },
     /// List the built-in presets.
     #[command(after_help = "Example:\n  samara presets")]
     Presets,
@@ -213,6 +266,43 @@ fn run(cli: Cli) -> Result<ExitCode> {
         );
     }
     match cli.command {
+        Command::Optimise { file, out } => {
+            let line = optimise::run(&file, &out)?;
+            if say > Verbosity::Quiet {
+                eprintln!("{line}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Reachable {
+            scenario,
+            out,
+            fractions,
+            first_trigger_s,
+            cycle_s,
+            phases,
+            sizes_m,
+            ramp_s,
+            hold_s,
+        } => {
+            let s = scenario_file::load(
+                scenario.preset.as_deref(),
+                scenario.file.as_deref(),
+                &scenario.sets,
+            )?;
+            let grid = samara::reachable::ReachGrid {
+                first_trigger_s,
+                cycle_s,
+                phases,
+                sizes_m,
+                ramp_s,
+                hold_s,
+            };
+            let lines = reachable::run(&s, &grid, &fractions, &out)?;
+            if say > Verbosity::Quiet {
+                eprint!("{lines}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Presets => {
             for (name, what) in PRESETS {
                 println!("{name:<10} {what}");

@@ -64,12 +64,13 @@ def monte_carlo_file(tmp_path) -> Path:
 
 def cli_sweep(cli: Path, study: Path, out: Path, *extra: str) -> Path:
     """Runs ``samara sweep STUDY --out OUT --summaries-only`` and returns OUT."""
-    subprocess.run(
+    p = subprocess.run(
         [str(cli), "sweep", str(study), "--out", str(out), "--summaries-only", *extra],
-        check=True,
         capture_output=True,
         env={**os.environ, "RAYON_NUM_THREADS": "2"},
     )
+    # exit 1: some runs failed or were invalid (they are rows of the table); 2: bad input
+    assert p.returncode in (0, 1), p.stderr.decode()
     return out
 
 
