@@ -38,26 +38,7 @@ fn field(name: &str, t: DataType, nullable: bool, unit: &str) -> Field {
 /// The unit of a scenario key, from the suffix its name carries (`_m_s` is m/s, `_deg` deg;
 /// a key without one, such as a fraction or a tolerance, is a pure number).
 pub fn unit_of_key(key: &str) -> &'static str {
-    const SUFFIXES: &[(&str, &str)] = &[
-        ("_m_s2", "m/s^2"),
-        ("_kg_m3", "kg/m^3"),
-        ("_kg_m2", "kg m^2"),
-        ("_deg_s", "deg/s"),
-        ("_rev_s", "rev/s"),
-        ("_m_s", "m/s"),
-        ("_kg", "kg"),
-        ("_deg", "deg"),
-        ("_rev", "rev"),
-        ("_m", "m"),
-        ("_s", "s"),
-    ];
-    // a vector form's key ends in its component index, e.g. `velocity_m_s` or `x_m`
-    let name = key.rsplit('.').next().unwrap_or(key);
-    let name = name.split('[').next().unwrap_or(name);
-    SUFFIXES
-        .iter()
-        .find(|(s, _)| name.ends_with(s))
-        .map_or("1", |(_, u)| u)
+    samara::summary_record::unit_of_key(key)
 }
 
 /// The identifying and value columns every summaries table starts with: `case`, `run`,

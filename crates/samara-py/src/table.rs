@@ -9,7 +9,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use samara::study::{value_text, Study as Inner};
-use samara::summary_record::{case_row, CaseRow, COUNT_COLUMNS, FLOAT_COLUMNS};
+use samara::summary_record::{case_row, unit_of_key, CaseRow, COUNT_COLUMNS, FLOAT_COLUMNS};
 
 use crate::convert::{panic_text, validation_error};
 use crate::scenario::{read_text, Scenario};
@@ -181,7 +181,7 @@ fn columns<'py>(py: Python<'py>, study: &Inner, rows: &[CaseRow]) -> PyResult<Bo
         Ok(PyList::new(py, v)?.into_any())
     };
     let (case, _) = u64s(rows.iter().map(|r| Some(r.case)).collect());
-    add("case", "u64", false, "", case, None)?;
+    add("case", "u64", false, "1", case, None)?;
     add(
         "run",
         "str",
@@ -199,7 +199,7 @@ fn columns<'py>(py: Python<'py>, study: &Inner, rows: &[CaseRow]) -> PyResult<Bo
         None,
     )?;
     let (seed, valid) = u64s(rows.iter().map(|r| r.seed).collect());
-    add("seed", "u64", true, "", seed, Some(valid))?;
+    add("seed", "u64", true, "1", seed, Some(valid))?;
     for (j, (key, numeric)) in study.keys().iter().enumerate() {
         if *numeric {
             let (v, valid) = f64s(
@@ -207,7 +207,7 @@ fn columns<'py>(py: Python<'py>, study: &Inner, rows: &[CaseRow]) -> PyResult<Bo
                     .map(|r| r.values.get(j).and_then(|x| x.as_f64()))
                     .collect(),
             );
-            add(key, "f64", true, "", v, Some(valid))?;
+            add(key, "f64", true, unit_of_key(key), v, Some(valid))?;
         } else {
             let v = texts(
                 rows.iter()
@@ -259,7 +259,7 @@ fn columns<'py>(py: Python<'py>, study: &Inner, rows: &[CaseRow]) -> PyResult<Bo
     }
     for (name, get) in COUNT_COLUMNS {
         let (v, valid) = u64s(rows.iter().map(|r| r.summary.as_ref().map(get)).collect());
-        add(name, "u64", true, "", v, Some(valid))?;
+        add(name, "u64", true, "1", v, Some(valid))?;
     }
     Ok(out)
 }

@@ -107,6 +107,31 @@ pub const COUNT_COLUMNS: &[(&str, CountGetter)] = &[
     ("steps", |s| s.steps),
 ];
 
+/// The unit of a scenario key, read from its suffix (`actuator.t1_s` is in `s`,
+/// `environment.wind[0].velocity_m_s` in `m/s`); `1` for a dimensionless key.
+pub fn unit_of_key(key: &str) -> &'static str {
+    const SUFFIXES: &[(&str, &str)] = &[
+        ("_m_s2", "m/s^2"),
+        ("_kg_m3", "kg/m^3"),
+        ("_kg_m2", "kg m^2"),
+        ("_deg_s", "deg/s"),
+        ("_rev_s", "rev/s"),
+        ("_m_s", "m/s"),
+        ("_kg", "kg"),
+        ("_deg", "deg"),
+        ("_rev", "rev"),
+        ("_m", "m"),
+        ("_s", "s"),
+    ];
+    // a vector form's key ends in its component index, e.g. `velocity_m_s` or `x_m`
+    let name = key.rsplit('.').next().unwrap_or(key);
+    let name = name.split('[').next().unwrap_or(name);
+    SUFFIXES
+        .iter()
+        .find(|(s, _)| name.ends_with(s))
+        .map_or("1", |(_, u)| u)
+}
+
 /// A key with its unit in the name, as scenario keys carry them: `x` in `m` is `x_m`, `vx` in
 /// `m/s` is `vx_m_s`.
 pub fn unit_key(name: &str, unit: &str) -> String {

@@ -36,7 +36,8 @@ def study_table(columns) -> pa.Table:
         else:
             mask = None if valid is None or valid.all() else ~valid
             arr = pa.array(values, type=typ, mask=mask)
-        fields.append(pa.field(name, typ, nullable=nullable, metadata={"unit": unit} if unit else None))
+        # every column carries a unit, as in the command line's table ("-" for text)
+        fields.append(pa.field(name, typ, nullable=nullable, metadata={"unit": unit or "-"}))
         arrays.append(arr)
     return pa.Table.from_arrays(arrays, schema=pa.schema(fields))
 
