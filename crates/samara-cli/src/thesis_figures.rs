@@ -372,15 +372,16 @@ pub fn planform(planform: &Planform) -> Figure {
         })
         .collect();
     Figure {
-        title: "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R): a stand-in shape \
-                scaled by 0.64616, calibrated to the published phi(3.4263 s)"
-            .into(),
+        title: "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)".into(),
         view3d: None,
         panels: vec![Panel::new(
             "normalised width",
             "r / R",
             "w / b",
-            single("built-in planform table (calibrated stand-in)", pts),
+            single(
+                "built-in stand-in shape, scaled by 0.64616: calibrated to the published phi(3.4263 s)",
+                pts,
+            ),
         )],
         columns: 1,
         size: (800, 520),
