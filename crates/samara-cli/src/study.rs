@@ -664,11 +664,12 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
     use std::collections::HashSet;
 
     let keys = study.keys();
-    let done: HashSet<u64> = if opts.resume || opts.shard.is_some() {
-        summaries::finished_cases(out)?.into_iter().collect()
+    let finished = if opts.resume || opts.shard.is_some() {
+        summaries::finished_cases(out)?
     } else {
-        HashSet::new()
+        Vec::new()
     };
+    let done: HashSet<u64> = finished.iter().map(|f| f.case).collect();
     // indices only: each case's scenario is built when it runs, so memory does not grow with
     // the number of cases
     let mut outcome = Outcome::default();
@@ -683,7 +684,15 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
     // memory holds one chunk, a kill loses at most the chunk in flight, and the parts of an
     // unsharded study cover disjoint ranges, so merging them in name order sorts the table
     let bar = progress_bar(total - outcome.skipped, &study.name, opts.progress);
-    let mut failed = 0usize;
+    // the failures of cases finished before a resume count towards the exit status too
+    let earlier =
+        |f: &&summaries::FinishedCase| opts.shard.is_none_or(|sh| sh.takes(f.case as usize));
+    let mut failed = finished.iter().filter(earlier).filter(|f| f.failed).count();
+    outcome.invalid = finished
+        .iter()
+        .filter(earlier)
+        .filter(|f| f.invalid)
+        .count();
     let mut chunk = Vec::with_capacity(512);
     loop {
         chunk.clear();

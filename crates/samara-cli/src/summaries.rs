@@ -286,8 +286,20 @@ pub fn count_rows(out: &Path) -> Result<usize> {
     Ok(n)
 }
 
-/// The cases the part files already hold.
-pub fn finished_cases(out: &Path) -> Result<Vec<u64>> {
+/// A case the part files already hold, with how it ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FinishedCase {
+    /// The case index.
+    pub case: u64,
+    /// Its flight failed or it was refused (`termination` is `failed` or `invalid`).
+    pub failed: bool,
+    /// It was refused before integrating (`termination` is `invalid`).
+    pub invalid: bool,
+}
+
+/// The cases the part files already hold, with how each ended (so a resumed study's exit
+/// status counts the failures of earlier parts too).
+pub fn finished_cases(out: &Path) -> Result<Vec<FinishedCase>> {
     let mut cases = Vec::new();
     for p in parts(out)? {
         for b in read_batches(&p)? {
@@ -295,7 +307,18 @@ pub fn finished_cases(out: &Path) -> Result<Vec<u64>> {
                 .column_by_name("case")
                 .and_then(|c| c.as_any().downcast_ref::<UInt64Array>())
                 .with_context(|| format!("{}: no case column", p.display()))?;
-            cases.extend(c.values().iter().copied());
+            let t = b
+                .column_by_name("termination")
+                .and_then(|c| c.as_any().downcast_ref::<StringArray>())
+                .with_context(|| format!("{}: no termination column", p.display()))?;
+            cases.extend(c.values().iter().zip(t.iter()).map(|(&case, t)| {
+                let kind = t.unwrap_or("invalid");
+                FinishedCase {
+                    case,
+                    failed: kind == "failed" || kind == "invalid",
+                    invalid: kind == "invalid",
+                }
+            }));
         }
     }
     Ok(cases)

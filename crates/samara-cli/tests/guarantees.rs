@@ -304,6 +304,31 @@ fn failures_set_the_exit_code_and_retry_failed_reruns_them() {
 }
 
 #[test]
+fn a_resumed_summaries_only_study_still_reports_its_earlier_failures() {
+    let d = temp("resume-failed");
+    let s = write_study(&d, SMALL);
+    let out = d.join("out");
+    // one case of four is invalid: exit 1, and a resume that computes nothing says so again
+    let (code, err) = status(&mut sweep(&s, &out, &["--summaries-only"]));
+    assert_eq!(code, 1, "{err}");
+    let (code, err) = status(&mut sweep(&s, &out, &["--summaries-only", "--resume"]));
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("0 runs computed, 4 already finished"), "{err}");
+    assert!(err.contains("1 failed (1 invalid"), "{err}");
+    // an all-invalid study stays exit 2 when resumed
+    let bad = d.join("bad");
+    std::fs::create_dir_all(&bad).unwrap();
+    let s = write_study(
+        &bad,
+        "name = \"b\"\npreset = \"case1\"\n[[sweep]]\nkey = \"vehicle.moving_mass_fraction\"\nvalues = [0.9, 0.95]\n",
+    );
+    let o = bad.join("out");
+    assert_eq!(status(&mut sweep(&s, &o, &["--summaries-only"])).0, 2);
+    let (code, err) = status(&mut sweep(&s, &o, &["--summaries-only", "--resume"]));
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
 fn stale_temporary_files_go_on_resume_and_an_io_error_stops_the_study() {
     let d = temp("temps");
     let s = write_study(&d, SMALL);
