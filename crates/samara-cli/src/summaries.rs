@@ -35,12 +35,6 @@ fn field(name: &str, t: DataType, nullable: bool, unit: &str) -> Field {
         .with_metadata(HashMap::from([("unit".to_string(), unit.to_string())]))
 }
 
-/// The unit of a scenario key, from the suffix its name carries (`_m_s` is m/s, `_deg` deg;
-/// a key without one, such as a fraction or a tolerance, is a pure number).
-pub fn unit_of_key(key: &str) -> &'static str {
-    samara::summary_record::unit_of_key(key)
-}
-
 /// The identifying and value columns every summaries table starts with: `case`, `run`,
 /// `label`, then (if `seed`) `seed`, then one column per swept or drawn key (numbers as
 /// Float64 with the key's unit, anything else as its JSON text).
@@ -68,7 +62,12 @@ fn head_columns(
     }
     for (j, (k, numeric)) in keys.iter().enumerate() {
         if *numeric {
-            fields.push(field(k, DataType::Float64, true, unit_of_key(k)));
+            fields.push(field(
+                k,
+                DataType::Float64,
+                true,
+                samara::summary_record::unit_of_key(k),
+            ));
             cols.push(Arc::new(Float64Array::from(
                 values
                     .iter()

@@ -2,7 +2,6 @@
 //! naming the key; `samara rerun` replays one case with full output.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("samara-disp-{name}-{}", std::process::id()));
@@ -11,16 +10,8 @@ fn temp(name: &str) -> PathBuf {
     d
 }
 
-fn samara(args: &[&std::ffi::OsStr]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_samara"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+mod common;
+use common::samara;
 
 fn write(dir: &Path, disperse: &str) -> PathBuf {
     let p = dir.join("s.toml");

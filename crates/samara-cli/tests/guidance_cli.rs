@@ -2,18 +2,8 @@
 //! `miss_distance_m` (the landing point's distance to the target); bad controller or sensor
 //! input exits 2 naming the key.
 
-use std::process::Command;
-
-fn samara(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_samara"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+mod common;
+use common::samara;
 
 const DROP: [&str; 8] = [
     "--set",

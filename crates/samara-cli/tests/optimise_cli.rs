@@ -2,18 +2,9 @@
 //! each obstacle by the stated margin; bad input exits 2 naming the key.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn samara(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_samara"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+mod common;
+use common::samara;
 
 fn study_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies/fig-5-2-obstacles.toml")

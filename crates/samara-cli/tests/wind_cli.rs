@@ -1,17 +1,7 @@
 //! Wind through the command line: bad input exits 2 naming the key; a wind table file is read.
 
-use std::process::Command;
-
-fn samara(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_samara"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+mod common;
+use common::samara;
 
 #[test]
 fn bad_wind_input_exits_2_naming_the_key() {

@@ -127,14 +127,16 @@ fn reject_non_finite(v: &toml::Value, path: &str) -> Result<(), InputError> {
 /// Parses the text of an override value as a TOML value (number, bool, string, array, inline
 /// table); anything that is not valid TOML is taken as a bare string.
 pub fn parse_value(text: &str) -> Value {
-    let doc = format!("v = {text}");
-    match toml::from_str::<toml::Table>(&doc) {
-        Ok(mut t) => t
-            .remove("v")
-            .and_then(|v| serde_json::to_value(v).ok())
-            .unwrap_or(Value::String(text.into())),
-        Err(_) => Value::String(text.to_string()),
-    }
+    toml_value(text)
+        .and_then(|v| serde_json::to_value(v).ok())
+        .unwrap_or_else(|| Value::String(text.to_string()))
+}
+
+/// `text` read as a TOML value (`v = TEXT`), or None if it is not one.
+fn toml_value(text: &str) -> Option<toml::Value> {
+    toml::from_str::<toml::Table>(&format!("v = {text}"))
+        .ok()?
+        .remove("v")
 }
 
 /// Splits `key=value` overrides into (key, value) pairs, values read by [`parse_value`].
@@ -146,12 +148,14 @@ pub fn parse_overrides(sets: &[String]) -> Result<Vec<(String, Value)>, InputErr
         .map(|s| match s.split_once('=') {
             Some((k, v)) => {
                 let (k, v) = (k.trim(), v.trim());
-                if let Ok(mut t) = toml::from_str::<toml::Table>(&format!("v = {v}")) {
-                    if let Some(x) = t.remove("v") {
+                let value = match toml_value(v) {
+                    Some(x) => {
                         reject_non_finite(&x, k)?;
+                        serde_json::to_value(x).unwrap_or_else(|_| Value::String(v.into()))
                     }
-                }
-                Ok((k.to_string(), parse_value(v)))
+                    None => Value::String(v.to_string()),
+                };
+                Ok((k.to_string(), value))
             }
             None => Err(InputError::new(format!(
                 "--set `{s}`: expected section.key=value"
