@@ -264,6 +264,9 @@ where
                 }),
         )?;
     }
+    // each band fainter as more overlap, so five stacked bands stay see-through (the mean
+    // lines on top carry the comparison between runs)
+    let band_alpha = 0.16 / (p.envelopes.len() as f64 / 2.0).max(1.0);
     for (i, e) in p.envelopes.iter().enumerate() {
         if e.len() < 2 {
             continue;
@@ -276,7 +279,7 @@ where
             .collect();
         chart.draw_series(std::iter::once(Polygon::new(
             band,
-            colour(i).mix(0.16).filled(),
+            colour(i).mix(band_alpha).filled(),
         )))?;
     }
     for (i, c) in p.scatter.iter().enumerate() {
