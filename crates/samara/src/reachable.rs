@@ -111,13 +111,16 @@ pub enum ReachError {
     /// A flight that could not start.
     #[error("{0}")]
     Setup(#[from] SetupError),
-    /// A flight that did not land (failed or ran out of time).
-    #[error("the flight with a pulse at phase {phase}, size {size_m} m (NaN: no pulse) did not land (raise run.duration_s)")]
+    /// A flight that did not land: it failed (`reason` says why, e.g. the coning limit of
+    /// the Euler-angle formulations) or ran out of time.
+    #[error("the flight with a pulse at phase {phase}, size {size_m} m (NaN: no pulse) did not land: {reason}")]
     NoLanding {
         /// Phase.
         phase: f64,
         /// Size (m).
         size_m: f64,
+        /// Why: the flight's failure message, or that it ran out of time.
+        reason: String,
     },
 }
 
@@ -128,6 +131,12 @@ fn landing(s: &Scenario) -> Result<([f64; 2], f64), ReachError> {
         _ => Err(ReachError::NoLanding {
             phase: f64::NAN,
             size_m: f64::NAN,
+            reason: f.error.unwrap_or_else(|| {
+                format!(
+                    "still airborne at t = {} s (raise run.duration_s)",
+                    f.t_final_s
+                )
+            }),
         }),
     }
 }
@@ -205,7 +214,11 @@ pub fn reachable_set(base: &Scenario, grid: &ReachGrid) -> Result<Reach, ReachEr
             let at = grid.first_trigger_s + phase * grid.cycle_s;
             let s = with_pulse(base, at, size_m, grid.ramp_s, grid.hold_s);
             let (landing_m, flight_s) = landing(&s).map_err(|e| match e {
-                ReachError::NoLanding { .. } => ReachError::NoLanding { phase, size_m },
+                ReachError::NoLanding { reason, .. } => ReachError::NoLanding {
+                    phase,
+                    size_m,
+                    reason,
+                },
                 other => other,
             })?;
             Ok(ReachPoint {

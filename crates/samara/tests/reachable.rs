@@ -82,3 +82,31 @@ fn a_bad_grid_names_the_key() {
         .to_string()
         .contains("phases"));
 }
+
+/// A release with the wing edge-on (psi = 90 deg: the chord vertical) has no lift to start the
+/// autorotation: the vehicle falls almost freely while the drag on the wing pitches the span
+/// seed-down through theta = 90 deg within half a second. The `thesis` formulation stops
+/// there (its Euler angles are singular), and the reachable set says so instead of asking for
+/// a longer run; the quaternion `rigid-body` formulation dives through the vertical, recovers
+/// into autorotation and lands.
+#[test]
+fn an_edge_on_release_names_the_coning_limit_and_rigid_body_lands_it() {
+    let edge_on = drop(0.0).with("initial.psi_deg", 90.0).unwrap();
+    let e = reachable_set(&edge_on, &grid()).unwrap_err().to_string();
+    assert!(
+        e.contains("coning angle") && !e.contains("raise run.duration_s"),
+        "{e}"
+    );
+    let f = samara::simulation::summarize(&edge_on).unwrap();
+    assert!(f.impact_t_s.is_none() && f.t_final_s < 0.5, "{f:?}");
+    // a degree off edge-on gives the wing lift: it autorotates and lands
+    let near = drop(0.0).with("initial.psi_deg", 89.0).unwrap();
+    assert!(samara::simulation::summarize(&near)
+        .unwrap()
+        .impact_t_s
+        .is_some());
+    let mut rb = edge_on.clone();
+    rb.formulation = samara::scenario::FormulationKind::RigidBody;
+    let f = samara::simulation::summarize(&rb).unwrap();
+    assert!(f.impact_t_s.is_some(), "{f:?}");
+}
