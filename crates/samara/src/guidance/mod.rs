@@ -15,6 +15,7 @@
 //! assert!(samara::guidance::miss_distance(&s, &run).unwrap() < 1.0);
 //! ```
 
+pub mod offsets;
 pub mod phase_pulse;
 pub mod predictive;
 pub mod rail;
@@ -76,9 +77,8 @@ pub struct ControllerSpec {
     /// thesis's trigger time, about one precession cycle).
     #[serde(default = "default_start")]
     pub start_s: f64,
-    /// See [`PhasePulseParams::phase_offset_deg`]. Absent: the law's calibrated value for the
-    /// formulation, [`PHASE_PULSE_OFFSET_DEG`], [`PREDICTIVE_OFFSET_DEG`] or
-    /// [`PREDICTIVE_OFFSET_RIGID_BODY_DEG`].
+    /// See [`PhasePulseParams::phase_offset_deg`]. Absent: the law's value calibrated for the
+    /// formulation and the moving-mass fraction, [`offsets::calibrated_offset_deg`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub phase_offset_deg: Option<f64>,
     /// See [`PhasePulseParams::full_pulse_distance_m`]. Default 0.5.
@@ -102,18 +102,6 @@ pub struct ControllerSpec {
 /// prediction.
 pub const DRIFT_DECAY_S: f64 = 3.0;
 
-/// The phase-pulse law's offset (deg) with the `thesis` formulation, calibrated on far
-/// targets (`docs/guidance.md`). No consistent offset was found with `rigid-body`, which
-/// uses the same value.
-pub const PHASE_PULSE_OFFSET_DEG: f64 = 175.0;
-
-/// The predictive law's offset (deg) with the `thesis` formulation, calibrated on far
-/// targets (`docs/guidance.md`).
-pub const PREDICTIVE_OFFSET_DEG: f64 = 68.0;
-
-/// The predictive law's offset (deg) with the `rigid-body` formulation, calibrated the same
-/// way.
-pub const PREDICTIVE_OFFSET_RIGID_BODY_DEG: f64 = -10.0;
 fn d_full() -> f64 {
     PhasePulseParams::default().full_pulse_distance_m
 }
@@ -165,20 +153,19 @@ impl ControllerSpec {
         }
     }
 
-    /// The law's parameters with the `thesis` formulation.
+    /// The law's parameters with the `thesis` formulation at moving-mass fraction 0.4.
     pub fn law(&self) -> PhasePulseParams {
-        self.law_for(FormulationKind::Thesis)
+        self.law_for(FormulationKind::Thesis, 0.4)
     }
 
-    /// The law's parameters with `formulation` (which sets the default offset).
-    pub fn law_for(&self, formulation: FormulationKind) -> PhasePulseParams {
-        let offset = match (self.kind, formulation) {
-            (ControllerKind::Predictive, FormulationKind::RigidBody) => {
-                PREDICTIVE_OFFSET_RIGID_BODY_DEG
-            }
-            (ControllerKind::Predictive, _) => PREDICTIVE_OFFSET_DEG,
-            _ => PHASE_PULSE_OFFSET_DEG,
-        };
+    /// The law's parameters with `formulation` at `moving_mass_fraction` (which set the
+    /// default offset, [`offsets::calibrated_offset_deg`]).
+    pub fn law_for(
+        &self,
+        formulation: FormulationKind,
+        moving_mass_fraction: f64,
+    ) -> PhasePulseParams {
+        let offset = offsets::calibrated_offset_deg(self.kind, formulation, moving_mass_fraction);
         PhasePulseParams {
             phase_offset_deg: self.phase_offset_deg.unwrap_or(offset),
             full_pulse_distance_m: self.full_pulse_distance_m,
@@ -295,13 +282,15 @@ pub struct GuidedActuator {
 impl GuidedActuator {
     /// The controller of `spec` reading `sensors` on a vehicle whose rail ends at `rail_end`
     /// (m), landing on `ground_m` (the scenario's `run.ground_altitude_m`; 0 if absent),
-    /// flown with `formulation`.
+    /// flown with `formulation` at `moving_mass_fraction` (the last two choose the calibrated
+    /// phase offset when the spec gives none).
     pub fn new(
         spec: &ControllerSpec,
         sensors: &SensorsSpec,
         rail_end: f64,
         ground_m: f64,
         formulation: FormulationKind,
+        moving_mass_fraction: f64,
     ) -> Self {
         let travel_m = spec.travel_m.unwrap_or(rail_end);
         let g = sensors.gnss;
@@ -314,12 +303,12 @@ impl GuidedActuator {
             ),
         };
         let law = match spec.kind {
-            ControllerKind::PhasePulse => {
-                Law::PhasePulse(PhasePulse::new(spec.law_for(formulation)))
-            }
-            ControllerKind::Predictive => {
-                Law::Predictive(Predictive::new(spec.law_for(formulation)))
-            }
+            ControllerKind::PhasePulse => Law::PhasePulse(PhasePulse::new(
+                spec.law_for(formulation, moving_mass_fraction),
+            )),
+            ControllerKind::Predictive => Law::Predictive(Predictive::new(
+                spec.law_for(formulation, moving_mass_fraction),
+            )),
             ControllerKind::Passive => Law::Passive,
         };
         Self {
@@ -354,6 +343,7 @@ impl GuidedActuator {
             scenario.vehicle.rail_end(),
             scenario.run.ground_altitude_m.unwrap_or(0.0),
             scenario.formulation,
+            scenario.vehicle.moving_mass_fraction,
         ))
     }
 

@@ -36,7 +36,11 @@ pub struct PhasePulseParams {
 impl Default for PhasePulseParams {
     fn default() -> Self {
         Self {
-            phase_offset_deg: super::PHASE_PULSE_OFFSET_DEG,
+            phase_offset_deg: super::offsets::calibrated_offset_deg(
+                super::ControllerKind::PhasePulse,
+                crate::scenario::FormulationKind::Thesis,
+                0.4,
+            ),
             full_pulse_distance_m: 0.5,
             hold_s: 1.2,
             rest_s: 1.5,

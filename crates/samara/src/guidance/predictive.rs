@@ -36,6 +36,12 @@ impl Predictive {
         if tg <= p.min_time_to_go_s {
             return 0.0;
         }
+        // nothing to correct while the predicted landing (drift included) is inside the
+        // deadband
+        let predicted = aim.miss(est);
+        if predicted[0].hypot(predicted[1]) <= p.deadband_m {
+            return 0.0;
+        }
         let miss = aim.miss_at_rest(est);
         let d = miss[0].hypot(miss[1]);
         let scale = if d <= p.deadband_m { 0.0 } else { 1.0 / tg };
