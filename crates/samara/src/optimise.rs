@@ -3,12 +3,15 @@
 //!
 //! [`Problem`] turns a parameter vector into a cost by flying the scenario (a pure function of
 //! the vector: same vector, same cost); [`minimise`] drives any such cost with argmin's
-//! Nelder-Mead in coordinates scaled to the bounds, and keeps the history of evaluations.
+//! Nelder-Mead or particle swarm (seeded) in coordinates scaled to the bounds, and keeps the
+//! history of evaluations.
 
 use std::sync::Mutex;
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
+use argmin::solver::particleswarm::ParticleSwarm;
+use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
@@ -303,20 +306,30 @@ pub fn path_clearance(path: &[[f64; 2]], o: &Obstacle) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Solver {
-    /// `nelder-mead` (the only one so far).
-    #[serde(default)]
+    /// `nelder-mead` or `particle-swarm` (also spelled `method`).
+    #[serde(default, alias = "method")]
     pub kind: SolverKind,
+    /// Particle swarm: particles, >= 2 (ignored by Nelder-Mead).
+    #[serde(default = "default_particles")]
+    pub particles: usize,
+    /// Particle swarm: seed of its random numbers (same seed, same history, bit for bit).
+    #[serde(default)]
+    pub seed: u64,
     /// Iterations at most, >= 1.
     #[serde(default = "default_iterations")]
     pub max_iters: u64,
     /// Initial simplex size as a fraction of each variable's range, in (0, 1].
     #[serde(default = "default_step")]
     pub step: f64,
-    /// Stop when the standard deviation of the simplex costs falls below this (m), >= 0.
+    /// Nelder-Mead: stop when the standard deviation of the simplex costs falls below this
+    /// (m), >= 0. (The particle swarm runs `max_iters` iterations.)
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
 }
 
+fn default_particles() -> usize {
+    12
+}
 fn default_iterations() -> u64 {
     60
 }
@@ -331,6 +344,8 @@ impl Default for Solver {
     fn default() -> Self {
         Self {
             kind: SolverKind::default(),
+            particles: default_particles(),
+            seed: 0,
             max_iters: default_iterations(),
             step: default_step(),
             tolerance: default_tolerance(),
@@ -346,6 +361,9 @@ impl Solver {
     pub fn validate(&self) -> Result<(), ProblemError> {
         if self.max_iters == 0 {
             return Err(invalid("solver.max_iters".into(), 0, ">= 1"));
+        }
+        if self.kind == SolverKind::ParticleSwarm && self.particles < 2 {
+            return Err(invalid("solver.particles".into(), self.particles, ">= 2"));
         }
         if !(self.step > 0.0 && self.step <= 1.0) {
             return Err(invalid("solver.step".into(), self.step, "0 < step <= 1"));
@@ -364,6 +382,8 @@ pub enum SolverKind {
     /// argmin's Nelder-Mead simplex.
     #[default]
     NelderMead,
+    /// argmin's particle swarm over the whole box, seeded by `solver.seed`.
+    ParticleSwarm,
 }
 
 /// One cost evaluation in the order the solver asked for it.
@@ -466,25 +486,42 @@ pub fn minimise(
     let u0: Vec<f64> = (0..n)
         .map(|i| ((start[i] - low[i]) / problem.span[i]).clamp(0.0, 1.0))
         .collect();
-    // the simplex: the start and one vertex per axis, stepped inwards from the nearer edge
-    let mut simplex = vec![u0.clone()];
-    for i in 0..n {
-        let mut v = u0.clone();
-        v[i] += if u0[i] + solver.step <= 1.0 {
-            solver.step
-        } else {
-            -solver.step
-        };
-        simplex.push(v);
-    }
-    let nm = NelderMead::new(simplex)
-        .with_sd_tolerance(solver.tolerance)
-        .map_err(|e| invalid("solver.tolerance".into(), solver.tolerance, &e.to_string()))?;
-    let result = Executor::new(problem, nm)
-        .configure(|s| s.max_iters(solver.max_iters))
-        .run()
-        .map_err(|e| invalid("solver".into(), "nelder-mead", &e.to_string()))?;
-    let iterations = result.state().get_iter();
+    let iterations = match solver.kind {
+        SolverKind::NelderMead => {
+            // the simplex: the start and one vertex per axis, stepped inwards from the nearer
+            // edge
+            let mut simplex = vec![u0.clone()];
+            for i in 0..n {
+                let mut v = u0.clone();
+                v[i] += if u0[i] + solver.step <= 1.0 {
+                    solver.step
+                } else {
+                    -solver.step
+                };
+                simplex.push(v);
+            }
+            let nm = NelderMead::new(simplex)
+                .with_sd_tolerance(solver.tolerance)
+                .map_err(|e| {
+                    invalid("solver.tolerance".into(), solver.tolerance, &e.to_string())
+                })?;
+            let result = Executor::new(problem, nm)
+                .configure(|s| s.max_iters(solver.max_iters))
+                .run()
+                .map_err(|e| invalid("solver".into(), "nelder-mead", &e.to_string()))?;
+            result.state().get_iter()
+        }
+        SolverKind::ParticleSwarm => {
+            // the swarm starts spread over the whole (scaled) box; the start is not used
+            let pso = ParticleSwarm::new((vec![0.0; n], vec![1.0; n]), solver.particles)
+                .with_rng_generator(rand::rngs::StdRng::seed_from_u64(solver.seed));
+            let result = Executor::new(problem, pso)
+                .configure(|s| s.max_iters(solver.max_iters))
+                .run()
+                .map_err(|e| invalid("solver".into(), "particle-swarm", &e.to_string()))?;
+            result.state().get_iter()
+        }
+    };
     let history = record.into_inner().unwrap_or_else(|e| e.into_inner());
     let best = history
         .iter()

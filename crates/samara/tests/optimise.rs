@@ -183,3 +183,71 @@ fn bad_problems_name_the_key() {
         .to_string()
         .contains("solver.max_iters"));
 }
+
+fn swarm(seed: u64, max_iters: u64) -> Solver {
+    Solver {
+        kind: samara::optimise::SolverKind::ParticleSwarm,
+        particles: 16,
+        seed,
+        max_iters,
+        ..Solver::default()
+    }
+}
+
+#[test]
+fn the_particle_swarm_finds_the_global_minimum_of_a_rippled_bowl_bit_for_bit() {
+    // a shifted Rastrigin function: global minimum 0 at (1.3, -0.7), a local minimum near
+    // every integer offset from it (the nearest about 1 higher)
+    let f = |x: &[f64]| {
+        let (a, b) = (x[0] - 1.3, x[1] + 0.7);
+        20.0 + a * a + b * b
+            - 10.0 * (std::f64::consts::TAU * a).cos()
+            - 10.0 * (std::f64::consts::TAU * b).cos()
+    };
+    let (low, high, start) = ([-3.0, -3.0], [3.0, 3.0], [-2.5, 2.5]);
+    let out = minimise(&f, &low, &high, &start, &swarm(7, 150)).unwrap();
+    assert!(
+        (out.best[0] - 1.3).abs() < 0.02 && (out.best[1] + 0.7).abs() < 0.02,
+        "{:?} cost {}",
+        out.best,
+        out.best_cost
+    );
+    assert!(out.best_cost < 0.1);
+    assert_eq!(out.history.len() as u64, 16 * (out.iterations + 1));
+    // seeded: the same seed gives the same history bit for bit, another seed another one
+    assert_eq!(
+        minimise(&f, &low, &high, &start, &swarm(7, 150)).unwrap(),
+        out
+    );
+    let other = minimise(&f, &low, &high, &start, &swarm(8, 150)).unwrap();
+    assert_ne!(other.history, out.history);
+    // bad settings name the key
+    let mut bad = swarm(7, 10);
+    bad.particles = 1;
+    assert!(minimise(&f, &low, &high, &start, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("solver.particles"));
+}
+
+#[test]
+fn the_particle_swarm_lands_on_a_reachable_target() {
+    let truth = problem(Objective::MaxDisplacement);
+    let hit = truth.evaluate(&[4.1]).landing_m;
+    let mut late = truth.clone();
+    late.variables[0].high = 100.0;
+    let passive = late.evaluate(&[100.0]).landing_m;
+    let authority = (hit[0] - passive[0]).hypot(hit[1] - passive[1]);
+    let p = problem(Objective::Miss {
+        target_x_m: hit[0],
+        target_y_m: hit[1],
+    });
+    let out = p.solve(&swarm(3, 12)).unwrap();
+    let best = p.evaluate(&out.best);
+    assert!(
+        best.objective_m < 0.05 * authority,
+        "miss {} m of {authority} m at t1 = {:?}",
+        best.objective_m,
+        out.best
+    );
+}
