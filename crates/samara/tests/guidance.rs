@@ -290,6 +290,32 @@ fn the_phase_pulse_law_steers_in_four_directions_at_fractions_0_2_and_0_6() {
     }
 }
 
+/// The wind-estimating option: believing in still air while a steady 3 m/s wind carries the
+/// vehicle, the in-flight estimate converges on the true wind (the passive law adds no glide of
+/// its own). What it does for the landing is measured in the report's wind table.
+#[test]
+fn the_wind_estimate_converges_on_the_true_wind() {
+    let wind = serde_json::json!([{"kind": "steady", "velocity_m_s": [3.0, 0.0, 0.0]}]);
+    let mut base = drop(30.0)
+        .with("environment.wind", wind)
+        .unwrap()
+        .with("initial.moving_with_air", true)
+        .unwrap()
+        .with("vehicle.moving_mass_fraction", 0.2)
+        .unwrap();
+    base.run.output_interval_s = 0.0;
+    let mut c = ControllerSpec::new(ControllerKind::Passive, 0.0, 0.0);
+    c.wind_estimate_tau_s = Some(5.0);
+    let s = with_controller(&base, c);
+    let mut act = samara::guidance::GuidedActuator::of(&s).unwrap();
+    samara::simulation::Simulation::new(&s)
+        .actuator(&mut act)
+        .run()
+        .unwrap();
+    let w = act.wind_m_s();
+    assert!((w[0] - 3.0).abs() < 0.1 && w[1].abs() < 0.1, "{w:?}");
+}
+
 #[test]
 fn same_seed_same_flight_bit_for_bit() {
     let mut s = with_controller(

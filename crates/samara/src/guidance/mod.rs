@@ -73,6 +73,12 @@ pub struct ControllerSpec {
     /// the estimated position carried by it for the time to go. Default still air.
     #[serde(default)]
     pub known_wind_m_s: [f64; 2],
+    /// Estimate the steady wind in flight instead of trusting `known_wind_m_s`: the wind the
+    /// landing prediction uses starts at `known_wind_m_s` and follows the estimated drift
+    /// (the slow mean of the measured horizontal velocity) through a first-order low-pass of
+    /// this time constant (s). Absent: the believed wind is trusted to the ground.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_estimate_tau_s: Option<f64>,
     /// Guidance starts at this time (s), after the release transient. Default 3.4263 (the
     /// thesis's trigger time, about one precession cycle).
     #[serde(default = "default_start")]
@@ -143,6 +149,7 @@ impl ControllerSpec {
             max_rail_speed_m_s: default_speed(),
             max_rail_accel_m_s2: default_accel(),
             known_wind_m_s: [0.0; 2],
+            wind_estimate_tau_s: None,
             start_s: default_start(),
             phase_offset_deg: None,
             full_pulse_distance_m: d_full(),
@@ -200,6 +207,9 @@ impl ControllerSpec {
         }
         positive("controller.max_rail_speed_m_s", self.max_rail_speed_m_s)?;
         positive("controller.max_rail_accel_m_s2", self.max_rail_accel_m_s2)?;
+        if let Some(tau) = self.wind_estimate_tau_s {
+            positive("controller.wind_estimate_tau_s", tau)?;
+        }
         finite_at_least("controller.start_s", self.start_s, 0.0)?;
         self.law().validate()
     }
@@ -279,6 +289,18 @@ pub struct GuidedActuator {
     last_estimate: Option<Estimate>,
 }
 
+/// The in-flight wind estimate (`controller.wind_estimate_tau_s`): a first-order low-pass of
+/// the estimated drift velocity. A samara drifts with the air, so its mean horizontal velocity
+/// is the wind plus its own glide relative to the air (a few cm/s passive; up to about
+/// 0.5 m/s while a law pumps, which then leaks into the estimate).
+fn follow_wind(wind: [f64; 2], est: &Estimate, dt: f64, tau_s: f64) -> [f64; 2] {
+    let a = 1.0 - (-dt / tau_s).exp();
+    [
+        wind[0] + a * (est.drift_velocity[0] - wind[0]),
+        wind[1] + a * (est.drift_velocity[1] - wind[1]),
+    ]
+}
+
 impl GuidedActuator {
     /// The controller of `spec` reading `sensors` on a vehicle whose rail ends at `rail_end`
     /// (m), landing on `ground_m` (the scenario's `run.ground_altitude_m`; 0 if absent),
@@ -351,6 +373,12 @@ impl GuidedActuator {
     pub fn last_estimate(&self) -> Option<Estimate> {
         self.last_estimate
     }
+
+    /// The wind (x, y) the landing prediction uses now (m/s): `known_wind_m_s`, or its
+    /// in-flight estimate with `wind_estimate_tau_s`.
+    pub fn wind_m_s(&self) -> [f64; 2] {
+        self.aim.wind_m_s
+    }
 }
 
 impl Actuator<MassLaw> for GuidedActuator {
@@ -366,6 +394,10 @@ impl Actuator<MassLaw> for GuidedActuator {
     fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
         let m = self.sensors.read(obs);
         let est = self.estimator.update(&m);
+        if let (Some(tau), Some(prev)) = (self.spec.wind_estimate_tau_s, self.last_estimate) {
+            let dt = (est.t - prev.t).max(0.0);
+            self.aim.wind_m_s = follow_wind(self.aim.wind_m_s, &est, dt, tau);
+        }
         self.last_estimate = Some(est);
         let command = if t_start < self.spec.start_s {
             0.0
