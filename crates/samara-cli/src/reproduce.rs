@@ -223,6 +223,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     )?;
     let footprint_table = footprint::table(&feet);
 
+    let guidance = crate::guidance_report::section(&mut sink, out)?;
     sink.flush()?;
     let figures: Vec<report::FigureEntry> = sink
         .saved
@@ -243,6 +244,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
         figures: &figures,
         elapsed_s,
     });
+    let doc = crate::guidance_report::insert(doc, guidance);
     write_atomic(&out.join("report.md"), report::markdown(&doc).as_bytes())?;
     write_atomic(&out.join("report.html"), report::html(&doc).as_bytes())?;
     eprintln!(
