@@ -175,18 +175,25 @@ fn plan(planned: &Scenario) -> Result<(Problem, Outcome, Outcome)> {
         clearance_m: 0.0,
         penalty: 10.0,
     };
-    let nm = problem.solve(&Solver {
-        max_iters: 15,
-        ..Solver::default()
-    })?;
-    let pso = problem.solve(&Solver {
-        kind: SolverKind::ParticleSwarm,
-        particles: 6,
-        max_iters: 3,
-        seed: 1,
-        ..Solver::default()
-    })?;
-    Ok((problem, nm, pso))
+    // the two solvers are sequential in their flights; run them side by side
+    let (nm, pso) = rayon::join(
+        || {
+            problem.solve(&Solver {
+                max_iters: 15,
+                ..Solver::default()
+            })
+        },
+        || {
+            problem.solve(&Solver {
+                kind: SolverKind::ParticleSwarm,
+                particles: 6,
+                max_iters: 3,
+                seed: 1,
+                ..Solver::default()
+            })
+        },
+    );
+    Ok((problem, nm?, pso?))
 }
 
 fn plan_view(title: &str) -> Panel {
@@ -316,7 +323,8 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
             Ok((t, [at(Column::X)?, at(Column::Y)?], miss))
         })
         .collect::<Result<_>>()?;
-    let mut grid_panel = plan_view("closed-loop landing points (dots) and their targets (rings)");
+    let mut grid_panel =
+        plan_view("landing points (dots), targets (grey discs), passive landing (large disc)");
     grid_panel.scatter = vec![Curve {
         label: "landing point, line to its target".into(),
         points: grid.iter().map(|g| (g.1[0], g.1[1])).collect(),
@@ -369,7 +377,17 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
         .0
         .with("initial.x_m", TARGET[0] - WIND_M_S * t_fall)?
         .with("initial.y_m", TARGET[1])?;
-    let (problem, nm, pso) = plan(&planned)?;
+    // the plan (sequential flights) beside the still-air seeded runs
+    let (planned_out, still) = rayon::join(
+        || plan(&planned),
+        || -> Vec<Option<[f64; 2]>> {
+            (0..STILL_SEEDS)
+                .into_par_iter()
+                .map(|seed| landing(&steered(&b, [0.0; 2], seed, None)).map(|l| l.0))
+                .collect()
+        },
+    );
+    let (problem, nm, pso) = planned_out?;
     let best = if pso.best_cost < nm.best_cost {
         &pso
     } else {
@@ -428,10 +446,6 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     let open_loop = problem.scenario(&best.best)?;
 
     // 4. seeded runs
-    let still: Vec<Option<[f64; 2]>> = (0..STILL_SEEDS)
-        .into_par_iter()
-        .map(|seed| landing(&steered(&b, [0.0; 2], seed, None)).map(|l| l.0))
-        .collect();
     let still_passive = vec![landing(&b).map(|l| l.0); STILL_SEEDS as usize];
     let mut wind_rows = Vec::new();
     for turbulence in [false, true] {
@@ -529,7 +543,7 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
             best.best[1] * 1e3,
         )),
         t(format!(
-            "The seeded runs aim at ({}, {}) m, 0.67 m from the release point, with the default sensors (MEMS gyro, magnetometer, barometer, 5-Hz consumer GNSS). In wind the believed wind is the true {WIND_M_S} m/s along +x plus a uniform error of +-{WIND_ERROR_M_S} m/s per axis drawn per seed, the release point is planned from it (target minus believed wind times the still-air fall time), and the vehicle is released drifting with the air. The wind-estimating closed loop replaces the believed wind by a {WIND_TAU_S}-s low-pass of the measured drift. CEP50 and R95 are about the target. Reduced run counts ({STILL_SEEDS} seeds in still air, {WIND_SEEDS} per wind condition, rtol 1e-6) keep this section to {elapsed:.1} s of this reproduction; `cargo run --release -p samara --example guidance_study` gives 200 seeds per row. The plan's landing in the planned wind is {:.3} m from the target; the wind error (up to 0.5 m/s over a {t_fall:.0}-s fall, about 18 m) is far beyond the control authority, so in wind no column lands near the target: what the vehicle cannot do is as much the result as what it can.",
+            "The seeded runs aim at ({}, {}) m, 0.67 m from the release point, with the default sensors (MEMS gyro, magnetometer, barometer, 5-Hz consumer GNSS). In wind the believed wind is the true {WIND_M_S} m/s along +x plus a uniform error of +-{WIND_ERROR_M_S} m/s per axis drawn per seed, the release point is planned from it (target minus believed wind times the still-air fall time), and the vehicle is released drifting with the air. The wind-estimating closed loop replaces the believed wind by a {WIND_TAU_S}-s low-pass of the measured drift. CEP50 and R95 are about the target. Reduced run counts ({STILL_SEEDS} seeds in still air, {WIND_SEEDS} per wind condition, rtol 1e-6) keep this section to {elapsed:.1} s of this reproduction; `cargo run --release -p samara --example guidance_study` flies 200 seeds per row for the passive drop and both closed loops (not the open-loop plan). The plan's landing in the planned wind is {:.3} m from the target; the wind error (up to 0.5 m/s over a {t_fall:.0}-s fall, about 18 m) is far beyond the control authority, so in wind no column lands near the target: what the vehicle cannot do is as much the result as what it can.",
             TARGET[0], TARGET[1], best_eval.objective_m,
         )),
         Block::Table(head.map(String::from).to_vec(), rows.iter().map(|r| cells(r)).collect()),

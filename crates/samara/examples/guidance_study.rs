@@ -1,7 +1,8 @@
 //! The guidance numbers of `docs/guidance.md`: miss distances of the closed-loop laws from a
 //! 30-m drop, with perfect and realistic sensing, in still air and in a 3 m/s wind known to
-//! +-0.5 m/s (with and without light turbulence), and the lateral authority against the
-//! moving-mass fraction. Prints Markdown tables.
+//! +-0.5 m/s (with and without light turbulence; the closed loop trusting the believed wind
+//! and estimating it in flight), and the lateral authority against the moving-mass fraction.
+//! Prints Markdown tables.
 //!
 //! `cargo run --release -p samara --example guidance_study [-- quick]`
 //! (`quick`: 20 seeds instead of 200 and a smaller grid.)
@@ -167,8 +168,8 @@ fn main() {
 
     // 3. realistic sensors, still air, 200 seeds; 4. wind 3 m/s known to +-0.5 m/s
     println!("\n## Seeded runs (CEP50 / R95 about the target, samara::footprint)\n");
-    println!("| formulation | air | sensing | passive CEP50 / R95 (m) | closed loop CEP50 / R95 (m) | runs |");
-    println!("|---|---|---|---|---|---|");
+    println!("| formulation | air | sensing | passive CEP50 / R95 (m) | closed loop CEP50 / R95 (m) | closed loop estimating the wind CEP50 / R95 (m) | runs |");
+    println!("|---|---|---|---|---|---|---|");
     let target = [0.6, 0.3];
     for (formulation, kind) in [
         (FormulationKind::Thesis, ControllerKind::PhasePulse),
@@ -178,7 +179,7 @@ fn main() {
         // the passive fall time, for planning the release point in wind
         let (_, t_fall) = land(&b);
         for air in ["still", "wind 3 m/s", "wind 3 m/s + light turbulence"] {
-            let cases: Vec<([f64; 2], [f64; 2])> = (0..seeds)
+            let cases: Vec<([f64; 2], [f64; 2], [f64; 2])> = (0..seeds)
                 .into_par_iter()
                 .map(|seed| {
                     let mut s = b.clone();
@@ -219,7 +220,12 @@ fn main() {
                         ..SensorsSpec::default()
                     });
                     let (closed, _) = land(&s);
-                    (passive, closed)
+                    // the same, estimating the wind in flight (5-s low-pass of the drift)
+                    if let Some(c) = s.controller.as_mut() {
+                        c.wind_estimate_tau_s = Some(5.0);
+                    }
+                    let (estimating, _) = land(&s);
+                    (passive, closed, estimating)
                 })
                 .collect();
             // a flight that did not land (failed, or still airborne at 120 s) is abnormal
@@ -234,8 +240,9 @@ fn main() {
             };
             let (pc, pr, pa) = fp(cases.iter().map(|c| c.0).collect());
             let (cc, cr, ca) = fp(cases.iter().map(|c| c.1).collect());
+            let (ec, er, ea) = fp(cases.iter().map(|c| c.2).collect());
             println!(
-                "| {formulation:?} {kind:?} | {air} | realistic | {pc:.2} / {pr:.2} | {cc:.2} / {cr:.2} | {seeds} (not landed: {pa} passive, {ca} closed loop) |"
+                "| {formulation:?} {kind:?} | {air} | realistic | {pc:.2} / {pr:.2} | {cc:.2} / {cr:.2} | {ec:.2} / {er:.2} | {seeds} (not landed: {pa} passive, {ca} closed loop, {ea} estimating) |"
             );
         }
     }
