@@ -144,3 +144,43 @@ fn reachable_writes_the_set_and_the_authority_and_rejects_a_bad_size() {
     assert!(err.contains("sizes_m") && err.contains("-0.01"), "{err}");
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// `[solver] method = "particle-swarm"` through the binary: seeded, so a rerun writes the same
+/// history byte for byte; a one-particle swarm exits 2 naming `solver.particles`.
+#[test]
+fn a_particle_swarm_study_is_the_same_on_rerun() {
+    let dir = tmp("pso");
+    std::fs::create_dir_all(&dir).unwrap();
+    let study = dir.join("pso.toml");
+    let text = |particles: u32| {
+        format!(
+            "name = \"pso\"\npreset = \"case2\"\nset = [\"run.duration_s=9\", \"run.output_interval_s=0.05\", \"integrator.rtol=1e-6\", \"integrator.atol=1e-6\"]\nobjective = {{ kind = \"max-displacement\" }}\n[[variable]]\nkey = \"actuator.t1_s\"\nlow = 2.0\nhigh = 5.0\n[solver]\nmethod = \"particle-swarm\"\nparticles = {particles}\nmax_iters = 2\nseed = 5\n"
+        )
+    };
+    std::fs::write(&study, text(4)).unwrap();
+    let run = |tag: &str| {
+        let out = dir.join(tag);
+        let (code, err) = samara(&[
+            "optimise",
+            study.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        std::fs::read_to_string(out.join("history.csv")).unwrap()
+    };
+    let (a, b) = (run("a"), run("b"));
+    assert_eq!(a, b);
+    // the first swarm and two iterations of 4 particles
+    assert_eq!(a.lines().count(), 1 + 4 * 3, "{a}");
+    std::fs::write(&study, text(1)).unwrap();
+    let (code, err) = samara(&[
+        "optimise",
+        study.to_str().unwrap(),
+        "--out",
+        dir.join("c").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("solver.particles"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
