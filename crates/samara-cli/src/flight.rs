@@ -1,7 +1,7 @@
 //! One flight flown straight to its files: the samples stream to `trajectory.csv` (buffered)
 //! and `trajectory.parquet` (row groups of 32 768 rows) as the integrator produces them, so
-//! memory does not grow with the number of samples. The summary is then built by reading the
-//! samples back (its windows are the last half of the run, known only at the end), and
+//! memory does not grow with the number of samples. The summary is computed during the
+//! integration by the library's summary observer (no second pass over the files), and
 //! `summary.json` is written last: its presence marks a finished run.
 
 use std::fs;
@@ -10,15 +10,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result};
-use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
 use samara::column::Column;
 use samara::observer::Observer;
 use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
-use samara::summary::{RunStats, SummaryBuilder};
 use samara::termination::Termination;
 
 use crate::output::{remove_temps_of, sync_dir, temp_path, write_atomic};
@@ -231,35 +229,6 @@ impl Observer for TrajectoryWriter<'_> {
     }
 }
 
-/// Reads the samples of `trajectory.parquet` back, batch by batch, into a summary builder.
-fn summary_from_file(path: &Path, names: &[Column], t_final: f64) -> Result<SummaryBuilder> {
-    let mut b = SummaryBuilder::new(names, t_final);
-    let file = fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)?
-        .with_batch_size(BATCH_ROWS)
-        .build()?;
-    let mut row = vec![0.0; names.len()];
-    for batch in reader {
-        let batch = batch?;
-        let cols: Vec<&Float64Array> = batch
-            .columns()
-            .iter()
-            .map(|c| {
-                c.as_any()
-                    .downcast_ref::<Float64Array>()
-                    .context("a trajectory column is not Float64")
-            })
-            .collect::<Result<_>>()?;
-        for i in 0..batch.num_rows() {
-            for (x, c) in row.iter_mut().zip(&cols) {
-                *x = c.value(i);
-            }
-            b.push(&row);
-        }
-    }
-    Ok(b)
-}
-
 /// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
 /// goes, then `scenario.toml`, then `summary.json` (with the `stamp` entries added), each
 /// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
@@ -307,24 +276,13 @@ pub fn fly(
     let names = writer.names.clone();
     let result = (|| -> Result<Flown> {
         let samples = writer.finish()?;
-        let t = names.iter().position(|&c| c == Column::T);
-        let t_final = t.and_then(|i| run.final_row.get(i)).copied().unwrap_or(0.0);
-        let summary = summary_from_file(&dir.join("trajectory.parquet"), &names, t_final)?.finish(
-            &run.termination,
-            &run.final_row,
-            RunStats {
-                rhs_evaluations: run.rhs_evaluations,
-                steps: run.steps,
-                wall_time_s: run.wall_time_s,
-            },
-        );
         write_atomic(&dir.join("scenario.toml"), scenario_toml.as_bytes())?;
         let mut value = samara::summary_record::summary_value(
-            &summary,
+            &run.flight,
+            &run.termination,
             &run.events,
             &names,
             &run.final_row,
-            scenario,
         );
         for (k, v) in stamp {
             value[*k] = v.clone();

@@ -452,7 +452,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
         .count();
     let bar = progress_bar(outcome.total, &study.name, opts.progress);
     let stop = std::sync::atomic::AtomicBool::new(false);
-    let mut rows: Vec<summaries::FolderRow> = Vec::new();
+    let mut rows: Vec<summaries::Row> = Vec::new();
     let mut table = TableClock::default();
     let count = |outcome: &mut Outcome, summary: &Value| {
         let (failed, invalid) = is_failure(summary);
@@ -482,14 +482,17 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
                     }
                     let same =
                         v.get("run_fingerprint").and_then(Value::as_str) == Some(run_fp.as_str());
-                    (same && !(opts.retry_failed && is_failure(&v).0)).then_some(v)
+                    // a summary without the table's metrics (an older samara's) is flown again
+                    let whole = summaries::Row::of_document(spec, &v).is_some();
+                    (same && whole && !(opts.retry_failed && is_failure(&v).0)).then_some(v)
                 }
                 None => None,
             };
             if kept.is_none() {
                 if let Some(src) = previous.remove(&run_fp) {
                     if let Some(v) = read_summary(&src)? {
-                        if !(opts.retry_failed && is_failure(&v).0) {
+                        let whole = summaries::Row::of_document(spec, &v).is_some();
+                        if whole && !(opts.retry_failed && is_failure(&v).0) {
                             std::fs::create_dir_all(&runs_dir)?;
                             if dir.exists() {
                                 std::fs::remove_dir_all(&dir)?;
@@ -549,13 +552,7 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
                     None => continue,
                 },
             };
-            rows.push(summaries::FolderRow {
-                case: spec.index as u64,
-                run: spec.id.clone(),
-                label: spec.label.clone(),
-                values: spec.point.iter().map(|(_, v)| v.clone()).collect(),
-                summary: value,
-            });
+            rows.extend(summaries::Row::of_document(spec, &value));
         }
         if let Some(e) = first_error {
             bar.finish_and_clear();
@@ -610,18 +607,12 @@ impl TableClock {
 }
 
 /// Every finished run's row, read from its folder (for shards, which share the folder).
-fn folder_rows(study: &Study, runs_dir: &Path) -> Result<Vec<summaries::FolderRow>> {
+fn folder_rows(study: &Study, runs_dir: &Path) -> Result<Vec<summaries::Row>> {
     let mut rows = Vec::new();
     for i in 0..study.len() {
         let Some(spec) = study.spec(i) else { continue };
         if let Some(v) = read_summary(&runs_dir.join(&spec.id))? {
-            rows.push(summaries::FolderRow {
-                case: i as u64,
-                run: spec.id,
-                label: spec.label,
-                values: spec.point.into_iter().map(|(_, v)| v).collect(),
-                summary: v,
-            });
+            rows.extend(summaries::Row::of_document(&spec, &v));
         }
     }
     Ok(rows)

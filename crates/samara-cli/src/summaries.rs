@@ -1,6 +1,9 @@
-//! The summaries-only table of a study: one typed row per case (its id, seed and drawn or
-//! swept values, how it ended, impact point and the flight summary), streamed to Parquet part
-//! files as cases finish and merged, sorted by case, into `summaries.parquet`.
+//! The summaries table of a study: one typed row per case (its id, seed and drawn or swept
+//! values, how it ended and the flight summary: impact point, final point, the last-half
+//! windows, displacement, glide ratio, miss distance, cost). A `--summaries-only` study
+//! streams it to Parquet part files as cases finish and merges them, sorted by case, into
+//! `summaries.parquet`; a study with per-run folders writes the same table from its runs'
+//! `summary.json`.
 //!
 //! Part files are written atomically, so after a kill -9 a part either holds its rows or does
 //! not exist; resume reads the cases of the parts and runs the others: nothing is lost and
@@ -131,91 +134,19 @@ pub fn batch(rows: &[Row], keys: &Keys) -> Result<RecordBatch> {
     Ok(RecordBatch::try_new(Arc::new(Schema::new(fields)), cols)?)
 }
 
-/// One run's row of a per-run-folder study, read from its `summary.json`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FolderRow {
-    /// Run index, from 0.
-    pub case: u64,
-    /// Run id (its folder under `runs/`).
-    pub run: String,
-    /// Legend label.
-    pub label: String,
-    /// Swept values, in the table's key order.
-    pub values: Vec<Value>,
-    /// The summary as `summary.json` holds it.
-    pub summary: Value,
-}
-
-/// The metric columns of a per-run-folder summaries table, keys of `summary.json`, with
-/// units (`int`: a count, written as UInt64).
-const FOLDER_METRICS: &[(&str, &str)] = &[
-    ("t_final_s", "s"),
-    ("mean_rotation_rate_rev_s", "rev/s"),
-    ("mean_coning_angle_deg", "deg"),
-    ("descent_rate_m_s", "m/s"),
-    ("horizontal_displacement_m", "m"),
-    ("lateral_direction_deg", "deg"),
-    ("glide_ratio", "1"),
-    ("wall_time_s", "s"),
-];
-
-/// The rows of a per-run-folder study as one batch: case, run, label, the swept values,
-/// termination, event, error, every metric of the summary, RHS evaluations and steps.
-pub fn folder_batch(
-    rows: &[FolderRow],
-    keys: &Keys,
-    metadata: &[(&str, String)],
-) -> Result<RecordBatch> {
-    let values: Vec<&[Value]> = rows.iter().map(|r| r.values.as_slice()).collect();
-    let (mut fields, mut cols) = head_columns(
-        rows.iter().map(|r| r.case).collect(),
-        rows.iter().map(|r| r.run.as_str()).collect(),
-        rows.iter().map(|r| r.label.as_str()).collect(),
-        None,
-        &values,
-        keys,
-    );
-    let text = |k: &str| -> ArrayRef {
-        Arc::new(StringArray::from(
-            rows.iter()
-                .map(|r| r.summary.get(k).and_then(Value::as_str))
-                .collect::<Vec<_>>(),
-        ))
-    };
-    fields.push(field("termination", DataType::Utf8, true, ""));
-    cols.push(text("termination"));
-    fields.push(field("event", DataType::Utf8, true, ""));
-    cols.push(text("event"));
-    fields.push(field("error", DataType::Utf8, true, ""));
-    cols.push(text("error"));
-    for (name, unit) in FOLDER_METRICS {
-        fields.push(field(name, DataType::Float64, true, unit));
-        cols.push(Arc::new(Float64Array::from(
-            rows.iter()
-                .map(|r| r.summary.get(*name).and_then(Value::as_f64))
-                .collect::<Vec<_>>(),
-        )));
-    }
-    for name in ["rhs_evaluations", "steps"] {
-        fields.push(field(name, DataType::UInt64, true, "1"));
-        cols.push(Arc::new(UInt64Array::from(
-            rows.iter()
-                .map(|r| r.summary.get(name).and_then(Value::as_u64))
-                .collect::<Vec<_>>(),
-        )));
-    }
-    let schema = with_provenance(&Schema::new(fields), metadata);
-    Ok(RecordBatch::try_new(schema, cols)?)
-}
-
-/// Writes `summaries.parquet` and `summaries.csv` of a per-run-folder study, atomically.
+/// Writes `summaries.parquet` and `summaries.csv` of a per-run-folder study, atomically: the
+/// same table as a `--summaries-only` study's (the rows of the runs' `summary.json`), with
+/// the provenance in `metadata`.
 pub fn write_folder_table(
     out: &Path,
-    rows: &[FolderRow],
+    rows: &[Row],
     keys: &Keys,
     metadata: &[(&str, String)],
 ) -> Result<()> {
-    let b = folder_batch(rows, keys, metadata)?;
+    let b = batch(rows, keys)?;
+    let b = b
+        .clone()
+        .with_schema(with_provenance(&b.schema(), metadata))?;
     let mut csv = CsvBatches::new(Vec::new());
     csv.write(&b)?;
     write_atomic(&out.join("summaries.csv"), &csv.finish()?)?;

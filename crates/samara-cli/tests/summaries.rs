@@ -172,3 +172,93 @@ fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
     let got = comparable(&table(&out));
     assert_eq!(got, want, "after {kills} kills");
 }
+
+#[test]
+fn a_study_with_run_folders_has_the_summaries_only_table_with_the_same_metrics() {
+    let d = temp("both");
+    // 10-ms samples in the run folders; the summaries-only study keeps none
+    let s = study_with(&d, 4, ", \"run.output_interval_s=0.01\"");
+    let (lean, full) = (d.join("lean"), d.join("full"));
+    assert!(sweep(&s, &lean, &[]).status().unwrap().success());
+    let mut c = Command::new(env!("CARGO_BIN_EXE_samara"));
+    c.arg("sweep")
+        .arg(&s)
+        .arg("--out")
+        .arg(&full)
+        .arg("--quiet");
+    assert!(c.status().unwrap().success());
+    assert!(full.join("runs/run-0001/trajectory.csv").is_file());
+    let (a, b) = (table(&lean), table(&full));
+    let names = |t: &RecordBatch| -> Vec<String> {
+        t.schema()
+            .fields()
+            .iter()
+            .map(|f| f.name().clone())
+            .collect()
+    };
+    assert_eq!(
+        names(&a),
+        names(&b),
+        "the two kinds of study have one table"
+    );
+    for f in a.schema().fields() {
+        assert_eq!(
+            Some(f.as_ref()),
+            b.schema().field_with_name(f.name()).ok(),
+            "type or unit of {}",
+            f.name()
+        );
+    }
+    for n in [
+        "impact_t_s",
+        "glide_ratio",
+        "lateral_direction_deg",
+        "final_z_m",
+    ] {
+        assert!(names(&a).iter().any(|x| x == n), "no column {n}");
+    }
+    // every column equal, bit for bit, but the measured wall time and the evaluation count
+    // (the run folders' samples cost dense-output evaluations)
+    for (i, f) in a.schema().fields().iter().enumerate() {
+        if f.name() == "wall_time_s" || f.name() == "rhs_evaluations" {
+            continue;
+        }
+        assert_eq!(
+            a.column(i).to_data(),
+            b.column(i).to_data(),
+            "column {}",
+            f.name()
+        );
+    }
+    let col = |t: &RecordBatch, n: &str| {
+        t.column_by_name(n)
+            .unwrap()
+            .as_any()
+            .downcast_ref::<UInt64Array>()
+            .unwrap()
+            .values()
+            .to_vec()
+    };
+    let (ea, eb) = (col(&a, "rhs_evaluations"), col(&b, "rhs_evaluations"));
+    assert!(ea.iter().zip(&eb).all(|(x, y)| x < y), "{ea:?} {eb:?}");
+    // and each run's summary.json holds the same numbers under the same names
+    let doc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(full.join("runs/run-0002/summary.json")).unwrap(),
+    )
+    .unwrap();
+    for n in [
+        "impact_x_m",
+        "mean_coning_angle_deg",
+        "descent_rate_m_s",
+        "glide_ratio",
+    ] {
+        let v = a
+            .column_by_name(n)
+            .unwrap()
+            .as_any()
+            .downcast_ref::<Float64Array>()
+            .unwrap()
+            .value(1);
+        assert_eq!(doc[n].as_f64(), Some(v), "{n}");
+    }
+}

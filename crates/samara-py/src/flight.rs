@@ -26,7 +26,7 @@ pub fn run<'py>(
     let out = py
         .detach(|| catch(|| Ok(Simulation::new(&s).record(record).run())))?
         .map_err(|e| setup_error(py, &e))?;
-    let summary = to_python(py, &samara::summary_record::summary_document(&s, &out))?;
+    let summary = to_python(py, &samara::summary_record::summary_document(&out))?;
     let columns = PyList::empty(py);
     let names = out.trajectory.column_names();
     for (name, data) in names.into_iter().zip(out.trajectory.columns) {

@@ -1,5 +1,7 @@
 """Batches and studies: one table, in order, bit-identical to `samara sweep --summaries-only`."""
 
+import subprocess
+
 import numpy as np
 import pyarrow as pa
 import pytest
@@ -37,6 +39,32 @@ def test_a_study_equals_the_command_lines_table(cli, study_file, tmp_path):
     bad = table.filter(pa.compute.equal(table.column("termination"), "invalid"))
     assert bad.num_rows == 3 and "actuator.t1_s" in bad.column("error")[0].as_py()
     assert without_wall_time(samara.load_study(out)).equals(without_wall_time(table))
+
+
+def test_a_study_with_run_folders_loads_as_the_same_table(cli, study_file, tmp_path):
+    # the same study with per-run folders (1-ms samples written) and summaries-only
+    full = tmp_path / "full"
+    p = subprocess.run(
+        [str(cli), "sweep", str(study_file), "--out", str(full), "--quiet"],
+        capture_output=True,
+    )
+    assert p.returncode in (0, 1), p.stderr.decode()
+    assert (full / "runs" / "run-0001" / "trajectory.parquet").is_file()
+    folders = samara.load_study(full)
+    lean = samara.load_study(cli_sweep(cli, study_file, tmp_path / "lean"))
+    batch = samara.run_batch(study_file, threads=2)
+    assert folders.schema.equals(batch.schema, check_metadata=True)
+    assert folders.column_names == lean.column_names
+    # bit-identical metrics; the run folders' samples cost dense-output evaluations and the
+    # wall time is measured
+    measured = ["wall_time_s", "rhs_evaluations"]
+    assert folders.drop_columns(measured).equals(batch.drop_columns(measured))
+    assert folders.drop_columns(measured).equals(lean.drop_columns(measured))
+    ran = [i for i, t in enumerate(batch.column("termination").to_pylist()) if t != "invalid"]
+    evals = [folders.column("rhs_evaluations")[i].as_py() - batch.column("rhs_evaluations")[i].as_py()
+             for i in ran]
+    assert all(e > 0 for e in evals)
+    assert folders.column("glide_ratio").null_count < folders.num_rows
 
 
 def test_a_dispersed_study_carries_seeds_and_drawn_values(cli, monte_carlo_file, tmp_path):

@@ -42,6 +42,29 @@ pub fn window_mean(t: &[f64], y: &[f64], from: f64, to: f64) -> Option<f64> {
     Some(area / (t[i1 - 1] - t[i0]))
 }
 
+/// Time average of `y` over exactly [from, to] (trapezoid rule over the samples, `y` linearly
+/// interpolated at `from` and `to`); None unless `t[0] <= from < to <= t[last]`. The window
+/// of a flight's summary over its steps, whose times do not fall on the window's ends.
+pub fn interval_mean(t: &[f64], y: &[f64], from: f64, to: f64) -> Option<f64> {
+    let (first, last) = (*t.first()?, *t.last()?);
+    if !(first <= from && from < to && to <= last) {
+        return None;
+    }
+    let (ya, yb) = (value_at(t, y, from)?, value_at(t, y, to)?);
+    // samples strictly inside the window, between the two interpolated ends
+    let (i0, i1) = (
+        t.partition_point(|&x| x <= from),
+        t.partition_point(|&x| x < to),
+    );
+    let (mut area, mut tp, mut yp) = (0.0, from, ya);
+    for i in i0..i1 {
+        area += 0.5 * (yp + y[i]) * (t[i] - tp);
+        (tp, yp) = (t[i], y[i]);
+    }
+    area += 0.5 * (yp + yb) * (to - tp);
+    Some(area / (to - from))
+}
+
 /// Mean rate of change of `y` over the samples with `from <= t <= to`: (last - first) over the
 /// time between them; None with fewer than two samples there.
 pub fn window_slope(t: &[f64], y: &[f64], from: f64, to: f64) -> Option<f64> {
@@ -262,6 +285,34 @@ mod tests {
 
     fn grid(n: usize, dt: f64) -> Vec<f64> {
         (0..n).map(|i| i as f64 * dt).collect()
+    }
+
+    #[test]
+    fn the_interval_mean_is_exact_for_a_line_on_uneven_samples_and_any_window() {
+        // trapezoids are exact for a linear y, whatever the sample times and window ends
+        let t = [0.0, 0.3, 0.35, 1.1, 2.0, 2.05, 3.7];
+        let y: Vec<f64> = t.iter().map(|&s| 2.0 - 3.0 * s).collect();
+        for (a, b) in [
+            (0.0, 3.7),
+            (0.1, 0.2),
+            (0.31, 2.02),
+            (1.1, 2.0),
+            (1.85, 3.7),
+        ] {
+            let want = 2.0 - 3.0 * 0.5 * (a + b);
+            let got = interval_mean(&t, &y, a, b).unwrap();
+            assert!(
+                (got - want).abs() < 1e-14,
+                "[{a}, {b}]: {got} against {want}"
+            );
+        }
+        assert_eq!(interval_mean(&t, &y, 1.0, 1.0), None);
+        assert_eq!(interval_mean(&t, &y, -0.1, 1.0), None);
+        assert_eq!(interval_mean(&t, &y, 1.0, 3.8), None);
+        // a sine over whole periods averages to zero, to the trapezoid's error
+        let t = grid(4001, 0.001);
+        let y: Vec<f64> = t.iter().map(|&s| (TAU * 5.0 * s).sin()).collect();
+        assert!(interval_mean(&t, &y, 0.0505, 3.0505).unwrap().abs() < 1e-6);
     }
 
     #[test]

@@ -43,6 +43,10 @@ pub struct RunOutput {
     pub events: Vec<EventRecord>,
     /// The final output row (same columns as the trajectory).
     pub final_row: Vec<f64>,
+    /// The flight's summary, computed from every accepted step during the integration (the
+    /// metrics of `summary.json` and of the summaries tables; independent of the output
+    /// interval).
+    pub flight: FlightSummary,
     /// Right-hand-side evaluations.
     pub rhs_evaluations: u64,
     /// Accepted integrator steps.
@@ -52,7 +56,8 @@ pub struct RunOutput {
 }
 
 impl RunOutput {
-    /// Summary statistics of the run.
+    /// Summary statistics of the recorded samples (which may have been cut; see
+    /// [`Summary`]); the integration's own are in [`RunOutput::flight`].
     pub fn summary(&self) -> Summary {
         Summary::new(
             &self.trajectory,
@@ -204,6 +209,7 @@ impl<'a> Simulation<'a> {
             integrator: sc.integrator,
         };
         let mut recorder = Recorder::default();
+        let mut summary = SummaryObserver::for_scenario(sc);
         let mut none = ();
         let user: &mut dyn Observer = match self.observer {
             Some(o) => o,
@@ -215,7 +221,7 @@ impl<'a> Simulation<'a> {
                 &model,
                 &mut actuator,
                 &events,
-                &mut (&mut recorder, user),
+                &mut (&mut recorder, (&mut summary, user)),
                 y0,
                 &settings,
             )
@@ -225,19 +231,29 @@ impl<'a> Simulation<'a> {
                 &model,
                 &mut actuator,
                 &events,
-                &mut (&mut columns_only, user),
+                &mut (&mut columns_only, (&mut summary, user)),
                 y0,
                 &settings,
             )
         };
+        let wall_time_s = start.elapsed().as_secs_f64();
+        let flight = summary.finish(
+            &p.termination,
+            RunStats {
+                rhs_evaluations: p.rhs_evaluations,
+                steps: p.steps,
+                wall_time_s,
+            },
+        );
         Ok(RunOutput {
             trajectory: recorder.trajectory,
             termination: p.termination,
             events: p.events,
             final_row: p.final_row,
+            flight,
             rhs_evaluations: p.rhs_evaluations,
             steps: p.steps,
-            wall_time_s: start.elapsed().as_secs_f64(),
+            wall_time_s,
         })
     }
 }
@@ -297,20 +313,8 @@ impl Observer for ColumnsOnly<'_> {
 /// # Errors
 /// As [`Simulation::run`].
 pub fn summarize(scenario: &Scenario) -> Result<FlightSummary, SetupError> {
-    let mut obs = SummaryObserver::default();
     // no samples are kept, so none are interpolated either
     let mut quiet = scenario.clone();
     quiet.run.output_interval_s = 0.0;
-    let run = Simulation::new(&quiet)
-        .observer(&mut obs)
-        .record(false)
-        .run()?;
-    Ok(obs.finish(
-        &run.termination,
-        RunStats {
-            rhs_evaluations: run.rhs_evaluations,
-            steps: run.steps,
-            wall_time_s: run.wall_time_s,
-        },
-    ))
+    Ok(Simulation::new(&quiet).record(false).run()?.flight)
 }

@@ -18,7 +18,10 @@ pub struct RunStats {
     pub wall_time_s: f64,
 }
 
-/// Summary statistics of a run (SI units unless the name says otherwise).
+/// Summary statistics of a run's recorded samples (SI units unless the name says otherwise):
+/// the windows of the thesis's figures, read off a trajectory in memory (which may have been
+/// cut, as the thesis's 20-s comparisons are). The files and tables carry the
+/// [`FlightSummary`] of the integration instead.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
     /// How the run ended.
@@ -82,10 +85,8 @@ impl Summary {
     }
 }
 
-/// Builds a [`Summary`] from the samples shown one at a time, in time order, so a run whose
-/// samples were streamed to a file (and are read back) needs no trajectory in memory. The
-/// window is the last half of the run, so the final time must be known: a first pass (the
-/// run itself) gives it, a second (reading the samples back) builds the summary.
+/// Builds a [`Summary`] from the samples shown one at a time, in time order. The window is the
+/// last half of the run, so the final time must be known before the first sample.
 #[derive(Debug, Clone)]
 pub struct SummaryBuilder {
     names: Vec<Column>,
@@ -206,7 +207,9 @@ impl SummaryBuilder {
 }
 
 /// A flight's summary computed from the integration itself: every accepted step and event is
-/// observed, so the numbers do not depend on the output interval and need no trajectory.
+/// observed, so the numbers do not depend on the output interval and need no trajectory. The
+/// one set of metrics of samara's files and tables: a run's `summary.json`, the summaries
+/// table of every study (per-run folders or `--summaries-only`) and Python's `run_batch`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FlightSummary {
     /// How the run ended.
@@ -235,6 +238,16 @@ pub struct FlightSummary {
     pub descent_rate_m_s: Option<f64>,
     /// Horizontal distance from the release point to the final point (m).
     pub horizontal_displacement_m: f64,
+    /// Direction of that displacement, from +X towards +Y (deg); None without displacement.
+    #[serde(default)]
+    pub lateral_direction_deg: Option<f64>,
+    /// Glide ratio: horizontal displacement over altitude lost; None if no altitude was lost.
+    #[serde(default)]
+    pub glide_ratio: Option<f64>,
+    /// Horizontal distance from the final point to the `[controller]` target (m), if the
+    /// scenario sets one.
+    #[serde(default)]
+    pub miss_distance_m: Option<f64>,
     /// Right-hand-side evaluations.
     pub rhs_evaluations: u64,
     /// Accepted steps.
@@ -243,14 +256,17 @@ pub struct FlightSummary {
     pub wall_time_s: f64,
 }
 
-/// The observer that builds a [`FlightSummary`]: it keeps (t, theta, phi_dot, z) of every
-/// step (a few kilobytes a flight, none of the trajectory) and the ground event.
+/// The observer that builds a [`FlightSummary`]: it keeps (t, theta, phi_dot, z) of the steps
+/// that can still fall in the last half of the flight (steps before half the current time are
+/// dropped as the flight goes on, so it holds at most about half the steps, none of the
+/// trajectory), the release and the latest point, and the ground event.
 #[derive(Debug, Clone, Default)]
 pub struct SummaryObserver {
-    history: Vec<[f64; 4]>,
+    history: std::collections::VecDeque<[f64; 4]>,
     start: Option<[f64; 3]>,
     last: Option<crate::observation::Observation>,
     impact: Option<crate::observation::Observation>,
+    target: Option<[f64; 2]>,
 }
 
 impl crate::observer::Observer for SummaryObserver {
@@ -261,8 +277,15 @@ impl crate::observer::Observer for SummaryObserver {
         if self.start.is_none() {
             self.start = Some(obs.position);
         }
+        // the window of the summary is [t / 2, t] for the final t, which only grows: a step
+        // before half the current time is never in it again, except the last one before it
+        // (for the interpolation at the window's start)
+        let half = 0.5 * obs.t;
+        while self.history.len() >= 2 && self.history[1][0] < half {
+            self.history.pop_front();
+        }
         self.history
-            .push([obs.t, obs.coning_angle(), obs.phi_dot(), obs.altitude()]);
+            .push_back([obs.t, obs.coning_angle(), obs.phi_dot(), obs.altitude()]);
         self.last = Some(*obs);
     }
     fn event(&mut self, record: &crate::event::EventRecord) {
@@ -273,16 +296,29 @@ impl crate::observer::Observer for SummaryObserver {
 }
 
 impl SummaryObserver {
+    /// An observer for a flight of `scenario`: its `[controller]` target, if any, gives the
+    /// miss distance.
+    pub fn for_scenario(scenario: &crate::scenario::Scenario) -> Self {
+        Self {
+            target: scenario
+                .controller
+                .as_ref()
+                .map(|c| [c.target_x_m, c.target_y_m]),
+            ..Self::default()
+        }
+    }
+
     /// The summary, given how the run ended and its counters.
     pub fn finish(&self, termination: &Termination, stats: RunStats) -> FlightSummary {
-        let h = &self.history;
-        let t: Vec<f64> = h.iter().map(|r| r[0]).collect();
+        let (t, h): (Vec<f64>, &std::collections::VecDeque<[f64; 4]>) =
+            (self.history.iter().map(|r| r[0]).collect(), &self.history);
         let col = |k: usize| h.iter().map(|r| r[k]).collect::<Vec<f64>>();
         let t_final = t.last().copied().unwrap_or(0.0);
         let half = 0.5 * t_final;
-        let coning = analysis::window_mean(&t, &col(1), half, t_final).map(f64::to_degrees);
+        // exactly [t_final / 2, t_final], whatever the steps' times
+        let coning = analysis::interval_mean(&t, &col(1), half, t_final).map(f64::to_degrees);
         let rotation =
-            analysis::window_mean(&t, &col(2), half, t_final).map(|w| w / std::f64::consts::TAU);
+            analysis::interval_mean(&t, &col(2), half, t_final).map(|w| w / std::f64::consts::TAU);
         let z = col(3);
         let descent = match (
             analysis::value_at(&t, &z, half),
@@ -293,6 +329,11 @@ impl SummaryObserver {
         };
         let end = self.last.map_or([0.0; 3], |o| o.position);
         let start = self.start.unwrap_or(end);
+        let (dx, dy) = (end[0] - start[0], end[1] - start[1]);
+        let displacement = dx.hypot(dy);
+        // as analysis::lateral_displacement and analysis::glide_ratio, between the release
+        // and the final point
+        let drop = start[2] - end[2];
         let impact = self
             .impact
             .filter(|_| termination.is_event(crate::event::GROUND));
@@ -312,7 +353,10 @@ impl SummaryObserver {
             mean_rotation_rate_rev_s: rotation,
             mean_coning_angle_deg: coning,
             descent_rate_m_s: descent,
-            horizontal_displacement_m: (end[0] - start[0]).hypot(end[1] - start[1]),
+            horizontal_displacement_m: displacement,
+            lateral_direction_deg: (displacement > 0.0).then(|| dy.atan2(dx).to_degrees()),
+            glide_ratio: (drop > 0.0).then(|| displacement / drop),
+            miss_distance_m: self.target.map(|[x, y]| (end[0] - x).hypot(end[1] - y)),
             rhs_evaluations: stats.rhs_evaluations,
             steps: stats.steps,
             wall_time_s: stats.wall_time_s,
@@ -325,7 +369,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_streamed_summary_is_the_window_analysis_of_the_trajectory_bit_for_bit() {
+    fn the_sampled_summary_is_the_window_analysis_of_the_trajectory_bit_for_bit() {
         let s = crate::scenario::Scenario::preset("case1")
             .unwrap()
             .with_overrides(&["run.duration_s=4.0", "run.output_interval_s=0.01"])
@@ -362,5 +406,124 @@ mod tests {
         let r = crate::simulation::simulate(&reduced).unwrap().summary();
         assert!(r.horizontal_displacement_m.is_none() && r.glide_ratio.is_none());
         assert!(r.descent_rate_m_s.unwrap() > 0.0);
+    }
+
+    /// Every step of a run, kept whole: the reference the pruned observer must match.
+    #[derive(Default)]
+    struct AllSteps(Vec<crate::observation::Observation>);
+    impl crate::observer::Observer for AllSteps {
+        fn wants_steps(&self) -> bool {
+            true
+        }
+        fn step(&mut self, obs: &crate::observation::Observation) {
+            self.0.push(*obs);
+        }
+    }
+
+    #[test]
+    fn the_flight_summary_is_the_window_analysis_of_every_step_and_agrees_with_the_samples() {
+        let s = crate::scenario::Scenario::preset("case2")
+            .unwrap()
+            .with_overrides(&["run.duration_s=8.0", "run.output_interval_s=0.001"])
+            .unwrap();
+        let mut all = AllSteps::default();
+        let run = crate::simulation::Simulation::new(&s)
+            .observer(&mut all)
+            .run()
+            .unwrap();
+        let f = &run.flight;
+        let steps = &all.0;
+        assert_eq!(
+            steps.len() as u64,
+            run.steps + 1,
+            "the initial state and every step"
+        );
+        // the windows over every step, computed from the whole history (the observer drops
+        // the steps of the first half as it goes: the same numbers, bit for bit)
+        let t: Vec<f64> = steps.iter().map(|o| o.t).collect();
+        let of = |g: fn(&crate::observation::Observation) -> f64| -> Vec<f64> {
+            steps.iter().map(g).collect()
+        };
+        let tf = *t.last().unwrap();
+        assert_eq!(f.t_final_s, tf);
+        let w = |y: &[f64]| analysis::interval_mean(&t, y, 0.5 * tf, tf).unwrap();
+        assert_eq!(
+            f.mean_coning_angle_deg,
+            Some(w(&of(|o| o.coning_angle())).to_degrees())
+        );
+        assert_eq!(
+            f.mean_rotation_rate_rev_s,
+            Some(w(&of(|o| o.phi_dot())) / std::f64::consts::TAU)
+        );
+        let z = of(|o| o.altitude());
+        let zh = analysis::value_at(&t, &z, 0.5 * tf).unwrap();
+        assert_eq!(
+            f.descent_rate_m_s,
+            Some((zh - z[z.len() - 1]) / (tf - 0.5 * tf))
+        );
+        // displacement, direction and glide ratio between the release and the final point
+        let x = run.trajectory.column(Column::X).unwrap();
+        let y = run.trajectory.column(Column::Y).unwrap();
+        let zc = run.trajectory.column(Column::Z).unwrap();
+        let (d, dir) = analysis::lateral_displacement(x, y).unwrap();
+        assert_eq!(f.horizontal_displacement_m, d);
+        assert_eq!(f.lateral_direction_deg, Some(dir.to_degrees()));
+        assert_eq!(f.glide_ratio, analysis::glide_ratio(x, y, zc));
+        // the step windows agree with the 1-ms samples' over the same window, [4 s, 8 s] (the
+        // rotation rate is the trapezoid of phi_dot over the steps, the samples' the slope of
+        // phi, exact)
+        let sampled = run.summary();
+        let close = |a: Option<f64>, b: Option<f64>, rel: f64| {
+            let (a, b) = (a.unwrap(), b.unwrap());
+            assert!((a - b).abs() <= rel * b.abs(), "{a} against {b}");
+        };
+        close(
+            f.mean_rotation_rate_rev_s,
+            sampled.mean_rotation_rate_rev_s,
+            1e-5,
+        );
+        close(f.mean_coning_angle_deg, sampled.mean_coning_angle_deg, 1e-4);
+        close(f.descent_rate_m_s, sampled.descent_rate_m_s, 1e-5);
+        assert!(f.miss_distance_m.is_none() && f.impact_t_s.is_none());
+    }
+
+    #[test]
+    fn the_observer_holds_only_the_last_half_of_the_steps() {
+        let mut o = SummaryObserver::default();
+        let mut obs = crate::observation::Observation {
+            t: 0.0,
+            position: [0.0; 3],
+            velocity: [0.0; 3],
+            attitude: [0.0; 3],
+            attitude_rate: [0.0; 3],
+            body_rates: [0.0; 3],
+        };
+        for i in 0..=1000 {
+            obs.t = f64::from(i) * 0.01;
+            crate::observer::Observer::step(&mut o, &obs);
+        }
+        // steps at 5.00 ..= 10.00 and the one before 5.00
+        assert_eq!(o.history.len(), 502);
+        assert!(o.history[0][0] < 5.0 && o.history[1][0] >= 5.0);
+    }
+
+    #[test]
+    fn a_target_gives_the_miss_distance_of_the_final_point() {
+        let s = crate::scenario::Scenario::preset("baseline")
+            .unwrap()
+            .with_overrides(&["run.duration_s=1.0"])
+            .unwrap()
+            .with(
+                "controller",
+                serde_json::json!({"kind": "passive", "target_x_m": 3.0, "target_y_m": 4.0}),
+            )
+            .unwrap();
+        let run = crate::simulation::simulate(&s).unwrap();
+        let [x, y, _] = run.flight.final_position_m;
+        assert_eq!(run.flight.miss_distance_m, Some((x - 3.0).hypot(y - 4.0)));
+        assert!(run.flight.miss_distance_m.unwrap() > 4.9);
+        // the same point as the trajectory's last row
+        let xs = run.trajectory.column(Column::X).unwrap();
+        assert_eq!(x, xs[xs.len() - 1]);
     }
 }

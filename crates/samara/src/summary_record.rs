@@ -7,11 +7,10 @@ use serde_json::Value;
 
 use crate::column::Column;
 use crate::event::EventRecord;
-use crate::scenario::Scenario;
 use crate::simulation::RunOutput;
 use crate::study::{self, Study};
 use crate::summary::FlightSummary;
-use crate::summary::Summary;
+use crate::termination::Termination;
 
 /// One case's row of a study's summaries table.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,6 +51,30 @@ pub fn case_row(study: &Study, index: usize) -> Option<CaseRow> {
 }
 
 impl CaseRow {
+    /// The row of a run of a study with per-run folders, from its spec and the
+    /// `summary.json` it wrote: the same row as [`case_row`] gives (its metrics bit for bit;
+    /// `rhs_evaluations` also counts the dense output of the run's samples, and `wall_time_s`
+    /// is measured). None for a document that holds no flight summary and no refusal
+    /// (written by an older samara).
+    pub fn of_document(spec: &study::RunSpec, doc: &Value) -> Option<Self> {
+        let (summary, invalid) =
+            if doc.get("termination").and_then(Value::as_str) == Some("invalid") {
+                let why = doc.get("error").and_then(Value::as_str).unwrap_or_default();
+                (None, Some(why.to_string()))
+            } else {
+                (Some(flight_of_document(doc)?), None)
+            };
+        Some(Self {
+            case: spec.index as u64,
+            run: spec.id.clone(),
+            label: spec.label.clone(),
+            seed: spec.seed,
+            values: spec.point.iter().map(|(_, v)| v.clone()).collect(),
+            summary,
+            invalid,
+        })
+    }
+
     /// The `termination` column: the summary's, or `invalid` for a refused case.
     pub fn termination(&self) -> &'static str {
         self.summary
@@ -95,6 +118,9 @@ pub const FLOAT_COLUMNS: &[(&str, &str, FloatGetter)] = &[
     ("horizontal_displacement_m", "m", |f| {
         Some(f.horizontal_displacement_m)
     }),
+    ("lateral_direction_deg", "deg", |f| f.lateral_direction_deg),
+    ("glide_ratio", "1", |f| f.glide_ratio),
+    ("miss_distance_m", "m", |f| f.miss_distance_m),
     ("wall_time_s", "s", |f| Some(f.wall_time_s)),
 ];
 
@@ -138,38 +164,42 @@ pub fn unit_key(name: &str, unit: &str) -> String {
     format!("{name}_{}", unit.replace('/', "_"))
 }
 
-/// A run's `summary.json` document: the [`crate::summary::Summary`] without its empty
-/// fields, the end state as an object keyed by column name and again keyed with units
-/// (`end_state_si`), every event that fired with the observation at its located crossing
-/// (SI, radians), and `miss_distance_m` when the scenario's `[controller]` sets a target.
-pub fn summary_document(scenario: &Scenario, run: &RunOutput) -> Value {
+/// A run's `summary.json` document: its [`FlightSummary`] (the metrics of the summaries
+/// tables, by the same names) without its empty fields, the typed `failure`, the end state as
+/// an object keyed by column name and again keyed with units (`end_state_si`), every event
+/// that fired with the observation at its located crossing (SI, radians), and
+/// `samara_version`; `miss_distance_m` is there when the scenario's `[controller]` sets a
+/// target.
+pub fn summary_document(run: &RunOutput) -> Value {
     summary_value(
-        &run.summary(),
+        &run.flight,
+        &run.termination,
         &run.events,
         &run.trajectory.names,
         &run.final_row,
-        scenario,
     )
 }
 
 /// [`summary_document`] from its parts, for a flight whose samples were not kept (streamed
-/// to files): the summary, the events, the output columns and the final row.
+/// to files): the flight's summary, how it ended, the events, the output columns and the
+/// final row.
 pub fn summary_value(
-    summary: &Summary,
+    flight: &FlightSummary,
+    termination: &Termination,
     events: &[EventRecord],
     names: &[Column],
     final_row: &[f64],
-    scenario: &Scenario,
 ) -> Value {
-    let mut v = serde_json::to_value(summary).expect("a summary serialises");
+    let mut v = serde_json::to_value(flight).expect("a summary serialises");
+    v["failure"] = serde_json::to_value(termination.failure()).expect("a failure serialises");
     if let Some(obj) = v.as_object_mut() {
         // keep the file small and flat: the typed failure is in `failure`, text in `error`
         obj.retain(|_, x| !x.is_null());
     }
-    let end: serde_json::Map<String, Value> = summary
-        .end_state
+    let end: serde_json::Map<String, Value> = names
         .iter()
-        .map(|(k, x)| (k.clone(), serde_json::json!(x)))
+        .zip(final_row)
+        .map(|(c, x)| (c.name().to_string(), serde_json::json!(x)))
         .collect();
     v["end_state"] = Value::Object(end);
     // the same final state keyed with units (`t_s`, `x_m`, `theta_rad`, `phi_dot_rad_s`);
@@ -181,11 +211,15 @@ pub fn summary_value(
         .collect();
     v["end_state_si"] = Value::Object(with_units);
     v["events"] = serde_json::to_value(events).expect("events serialise");
-    if let Some(miss) = crate::guidance::miss_distance_at(scenario, names, final_row) {
-        // the horizontal distance from the landing point to the [controller] target
-        v["miss_distance_m"] = serde_json::json!(miss);
-    }
+    v["samara_version"] = Value::from(env!("CARGO_PKG_VERSION"));
     v
+}
+
+/// The flight summary a `summary.json` document holds (as [`summary_value`] writes it), or
+/// None for a run refused before integrating or a document without the metrics (written by
+/// an older samara).
+pub fn flight_of_document(doc: &Value) -> Option<FlightSummary> {
+    serde_json::from_value(doc.clone()).ok()
 }
 
 #[cfg(test)]
@@ -201,7 +235,7 @@ mod tests {
             .with("run.duration_s", 0.5)
             .unwrap();
         let run = simulate(&s).unwrap();
-        let v = summary_document(&s, &run);
+        let v = summary_document(&run);
         let z = *run
             .trajectory
             .column(crate::column::Column::Z)
@@ -212,6 +246,10 @@ mod tests {
         assert_eq!(v["termination"], "end-time");
         assert!(v.as_object().unwrap().values().all(|x| !x.is_null()));
         assert!(v["events"].is_array());
+        // the document gives back the flight summary it was written from, bit for bit
+        assert_eq!(flight_of_document(&v).as_ref(), Some(&run.flight));
+        assert!(run.flight.mean_rotation_rate_rev_s.unwrap() > 1.0);
+        assert!(flight_of_document(&serde_json::json!({"termination": "end-time"})).is_none());
     }
 
     #[test]

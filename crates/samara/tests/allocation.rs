@@ -1,4 +1,6 @@
-//! With output off, a run allocates the same amount whatever its length: nothing per step.
+//! With output off, a run allocates nothing per step: the same amount whatever its length,
+//! but for the flight summary's buffer of the last half's steps, which grows by doubling (a
+//! reallocation each time the run's steps double, so at most two between 10 s and 40 s).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -60,8 +62,8 @@ fn allocations_do_not_grow_with_run_length_when_output_is_off() {
             steps_long > 3 * steps_short,
             "{steps_short} vs {steps_long}"
         );
-        assert_eq!(
-            short, long,
+        assert!(
+            (short..=short + 2).contains(&long),
             "{preset}: {short} allocations for 10 s, {long} for 40 s"
         );
     }
@@ -105,8 +107,8 @@ fn allocations_do_not_grow_with_run_length_in_wind_shear_and_turbulence() {
             steps_long > 3 * steps_short,
             "{steps_short} vs {steps_long}"
         );
-        assert_eq!(
-            short, long,
+        assert!(
+            (short..=short + 2).contains(&long),
             "{wind}: {short} allocations for 10 s, {long} for 40 s"
         );
     }

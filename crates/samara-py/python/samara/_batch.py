@@ -112,10 +112,12 @@ def run_batch(
 
 
 def load_study(directory: Union[str, os.PathLike]) -> pa.Table:
-    """Read a command-line study folder (``samara sweep --summaries-only``) into the table.
+    """Read a command-line study folder (``samara sweep``) into the table.
 
-    Reads ``summaries.parquet`` when the study is complete, or else every finished part in
-    ``parts/`` (an interrupted or sharded study), sorted by case, each case once.
+    Reads ``summaries.parquet``: a study with per-run folders writes the same table as a
+    ``--summaries-only`` one (the metrics bit for bit; its ``rhs_evaluations`` also count
+    the dense output of its samples). For an interrupted or sharded ``--summaries-only``
+    study, it reads every finished part in ``parts/`` instead, sorted by case, each case once.
 
     Parameters
     ----------
@@ -147,7 +149,7 @@ def load_study(directory: Union[str, os.PathLike]) -> pa.Table:
     else:
         manifest = json.loads((d / "study.json").read_text())
         raise ValueError(
-            f"{d} holds study {manifest.get('name')!r} with per-run folders: run it with "
-            "--summaries-only for a table, or read runs/*/summary.json"
+            f"{d} holds study {manifest.get('name')!r} but no summaries table yet: continue it "
+            "with `samara sweep --resume` to write one, or read runs/*/summary.json"
         )
     return table.replace_schema_metadata(None)
