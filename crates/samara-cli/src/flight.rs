@@ -19,7 +19,7 @@ use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
 use samara::termination::Termination;
 
-use crate::output::{remove_temps_of, sync_dir, temp_path, write_atomic};
+use crate::output::{remove_temps_of, sync_dir, temp_path, write_atomic, write_synced_temp};
 use crate::scenario_file::InputFile;
 
 /// The files of one run, in the order [`fly`] finishes them (summary.json last).
@@ -30,10 +30,14 @@ pub const RUN_FILES: [&str; 4] = [
     "summary.json",
 ];
 
-/// Rows buffered before they go to both writers.
-const BATCH_ROWS: usize = 8192;
+/// Rows buffered before they go to both writers (small, so the writers work while the
+/// integration goes on).
+const BATCH_ROWS: usize = 2048;
 /// Rows per Parquet row group (the most the Parquet writer holds).
 const ROW_GROUP_ROWS: usize = 32_768;
+/// Batches queued for each writer thread before the integration waits for them (bounds the
+/// memory when the disk is slower than the flight).
+const QUEUE: usize = 8;
 
 /// What a flight written to its folder did.
 #[derive(Debug)]
@@ -46,14 +50,85 @@ pub struct Flown {
     pub summary: serde_json::Value,
 }
 
-/// Streams samples to the two trajectory files (temporary until [`TrajectoryWriter::finish`]).
+/// A file written by its own thread from the batches sent to it; it returns the finished
+/// (synced, unless `SAMARA_NO_FSYNC`) temporary file, or the first error.
+struct Sink {
+    tx: Option<std::sync::mpsc::SyncSender<RecordBatch>>,
+    done: Option<std::thread::JoinHandle<Result<()>>>,
+}
+
+impl Sink {
+    fn spawn(
+        name: &'static str,
+        work: impl FnOnce(std::sync::mpsc::Receiver<RecordBatch>) -> Result<()> + Send + 'static,
+    ) -> Result<Self> {
+        let (tx, rx) = std::sync::mpsc::sync_channel(QUEUE);
+        let done = std::thread::Builder::new()
+            .name(format!("samara-{name}"))
+            .spawn(move || work(rx))
+            .with_context(|| format!("starting the {name} writer"))?;
+        Ok(Self {
+            tx: Some(tx),
+            done: Some(done),
+        })
+    }
+
+    /// Queues a batch; false if the writer has stopped (its error comes with `close`).
+    fn send(&self, b: &RecordBatch) -> bool {
+        self.tx
+            .as_ref()
+            .is_some_and(|tx| tx.send(b.clone()).is_ok())
+    }
+
+    /// Waits for the writer to finish its file.
+    fn close(&mut self) -> Result<()> {
+        self.tx = None;
+        match self.done.take().map(std::thread::JoinHandle::join) {
+            None => Ok(()),
+            Some(Ok(r)) => r,
+            Some(Err(_)) => Err(anyhow::anyhow!("a trajectory writer thread panicked")),
+        }
+    }
+}
+
+impl Drop for Sink {
+    fn drop(&mut self) {
+        // never leave a thread writing a file that is about to be removed
+        let _ = self.close();
+    }
+}
+
+/// The CSV text of a batch's rows, appended to `out`: floats in shortest round-trip form,
+/// comma-separated (a float never needs quoting), one row a line.
+fn csv_rows(b: &RecordBatch, out: &mut Vec<u8>) {
+    let cols: Vec<&[f64]> = b
+        .columns()
+        .iter()
+        .filter_map(|c| c.as_any().downcast_ref::<Float64Array>())
+        .map(|c| c.values().as_ref())
+        .collect();
+    let mut fmt = ryu::Buffer::new();
+    for i in 0..b.num_rows() {
+        for (j, c) in cols.iter().enumerate() {
+            if j > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(crate::output::shortest(c[i], &mut fmt).as_bytes());
+        }
+        out.push(b'\n');
+    }
+}
+
+/// Streams samples to the two trajectory files (temporary until [`TrajectoryWriter::finish`]),
+/// each written by its own thread: the CSV text is formatted and the Parquet pages encoded
+/// and compressed while the integration goes on.
 struct TrajectoryWriter<'a> {
     dir: &'a Path,
     metadata: &'a [(&'a str, String)],
     names: Vec<Column>,
     buffer: Vec<Vec<f64>>,
-    csv: Option<csv::Writer<BufWriter<fs::File>>>,
-    parquet: Option<ArrowWriter<BufWriter<fs::File>>>,
+    csv: Option<Sink>,
+    parquet: Option<Sink>,
     schema: Option<Arc<Schema>>,
     samples: usize,
     /// The first error; writing stops there and the run's files are not finished.
@@ -87,14 +162,34 @@ impl<'a> TrajectoryWriter<'a> {
         self.names = columns.to_vec();
         self.buffer = vec![Vec::with_capacity(BATCH_ROWS); columns.len()];
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
-        let names: Vec<&str> = columns.iter().map(|c| c.name()).collect();
+        let durable = crate::output::durable();
+        let mut header: Vec<u8> = columns
+            .iter()
+            .map(|c| c.name())
+            .collect::<Vec<_>>()
+            .join(",")
+            .into_bytes();
+        header.push(b'\n');
         let csv_path = self.csv_path();
-        let mut csv = csv::Writer::from_writer(BufWriter::new(
-            fs::File::create(&csv_path)
-                .with_context(|| format!("creating {}", csv_path.display()))?,
-        ));
-        csv.write_record(&names)?;
-        self.csv = Some(csv);
+        let mut file = fs::File::create(&csv_path)
+            .with_context(|| format!("creating {}", csv_path.display()))?;
+        self.csv = Some(Sink::spawn("csv", move |rx| {
+            let shown = csv_path.display();
+            let mut text = header;
+            for b in rx {
+                csv_rows(&b, &mut text);
+                file.write_all(&text)
+                    .with_context(|| format!("writing {shown}"))?;
+                text.clear();
+            }
+            file.write_all(&text)
+                .with_context(|| format!("writing {shown}"))?;
+            if durable {
+                file.sync_all()
+                    .with_context(|| format!("syncing {shown}"))?;
+            }
+            Ok(())
+        })?);
         let schema = Arc::new(
             Schema::new(
                 columns
@@ -122,6 +217,13 @@ impl<'a> TrajectoryWriter<'a> {
             .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
             // floats seldom repeat: a dictionary would only cost memory
             .set_dictionary_enabled(false)
+            // the bytes of each float split into streams (sign and exponent bytes apart from
+            // the noisy mantissa): 20 % smaller than plain, and zstd level 1 compresses the
+            // streams about as well as level 3 in 70 % of the time (1 ms trajectories)
+            .set_encoding(parquet::basic::Encoding::BYTE_STREAM_SPLIT)
+            .set_compression(parquet::basic::Compression::ZSTD(
+                parquet::basic::ZstdLevel::try_new(1)?,
+            ))
             // no statistics and no page index: the footer the writer keeps until it closes
             // grows by as little as possible per row group
             .set_statistics_enabled(parquet::file::properties::EnabledStatistics::None)
@@ -130,79 +232,84 @@ impl<'a> TrajectoryWriter<'a> {
         let pq_path = self.parquet_path();
         let file = fs::File::create(&pq_path)
             .with_context(|| format!("creating {}", pq_path.display()))?;
-        self.parquet = Some(ArrowWriter::try_new(
-            BufWriter::new(file),
-            schema.clone(),
-            Some(props),
-        )?);
-        self.schema = Some(schema);
-        Ok(())
-    }
-
-    fn flush(&mut self) -> Result<()> {
-        let n = self.buffer.first().map_or(0, Vec::len);
-        if n == 0 {
-            return Ok(());
-        }
-        if let Some(csv) = &mut self.csv {
-            let mut fmt = ryu::Buffer::new();
-            let mut rec = csv::ByteRecord::new();
-            for i in 0..n {
-                rec.clear();
-                for c in &self.buffer {
-                    rec.push_field(crate::output::shortest(c[i], &mut fmt).as_bytes());
-                }
-                csv.write_byte_record(&rec)?;
+        let mut writer = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))?;
+        self.parquet = Some(Sink::spawn("parquet", move |rx| {
+            for b in rx {
+                writer.write(&b)?;
             }
-        }
-        if let (Some(pq), Some(schema)) = (&mut self.parquet, &self.schema) {
-            let arrays: Vec<ArrayRef> = self
-                .buffer
-                .iter()
-                .map(|c| Arc::new(Float64Array::from(c.clone())) as ArrayRef)
-                .collect();
-            pq.write(&RecordBatch::try_new(schema.clone(), arrays)?)?;
-        }
-        for c in &mut self.buffer {
-            c.clear();
-        }
-        Ok(())
-    }
-
-    /// Flushes and closes both files, syncs them and renames them into place.
-    fn finish(mut self) -> Result<usize> {
-        if let Some(e) = self.error.take() {
-            return Err(e);
-        }
-        self.flush()?;
-        let durable = crate::output::durable();
-        if let Some(csv) = self.csv.take() {
-            let file = csv
-                .into_inner()
-                .map_err(|e| anyhow::anyhow!("writing trajectory.csv: {e}"))?
-                .into_inner()
-                .map_err(|e| anyhow::anyhow!("writing trajectory.csv: {e}"))?;
-            if durable {
-                file.sync_all()?;
-            }
-        }
-        if let Some(pq) = self.parquet.take() {
-            let mut w = pq.into_inner()?;
+            let mut w = writer.into_inner()?;
             w.flush()?;
             let file = w
                 .into_inner()
                 .map_err(|e| anyhow::anyhow!("writing trajectory.parquet: {e}"))?;
             if durable {
-                file.sync_all()?;
+                file.sync_all()
+                    .with_context(|| format!("syncing {}", pq_path.display()))?;
             }
+            Ok(())
+        })?);
+        self.schema = Some(schema);
+        Ok(())
+    }
+
+    /// Hands the buffered rows to both writers (as one Arrow batch, shared without a copy).
+    fn flush(&mut self) -> Result<()> {
+        let n = self.buffer.first().map_or(0, Vec::len);
+        let Some(schema) = &self.schema else {
+            return Ok(());
+        };
+        if n == 0 {
+            return Ok(());
         }
-        let (csv, pq) = (self.csv_path(), self.parquet_path());
-        fs::rename(&csv, self.dir.join("trajectory.csv"))?;
-        fs::rename(&pq, self.dir.join("trajectory.parquet"))?;
-        if durable {
-            sync_dir(self.dir)?;
+        let arrays: Vec<ArrayRef> = self
+            .buffer
+            .iter_mut()
+            .map(|c| {
+                let full = std::mem::replace(c, Vec::with_capacity(BATCH_ROWS));
+                Arc::new(Float64Array::from(full)) as ArrayRef
+            })
+            .collect();
+        let b = RecordBatch::try_new(schema.clone(), arrays)?;
+        let sent = [&self.csv, &self.parquet]
+            .iter()
+            .all(|s| s.as_ref().is_none_or(|s| s.send(&b)));
+        if !sent {
+            // a writer stopped: its error is the one to report
+            self.close()?;
+            anyhow::bail!("a trajectory writer stopped");
         }
+        Ok(())
+    }
+
+    /// Waits for both writers.
+    fn close(&mut self) -> Result<()> {
+        let csv = self.csv.as_mut().map_or(Ok(()), Sink::close);
+        let pq = self.parquet.as_mut().map_or(Ok(()), Sink::close);
+        csv.context("writing trajectory.csv")?;
+        pq.context("writing trajectory.parquet")
+    }
+
+    /// Flushes and closes both files (synced by their threads); `also` runs meanwhile. The
+    /// caller renames them into place ([`TrajectoryWriter::rename`]).
+    fn finish(&mut self, also: impl FnOnce() -> Result<()>) -> Result<usize> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.flush()?;
+        let other = also();
+        self.close()?;
+        other?;
         Ok(self.samples)
+    }
+
+    /// Renames the finished files into place.
+    fn rename(&self) -> Result<()> {
+        if self.schema.is_none() {
+            return Ok(());
+        }
+        fs::rename(self.csv_path(), self.dir.join("trajectory.csv"))?;
+        fs::rename(self.parquet_path(), self.dir.join("trajectory.parquet"))?;
+        Ok(())
     }
 }
 
@@ -275,8 +382,17 @@ pub fn fly(
     };
     let names = writer.names.clone();
     let result = (|| -> Result<Flown> {
-        let samples = writer.finish()?;
-        write_atomic(&dir.join("scenario.toml"), scenario_toml.as_bytes())?;
+        // scenario.toml is written and synced while the trajectory writers finish; then the
+        // three are renamed into place and their folder synced once
+        let scenario_path = dir.join("scenario.toml");
+        let samples =
+            writer.finish(|| write_synced_temp(&scenario_path, scenario_toml.as_bytes()))?;
+        writer.rename()?;
+        fs::rename(temp_path(&scenario_path), &scenario_path)
+            .with_context(|| format!("renaming into {}", scenario_path.display()))?;
+        if crate::output::durable() {
+            sync_dir(dir)?;
+        }
         let mut value = samara::summary_record::summary_value(
             &run.flight,
             &run.termination,
@@ -299,7 +415,79 @@ pub fn fly(
         })
     })();
     if result.is_err() {
-        remove_temps_of(dir, &["trajectory.csv", "trajectory.parquet"]);
+        drop(writer);
+        remove_temps_of(
+            dir,
+            &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
+        );
     }
     result.map(Ok)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use arrow_array::Array;
+
+    #[test]
+    fn both_files_hold_every_sample_bit_for_bit_and_the_summary_is_the_flights() {
+        let dir = std::env::temp_dir().join(format!("samara-fly-test-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        // several batches and a partial last one
+        let s = Scenario::preset("case1")
+            .unwrap()
+            .with_overrides(&["run.duration_s=5.0", "run.output_interval_s=0.001"])
+            .unwrap();
+        let flown = fly(&dir, &s, &[], &[], &[]).unwrap().unwrap();
+        let run = samara::simulation::simulate(&s).unwrap();
+        assert_eq!(flown.samples, run.trajectory.len());
+        assert!(flown.samples > 2 * BATCH_ROWS && !flown.samples.is_multiple_of(BATCH_ROWS));
+        let text = fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header, run.trajectory.column_names());
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), flown.samples);
+        let file = fs::File::open(dir.join("trajectory.parquet")).unwrap();
+        let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+            .unwrap()
+            .build()
+            .unwrap();
+        let mut i = 0;
+        for b in reader {
+            let b = b.unwrap();
+            for r in 0..b.num_rows() {
+                for (j, c) in b.columns().iter().enumerate() {
+                    let pq = c.as_any().downcast_ref::<Float64Array>().unwrap().value(r);
+                    let want = run.trajectory.columns[j][i];
+                    assert_eq!(pq.to_bits(), want.to_bits(), "parquet row {i} col {j}");
+                    assert_eq!(rows[i][j].to_bits(), want.to_bits(), "csv row {i} col {j}");
+                }
+                i += 1;
+            }
+        }
+        assert_eq!(i, flown.samples);
+        // summary.json: the flight summary of the integration, not a second pass
+        let doc: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(
+            samara::summary_record::flight_of_document(&doc).map(|mut f| {
+                f.wall_time_s = 0.0;
+                f
+            }),
+            Some(samara::summary::FlightSummary {
+                wall_time_s: 0.0,
+                ..run.flight.clone()
+            })
+        );
+        let left: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| crate::output::is_temp(n))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+        let _ = fs::remove_dir_all(&dir);
+    }
 }

@@ -15,6 +15,21 @@ use parquet::file::properties::WriterProperties;
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    write_synced_temp(path, bytes)?;
+    let tmp = temp_path(path);
+    let placed = fs::rename(&tmp, path)
+        .with_context(|| format!("renaming into {}", path.display()))
+        .and_then(|()| if durable() { sync_dir(dir) } else { Ok(()) });
+    if placed.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    placed
+}
+
+/// Writes `bytes` to the temporary sibling of `path` ([`temp_path`]) and syncs it (unless
+/// `SAMARA_NO_FSYNC`), for a caller that renames several files into place with one sync of
+/// their folder. A failed write removes its temporary file.
+pub fn write_synced_temp(path: &Path, bytes: &[u8]) -> Result<()> {
     let tmp = temp_path(path);
     let written = (|| -> Result<()> {
         let mut f = fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
@@ -23,10 +38,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         if durable() {
             f.sync_all()
                 .with_context(|| format!("syncing {}", tmp.display()))?;
-        }
-        fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
-        if durable() {
-            sync_dir(dir)?;
         }
         Ok(())
     })();
