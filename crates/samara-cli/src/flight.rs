@@ -50,43 +50,121 @@ pub struct Flown {
     pub summary: serde_json::Value,
 }
 
-/// A file written by its own thread from the batches sent to it; it returns the finished
-/// (synced, unless `SAMARA_NO_FSYNC`) temporary file, or the first error.
-struct Sink {
-    tx: Option<std::sync::mpsc::SyncSender<RecordBatch>>,
-    done: Option<std::thread::JoinHandle<Result<()>>>,
+/// A trajectory file being written from batches of samples.
+trait Encode: Send {
+    /// Writes one batch.
+    fn batch(&mut self, b: &RecordBatch) -> Result<()>;
+    /// Finishes the file and syncs it (unless `SAMARA_NO_FSYNC`).
+    fn finish(self: Box<Self>) -> Result<()>;
+}
+
+/// The CSV file: the header, then each batch's rows formatted and written.
+struct CsvFile {
+    file: fs::File,
+    text: Vec<u8>,
+    path: PathBuf,
+}
+
+impl Encode for CsvFile {
+    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
+        csv_rows(b, &mut self.text);
+        self.file
+            .write_all(&self.text)
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        self.text.clear();
+        Ok(())
+    }
+    fn finish(mut self: Box<Self>) -> Result<()> {
+        self.file
+            .write_all(&self.text)
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        if crate::output::durable() {
+            self.file
+                .sync_all()
+                .with_context(|| format!("syncing {}", self.path.display()))?;
+        }
+        Ok(())
+    }
+}
+
+/// The Parquet file.
+struct ParquetFile {
+    writer: ArrowWriter<BufWriter<fs::File>>,
+    path: PathBuf,
+}
+
+impl Encode for ParquetFile {
+    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
+        Ok(self.writer.write(b)?)
+    }
+    fn finish(self: Box<Self>) -> Result<()> {
+        let mut w = self.writer.into_inner()?;
+        w.flush()?;
+        let file = w
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("writing trajectory.parquet: {e}"))?;
+        if crate::output::durable() {
+            file.sync_all()
+                .with_context(|| format!("syncing {}", self.path.display()))?;
+        }
+        Ok(())
+    }
+}
+
+/// Where a file's batches go: to its own thread (formatting and compressing while the
+/// integration goes on), or written at once in the flight's thread (a study's runs, which
+/// the study already runs in parallel on every core).
+enum Sink {
+    Thread {
+        tx: Option<std::sync::mpsc::SyncSender<RecordBatch>>,
+        done: Option<std::thread::JoinHandle<Result<()>>>,
+    },
+    Inline(Option<Box<dyn Encode>>),
 }
 
 impl Sink {
-    fn spawn(
-        name: &'static str,
-        work: impl FnOnce(std::sync::mpsc::Receiver<RecordBatch>) -> Result<()> + Send + 'static,
-    ) -> Result<Self> {
-        let (tx, rx) = std::sync::mpsc::sync_channel(QUEUE);
+    fn new(name: &'static str, mut file: Box<dyn Encode>, threaded: bool) -> Result<Self> {
+        if !threaded {
+            return Ok(Self::Inline(Some(file)));
+        }
+        let (tx, rx) = std::sync::mpsc::sync_channel::<RecordBatch>(QUEUE);
         let done = std::thread::Builder::new()
             .name(format!("samara-{name}"))
-            .spawn(move || work(rx))
+            .spawn(move || {
+                for b in rx {
+                    file.batch(&b)?;
+                }
+                file.finish()
+            })
             .with_context(|| format!("starting the {name} writer"))?;
-        Ok(Self {
+        Ok(Self::Thread {
             tx: Some(tx),
             done: Some(done),
         })
     }
 
-    /// Queues a batch; false if the writer has stopped (its error comes with `close`).
-    fn send(&self, b: &RecordBatch) -> bool {
-        self.tx
-            .as_ref()
-            .is_some_and(|tx| tx.send(b.clone()).is_ok())
+    /// Writes or queues a batch; false if the writer has stopped (its error comes with
+    /// `close`).
+    fn send(&mut self, b: &RecordBatch) -> Result<bool> {
+        match self {
+            Self::Thread { tx, .. } => Ok(tx.as_ref().is_some_and(|tx| tx.send(b.clone()).is_ok())),
+            Self::Inline(Some(f)) => f.batch(b).map(|()| true),
+            Self::Inline(None) => Ok(false),
+        }
     }
 
-    /// Waits for the writer to finish its file.
+    /// Finishes the file (waits for its writer).
     fn close(&mut self) -> Result<()> {
-        self.tx = None;
-        match self.done.take().map(std::thread::JoinHandle::join) {
-            None => Ok(()),
-            Some(Ok(r)) => r,
-            Some(Err(_)) => Err(anyhow::anyhow!("a trajectory writer thread panicked")),
+        match self {
+            Self::Thread { tx, done } => {
+                *tx = None;
+                match done.take().map(std::thread::JoinHandle::join) {
+                    None => Ok(()),
+                    Some(Ok(r)) => r,
+                    Some(Err(_)) => Err(anyhow::anyhow!("a trajectory writer thread panicked")),
+                }
+            }
+            Self::Inline(f) => f.take().map_or(Ok(()), Encode::finish),
         }
     }
 }
@@ -94,7 +172,9 @@ impl Sink {
 impl Drop for Sink {
     fn drop(&mut self) {
         // never leave a thread writing a file that is about to be removed
-        let _ = self.close();
+        if let Self::Thread { .. } = self {
+            let _ = self.close();
+        }
     }
 }
 
@@ -131,15 +211,26 @@ struct TrajectoryWriter<'a> {
     parquet: Option<Sink>,
     schema: Option<Arc<Schema>>,
     samples: usize,
+    /// Each file written by its own thread.
+    threads: bool,
+    /// The most samples the flight can have (its duration over the output interval).
+    expected: usize,
     /// The first error; writing stops there and the run's files are not finished.
     error: Option<anyhow::Error>,
 }
 
 impl<'a> TrajectoryWriter<'a> {
-    fn new(dir: &'a Path, metadata: &'a [(&'a str, String)]) -> Self {
+    fn new(
+        dir: &'a Path,
+        metadata: &'a [(&'a str, String)],
+        threads: bool,
+        expected: usize,
+    ) -> Self {
         Self {
             dir,
             metadata,
+            threads,
+            expected,
             names: Vec::new(),
             buffer: Vec::new(),
             csv: None,
@@ -162,7 +253,6 @@ impl<'a> TrajectoryWriter<'a> {
         self.names = columns.to_vec();
         self.buffer = vec![Vec::with_capacity(BATCH_ROWS); columns.len()];
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
-        let durable = crate::output::durable();
         let mut header: Vec<u8> = columns
             .iter()
             .map(|c| c.name())
@@ -171,25 +261,14 @@ impl<'a> TrajectoryWriter<'a> {
             .into_bytes();
         header.push(b'\n');
         let csv_path = self.csv_path();
-        let mut file = fs::File::create(&csv_path)
+        let file = fs::File::create(&csv_path)
             .with_context(|| format!("creating {}", csv_path.display()))?;
-        self.csv = Some(Sink::spawn("csv", move |rx| {
-            let shown = csv_path.display();
-            let mut text = header;
-            for b in rx {
-                csv_rows(&b, &mut text);
-                file.write_all(&text)
-                    .with_context(|| format!("writing {shown}"))?;
-                text.clear();
-            }
-            file.write_all(&text)
-                .with_context(|| format!("writing {shown}"))?;
-            if durable {
-                file.sync_all()
-                    .with_context(|| format!("syncing {shown}"))?;
-            }
-            Ok(())
-        })?);
+        let csv = CsvFile {
+            file,
+            text: header,
+            path: csv_path,
+        };
+        self.csv = Some(Sink::new("csv", Box::new(csv), self.threads)?);
         let schema = Arc::new(
             Schema::new(
                 columns
@@ -221,9 +300,7 @@ impl<'a> TrajectoryWriter<'a> {
             // the noisy mantissa): 20 % smaller than plain, and zstd level 1 compresses the
             // streams about as well as level 3 in 70 % of the time (1 ms trajectories)
             .set_encoding(parquet::basic::Encoding::BYTE_STREAM_SPLIT)
-            .set_compression(parquet::basic::Compression::ZSTD(
-                parquet::basic::ZstdLevel::try_new(1)?,
-            ))
+            .set_compression(crate::output::compression_for(self.expected, 1)?)
             // no statistics and no page index: the footer the writer keeps until it closes
             // grows by as little as possible per row group
             .set_statistics_enabled(parquet::file::properties::EnabledStatistics::None)
@@ -232,22 +309,12 @@ impl<'a> TrajectoryWriter<'a> {
         let pq_path = self.parquet_path();
         let file = fs::File::create(&pq_path)
             .with_context(|| format!("creating {}", pq_path.display()))?;
-        let mut writer = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))?;
-        self.parquet = Some(Sink::spawn("parquet", move |rx| {
-            for b in rx {
-                writer.write(&b)?;
-            }
-            let mut w = writer.into_inner()?;
-            w.flush()?;
-            let file = w
-                .into_inner()
-                .map_err(|e| anyhow::anyhow!("writing trajectory.parquet: {e}"))?;
-            if durable {
-                file.sync_all()
-                    .with_context(|| format!("syncing {}", pq_path.display()))?;
-            }
-            Ok(())
-        })?);
+        let writer = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))?;
+        let pq = ParquetFile {
+            writer,
+            path: pq_path,
+        };
+        self.parquet = Some(Sink::new("parquet", Box::new(pq), self.threads)?);
         self.schema = Some(schema);
         Ok(())
     }
@@ -270,9 +337,10 @@ impl<'a> TrajectoryWriter<'a> {
             })
             .collect();
         let b = RecordBatch::try_new(schema.clone(), arrays)?;
-        let sent = [&self.csv, &self.parquet]
-            .iter()
-            .all(|s| s.as_ref().is_none_or(|s| s.send(&b)));
+        let mut sent = true;
+        for sink in [&mut self.csv, &mut self.parquet].into_iter().flatten() {
+            sent &= sink.send(&b)?;
+        }
         if !sent {
             // a writer stopped: its error is the one to report
             self.close()?;
@@ -336,17 +404,71 @@ impl Observer for TrajectoryWriter<'_> {
     }
 }
 
-/// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
-/// goes, then `scenario.toml`, then `summary.json` (with the `stamp` entries added), each
-/// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
-/// Returns the scenario's setup error as the inner error (nothing is written then), and any
-/// I/O error as the outer one (temporary files are removed).
+/// How [`fly_with`] writes a flight.
+#[derive(Debug, Clone, Copy)]
+pub struct FlyOptions {
+    /// Write `trajectory.csv` and `trajectory.parquet` (false: only `scenario.toml` and
+    /// `summary.json`, whose end state and metrics need no samples).
+    pub trajectory: bool,
+    /// Write each trajectory file in its own thread while the flight goes on (for one flight;
+    /// a study's runs already fill the cores).
+    pub writer_threads: bool,
+}
+
+impl Default for FlyOptions {
+    fn default() -> Self {
+        Self {
+            trajectory: true,
+            writer_threads: true,
+        }
+    }
+}
+
+/// The most output samples a flight of `scenario` can have: every interval of its duration,
+/// the first and the final state.
+fn expected_samples(scenario: &Scenario) -> usize {
+    let (d, dt) = (scenario.run.duration_s, scenario.run.output_interval_s);
+    if dt > 0.0 && d.is_finite() {
+        // bounded by run.max_output_samples, checked before any flight
+        (d / dt).ceil().min(1e12) as usize + 2
+    } else {
+        2
+    }
+}
+
+/// [`fly_with`] with the default options: both trajectory files, each by its own thread.
+///
+/// # Errors
+/// As [`fly_with`].
 pub fn fly(
     dir: &Path,
     scenario: &Scenario,
     inputs: &[InputFile],
     metadata: &[(&str, String)],
     stamp: &[(&str, serde_json::Value)],
+) -> Result<std::result::Result<Flown, SetupError>> {
+    fly_with(
+        dir,
+        scenario,
+        inputs,
+        metadata,
+        stamp,
+        FlyOptions::default(),
+    )
+}
+
+/// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
+/// goes, then `scenario.toml`, then `summary.json` (with the `stamp` entries added), each
+/// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
+/// Returns the scenario's setup error as the inner error (nothing is written then), and any
+/// I/O error as the outer one (temporary files are removed).
+pub fn fly_with(
+    dir: &Path,
+    scenario: &Scenario,
+    inputs: &[InputFile],
+    metadata: &[(&str, String)],
+    stamp: &[(&str, serde_json::Value)],
+    opts: FlyOptions,
 ) -> Result<std::result::Result<Flown, SetupError>> {
     // the input files' contents are in the scenario (tables); their names and content
     // hashes head scenario.toml and go into the Parquet metadata
@@ -367,9 +489,16 @@ pub fn fly(
         meta.push(("samara.inputs", serde_json::to_string(inputs)?));
     }
     meta.extend(metadata.iter().cloned());
-    let mut writer = TrajectoryWriter::new(dir, &meta);
+    let mut writer =
+        TrajectoryWriter::new(dir, &meta, opts.writer_threads, expected_samples(scenario));
+    let mut none = ();
+    let observer: &mut dyn Observer = if opts.trajectory {
+        &mut writer
+    } else {
+        &mut none
+    };
     let run = match Simulation::new(scenario)
-        .observer(&mut writer)
+        .observer(observer)
         .record(false)
         .run()
     {
@@ -380,11 +509,12 @@ pub fn fly(
             return Ok(Err(e));
         }
     };
-    let names = writer.names.clone();
+    let names = run.trajectory.names.clone();
     let result = (|| -> Result<Flown> {
         // scenario.toml is written and synced while the trajectory writers finish; then the
         // three are renamed into place and their folder synced once
         let scenario_path = dir.join("scenario.toml");
+        fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let samples =
             writer.finish(|| write_synced_temp(&scenario_path, scenario_toml.as_bytes()))?;
         writer.rename()?;

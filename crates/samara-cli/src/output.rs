@@ -105,6 +105,23 @@ pub fn csv_bytes(names: &[&str], columns: &[Vec<f64>]) -> Result<Vec<u8>> {
     Ok(w.into_inner()?)
 }
 
+/// Tables of fewer rows than this are written uncompressed: creating a zstd compressor for
+/// each column costs more than a small table saves (most of a short study run's own cost).
+pub const SMALL_TABLE_ROWS: usize = 4096;
+
+/// The compression of a Parquet table of about `rows` rows: none for a small table, else
+/// zstd at `level`.
+///
+/// # Errors
+/// An invalid zstd level.
+pub fn compression_for(rows: usize, level: i32) -> Result<Compression> {
+    Ok(if rows < SMALL_TABLE_ROWS {
+        Compression::UNCOMPRESSED
+    } else {
+        Compression::ZSTD(ZstdLevel::try_new(level)?)
+    })
+}
+
 /// samara's Parquet settings: zstd level 3 and the file's key-value metadata.
 pub fn writer_properties(metadata: &[(&str, String)]) -> Result<WriterProperties> {
     Ok(WriterProperties::builder()

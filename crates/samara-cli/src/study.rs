@@ -641,7 +641,20 @@ fn fly_run(
     let mut meta = meta.to_vec();
     meta.push(("samara.run_fingerprint", spec.fingerprint()));
     match &spec.scenario {
-        Ok(sc) => match crate::flight::fly(&dir, sc, inputs, &meta, &stamp)? {
+        // a run that asks for no samples (output interval 0) writes no trajectory files; its
+        // end state and metrics are in summary.json. The study fills the cores with runs,
+        // so each run writes its files in its own thread.
+        Ok(sc) => match crate::flight::fly_with(
+            &dir,
+            sc,
+            inputs,
+            &meta,
+            &stamp,
+            crate::flight::FlyOptions {
+                trajectory: sc.run.output_interval_s > 0.0,
+                writer_threads: false,
+            },
+        )? {
             Ok(f) => Ok(f.summary),
             Err(e) => write_invalid(&dir, &RunError::Setup(e), &stamp),
         },

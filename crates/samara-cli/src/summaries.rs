@@ -150,12 +150,24 @@ pub fn write_folder_table(
     let mut csv = CsvBatches::new(Vec::new());
     csv.write(&b)?;
     write_atomic(&out.join("summaries.csv"), &csv.finish()?)?;
-    write_atomic(&out.join("summaries.parquet"), &parquet_of(&[b], metadata)?)
+    // a small table (a few runs) is written uncompressed: no zstd compressor per column
+    let compression = crate::output::compression_for(rows.len(), 3)?;
+    write_atomic(
+        &out.join("summaries.parquet"),
+        &parquet_of(&[b], metadata, compression)?,
+    )
 }
 
-fn parquet_of(batches: &[RecordBatch], metadata: &[(&str, String)]) -> Result<Vec<u8>> {
+fn parquet_of(
+    batches: &[RecordBatch],
+    metadata: &[(&str, String)],
+    compression: parquet::basic::Compression,
+) -> Result<Vec<u8>> {
     let schema = batches.first().context("no rows to write")?.schema();
-    let props = writer_properties(metadata)?;
+    let props = writer_properties(metadata)?
+        .into_builder()
+        .set_compression(compression)
+        .build();
     let mut buf = Vec::new();
     let mut w = ArrowWriter::try_new(&mut buf, schema, Some(props))?;
     for b in batches {
@@ -190,7 +202,12 @@ pub fn write_part(out: &Path, rows: &[Row], keys: &Keys) -> Result<()> {
     write_atomic(
         &out.join("parts")
             .join(format!("part-{:012}.parquet", first.case)),
-        &parquet_of(&[b], &[])?,
+        // parts stay compressed: one compressor per column for 512 cases costs little
+        &parquet_of(
+            &[b],
+            &[],
+            parquet::basic::Compression::ZSTD(parquet::basic::ZstdLevel::try_new(3)?),
+        )?,
     )
 }
 

@@ -104,10 +104,18 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
         .count();
     assert_eq!(rows, 1 + 3_600_001, "every sample written");
     // held in memory, 3.6 M samples would be 200 MB; streamed, the peak stays that of 60 s
+    // but for the flight summary's history of the last half's steps (32 bytes a step, in a
+    // buffer that grows by doubling: at most 64 bytes a step of the flight)
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("long/summary.json")).unwrap())
+            .unwrap();
+    let steps = summary["steps"].as_u64().unwrap();
+    let history_kb = (64 * steps / 1024) as f64;
     assert!(
-        (long as f64) < 1.10 * short as f64,
-        "peak RSS {long} kB for 3600 s against {short} kB for 60 s"
+        (long as f64) < 1.10 * short as f64 + history_kb,
+        "peak RSS {long} kB for 3600 s against {short} kB for 60 s ({steps} steps)"
     );
+    assert!(history_kb < 4096.0, "{steps} steps");
     let _ = std::fs::remove_dir_all(&d);
 }
 
