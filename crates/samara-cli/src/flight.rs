@@ -19,7 +19,7 @@ use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
 use samara::termination::Termination;
 
-use crate::output::{remove_temps_of, sync_dir, temp_path, write_atomic, write_synced_temp};
+use crate::output::{remove_temps_of, sync_dir, temp_path, write_synced_temp};
 use crate::scenario_file::InputFile;
 
 /// The files of one run, in the order [`fly`] finishes them (summary.json last).
@@ -511,18 +511,10 @@ pub fn fly_with(
     };
     let names = run.trajectory.names.clone();
     let result = (|| -> Result<Flown> {
-        // scenario.toml is written and synced while the trajectory writers finish; then the
-        // three are renamed into place and their folder synced once
-        let scenario_path = dir.join("scenario.toml");
-        fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        let samples =
-            writer.finish(|| write_synced_temp(&scenario_path, scenario_toml.as_bytes()))?;
-        writer.rename()?;
-        fs::rename(temp_path(&scenario_path), &scenario_path)
-            .with_context(|| format!("renaming into {}", scenario_path.display()))?;
-        if crate::output::durable() {
-            sync_dir(dir)?;
-        }
+        // scenario.toml and summary.json are written and synced while the trajectory
+        // writers finish; then the three others are renamed into place and their folder
+        // synced, and only then does summary.json appear (its presence marks the run as
+        // finished, so it must not outrun the files it vouches for)
         let mut value = samara::summary_record::summary_value(
             &run.flight,
             &run.termination,
@@ -533,11 +525,28 @@ pub fn fly_with(
         for (k, v) in stamp {
             value[*k] = v.clone();
         }
-        // summary.json goes last: its presence marks the run as finished
-        write_atomic(
-            &dir.join("summary.json"),
-            serde_json::to_string_pretty(&value)?.as_bytes(),
-        )?;
+        let summary_text = serde_json::to_string_pretty(&value)?;
+        let scenario_path = dir.join("scenario.toml");
+        let summary_path = dir.join("summary.json");
+        fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let samples = writer.finish(|| {
+            write_synced_temp(&scenario_path, scenario_toml.as_bytes())?;
+            write_synced_temp(&summary_path, summary_text.as_bytes())
+        })?;
+        writer.rename()?;
+        let place = |path: &Path| {
+            fs::rename(temp_path(path), path)
+                .with_context(|| format!("renaming into {}", path.display()))
+        };
+        place(&scenario_path)?;
+        let durable = crate::output::durable();
+        if durable {
+            sync_dir(dir)?;
+        }
+        place(&summary_path)?;
+        if durable {
+            sync_dir(dir)?;
+        }
         Ok(Flown {
             termination: run.termination.clone(),
             samples,
@@ -548,7 +557,12 @@ pub fn fly_with(
         drop(writer);
         remove_temps_of(
             dir,
-            &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
+            &[
+                "trajectory.csv",
+                "trajectory.parquet",
+                "scenario.toml",
+                "summary.json",
+            ],
         );
     }
     result.map(Ok)
