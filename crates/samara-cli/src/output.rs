@@ -85,7 +85,8 @@ pub fn sync_dir(dir: &Path) -> Result<()> {
 pub fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
     if v.fract() == 0.0 && v.abs() < 9.0e15 {
         // exact: |v| < 2^53, so the integer is the same number
-        return buf.format(v).trim_end_matches(".0");
+        let s = buf.format(v);
+        return s.strip_suffix(".0").unwrap_or(s);
     }
     buf.format(v)
 }
@@ -151,4 +152,38 @@ pub fn progress_bar(n: usize, name: &str, show: bool) -> indicatif::ProgressBar 
     );
     bar.set_prefix(name.to_string());
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shortest_round_trips_and_drops_the_fraction_of_whole_numbers() {
+        let mut b = ryu::Buffer::new();
+        for (v, text) in [
+            (3.0, "3"),
+            (-0.0, "-0"),
+            (20.0, "20"),
+            (0.001, "0.001"),
+            (1.8608695025355e-11, "1.8608695025355e-11"),
+            (1e15, "1000000000000000"),
+        ] {
+            assert_eq!(shortest(v, &mut b), text);
+        }
+        for v in [
+            0.1,
+            1.0 / 3.0,
+            -2.5e-300,
+            123456789.0,
+            9.5e15,
+            1e300,
+            f64::MAX,
+        ] {
+            assert_eq!(
+                shortest(v, &mut b).parse::<f64>().unwrap().to_bits(),
+                v.to_bits()
+            );
+        }
+    }
 }
