@@ -1,7 +1,7 @@
 //! One flight flown straight to its files: the samples stream to `trajectory.csv` (buffered)
 //! and `trajectory.parquet` (row groups of 32 768 rows) as the integrator produces them, so
-//! memory does not grow with the number of samples. The summary is then built by reading the
-//! samples back (its windows are the last half of the run, known only at the end), and
+//! memory does not grow with the number of samples. The summary is computed during the
+//! integration by the library's summary observer (no second pass over the files), and
 //! `summary.json` is written last: its presence marks a finished run.
 
 use std::fs;
@@ -10,18 +10,16 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result};
-use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
-use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
 use samara::column::Column;
 use samara::observer::Observer;
 use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
-use samara::summary::{RunStats, SummaryBuilder};
 use samara::termination::Termination;
 
-use crate::output::{remove_temps_of, sync_dir, temp_path, write_atomic};
+use crate::output::{remove_temps_of, sync_dir, temp_path, write_synced_temp};
 use crate::scenario_file::InputFile;
 
 /// The files of one run, in the order [`fly`] finishes them (summary.json last).
@@ -32,10 +30,14 @@ pub const RUN_FILES: [&str; 4] = [
     "summary.json",
 ];
 
-/// Rows buffered before they go to both writers.
-const BATCH_ROWS: usize = 8192;
+/// Rows buffered before they go to both writers (small, so the writers work while the
+/// integration goes on).
+const BATCH_ROWS: usize = 2048;
 /// Rows per Parquet row group (the most the Parquet writer holds).
 const ROW_GROUP_ROWS: usize = 32_768;
+/// Batches queued for each writer thread before the integration waits for them (bounds the
+/// memory when the disk is slower than the flight).
+const QUEUE: usize = 8;
 
 /// What a flight written to its folder did.
 #[derive(Debug)]
@@ -48,25 +50,187 @@ pub struct Flown {
     pub summary: serde_json::Value,
 }
 
-/// Streams samples to the two trajectory files (temporary until [`TrajectoryWriter::finish`]).
+/// A trajectory file being written from batches of samples.
+trait Encode: Send {
+    /// Writes one batch.
+    fn batch(&mut self, b: &RecordBatch) -> Result<()>;
+    /// Finishes the file and syncs it (unless `SAMARA_NO_FSYNC`).
+    fn finish(self: Box<Self>) -> Result<()>;
+}
+
+/// The CSV file: the header, then each batch's rows formatted and written.
+struct CsvFile {
+    file: fs::File,
+    text: Vec<u8>,
+    path: PathBuf,
+}
+
+impl Encode for CsvFile {
+    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
+        csv_rows(b, &mut self.text);
+        self.file
+            .write_all(&self.text)
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        self.text.clear();
+        Ok(())
+    }
+    fn finish(mut self: Box<Self>) -> Result<()> {
+        self.file
+            .write_all(&self.text)
+            .with_context(|| format!("writing {}", self.path.display()))?;
+        if crate::output::durable() {
+            self.file
+                .sync_all()
+                .with_context(|| format!("syncing {}", self.path.display()))?;
+        }
+        Ok(())
+    }
+}
+
+/// The Parquet file.
+struct ParquetFile {
+    writer: ArrowWriter<BufWriter<fs::File>>,
+    path: PathBuf,
+}
+
+impl Encode for ParquetFile {
+    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
+        Ok(self.writer.write(b)?)
+    }
+    fn finish(self: Box<Self>) -> Result<()> {
+        let mut w = self.writer.into_inner()?;
+        w.flush()?;
+        let file = w
+            .into_inner()
+            .map_err(|e| anyhow::anyhow!("writing trajectory.parquet: {e}"))?;
+        if crate::output::durable() {
+            file.sync_all()
+                .with_context(|| format!("syncing {}", self.path.display()))?;
+        }
+        Ok(())
+    }
+}
+
+/// Where a file's batches go: to its own thread (formatting and compressing while the
+/// integration goes on), or written at once in the flight's thread (a study's runs, which
+/// the study already runs in parallel on every core).
+enum Sink {
+    Thread {
+        tx: Option<std::sync::mpsc::SyncSender<RecordBatch>>,
+        done: Option<std::thread::JoinHandle<Result<()>>>,
+    },
+    Inline(Option<Box<dyn Encode>>),
+}
+
+impl Sink {
+    fn new(name: &'static str, mut file: Box<dyn Encode>, threaded: bool) -> Result<Self> {
+        if !threaded {
+            return Ok(Self::Inline(Some(file)));
+        }
+        let (tx, rx) = std::sync::mpsc::sync_channel::<RecordBatch>(QUEUE);
+        let done = std::thread::Builder::new()
+            .name(format!("samara-{name}"))
+            .spawn(move || {
+                for b in rx {
+                    file.batch(&b)?;
+                }
+                file.finish()
+            })
+            .with_context(|| format!("starting the {name} writer"))?;
+        Ok(Self::Thread {
+            tx: Some(tx),
+            done: Some(done),
+        })
+    }
+
+    /// Writes or queues a batch; false if the writer has stopped (its error comes with
+    /// `close`).
+    fn send(&mut self, b: &RecordBatch) -> Result<bool> {
+        match self {
+            Self::Thread { tx, .. } => Ok(tx.as_ref().is_some_and(|tx| tx.send(b.clone()).is_ok())),
+            Self::Inline(Some(f)) => f.batch(b).map(|()| true),
+            Self::Inline(None) => Ok(false),
+        }
+    }
+
+    /// Finishes the file (waits for its writer).
+    fn close(&mut self) -> Result<()> {
+        match self {
+            Self::Thread { tx, done } => {
+                *tx = None;
+                match done.take().map(std::thread::JoinHandle::join) {
+                    None => Ok(()),
+                    Some(Ok(r)) => r,
+                    Some(Err(_)) => Err(anyhow::anyhow!("a trajectory writer thread panicked")),
+                }
+            }
+            Self::Inline(f) => f.take().map_or(Ok(()), Encode::finish),
+        }
+    }
+}
+
+impl Drop for Sink {
+    fn drop(&mut self) {
+        // never leave a thread writing a file that is about to be removed
+        if let Self::Thread { .. } = self {
+            let _ = self.close();
+        }
+    }
+}
+
+/// The CSV text of a batch's rows, appended to `out`: floats in shortest round-trip form,
+/// comma-separated (a float never needs quoting), one row a line.
+fn csv_rows(b: &RecordBatch, out: &mut Vec<u8>) {
+    let cols: Vec<&[f64]> = b
+        .columns()
+        .iter()
+        .filter_map(|c| c.as_any().downcast_ref::<Float64Array>())
+        .map(|c| c.values().as_ref())
+        .collect();
+    let mut fmt = ryu::Buffer::new();
+    for i in 0..b.num_rows() {
+        for (j, c) in cols.iter().enumerate() {
+            if j > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(crate::output::shortest(c[i], &mut fmt).as_bytes());
+        }
+        out.push(b'\n');
+    }
+}
+
+/// Streams samples to the two trajectory files (temporary until [`TrajectoryWriter::finish`]),
+/// each written by its own thread: the CSV text is formatted and the Parquet pages encoded
+/// and compressed while the integration goes on.
 struct TrajectoryWriter<'a> {
     dir: &'a Path,
     metadata: &'a [(&'a str, String)],
     names: Vec<Column>,
     buffer: Vec<Vec<f64>>,
-    csv: Option<csv::Writer<BufWriter<fs::File>>>,
-    parquet: Option<ArrowWriter<BufWriter<fs::File>>>,
+    csv: Option<Sink>,
+    parquet: Option<Sink>,
     schema: Option<Arc<Schema>>,
     samples: usize,
+    /// Each file written by its own thread.
+    threads: bool,
+    /// The most samples the flight can have (its duration over the output interval).
+    expected: usize,
     /// The first error; writing stops there and the run's files are not finished.
     error: Option<anyhow::Error>,
 }
 
 impl<'a> TrajectoryWriter<'a> {
-    fn new(dir: &'a Path, metadata: &'a [(&'a str, String)]) -> Self {
+    fn new(
+        dir: &'a Path,
+        metadata: &'a [(&'a str, String)],
+        threads: bool,
+        expected: usize,
+    ) -> Self {
         Self {
             dir,
             metadata,
+            threads,
+            expected,
             names: Vec::new(),
             buffer: Vec::new(),
             csv: None,
@@ -89,14 +253,22 @@ impl<'a> TrajectoryWriter<'a> {
         self.names = columns.to_vec();
         self.buffer = vec![Vec::with_capacity(BATCH_ROWS); columns.len()];
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
-        let names: Vec<&str> = columns.iter().map(|c| c.name()).collect();
+        let mut header: Vec<u8> = columns
+            .iter()
+            .map(|c| c.name())
+            .collect::<Vec<_>>()
+            .join(",")
+            .into_bytes();
+        header.push(b'\n');
         let csv_path = self.csv_path();
-        let mut csv = csv::Writer::from_writer(BufWriter::new(
-            fs::File::create(&csv_path)
-                .with_context(|| format!("creating {}", csv_path.display()))?,
-        ));
-        csv.write_record(&names)?;
-        self.csv = Some(csv);
+        let file = fs::File::create(&csv_path)
+            .with_context(|| format!("creating {}", csv_path.display()))?;
+        let csv = CsvFile {
+            file,
+            text: header,
+            path: csv_path,
+        };
+        self.csv = Some(Sink::new("csv", Box::new(csv), self.threads)?);
         let schema = Arc::new(
             Schema::new(
                 columns
@@ -124,6 +296,11 @@ impl<'a> TrajectoryWriter<'a> {
             .set_max_row_group_row_count(Some(ROW_GROUP_ROWS))
             // floats seldom repeat: a dictionary would only cost memory
             .set_dictionary_enabled(false)
+            // the bytes of each float split into streams (sign and exponent bytes apart from
+            // the noisy mantissa): 20 % smaller than plain, and zstd level 1 compresses the
+            // streams about as well as level 3 in 70 % of the time (1 ms trajectories)
+            .set_encoding(parquet::basic::Encoding::BYTE_STREAM_SPLIT)
+            .set_compression(crate::output::compression_for(self.expected, 1)?)
             // no statistics and no page index: the footer the writer keeps until it closes
             // grows by as little as possible per row group
             .set_statistics_enabled(parquet::file::properties::EnabledStatistics::None)
@@ -132,79 +309,75 @@ impl<'a> TrajectoryWriter<'a> {
         let pq_path = self.parquet_path();
         let file = fs::File::create(&pq_path)
             .with_context(|| format!("creating {}", pq_path.display()))?;
-        self.parquet = Some(ArrowWriter::try_new(
-            BufWriter::new(file),
-            schema.clone(),
-            Some(props),
-        )?);
+        let writer = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))?;
+        let pq = ParquetFile {
+            writer,
+            path: pq_path,
+        };
+        self.parquet = Some(Sink::new("parquet", Box::new(pq), self.threads)?);
         self.schema = Some(schema);
         Ok(())
     }
 
+    /// Hands the buffered rows to both writers (as one Arrow batch, shared without a copy).
     fn flush(&mut self) -> Result<()> {
         let n = self.buffer.first().map_or(0, Vec::len);
+        let Some(schema) = &self.schema else {
+            return Ok(());
+        };
         if n == 0 {
             return Ok(());
         }
-        if let Some(csv) = &mut self.csv {
-            let mut fmt = ryu::Buffer::new();
-            let mut rec = csv::ByteRecord::new();
-            for i in 0..n {
-                rec.clear();
-                for c in &self.buffer {
-                    rec.push_field(crate::output::shortest(c[i], &mut fmt).as_bytes());
-                }
-                csv.write_byte_record(&rec)?;
-            }
+        let arrays: Vec<ArrayRef> = self
+            .buffer
+            .iter_mut()
+            .map(|c| {
+                let full = std::mem::replace(c, Vec::with_capacity(BATCH_ROWS));
+                Arc::new(Float64Array::from(full)) as ArrayRef
+            })
+            .collect();
+        let b = RecordBatch::try_new(schema.clone(), arrays)?;
+        let mut sent = true;
+        for sink in [&mut self.csv, &mut self.parquet].into_iter().flatten() {
+            sent &= sink.send(&b)?;
         }
-        if let (Some(pq), Some(schema)) = (&mut self.parquet, &self.schema) {
-            let arrays: Vec<ArrayRef> = self
-                .buffer
-                .iter()
-                .map(|c| Arc::new(Float64Array::from(c.clone())) as ArrayRef)
-                .collect();
-            pq.write(&RecordBatch::try_new(schema.clone(), arrays)?)?;
-        }
-        for c in &mut self.buffer {
-            c.clear();
+        if !sent {
+            // a writer stopped: its error is the one to report
+            self.close()?;
+            anyhow::bail!("a trajectory writer stopped");
         }
         Ok(())
     }
 
-    /// Flushes and closes both files, syncs them and renames them into place.
-    fn finish(mut self) -> Result<usize> {
+    /// Waits for both writers.
+    fn close(&mut self) -> Result<()> {
+        let csv = self.csv.as_mut().map_or(Ok(()), Sink::close);
+        let pq = self.parquet.as_mut().map_or(Ok(()), Sink::close);
+        csv.context("writing trajectory.csv")?;
+        pq.context("writing trajectory.parquet")
+    }
+
+    /// Flushes and closes both files (synced by their threads); `also` runs meanwhile. The
+    /// caller renames them into place ([`TrajectoryWriter::rename`]).
+    fn finish(&mut self, also: impl FnOnce() -> Result<()>) -> Result<usize> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
         self.flush()?;
-        let durable = crate::output::durable();
-        if let Some(csv) = self.csv.take() {
-            let file = csv
-                .into_inner()
-                .map_err(|e| anyhow::anyhow!("writing trajectory.csv: {e}"))?
-                .into_inner()
-                .map_err(|e| anyhow::anyhow!("writing trajectory.csv: {e}"))?;
-            if durable {
-                file.sync_all()?;
-            }
-        }
-        if let Some(pq) = self.parquet.take() {
-            let mut w = pq.into_inner()?;
-            w.flush()?;
-            let file = w
-                .into_inner()
-                .map_err(|e| anyhow::anyhow!("writing trajectory.parquet: {e}"))?;
-            if durable {
-                file.sync_all()?;
-            }
-        }
-        let (csv, pq) = (self.csv_path(), self.parquet_path());
-        fs::rename(&csv, self.dir.join("trajectory.csv"))?;
-        fs::rename(&pq, self.dir.join("trajectory.parquet"))?;
-        if durable {
-            sync_dir(self.dir)?;
-        }
+        let other = also();
+        self.close()?;
+        other?;
         Ok(self.samples)
+    }
+
+    /// Renames the finished files into place.
+    fn rename(&self) -> Result<()> {
+        if self.schema.is_none() {
+            return Ok(());
+        }
+        fs::rename(self.csv_path(), self.dir.join("trajectory.csv"))?;
+        fs::rename(self.parquet_path(), self.dir.join("trajectory.parquet"))?;
+        Ok(())
     }
 }
 
@@ -231,33 +404,57 @@ impl Observer for TrajectoryWriter<'_> {
     }
 }
 
-/// Reads the samples of `trajectory.parquet` back, batch by batch, into a summary builder.
-fn summary_from_file(path: &Path, names: &[Column], t_final: f64) -> Result<SummaryBuilder> {
-    let mut b = SummaryBuilder::new(names, t_final);
-    let file = fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)?
-        .with_batch_size(BATCH_ROWS)
-        .build()?;
-    let mut row = vec![0.0; names.len()];
-    for batch in reader {
-        let batch = batch?;
-        let cols: Vec<&Float64Array> = batch
-            .columns()
-            .iter()
-            .map(|c| {
-                c.as_any()
-                    .downcast_ref::<Float64Array>()
-                    .context("a trajectory column is not Float64")
-            })
-            .collect::<Result<_>>()?;
-        for i in 0..batch.num_rows() {
-            for (x, c) in row.iter_mut().zip(&cols) {
-                *x = c.value(i);
-            }
-            b.push(&row);
+/// How [`fly_with`] writes a flight.
+#[derive(Debug, Clone, Copy)]
+pub struct FlyOptions {
+    /// Write `trajectory.csv` and `trajectory.parquet` (false: only `scenario.toml` and
+    /// `summary.json`, whose end state and metrics need no samples).
+    pub trajectory: bool,
+    /// Write each trajectory file in its own thread while the flight goes on (for one flight;
+    /// a study's runs already fill the cores).
+    pub writer_threads: bool,
+}
+
+impl Default for FlyOptions {
+    fn default() -> Self {
+        Self {
+            trajectory: true,
+            writer_threads: true,
         }
     }
-    Ok(b)
+}
+
+/// The most output samples a flight of `scenario` can have: every interval of its duration,
+/// the first and the final state.
+fn expected_samples(scenario: &Scenario) -> usize {
+    let (d, dt) = (scenario.run.duration_s, scenario.run.output_interval_s);
+    if dt > 0.0 && d.is_finite() {
+        // bounded by run.max_output_samples, checked before any flight
+        (d / dt).ceil().min(1e12) as usize + 2
+    } else {
+        2
+    }
+}
+
+/// [`fly_with`] with the default options: both trajectory files, each by its own thread.
+///
+/// # Errors
+/// As [`fly_with`].
+pub fn fly(
+    dir: &Path,
+    scenario: &Scenario,
+    inputs: &[InputFile],
+    metadata: &[(&str, String)],
+    stamp: &[(&str, serde_json::Value)],
+) -> Result<std::result::Result<Flown, SetupError>> {
+    fly_with(
+        dir,
+        scenario,
+        inputs,
+        metadata,
+        stamp,
+        FlyOptions::default(),
+    )
 }
 
 /// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
@@ -265,12 +462,13 @@ fn summary_from_file(path: &Path, names: &[Column], t_final: f64) -> Result<Summ
 /// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
 /// Returns the scenario's setup error as the inner error (nothing is written then), and any
 /// I/O error as the outer one (temporary files are removed).
-pub fn fly(
+pub fn fly_with(
     dir: &Path,
     scenario: &Scenario,
     inputs: &[InputFile],
     metadata: &[(&str, String)],
     stamp: &[(&str, serde_json::Value)],
+    opts: FlyOptions,
 ) -> Result<std::result::Result<Flown, SetupError>> {
     // the input files' contents are in the scenario (tables); their names and content
     // hashes head scenario.toml and go into the Parquet metadata
@@ -291,9 +489,16 @@ pub fn fly(
         meta.push(("samara.inputs", serde_json::to_string(inputs)?));
     }
     meta.extend(metadata.iter().cloned());
-    let mut writer = TrajectoryWriter::new(dir, &meta);
+    let mut writer =
+        TrajectoryWriter::new(dir, &meta, opts.writer_threads, expected_samples(scenario));
+    let mut none = ();
+    let observer: &mut dyn Observer = if opts.trajectory {
+        &mut writer
+    } else {
+        &mut none
+    };
     let run = match Simulation::new(scenario)
-        .observer(&mut writer)
+        .observer(observer)
         .record(false)
         .run()
     {
@@ -304,36 +509,44 @@ pub fn fly(
             return Ok(Err(e));
         }
     };
-    let names = writer.names.clone();
+    let names = run.trajectory.names.clone();
     let result = (|| -> Result<Flown> {
-        let samples = writer.finish()?;
-        let t = names.iter().position(|&c| c == Column::T);
-        let t_final = t.and_then(|i| run.final_row.get(i)).copied().unwrap_or(0.0);
-        let summary = summary_from_file(&dir.join("trajectory.parquet"), &names, t_final)?.finish(
-            &run.termination,
-            &run.final_row,
-            RunStats {
-                rhs_evaluations: run.rhs_evaluations,
-                steps: run.steps,
-                wall_time_s: run.wall_time_s,
-            },
-        );
-        write_atomic(&dir.join("scenario.toml"), scenario_toml.as_bytes())?;
+        // scenario.toml and summary.json are written and synced while the trajectory
+        // writers finish; then the three others are renamed into place and their folder
+        // synced, and only then does summary.json appear (its presence marks the run as
+        // finished, so it must not outrun the files it vouches for)
         let mut value = samara::summary_record::summary_value(
-            &summary,
+            &run.flight,
+            &run.termination,
             &run.events,
             &names,
             &run.final_row,
-            scenario,
         );
         for (k, v) in stamp {
             value[*k] = v.clone();
         }
-        // summary.json goes last: its presence marks the run as finished
-        write_atomic(
-            &dir.join("summary.json"),
-            serde_json::to_string_pretty(&value)?.as_bytes(),
-        )?;
+        let summary_text = serde_json::to_string_pretty(&value)?;
+        let scenario_path = dir.join("scenario.toml");
+        let summary_path = dir.join("summary.json");
+        fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let samples = writer.finish(|| {
+            write_synced_temp(&scenario_path, scenario_toml.as_bytes())?;
+            write_synced_temp(&summary_path, summary_text.as_bytes())
+        })?;
+        writer.rename()?;
+        let place = |path: &Path| {
+            fs::rename(temp_path(path), path)
+                .with_context(|| format!("renaming into {}", path.display()))
+        };
+        place(&scenario_path)?;
+        let durable = crate::output::durable();
+        if durable {
+            sync_dir(dir)?;
+        }
+        place(&summary_path)?;
+        if durable {
+            sync_dir(dir)?;
+        }
         Ok(Flown {
             termination: run.termination.clone(),
             samples,
@@ -341,7 +554,84 @@ pub fn fly(
         })
     })();
     if result.is_err() {
-        remove_temps_of(dir, &["trajectory.csv", "trajectory.parquet"]);
+        drop(writer);
+        remove_temps_of(
+            dir,
+            &[
+                "trajectory.csv",
+                "trajectory.parquet",
+                "scenario.toml",
+                "summary.json",
+            ],
+        );
     }
     result.map(Ok)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use arrow_array::Array;
+
+    #[test]
+    fn both_files_hold_every_sample_bit_for_bit_and_the_summary_is_the_flights() {
+        let dir = std::env::temp_dir().join(format!("samara-fly-test-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        // several batches and a partial last one
+        let s = Scenario::preset("case1")
+            .unwrap()
+            .with_overrides(&["run.duration_s=5.0", "run.output_interval_s=0.001"])
+            .unwrap();
+        let flown = fly(&dir, &s, &[], &[], &[]).unwrap().unwrap();
+        let run = samara::simulation::simulate(&s).unwrap();
+        assert_eq!(flown.samples, run.trajectory.len());
+        assert!(flown.samples > 2 * BATCH_ROWS && !flown.samples.is_multiple_of(BATCH_ROWS));
+        let text = fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(header, run.trajectory.column_names());
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), flown.samples);
+        let file = fs::File::open(dir.join("trajectory.parquet")).unwrap();
+        let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+            .unwrap()
+            .build()
+            .unwrap();
+        let mut i = 0;
+        for b in reader {
+            let b = b.unwrap();
+            for r in 0..b.num_rows() {
+                for (j, c) in b.columns().iter().enumerate() {
+                    let pq = c.as_any().downcast_ref::<Float64Array>().unwrap().value(r);
+                    let want = run.trajectory.columns[j][i];
+                    assert_eq!(pq.to_bits(), want.to_bits(), "parquet row {i} col {j}");
+                    assert_eq!(rows[i][j].to_bits(), want.to_bits(), "csv row {i} col {j}");
+                }
+                i += 1;
+            }
+        }
+        assert_eq!(i, flown.samples);
+        // summary.json: the flight summary of the integration, not a second pass
+        let doc: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(
+            samara::summary_record::flight_of_document(&doc).map(|mut f| {
+                f.wall_time_s = 0.0;
+                f
+            }),
+            Some(samara::summary::FlightSummary {
+                wall_time_s: 0.0,
+                ..run.flight.clone()
+            })
+        );
+        let left: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| crate::output::is_temp(n))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+        let _ = fs::remove_dir_all(&dir);
+    }
 }

@@ -15,6 +15,21 @@ use parquet::file::properties::WriterProperties;
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    write_synced_temp(path, bytes)?;
+    let tmp = temp_path(path);
+    let placed = fs::rename(&tmp, path)
+        .with_context(|| format!("renaming into {}", path.display()))
+        .and_then(|()| if durable() { sync_dir(dir) } else { Ok(()) });
+    if placed.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    placed
+}
+
+/// Writes `bytes` to the temporary sibling of `path` ([`temp_path`]) and syncs it (unless
+/// `SAMARA_NO_FSYNC`), for a caller that renames several files into place with one sync of
+/// their folder. A failed write removes its temporary file.
+pub fn write_synced_temp(path: &Path, bytes: &[u8]) -> Result<()> {
     let tmp = temp_path(path);
     let written = (|| -> Result<()> {
         let mut f = fs::File::create(&tmp).with_context(|| format!("writing {}", tmp.display()))?;
@@ -23,10 +38,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         if durable() {
             f.sync_all()
                 .with_context(|| format!("syncing {}", tmp.display()))?;
-        }
-        fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))?;
-        if durable() {
-            sync_dir(dir)?;
         }
         Ok(())
     })();
@@ -74,7 +85,8 @@ pub fn sync_dir(dir: &Path) -> Result<()> {
 pub fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
     if v.fract() == 0.0 && v.abs() < 9.0e15 {
         // exact: |v| < 2^53, so the integer is the same number
-        return buf.format(v).trim_end_matches(".0");
+        let s = buf.format(v);
+        return s.strip_suffix(".0").unwrap_or(s);
     }
     buf.format(v)
 }
@@ -92,6 +104,23 @@ pub fn csv_bytes(names: &[&str], columns: &[Vec<f64>]) -> Result<Vec<u8>> {
         w.write_record(None::<&[u8]>)?;
     }
     Ok(w.into_inner()?)
+}
+
+/// Tables of fewer rows than this are written uncompressed: creating a zstd compressor for
+/// each column costs more than a small table saves (most of a short study run's own cost).
+pub const SMALL_TABLE_ROWS: usize = 4096;
+
+/// The compression of a Parquet table of about `rows` rows: none for a small table, else
+/// zstd at `level`.
+///
+/// # Errors
+/// An invalid zstd level.
+pub fn compression_for(rows: usize, level: i32) -> Result<Compression> {
+    Ok(if rows < SMALL_TABLE_ROWS {
+        Compression::UNCOMPRESSED
+    } else {
+        Compression::ZSTD(ZstdLevel::try_new(level)?)
+    })
 }
 
 /// samara's Parquet settings: zstd level 3 and the file's key-value metadata.
@@ -123,4 +152,38 @@ pub fn progress_bar(n: usize, name: &str, show: bool) -> indicatif::ProgressBar 
     );
     bar.set_prefix(name.to_string());
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shortest_round_trips_and_drops_the_fraction_of_whole_numbers() {
+        let mut b = ryu::Buffer::new();
+        for (v, text) in [
+            (3.0, "3"),
+            (-0.0, "-0"),
+            (20.0, "20"),
+            (0.001, "0.001"),
+            (1.8608695025355e-11, "1.8608695025355e-11"),
+            (1e15, "1000000000000000"),
+        ] {
+            assert_eq!(shortest(v, &mut b), text);
+        }
+        for v in [
+            0.1,
+            1.0 / 3.0,
+            -2.5e-300,
+            123456789.0,
+            9.5e15,
+            1e300,
+            f64::MAX,
+        ] {
+            assert_eq!(
+                shortest(v, &mut b).parse::<f64>().unwrap().to_bits(),
+                v.to_bits()
+            );
+        }
+    }
 }
