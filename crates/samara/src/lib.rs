@@ -36,6 +36,7 @@ pub mod formulation;
 pub mod guidance;
 pub mod integrator;
 pub mod kinematics;
+pub mod lanes;
 pub mod observation;
 pub mod observer;
 pub mod optimise;

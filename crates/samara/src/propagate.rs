@@ -169,9 +169,34 @@ where
     F: Fn(f64, &[f64; N], &mut [f64; N]),
     G: Fn(f64, &[f64; N]) -> f64,
 {
-    let (mut a, mut fa) = (stepper.t_prev(), g_prev);
-    let (mut b, mut fb) = (stepper.t(), g_curr);
-    let mut yb = *stepper.y();
+    let (span, y_end) = ((stepper.t_prev(), stepper.t()), *stepper.y());
+    locate_on(
+        span,
+        y_end,
+        |c| stepper.interpolate(f, c),
+        g,
+        g_prev,
+        g_curr,
+    )
+}
+
+/// [`locate`] on any interpolant of the step `span` = (t_prev, t) that ends at `y_end` (the
+/// lanes' stepper uses it too).
+pub(crate) fn locate_on<I, G, const N: usize>(
+    span: (f64, f64),
+    y_end: [f64; N],
+    mut interpolate: I,
+    g: G,
+    g_prev: f64,
+    g_curr: f64,
+) -> (f64, [f64; N])
+where
+    I: FnMut(f64) -> [f64; N],
+    G: Fn(f64, &[f64; N]) -> f64,
+{
+    let (mut a, mut fa) = (span.0, g_prev);
+    let (mut b, mut fb) = (span.1, g_curr);
+    let mut yb = y_end;
     if fb == 0.0 {
         return (b, yb);
     }
@@ -183,7 +208,7 @@ where
         } else {
             0.5 * (a + b)
         };
-        let yc = stepper.interpolate(f, c);
+        let yc = interpolate(c);
         let fc = g(c, &yc);
         if fc == 0.0 || (b - a).abs() < 1e-13 * (1.0 + b.abs()) {
             return (c, yc);
@@ -208,7 +233,7 @@ where
     (b, yb)
 }
 
-fn step_failure(e: &StepError) -> Failure {
+pub(crate) fn step_failure(e: &StepError) -> Failure {
     match *e {
         StepError::MaxSteps { t } => Failure::TooManySteps { t },
         StepError::StepSize { t } => Failure::StepSizeUnderflow { t },

@@ -1,0 +1,122 @@
+//! Vehicles in SIMD lanes for studies: [`LANES`] flights integrated in lock-step, each lane
+//! with its own vehicle, state, step size and error control, so one vector instruction
+//! advances four vehicles.
+//!
+//! - [`thesis`]: the thesis right-hand side over the lanes (structure of arrays);
+//! - [`stepper`]: DOP853 in lock-step with per-lane t, h, accept/reject and FSAL, the ground
+//!   and coning-limit events located on each lane's dense output, and a
+//!   [`crate::summary::SummaryObserver`] per lane;
+//! - [`summarize_batch`] and [`case_rows`]: the batch entry points the study runners use.
+//!
+//! Only [`batchable`] scenarios go through the lanes; any other falls back to the scalar
+//! [`crate::simulation::summarize`], decided per scenario, so a case's result never depends on
+//! its companions. See `docs/lanes.md` for what is batched and how well it agrees with the
+//! scalar path.
+
+pub mod stepper;
+pub mod thesis;
+
+pub use thesis::{Lane, LaneModel, LaneState, LANES};
+
+use crate::environment::{AtmosphereModel, GravityModel};
+use crate::integrator::Method;
+use crate::scenario::{FormulationKind, Scenario};
+
+/// True if `scenario` can fly in a lane: the thesis formulation with DOP853, still air with
+/// constant gravity and density, the wing enabled, the scenario's own moving-mass profile (no
+/// controller or sensors) and no events besides the ground and the coning limit.
+pub fn batchable(scenario: &Scenario) -> bool {
+    let env = &scenario.environment;
+    scenario.formulation == FormulationKind::Thesis
+        && scenario.integrator.method == Method::Dop853
+        && scenario.controller.is_none()
+        && scenario.sensors.is_none()
+        && scenario.events.is_empty()
+        && env.wind.is_empty()
+        && env.atmosphere == AtmosphereModel::Constant
+        && env.gravity_model == GravityModel::Constant
+        && scenario.aero.enabled
+}
+
+use rayon::prelude::*;
+
+use crate::study::{RunError, Study};
+use crate::summary::FlightSummary;
+use crate::summary_record::CaseRow;
+use crate::validate::SetupError;
+
+/// Scenarios flown by one task of the rayon pool: a few per lane, so lanes refill from the
+/// chunk while the pool still balances the load.
+pub const CHUNK: usize = 4 * LANES;
+
+/// Summaries of `scenarios`, in order, as [`crate::simulation::summarize`] gives them:
+/// [`batchable`] scenarios fly in lanes, chunks of [`CHUNK`] in parallel on the current rayon
+/// pool; every other one through the scalar path. A scenario's result depends on nothing but
+/// the scenario (not its lane, its chunk, the thread count or the order).
+pub fn summarize_batch(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
+    let lanes: Vec<usize> = (0..scenarios.len())
+        .filter(|&i| batchable(scenarios[i]))
+        .collect();
+    let mut out: Vec<Option<Result<FlightSummary, SetupError>>> =
+        (0..scenarios.len()).map(|_| None).collect();
+    let batched: Vec<Vec<Result<FlightSummary, SetupError>>> = lanes
+        .par_chunks(CHUNK)
+        .map(|chunk| {
+            let group: Vec<&Scenario> = chunk.iter().map(|&i| scenarios[i]).collect();
+            stepper::fly(&group)
+        })
+        .collect();
+    for (i, r) in lanes.iter().zip(batched.into_iter().flatten()) {
+        out[*i] = Some(r);
+    }
+    let scalar: Vec<(usize, Result<FlightSummary, SetupError>)> = (0..scenarios.len())
+        .into_par_iter()
+        .filter(|&i| out[i].is_none())
+        .map(|i| (i, crate::simulation::summarize(scenarios[i])))
+        .collect();
+    for (i, r) in scalar {
+        out[i] = Some(r);
+    }
+    out.into_iter()
+        .map(|r| r.expect("every scenario was summarised"))
+        .collect()
+}
+
+/// The summaries-table rows of cases `indices` of `study`, as
+/// [`crate::summary_record::case_row`] builds them one at a time, with the batchable cases
+/// flown in lanes ([`summarize_batch`]); None for an index past the end.
+pub fn case_rows(study: &Study, indices: &[usize]) -> Vec<Option<CaseRow>> {
+    let specs: Vec<_> = indices.iter().map(|&i| study.spec(i)).collect();
+    let flyable: Vec<&Scenario> = specs
+        .iter()
+        .flatten()
+        .filter_map(|s| s.scenario.as_ref().ok())
+        .collect();
+    let mut flown = summarize_batch(&flyable).into_iter();
+    specs
+        .into_iter()
+        .map(|spec| {
+            let spec = spec?;
+            let result: Result<FlightSummary, RunError> = match &spec.scenario {
+                Ok(_) => flown
+                    .next()
+                    .expect("one summary per scenario")
+                    .map_err(RunError::from),
+                Err(e) => Err(RunError::from(e.clone())),
+            };
+            let (summary, invalid) = match result {
+                Ok(s) => (Some(s), None),
+                Err(e) => (None, Some(e.to_string())),
+            };
+            Some(CaseRow {
+                case: spec.index as u64,
+                seed: spec.seed,
+                values: spec.point.into_iter().map(|(_, v)| v).collect(),
+                run: spec.id,
+                label: spec.label,
+                summary,
+                invalid,
+            })
+        })
+        .collect()
+}

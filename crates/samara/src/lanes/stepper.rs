@@ -1,0 +1,688 @@
+//! DOP853 over [`LANES`] flights in lock-step: every round each lane attempts one step of its
+//! own size from its own time, all twelve stages of the four lanes evaluated together by
+//! [`LaneModel::derivative`]; then each lane alone accepts or rejects its step (Hairer's RMS
+//! error norm and step-size controller, as [`crate::integrator`]), checks its state, locates
+//! the ground and coning-limit events on its own dense output (Illinois, as
+//! [`crate::propagate`]), shows the step to its [`SummaryObserver`], and restarts at its
+//! moving-mass profile's breakpoints. A lane whose flight ends takes the next one.
+//!
+//! Every decision reads only the lane's own values, so a flight's summary is the same bits
+//! whichever lane it flies in and whatever flies beside it.
+
+// The kernels walk parallel lane arrays by index.
+#![allow(clippy::needless_range_loop)]
+
+use std::time::Instant;
+
+use differential_equations::tableau::ButcherTableau;
+
+use super::thesis::{Lane, LaneModel, LaneState, LANES};
+use crate::actuator::{MassLaw, ProfileActuator};
+use crate::control::Actuator;
+use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
+use crate::formulation::thesis::Thesis;
+use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
+use crate::integrator::{StepError, TINY_SEGMENT, TINY_SEGMENT_STEPS};
+use crate::observation::Observation;
+use crate::observer::Observer;
+use crate::propagate::{locate_on, segment_end, step_failure};
+use crate::scenario::Scenario;
+use crate::summary::{FlightSummary, RunStats, SummaryObserver};
+use crate::termination::{Failure, Termination};
+use crate::validate::SetupError;
+
+/// Stages of a DOP853 step; three more build the dense output.
+const STAGES: usize = 12;
+const DENSE_STAGES: usize = 16;
+/// dop853.f's controller: expo1 = 1/8 (beta = 0), fac1 = 0.333, fac2 = 6; order 8.
+const EXPO: f64 = 1.0 / 8.0;
+const FAC1: f64 = 0.333;
+const FAC2: f64 = 6.0;
+const ORDER: f64 = 8.0;
+
+/// DOP853's coefficients (the same table [`crate::integrator`] uses).
+struct Tableau {
+    c: [f64; DENSE_STAGES],
+    a: [[f64; DENSE_STAGES]; DENSE_STAGES],
+    b: [f64; STAGES],
+    er: [f64; STAGES],
+    bh: [f64; STAGES],
+    bi: [[f64; DENSE_STAGES]; DENSE_STAGES],
+}
+
+impl Tableau {
+    fn dop853() -> Self {
+        let t = ButcherTableau::<f64, 12, 16>::dop853();
+        Self {
+            c: t.c,
+            a: t.a,
+            b: t.b,
+            er: t.er.expect("DOP853 error weights"),
+            bh: t.bh.expect("DOP853 third-order weights"),
+            bi: t.bi.expect("DOP853 dense weights"),
+        }
+    }
+}
+
+/// out += a x over every lane and component, skipped for a = 0 (as `integrator::axpy`).
+#[inline(always)]
+fn axpy(out: &mut LaneState, a: f64, x: &LaneState) {
+    if a != 0.0 {
+        for n in 0..12 {
+            for l in 0..LANES {
+                out[n][l] += a * x[n][l];
+            }
+        }
+    }
+}
+
+/// The built-in events of a batched flight, in the scalar path's order.
+enum BuiltIn {
+    Ground(Ground),
+    Coning(ConingLimit),
+}
+
+impl BuiltIn {
+    fn event(&self) -> &dyn Event {
+        match self {
+            BuiltIn::Ground(g) => g,
+            BuiltIn::Coning(c) => c,
+        }
+    }
+}
+
+/// One flight in a lane: its model, actuator, events, observer and integrator scalars.
+struct Flight {
+    /// Position of the scenario in the caller's list.
+    index: usize,
+    model: Thesis,
+    actuator: ProfileActuator,
+    law: MassLaw,
+    events: Vec<BuiltIn>,
+    g_prev: Vec<f64>,
+    g_curr: Vec<f64>,
+    observer: SummaryObserver,
+    t_end: f64,
+    seg_end: f64,
+    max_steps: usize,
+    rtol: f64,
+    atol: f64,
+    /// Integrator scalars of the lane (see `integrator::Stepper`).
+    h: f64,
+    h_used: f64,
+    facold: f64,
+    last_rejected: bool,
+    segment_steps: usize,
+    tiny_h: Option<f64>,
+    evaluations: u64,
+    steps: u64,
+    started: Instant,
+    /// Dense output of the last accepted step, once built.
+    dense: Option<[[f64; 12]; 8]>,
+}
+
+impl Flight {
+    fn sk(&self, a: f64, b: f64) -> f64 {
+        self.atol + self.rtol * a.abs().max(b.abs())
+    }
+}
+
+/// What a round decided for a lane's attempted step.
+#[derive(Clone, Copy, PartialEq)]
+enum Attempt {
+    Idle,
+    Step { last: bool },
+}
+
+/// Four lanes of flights and their integrator arrays.
+struct Batch {
+    tab: Tableau,
+    model: LaneModel,
+    flights: [Option<Flight>; LANES],
+    laws: [MassLaw; LANES],
+    t: Lane,
+    y: LaneState,
+    t_prev: Lane,
+    y_prev: LaneState,
+    f_now: LaneState,
+    k: [LaneState; DENSE_STAGES],
+}
+
+/// How a lane's flight ended.
+type Finished = (usize, Result<FlightSummary, SetupError>);
+
+impl Batch {
+    fn new() -> Self {
+        Self {
+            tab: Tableau::dop853(),
+            model: LaneModel::default(),
+            flights: Default::default(),
+            laws: [MassLaw::hold(0.0); LANES],
+            t: [0.0; LANES],
+            y: [[0.0; LANES]; 12],
+            t_prev: [0.0; LANES],
+            y_prev: [[0.0; LANES]; 12],
+            f_now: [[0.0; LANES]; 12],
+            k: [[[0.0; LANES]; 12]; DENSE_STAGES],
+        }
+    }
+
+    fn lane_state(s: &LaneState, l: usize) -> [f64; 12] {
+        std::array::from_fn(|n| s[n][l])
+    }
+
+    /// The derivative of lane `l` alone at (t, y): the other lanes are evaluated at their
+    /// current points and ignored (lanes do not mix).
+    fn eval_one(&self, l: usize, t: f64, y: &[f64; 12]) -> [f64; 12] {
+        let mut ts = self.t;
+        let mut ys = self.y;
+        ts[l] = t;
+        for n in 0..12 {
+            ys[n][l] = y[n];
+        }
+        let mut dy = [[0.0; LANES]; 12];
+        self.model.derivative(&ts, &ys, &self.laws, &mut dy);
+        std::array::from_fn(|n| dy[n][l])
+    }
+
+    /// Starts flight `index` of `scenario` in lane `l`, as `Simulation::run` and `propagate`
+    /// start it; Some(result) if it ends before its first step.
+    fn start(&mut self, l: usize, index: usize, scenario: &Scenario) -> Option<Finished> {
+        let started = Instant::now();
+        if let Err(e) = scenario.validate() {
+            return Some((index, Err(e.into())));
+        }
+        let model = match Thesis::build(scenario) {
+            Ok(m) => m,
+            Err(e) => return Some((index, Err(e))),
+        };
+        let mut actuator = scenario.actuator.actuator();
+        let t_end = scenario.run.duration_s;
+        let q0 = initial_q_state(scenario, model.air());
+        let obs_q = Observation {
+            t: 0.0,
+            position: [q0[0], q0[1], q0[2]],
+            velocity: [q0[3], q0[4], q0[5]],
+            attitude: [q0[6], q0[7], q0[8]],
+            attitude_rate: [q0[9], q0[10], q0[11]],
+            body_rates: [0.0; 3],
+        };
+        let first_end = segment_end(&actuator, 0.0, t_end);
+        let law = actuator.input(0.0, first_end, &obs_q);
+        let (s0, s_dot0) = law.eval(0.0, q0[7], q0[10]);
+        let y0 = model.initial_state(scenario, s0, s_dot0);
+        let mut events = Vec::new();
+        if let Some(z) = scenario.run.ground_altitude_m {
+            events.push(BuiltIn::Ground(Ground { altitude_m: z }));
+        }
+        events.push(BuiltIn::Coning(ConingLimit {
+            limit: scenario.run.max_coning_deg.to_radians(),
+        }));
+        let mut observer = SummaryObserver::default();
+        let obs0 = model.observe(0.0, &y0);
+        observer.step(&obs0);
+        let g_prev: Vec<f64> = events.iter().map(|e| e.event().value(&obs0)).collect();
+        let ig = scenario.integrator;
+        self.model.set_lane(l, &model);
+        self.laws[l] = law;
+        let mut flight = Flight {
+            index,
+            model,
+            actuator,
+            law,
+            g_curr: g_prev.clone(),
+            g_prev,
+            events,
+            observer,
+            t_end,
+            seg_end: first_end,
+            max_steps: ig.max_steps,
+            rtol: ig.rtol,
+            atol: ig.atol,
+            h: 0.0,
+            h_used: 0.0,
+            facold: 1e-4,
+            last_rejected: false,
+            segment_steps: 0,
+            tiny_h: None,
+            evaluations: 0,
+            steps: 0,
+            started,
+            dense: None,
+        };
+        if let Err(cause) = check_finite(0.0, &y0) {
+            let termination = Termination::Failed(Failure::InitialState {
+                cause: Box::new(cause),
+            });
+            return Some((index, Ok(finish(&flight, &termination))));
+        }
+        if t_end <= 0.0 {
+            return Some((index, Ok(finish(&flight, &Termination::EndTime))));
+        }
+        self.init_lane(l, &mut flight, 0.0, &y0);
+        self.flights[l] = Some(flight);
+        None
+    }
+
+    /// Starts (or restarts) lane `l` at (t0, y0) heading for the flight's segment end:
+    /// `integrator::Stepper::init` (Hairer's initial step).
+    fn init_lane(&mut self, l: usize, fl: &mut Flight, t0: f64, y0: &[f64; 12]) {
+        let t_end = fl.seg_end;
+        self.t[l] = t0;
+        self.t_prev[l] = t0;
+        for n in 0..12 {
+            self.y[n][l] = y0[n];
+            self.y_prev[n][l] = y0[n];
+        }
+        self.laws[l] = fl.law;
+        fl.segment_steps = 0;
+        fl.facold = 1e-4;
+        fl.last_rejected = false;
+        fl.dense = None;
+        let span = t_end - t0;
+        fl.tiny_h = (span > 0.0 && span <= TINY_SEGMENT * t_end.abs().max(1.0))
+            .then(|| span / TINY_SEGMENT_STEPS);
+        let f0 = self.eval_one(l, t0, y0);
+        fl.evaluations += 1;
+        let hmax = span.abs();
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..12 {
+            let sk = fl.sk(y0[i], y0[i]);
+            dnf += (f0[i] / sk).powi(2);
+            dny += (y0[i] / sk).powi(2);
+        }
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(hmax);
+        let y1: [f64; 12] = std::array::from_fn(|i| y0[i] + h * f0[i]);
+        let f1 = self.eval_one(l, t0 + h, &y1);
+        fl.evaluations += 1;
+        let mut der2 = 0.0;
+        for i in 0..12 {
+            der2 += ((f1[i] - f0[i]) / fl.sk(y0[i], y0[i])).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / ORDER)
+        };
+        fl.h = (100.0 * h).min(h1).min(hmax);
+        for n in 0..12 {
+            self.f_now[n][l] = f0[n];
+        }
+    }
+
+    /// One lock-step round: each busy lane attempts a step; returns the flights that ended.
+    fn round(&mut self, done: &mut Vec<Finished>) {
+        let mut h = [0.0; LANES];
+        let mut attempt = [Attempt::Idle; LANES];
+        for l in 0..LANES {
+            let Some(fl) = self.flights[l].as_mut() else {
+                continue;
+            };
+            let t = self.t[l];
+            if fl.segment_steps >= fl.max_steps {
+                let failure = step_failure(&StepError::MaxSteps { t });
+                self.end(l, Termination::Failed(failure), done);
+                continue;
+            }
+            fl.segment_steps += 1;
+            let t_end = fl.seg_end;
+            let remaining = t_end - t;
+            let mut hl = fl.tiny_h.unwrap_or(fl.h);
+            let last = match fl.tiny_h {
+                Some(hw) => t + 1.5 * hw >= t_end,
+                None => t + hl >= t_end - 1e-12 * t_end.abs().max(1.0) && hl >= 0.5 * remaining,
+            };
+            if last {
+                hl = remaining;
+            }
+            if hl.abs() <= 10.0 * f64::EPSILON * t.abs().max(1e-300) {
+                let failure = step_failure(&StepError::StepSize { t });
+                self.end(l, Termination::Failed(failure), done);
+                continue;
+            }
+            h[l] = hl;
+            attempt[l] = Attempt::Step { last };
+        }
+        if attempt.iter().all(|a| *a == Attempt::Idle) {
+            return;
+        }
+        let y_new = self.stages(&h);
+        // the error of every lane (RMS norm, dop853.f)
+        let mut accepted = [false; LANES];
+        let mut fsal_t = self.t;
+        let mut fsal_y = self.y;
+        let mut errs = [0.0; LANES];
+        for l in 0..LANES {
+            let Attempt::Step { .. } = attempt[l] else {
+                continue;
+            };
+            let fl = self.flights[l].as_ref().expect("a busy lane has a flight");
+            let (err, _) = lane_error(fl, &self.y, &y_new.0, &y_new.1, &y_new.2, l, h[l]);
+            errs[l] = err;
+            if !err.is_finite() {
+                continue;
+            }
+            if err <= 1.0 || fl.tiny_h.is_some() {
+                accepted[l] = true;
+                fsal_t[l] = self.t[l] + h[l];
+                for n in 0..12 {
+                    fsal_y[n][l] = y_new.0[n][l];
+                }
+            }
+        }
+        let mut f_new = [[0.0; LANES]; 12];
+        if accepted.iter().any(|&a| a) {
+            self.model
+                .derivative(&fsal_t, &fsal_y, &self.laws, &mut f_new);
+        }
+        for l in 0..LANES {
+            let Attempt::Step { last } = attempt[l] else {
+                continue;
+            };
+            let err = errs[l];
+            let fl = self.flights[l].as_mut().expect("a busy lane has a flight");
+            fl.evaluations += (STAGES - 1) as u64;
+            if !err.is_finite() {
+                let failure = step_failure(&StepError::NotFinite { t: self.t[l] });
+                self.end(l, Termination::Failed(failure), done);
+                continue;
+            }
+            let fac11 = err.powf(EXPO);
+            if !accepted[l] {
+                fl.h = h[l] / (1.0 / FAC1).min(fac11 / 0.9);
+                fl.last_rejected = true;
+                continue;
+            }
+            let fac = (fac11 / 0.9).clamp(1.0 / FAC2, 1.0 / FAC1);
+            let mut h_new = h[l] / fac;
+            fl.facold = err.max(1e-4);
+            fl.evaluations += 1;
+            if fl.last_rejected {
+                h_new = h_new.min(h[l]);
+            }
+            fl.last_rejected = false;
+            self.t_prev[l] = self.t[l];
+            self.t[l] = if last { fl.seg_end } else { self.t[l] + h[l] };
+            for n in 0..12 {
+                self.y_prev[n][l] = self.y[n][l];
+                self.y[n][l] = y_new.0[n][l];
+                self.f_now[n][l] = f_new[n][l];
+            }
+            fl.h_used = h[l];
+            fl.h = h_new;
+            fl.dense = None;
+            fl.steps += 1;
+            self.after_step(l, done);
+        }
+    }
+
+    /// The twelve stages of every lane's attempt with step `h`; returns (y_new, the error
+    /// sums e1, e2) with the stages in `self.k`.
+    #[allow(clippy::type_complexity)]
+    fn stages(&mut self, h: &Lane) -> (LaneState, LaneState, LaneState) {
+        self.k[0] = self.f_now;
+        let mut ystage = [[0.0; LANES]; 12];
+        let mut ts = [0.0; LANES];
+        for i in 1..STAGES {
+            let mut acc = [[0.0; LANES]; 12];
+            for j in 0..i {
+                axpy(&mut acc, self.tab.a[i][j], &self.k[j]);
+            }
+            for n in 0..12 {
+                for l in 0..LANES {
+                    ystage[n][l] = self.y[n][l] + h[l] * acc[n][l];
+                }
+            }
+            for l in 0..LANES {
+                ts[l] = self.t[l] + self.tab.c[i] * h[l];
+            }
+            self.model
+                .derivative(&ts, &ystage, &self.laws, &mut self.k[i]);
+        }
+        let mut yseg = [[0.0; LANES]; 12];
+        let mut e1 = [[0.0; LANES]; 12];
+        let mut e2 = [[0.0; LANES]; 12];
+        for j in 0..STAGES {
+            axpy(&mut yseg, self.tab.b[j], &self.k[j]);
+            axpy(&mut e1, self.tab.er[j], &self.k[j]);
+            axpy(&mut e2, self.tab.bh[j], &self.k[j]);
+        }
+        let mut y_new = [[0.0; LANES]; 12];
+        for n in 0..12 {
+            for l in 0..LANES {
+                y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
+            }
+        }
+        // the second error sum is taken against yseg, as the scalar stepper
+        for n in 0..12 {
+            for l in 0..LANES {
+                e2[n][l] = yseg[n][l] - e2[n][l];
+            }
+        }
+        (y_new, e1, e2)
+    }
+
+    /// After lane `l` accepted a step: health, events, the observer, and the segment's end
+    /// (as the step loop of `propagate`).
+    fn after_step(&mut self, l: usize, done: &mut Vec<Finished>) {
+        let (t_prev, t_curr) = (self.t_prev[l], self.t[l]);
+        let y_curr = Self::lane_state(&self.y, l);
+        if let Err(cause) = check_finite(t_prev, &y_curr) {
+            self.end(l, Termination::Failed(cause), done);
+            return;
+        }
+        let mut fl = self.flights[l].take().expect("a busy lane has a flight");
+        let obs = fl.model.observe(t_curr, &y_curr);
+        let mut crossings: Vec<(f64, usize, [f64; 12])> = Vec::new();
+        for i in 0..fl.events.len() {
+            let e = fl.events[i].event();
+            fl.g_curr[i] = e.value(&obs);
+            if e.direction().crossed(fl.g_prev[i], fl.g_curr[i]) {
+                let g = |tt: f64, yy: &[f64; 12]| e.value(&fl.model.observe(tt, yy));
+                let dense = match fl.dense {
+                    Some(d) => d,
+                    None => {
+                        let d = self.dense(l, &fl);
+                        fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+                        d
+                    }
+                };
+                let interp = |c: f64| interpolate(&dense, (t_prev, t_curr), fl.h_used, &y_curr, c);
+                let (g0, g1) = (fl.g_prev[i], fl.g_curr[i]);
+                let (te, ye) = locate_on((t_prev, t_curr), y_curr, interp, g, g0, g1);
+                fl.dense = Some(dense);
+                crossings.push((te, i, ye));
+            }
+        }
+        fl.g_prev.copy_from_slice(&fl.g_curr);
+        crossings.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        for &(te, i, ye) in &crossings {
+            let obs_e = fl.model.observe(te, &ye);
+            let e = fl.events[i].event();
+            let record = EventRecord {
+                name: e.name().to_string(),
+                observation: obs_e,
+            };
+            fl.observer.event(&record);
+            let stop = match e.action(&obs_e) {
+                EventAction::Record => None,
+                EventAction::Stop => Some(Termination::Event {
+                    name: e.name().to_string(),
+                    t: te,
+                }),
+                EventAction::Fail(failure) => Some(Termination::Failed(failure)),
+            };
+            if let Some(stop) = stop {
+                fl.observer.step(&obs_e);
+                self.flights[l] = Some(fl);
+                self.end(l, stop, done);
+                return;
+            }
+        }
+        fl.observer.step(&obs);
+        if t_curr >= fl.seg_end {
+            if t_curr >= fl.t_end {
+                self.flights[l] = Some(fl);
+                self.end(l, Termination::EndTime, done);
+                return;
+            }
+            fl.seg_end = segment_end(&fl.actuator, t_curr, fl.t_end);
+            let seg_end = fl.seg_end;
+            fl.law = fl.actuator.input(t_curr, seg_end, &obs);
+            self.init_lane(l, &mut fl, t_curr, &y_curr);
+        }
+        self.flights[l] = Some(fl);
+    }
+
+    /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
+    /// stages, evaluated for this lane alone.
+    fn dense(&mut self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
+        let h = fl.h_used;
+        let y_prev = Self::lane_state(&self.y_prev, l);
+        let y = Self::lane_state(&self.y, l);
+        let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
+        for j in 0..STAGES {
+            k[j] = Self::lane_state(&self.k[j], l);
+        }
+        k[STAGES] = Self::lane_state(&self.f_now, l);
+        for i in STAGES + 1..DENSE_STAGES {
+            let mut acc = [0.0; 12];
+            for j in 0..i {
+                let a = self.tab.a[i][j];
+                if a != 0.0 {
+                    for n in 0..12 {
+                        acc[n] += a * k[j][n];
+                    }
+                }
+            }
+            let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
+            k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys);
+        }
+        let mut cont = [[0.0; 12]; 8];
+        for n in 0..12 {
+            let ydiff = y[n] - y_prev[n];
+            let bspl = h * k[0][n] - ydiff;
+            cont[0][n] = y_prev[n];
+            cont[1][n] = ydiff;
+            cont[2][n] = bspl;
+            cont[3][n] = ydiff - h * k[STAGES][n] - bspl;
+        }
+        for i in 4..8 {
+            for n in 0..12 {
+                let mut acc = 0.0;
+                for j in 0..DENSE_STAGES {
+                    acc += self.tab.bi[i][j] * k[j][n];
+                }
+                cont[i][n] = h * acc;
+            }
+        }
+        cont
+    }
+
+    /// Ends lane `l`'s flight with `termination` and frees the lane.
+    fn end(&mut self, l: usize, termination: Termination, done: &mut Vec<Finished>) {
+        if let Some(fl) = self.flights[l].take() {
+            done.push((fl.index, Ok(finish(&fl, &termination))));
+        }
+    }
+
+    fn busy(&self) -> bool {
+        self.flights.iter().any(Option::is_some)
+    }
+}
+
+/// The RMS error of lane `l`'s attempt (dop853.f): err and the denominator.
+fn lane_error(
+    fl: &Flight,
+    y: &LaneState,
+    y_new: &LaneState,
+    e1: &LaneState,
+    e2: &LaneState,
+    l: usize,
+    h: f64,
+) -> (f64, f64) {
+    let (mut err, mut err2) = (0.0, 0.0);
+    for n in 0..12 {
+        let sk = fl.sk(y[n][l], y_new[n][l]);
+        err += (e1[n][l] / sk).powi(2);
+        err2 += (e2[n][l] / sk).powi(2);
+    }
+    let mut deno = err + 0.01 * err2;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    (h.abs() * err * (1.0 / (12.0 * deno)).sqrt(), deno)
+}
+
+/// The state at `t` in the step `span` from its dense output (dop853.f's contd8).
+fn interpolate(
+    cont: &[[f64; 12]; 8],
+    span: (f64, f64),
+    h_used: f64,
+    y_end: &[f64; 12],
+    t: f64,
+) -> [f64; 12] {
+    if t == span.1 {
+        return *y_end;
+    }
+    let s = ((t - span.0) / h_used).clamp(0.0, 1.0);
+    let s1 = 1.0 - s;
+    let c = cont;
+    std::array::from_fn(|n| {
+        let inner = c[4][n] + s * (c[5][n] + s1 * (c[6][n] + s * c[7][n]));
+        c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * inner)))
+    })
+}
+
+/// The flight's summary; its wall time is its share of the batch's: its time in a lane over
+/// the lane count.
+fn finish(fl: &Flight, termination: &Termination) -> FlightSummary {
+    fl.observer.finish(
+        termination,
+        RunStats {
+            rhs_evaluations: fl.evaluations,
+            steps: fl.steps,
+            wall_time_s: fl.started.elapsed().as_secs_f64() / LANES as f64,
+        },
+    )
+}
+
+/// Flies every scenario of `scenarios` in lanes, four at a time, a lane taking the next
+/// scenario as soon as its flight ends; results in the order given. Every scenario must be
+/// [`super::batchable`] (the caller decides); the summary of each is the one
+/// [`crate::simulation::summarize`] computes, up to the round-off of the lane kernel.
+pub fn fly(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
+    let mut results: Vec<Option<Result<FlightSummary, SetupError>>> =
+        (0..scenarios.len()).map(|_| None).collect();
+    let mut batch = Batch::new();
+    let mut next = 0;
+    let mut done: Vec<Finished> = Vec::new();
+    loop {
+        for l in 0..LANES {
+            while batch.flights[l].is_none() && next < scenarios.len() {
+                if let Some(f) = batch.start(l, next, scenarios[next]) {
+                    done.push(f);
+                }
+                next += 1;
+            }
+        }
+        for (i, r) in done.drain(..) {
+            results[i] = Some(r);
+        }
+        if !batch.busy() {
+            break;
+        }
+        batch.round(&mut done);
+    }
+    results
+        .into_iter()
+        .map(|r| r.expect("every scenario was flown"))
+        .collect()
+}

@@ -1,0 +1,290 @@
+//! The thesis right-hand side (as [`crate::formulation::thesis`]) for [`LANES`] vehicles at
+//! once, in structure-of-arrays form: every quantity is a `[f64; LANES]`, one vehicle per
+//! lane, and each lane has its own constants, time, state and moving-mass law.
+//!
+//! Lanes never mix: no operation reads another lane, the trigonometry is
+//! [`crate::trig`] (plain arithmetic, no fused multiply-add), and nodes past a lane's own
+//! count are masked out of its sums, so a lane's derivative is the same bits whatever the other
+//! lanes hold, whichever lane it sits in, and whether the AVX2 or the portable build of the
+//! kernel runs.
+
+// The kernels walk parallel lane arrays by index.
+#![allow(clippy::needless_range_loop)]
+
+use crate::actuator::MassLaw;
+use crate::formulation::thesis::Thesis;
+use crate::trig::sin_cos_lanes;
+
+/// Vehicles evaluated together.
+pub const LANES: usize = 4;
+
+/// One value per lane.
+pub type Lane = [f64; LANES];
+
+/// A state per lane, component-major: `y[i][l]` is component i of lane l (the 12 components
+/// of [`crate::formulation::thesis`]'s state).
+pub type LaneState = [Lane; 12];
+
+/// Constants of the vehicles in the lanes (still air, constant gravity and density).
+#[derive(Debug, Clone)]
+pub struct LaneModel {
+    mass: Lane,
+    inv_mass: Lane,
+    moving_mass: Lane,
+    /// m_w (l + a)/2, the wing's first moment about Q.
+    wing_moment: Lane,
+    /// 2 m_m / m (eq 3-4).
+    two_mm_over_m: Lane,
+    ixx: Lane,
+    /// I_yy and I_zz about Q without the moving mass (eq C-11).
+    iyy_fixed: Lane,
+    izz_fixed: Lane,
+    gravity: Lane,
+    density: Lane,
+    cd0: Lane,
+    /// Node positions and half weights 0.5 w dr per lane, node-major.
+    r: Vec<Lane>,
+    half_weight: Vec<Lane>,
+    /// Each lane's node count; nodes past it do not enter its sums.
+    nodes: [usize; LANES],
+}
+
+impl Default for LaneModel {
+    fn default() -> Self {
+        Self {
+            mass: [1.0; LANES],
+            inv_mass: [1.0; LANES],
+            moving_mass: [0.0; LANES],
+            wing_moment: [0.0; LANES],
+            two_mm_over_m: [0.0; LANES],
+            ixx: [1.0; LANES],
+            iyy_fixed: [1.0; LANES],
+            izz_fixed: [1.0; LANES],
+            gravity: [0.0; LANES],
+            density: [0.0; LANES],
+            cd0: [0.0; LANES],
+            r: Vec::new(),
+            half_weight: Vec::new(),
+            nodes: [0; LANES],
+        }
+    }
+}
+
+impl LaneModel {
+    /// Puts `model`'s vehicle in lane `lane`. The caller has checked the model is batchable
+    /// (still air, constant gravity and density, the wing enabled).
+    pub fn set_lane(&mut self, lane: usize, model: &Thesis) {
+        let v = &model.vehicle;
+        let m = v.mass_kg;
+        let (ms, mw, mm) = (v.seed_mass(), v.wing_mass(), v.moving_mass());
+        let (a, b, l) = (v.wing_span_a_m, v.wing_width_b_m, v.seed_length_l_m);
+        let d = v.wing_centre();
+        let rod = ms * l * l / 12.0;
+        self.mass[lane] = m;
+        self.inv_mass[lane] = 1.0 / m;
+        self.moving_mass[lane] = mm;
+        self.wing_moment[lane] = mw * d;
+        self.two_mm_over_m[lane] = 2.0 * mm / m;
+        // eq C-11 without the particle term m_m s^2
+        self.ixx[lane] = mw * b * b / 12.0;
+        self.iyy_fixed[lane] = rod + mw * (a * a / 12.0 + d * d);
+        self.izz_fixed[lane] = rod + mw * ((a * a + b * b) / 12.0 + d * d);
+        self.gravity[lane] = model.air.gravity(&[0.0; 3]);
+        self.density[lane] = model.air.density(&[0.0; 3]);
+        self.cd0[lane] = model.aero.law.cd0;
+        let q = &model.aero.quadrature;
+        let n = q.r.len();
+        while self.r.len() < n {
+            self.r.push([0.0; LANES]);
+            self.half_weight.push([0.0; LANES]);
+        }
+        for j in 0..self.r.len() {
+            let (r, w) = if j < n {
+                (q.r[j], 0.5 * q.weight[j])
+            } else {
+                (0.0, 0.0)
+            };
+            self.r[j][lane] = r;
+            self.half_weight[j][lane] = w;
+        }
+        self.nodes[lane] = n;
+    }
+
+    /// dy/dt of every lane at its own time `t`, state `y` and moving-mass law `laws`.
+    /// The law is evaluated per lane (it is a pure function of t, phi and phi_dot).
+    pub fn derivative(&self, t: &Lane, y: &LaneState, laws: &[MassLaw; LANES], dy: &mut LaneState) {
+        let mut s = [0.0; LANES];
+        let mut s_dot = [0.0; LANES];
+        for l in 0..LANES {
+            (s[l], s_dot[l]) = laws[l].eval(t[l], y[7][l], y[10][l]);
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            if avx2_available() {
+                // SAFETY: the CPU has AVX2 and FMA (checked at run time just above).
+                unsafe { kernel_avx2(self, y, &s, &s_dot, dy) };
+                return;
+            }
+        }
+        kernel_portable(self, y, &s, &s_dot, dy);
+    }
+}
+
+/// Whether the AVX2 build of the kernel can run here (cached by the standard library).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub fn avx2_available() -> bool {
+    is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+}
+
+/// The kernel compiled for AVX2 (FMA enabled for the target, but no fused operation is
+/// written, and Rust does not contract `a * b + c`, so the bits equal the portable build's).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn kernel_avx2(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneState) {
+    kernel(m, y, s, s_dot, dy)
+}
+
+/// The kernel for the baseline target (SSE2 on x86-64).
+fn kernel_portable(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneState) {
+    kernel(m, y, s, s_dot, dy)
+}
+
+/// The right-hand side of every lane: the same equations as
+/// [`crate::formulation::thesis::Thesis`]'s `derivative` in still air.
+#[inline(always)]
+fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneState) {
+    let (st, ct) = sin_cos_lanes(y[6]);
+    let (sp, cp) = sin_cos_lanes(y[7]);
+    let (ss, cs) = sin_cos_lanes(y[8]);
+    let (td, pd, sd) = (y[9], y[10], y[11]);
+    let mut rot = [[[0.0; LANES]; 3]; 3];
+    let mut omega = [[0.0; LANES]; 3];
+    let mut v_body = [[0.0; LANES]; 3];
+    for l in 0..LANES {
+        // eq A-7
+        let r = [
+            [cp[l] * ct[l], sp[l] * ct[l], st[l]],
+            [
+                -sp[l] * cs[l] - cp[l] * st[l] * ss[l],
+                cp[l] * cs[l] - sp[l] * st[l] * ss[l],
+                ct[l] * ss[l],
+            ],
+            [
+                sp[l] * ss[l] - cp[l] * st[l] * cs[l],
+                -cp[l] * ss[l] - sp[l] * st[l] * cs[l],
+                ct[l] * cs[l],
+            ],
+        ];
+        // eq B-9
+        omega[0][l] = sd[l] + pd[l] * st[l];
+        omega[1][l] = pd[l] * ct[l] * ss[l] - td[l] * cs[l];
+        omega[2][l] = pd[l] * ct[l] * cs[l] + td[l] * ss[l];
+        // eq 3-6 in still air: v_body = R v
+        for i in 0..3 {
+            v_body[i][l] = r[i][0] * y[3][l] + r[i][1] * y[4][l] + r[i][2] * y[5][l];
+            rot[i][0][l] = r[i][0];
+            rot[i][1][l] = r[i][1];
+            rot[i][2][l] = r[i][2];
+        }
+    }
+    let [fy, fz, my, mz] = blade_loads(m, &v_body, &omega);
+    for l in 0..LANES {
+        // eqs 3-3, 3-4, C-1 (the thesis's mass properties, erratum 1 kept)
+        let (mass, mm, sl, sdl) = (m.mass[l], m.moving_mass[l], s[l], s_dot[l]);
+        let particle = mm * sl * sl;
+        let first_moment = m.wing_moment[l] + mm * sl;
+        // the same operations as Vehicle::thesis_mass_properties, so I_zz - I_yy (which
+        // cancels to m_w b^2 / 12 in D-45) carries no extra round-off
+        let extra = first_moment * first_moment / mass;
+        let extra_dot = m.two_mm_over_m[l] * first_moment * sdl;
+        let rate = 2.0 * mm * sl * sdl;
+        let ixx = m.ixx[l];
+        let iyy = m.iyy_fixed[l] + particle + extra;
+        let izz = m.izz_fixed[l] + particle + extra;
+        let i_dot = rate + extra_dot;
+        let rho_x = first_moment / mass;
+        let rho_x_dot = mm * sdl / mass;
+        let w = [omega[0][l], omega[1][l], omega[2][l]];
+        let m_rho2 = mass * rho_x * rho_x;
+        let m_rho_rhodot = mass * rho_x * rho_x_dot;
+        // D-45: 0 = I_xx w_x' + (I_zz - I_yy) w_y w_z
+        let wx_dot = -(izz - iyy) * w[1] * w[2] / ixx;
+        // D-46
+        let wy_dot = (my[l] - (ixx - izz - m_rho2) * w[0] * w[2] - (i_dot + m_rho_rhodot) * w[1])
+            / (iyy + m_rho2);
+        // D-47
+        let wz_dot = (mz[l] - (iyy - ixx + m_rho2) * w[0] * w[1] - (i_dot + m_rho_rhodot) * w[2])
+            / (izz + m_rho2);
+        // inverse of eq B-10: velocity-product terms moved to the left-hand side
+        let (stl, ctl, ssl, csl) = (st[l], ct[l], ss[l], cs[l]);
+        let (tdl, pdl, sdl_) = (td[l], pd[l], sd[l]);
+        let a_y = wy_dot + pdl * tdl * stl * ssl - pdl * sdl_ * ctl * csl - tdl * sdl_ * ssl;
+        let a_z = wz_dot + pdl * tdl * stl * csl + pdl * sdl_ * ctl * ssl - tdl * sdl_ * csl;
+        let phi_dd = (a_y * ssl + a_z * csl) / ctl;
+        let theta_dd = a_z * ssl - a_y * csl;
+        let psi_dd = wx_dot - phi_dd * stl - pdl * tdl * ctl;
+        // E-3, E-4, E-5 with F_xb = 0: v' = R^T F_b / m - g e_z
+        let inv_m = m.inv_mass[l];
+        for i in 0..3 {
+            let f = rot[1][i][l] * fy[l] + rot[2][i][l] * fz[l];
+            dy[3 + i][l] = f * inv_m;
+        }
+        dy[5][l] -= m.gravity[l];
+        dy[0][l] = y[3][l];
+        dy[1][l] = y[4][l];
+        dy[2][l] = y[5][l];
+        dy[6][l] = tdl;
+        dy[7][l] = pdl;
+        dy[8][l] = sdl_;
+        dy[9][l] = theta_dd;
+        dy[10][l] = phi_dd;
+        dy[11][l] = psi_dd;
+    }
+}
+
+/// Blade-element loads (F_y, F_z, M_y, M_z) about Q of every lane (eqs 3-11 to 3-26), as
+/// [`crate::aero::BladeElement::loads`] with the thin-airfoil law (eq 3-20). Node-major, so one
+/// vector instruction serves all lanes at a node.
+#[inline(always)]
+fn blade_loads(m: &LaneModel, v: &[Lane; 3], omega: &[Lane; 3]) -> [Lane; 4] {
+    let mut fy = [0.0; LANES];
+    let mut fz = [0.0; LANES];
+    let mut my = [0.0; LANES];
+    let mut mz = [0.0; LANES];
+    for (j, (r, hw)) in m.r.iter().zip(&m.half_weight).enumerate() {
+        for l in 0..LANES {
+            let lever = r[l];
+            // eq 3-11 (with eq 3-8)
+            let vpy = v[1][l] + omega[2][l] * lever;
+            let vpz = v[2][l] - omega[1][l] * lever;
+            // eq 3-15; the smallest normal keeps |U| = 0 finite (as aero.rs)
+            let u2 = vpy * vpy + vpz * vpz;
+            let inv_u = 1.0 / (u2 + f64::MIN_POSITIVE).sqrt();
+            // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2)
+            let sin_a = -vpz * inv_u;
+            let cos_a = vpy * inv_u;
+            // eq 3-20
+            let cl = std::f64::consts::TAU * sin_a;
+            let cd = cl * sin_a + m.cd0[l];
+            // eq 3-22
+            let q = hw[l] * u2;
+            let dfy = q * (sin_a * cl - cos_a * cd);
+            let dfz = q * (cos_a * cl + sin_a * cd);
+            let live = j < m.nodes[l];
+            // eq 3-23 and eq 3-26
+            fy[l] = if live { fy[l] + dfy } else { fy[l] };
+            fz[l] = if live { fz[l] + dfz } else { fz[l] };
+            my[l] = if live { my[l] - lever * dfz } else { my[l] };
+            mz[l] = if live { mz[l] + lever * dfy } else { mz[l] };
+        }
+    }
+    for l in 0..LANES {
+        let rho = m.density[l];
+        fy[l] *= rho;
+        fz[l] *= rho;
+        my[l] *= rho;
+        mz[l] *= rho;
+    }
+    [fy, fz, my, mz]
+}

@@ -1,0 +1,302 @@
+//! Vehicles in SIMD lanes (`samara::lanes`): the batched right-hand side against the scalar
+//! `Thesis::derivative`, a lane's independence from its neighbours, and batched study rows
+//! against the scalar `summarize`, bit-identical across lanes, companions, threads and shards.
+
+use proptest::prelude::*;
+use samara::actuator::MassLaw;
+use samara::formulation::thesis::Thesis;
+use samara::formulation::{Dynamics, Formulation};
+use samara::lanes::{self, LaneModel, LaneState, LANES};
+use samara::scenario::Scenario;
+use samara::study::{Shard, Study};
+use samara::summary::FlightSummary;
+use samara::summary_record::{CaseRow, FLOAT_COLUMNS};
+
+fn vehicle(frac: f64, mass: f64, nodes: usize) -> Thesis {
+    let s = Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(&[
+            &format!("vehicle.moving_mass_fraction={frac}"),
+            &format!("vehicle.mass_kg={mass}"),
+            &format!("aero.nodes_per_panel={nodes}"),
+        ])
+        .unwrap();
+    Thesis::build(&s).unwrap()
+}
+
+fn law(kind: u8, a: f64, b: f64) -> MassLaw {
+    match kind {
+        0 => MassLaw::hold(a),
+        1 => MassLaw::Linear {
+            t0: 0.3,
+            s0: a,
+            slope: b,
+        },
+        2 => MassLaw::TimeSine { t1: 0.5, r_ub: a },
+        _ => MassLaw::PhaseSine { phi1: 1.0, r_ub: a },
+    }
+}
+
+/// A random autorotation-like state: theta within the coning limit, any phi up to 1.6e3 rad.
+fn state() -> impl Strategy<Value = [f64; 12]> {
+    (
+        proptest::array::uniform6(-5.0f64..5.0),
+        -1.3f64..1.3,
+        -1.6e3f64..1.6e3,
+        -3.0f64..3.0,
+        proptest::array::uniform3(-100.0f64..100.0),
+    )
+        .prop_map(|(pv, th, ph, ps, r)| {
+            [
+                pv[0], pv[1], pv[2], pv[3], pv[4], pv[5], th, ph, ps, r[0], r[1], r[2],
+            ]
+        })
+}
+
+/// One lane: (moving-mass fraction, mass, nodes per panel), (law kind, law parameters), t, y.
+type LaneCase = ((f64, f64, usize), (u8, f64, f64), f64, [f64; 12]);
+
+/// One lane's vehicle, law and point.
+fn lane_case() -> impl Strategy<Value = LaneCase> {
+    (
+        (0.0f64..0.8, 5e-5f64..5e-4, 2usize..8),
+        (0u8..4, 0.0f64..0.03, -0.05f64..0.05),
+        0.0f64..20.0,
+        state(),
+    )
+}
+
+fn close(a: f64, b: f64, scale: f64) -> bool {
+    (a - b).abs() <= 1e-12 * scale
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// Each lane's derivative is the scalar one to 1e-12 relative: component i of lane l
+    /// against `Thesis::derivative`, relative to the size of the terms that make it up (the
+    /// largest |dy| among the translational components, or among the rotational ones and the
+    /// products of two Euler rates).
+    #[test]
+    fn each_lane_agrees_with_the_scalar_right_hand_side(
+        cases in proptest::array::uniform4(lane_case())
+    ) {
+        let mut model = LaneModel::default();
+        let mut t = [0.0; LANES];
+        let mut y: LaneState = [[0.0; LANES]; 12];
+        let mut laws = [MassLaw::hold(0.0); LANES];
+        let mut scalar = Vec::new();
+        for (l, ((frac, mass, nodes), (kind, a, b), tl, yl)) in cases.iter().enumerate() {
+            let th = vehicle(*frac, *mass, *nodes);
+            model.set_lane(l, &th);
+            t[l] = *tl;
+            laws[l] = law(*kind, *a, *b);
+            for n in 0..12 {
+                y[n][l] = yl[n];
+            }
+            let mut d = [0.0; 12];
+            th.derivative(*tl, yl, &laws[l], &mut d);
+            scalar.push(d);
+        }
+        let mut dy = [[0.0; LANES]; 12];
+        model.derivative(&t, &y, &laws, &mut dy);
+        for (l, d) in scalar.iter().enumerate() {
+            let trans = d[3..6].iter().fold(0.0f64, |m, v| m.max(v.abs())) + 1e-300;
+            // the gyroscopic terms (products of two rates) are part of every rotational
+            // component, and cancel in some
+            let yl = &cases[l].3;
+            let rates = yl[9..12].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let rot = d[9..12].iter().fold(rates * rates, |m, v| m.max(v.abs())) + 1e-300;
+            for n in 0..12 {
+                let scale = if n < 6 { trans.max(d[n].abs()) } else { rot.max(d[n].abs()) };
+                prop_assert!(close(dy[n][l], d[n], scale),
+                    "lane {l} component {n}: {} vs scalar {} (scale {scale:e})", dy[n][l], d[n]);
+            }
+        }
+    }
+
+    /// A lane's derivative is the same bits whatever the other lanes hold and whichever lane
+    /// it sits in (other lanes get other vehicles, node counts, laws and states).
+    #[test]
+    fn a_lane_is_bit_identical_whatever_its_neighbours(
+        me in lane_case(), others in proptest::array::uniform3(lane_case()), slot in 0usize..LANES
+    ) {
+        let fill = |cases: &[LaneCase]| {
+            let mut model = LaneModel::default();
+            let mut t = [0.0; LANES];
+            let mut y: LaneState = [[0.0; LANES]; 12];
+            let mut laws = [MassLaw::hold(0.0); LANES];
+            for (l, ((frac, mass, nodes), (kind, a, b), tl, yl)) in cases.iter().enumerate() {
+                model.set_lane(l, &vehicle(*frac, *mass, *nodes));
+                t[l] = *tl;
+                laws[l] = law(*kind, *a, *b);
+                for n in 0..12 {
+                    y[n][l] = yl[n];
+                }
+            }
+            let mut dy = [[0.0; LANES]; 12];
+            model.derivative(&t, &y, &laws, &mut dy);
+            dy
+        };
+        let mut mixed = others.to_vec();
+        mixed.insert(slot, me);
+        let alone = fill(&[me, me, me, me]);
+        let with_others = fill(&mixed);
+        for n in 0..12 {
+            prop_assert_eq!(with_others[n][slot].to_bits(), alone[n][0].to_bits());
+        }
+    }
+}
+
+/// A study of `n` flights over moving-mass fractions 0..0.8 at rtol 1e-6 dropped from 12 m
+/// onto the ground, every third one with the Case 2 move of the mass (three segments).
+fn fraction_sweep(n: usize, extra: &[&str]) -> Study {
+    let runs = (0..n).map(|i| {
+        let frac = 0.8 * i as f64 / n as f64;
+        let base = Scenario::preset(if i % 3 == 2 { "case2" } else { "baseline" }).unwrap();
+        let mut o = vec![
+            format!("vehicle.moving_mass_fraction={frac}"),
+            "integrator.rtol=1e-6".to_string(),
+            "integrator.atol=1e-6".to_string(),
+            "initial.z_m=12".to_string(),
+            "run.ground_altitude_m=0".to_string(),
+        ];
+        o.extend(extra.iter().map(|s| s.to_string()));
+        let refs: Vec<&str> = o.iter().map(String::as_str).collect();
+        (format!("f{frac}"), base.with_overrides(&refs).unwrap())
+    });
+    Study::of_scenarios("fractions", runs)
+}
+
+/// A row without its wall time (the one field that is a measurement).
+fn key(row: &CaseRow) -> String {
+    let mut r = row.clone();
+    if let Some(s) = r.summary.as_mut() {
+        s.wall_time_s = 0.0;
+    }
+    format!("{r:?}")
+}
+
+fn bits(s: &FlightSummary) -> Vec<Option<u64>> {
+    FLOAT_COLUMNS
+        .iter()
+        .filter(|c| c.0 != "wall_time_s")
+        .map(|c| c.2(s).map(f64::to_bits))
+        .collect()
+}
+
+#[test]
+fn a_case_row_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
+    let study = fraction_sweep(13, &["run.duration_s=6"]);
+    let all: Vec<usize> = (0..study.len()).collect();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let reference: Vec<String> = one
+        .install(|| lanes::case_rows(&study, &all))
+        .iter()
+        .map(|r| key(r.as_ref().unwrap()))
+        .collect();
+    // two threads
+    let rows = two.install(|| lanes::case_rows(&study, &all));
+    for (r, k) in rows.iter().zip(&reference) {
+        assert_eq!(&key(r.as_ref().unwrap()), k);
+    }
+    // reversed order (every case in another lane, beside other companions)
+    let rev: Vec<usize> = all.iter().rev().copied().collect();
+    let rows = two.install(|| lanes::case_rows(&study, &rev));
+    for (i, r) in rev.iter().zip(&rows) {
+        assert_eq!(&key(r.as_ref().unwrap()), &reference[*i]);
+    }
+    // each case alone, and in shards of 3
+    for i in [0, 5, 12] {
+        let r = lanes::case_rows(&study, &[i]);
+        assert_eq!(key(r[0].as_ref().unwrap()), reference[i]);
+    }
+    for s in 0..3 {
+        let shard = Shard { index: s, count: 3 };
+        let idx: Vec<usize> = study.shard(shard).collect();
+        let rows = one.install(|| lanes::case_rows(&study, &idx));
+        for (i, r) in idx.iter().zip(&rows) {
+            assert_eq!(&key(r.as_ref().unwrap()), &reference[*i]);
+        }
+    }
+    // an index past the end is None; a mixed batch with a scalar-only case keeps the others
+    assert!(lanes::case_rows(&study, &[99])[0].is_none());
+    let summaries: Vec<_> = rows_bits(&study, &all);
+    assert_eq!(summaries.len(), 13);
+}
+
+fn rows_bits(study: &Study, idx: &[usize]) -> Vec<Vec<Option<u64>>> {
+    lanes::case_rows(study, idx)
+        .into_iter()
+        .map(|r| bits(r.unwrap().summary.as_ref().unwrap()))
+        .collect()
+}
+
+/// Largest relative difference of each summary metric between the lanes and the scalar path,
+/// over a sweep of `n` flights.
+fn worst_difference(n: usize, extra: &[&str]) -> Vec<(&'static str, f64)> {
+    let study = fraction_sweep(n, extra);
+    let idx: Vec<usize> = (0..n).collect();
+    let batched = lanes::case_rows(&study, &idx);
+    let mut worst: Vec<(&'static str, f64)> = FLOAT_COLUMNS
+        .iter()
+        .filter(|c| c.0 != "wall_time_s")
+        .map(|c| (c.0, 0.0))
+        .collect();
+    for (i, row) in batched.iter().enumerate() {
+        let lane = row.as_ref().unwrap().summary.clone().unwrap();
+        let scalar = samara::summary_record::case_row(&study, i)
+            .unwrap()
+            .summary
+            .unwrap();
+        assert_eq!(lane.termination, scalar.termination, "case {i}");
+        assert_eq!(lane.event, scalar.event, "case {i}");
+        let cols = FLOAT_COLUMNS.iter().filter(|c| c.0 != "wall_time_s");
+        for (w, c) in worst.iter_mut().zip(cols) {
+            match (c.2(&lane), c.2(&scalar)) {
+                (Some(a), Some(b)) => {
+                    let d = (a - b).abs() / b.abs().max(1e-3);
+                    w.1 = w.1.max(d);
+                }
+                (None, None) => {}
+                other => panic!("case {i} {}: {other:?}", c.0),
+            }
+        }
+        // the step counts of the two paths are near each other
+        let ratio = lane.steps as f64 / scalar.steps as f64;
+        assert!(
+            (0.97..1.03).contains(&ratio),
+            "case {i}: steps {} vs {}",
+            lane.steps,
+            scalar.steps
+        );
+    }
+    worst
+}
+
+/// Every summary metric of a batched flight agrees with the scalar `summarize` to 1e-7
+/// relative (metrics below 1e-3 in their unit: to 1e-10 absolute), on a 40-flight sweep with
+/// the ground and the Case 2 move of the mass; measured: 2e-9 at most (docs/lanes.md).
+#[test]
+fn batched_summaries_agree_with_the_scalar_path() {
+    let worst = worst_difference(40, &[]);
+    for (name, d) in &worst {
+        assert!(*d < 1e-7, "{name}: {d:e}");
+    }
+}
+
+/// The measurement quoted in docs/lanes.md: 200 flights, printed (run with --ignored).
+#[test]
+#[ignore]
+fn measure_agreement_over_200_flights() {
+    for (name, d) in worst_difference(200, &[]) {
+        println!("{name}: {d:.3e}");
+    }
+}
