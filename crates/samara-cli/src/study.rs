@@ -700,14 +700,17 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         if chunk.is_empty() {
             break;
         }
-        let rows: Vec<summaries::Row> = study::run_parallel(
-            &chunk,
-            |&i| samara::summary_record::case_row(study, i),
-            || bar.inc(1),
-        )
-        .into_iter()
-        .flatten()
-        .collect();
+        // batchable cases fly four to a SIMD lane set (samara::lanes), the rest one by one
+        use rayon::prelude::*;
+        let rows: Vec<summaries::Row> = chunk
+            .par_chunks(samara::lanes::CHUNK)
+            .flat_map_iter(|cases| {
+                let rows = samara::lanes::case_rows(study, cases);
+                bar.inc(cases.len() as u64);
+                rows
+            })
+            .flatten()
+            .collect();
         failed += rows.iter().filter(|r| r.failed()).count();
         outcome.invalid += rows.iter().filter(|r| r.summary.is_none()).count();
         outcome.computed += rows.len();

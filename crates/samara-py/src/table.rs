@@ -115,8 +115,13 @@ pub fn run_cases<'py>(
     let indices: Vec<usize> = (start.min(stop)..stop).collect();
     let inner = &study.inner;
     let rows: Vec<CaseRow> = py.detach(|| -> PyResult<Vec<CaseRow>> {
+        // batchable cases fly in SIMD lanes (samara::lanes); should anything panic there,
+        // the cases are flown again one by one, each inside its own guard
         let work = || {
-            samara::study::run_parallel(&indices, |&i| guarded_row(inner, i), || ())
+            std::panic::catch_unwind(|| samara::lanes::case_rows(inner, &indices))
+                .unwrap_or_else(|_| {
+                    samara::study::run_parallel(&indices, |&i| guarded_row(inner, i), || ())
+                })
                 .into_iter()
                 .flatten()
                 .collect()

@@ -15,8 +15,10 @@ def test_a_list_of_scenarios_gives_one_row_each_in_order():
     assert table.column("t_final_s").to_pylist() == [0.6, 0.2, 0.4]
     assert table.column("case").to_pylist() == [0, 1, 2]
     solo = [samara.run(s, record=False) for s in scenarios]
-    # the same flight: the end state of the full run and the row agree exactly
-    assert table.column("final_z_m").to_pylist() == [r.summary["end_state"]["z"] for r in solo]
+    # the same flight: batches fly these in SIMD lanes (samara::lanes), whose summaries agree
+    # with the scalar path to 1e-7 relative (docs/lanes.md), not bit for bit
+    expected = [r.summary["end_state"]["z"] for r in solo]
+    assert table.column("final_z_m").to_pylist() == pytest.approx(expected, rel=1e-7, abs=1e-10)
 
 
 def test_threads_do_not_change_a_bit(study_file):

@@ -36,11 +36,20 @@ pub struct CaseRow {
 /// study and the index, wherever it runs); None past the end.
 pub fn case_row(study: &Study, index: usize) -> Option<CaseRow> {
     let spec = study.spec(index)?;
-    let (summary, invalid) = match study::summarize(&spec) {
+    let result = study::summarize(&spec);
+    Some(row_of(spec, result))
+}
+
+/// The row of a case from its spec and how it flew (shared with [`crate::lanes::case_rows`]).
+pub(crate) fn row_of(
+    spec: study::RunSpec,
+    result: Result<FlightSummary, study::RunError>,
+) -> CaseRow {
+    let (summary, invalid) = match result {
         Ok(s) => (Some(s), None),
         Err(e) => (None, Some(e.to_string())),
     };
-    Some(CaseRow {
+    CaseRow {
         case: spec.index as u64,
         seed: spec.seed,
         values: spec.point.into_iter().map(|(_, v)| v).collect(),
@@ -48,7 +57,7 @@ pub fn case_row(study: &Study, index: usize) -> Option<CaseRow> {
         label: spec.label,
         summary,
         invalid,
-    })
+    }
 }
 
 impl CaseRow {

@@ -104,19 +104,7 @@ pub fn case_rows(study: &Study, indices: &[usize]) -> Vec<Option<CaseRow>> {
                     .map_err(RunError::from),
                 Err(e) => Err(RunError::from(e.clone())),
             };
-            let (summary, invalid) = match result {
-                Ok(s) => (Some(s), None),
-                Err(e) => (None, Some(e.to_string())),
-            };
-            Some(CaseRow {
-                case: spec.index as u64,
-                seed: spec.seed,
-                values: spec.point.into_iter().map(|(_, v)| v).collect(),
-                run: spec.id,
-                label: spec.label,
-                summary,
-                invalid,
-            })
+            Some(crate::summary_record::row_of(spec, result))
         })
         .collect()
 }

@@ -3,8 +3,8 @@
 //! lane, and each lane has its own constants, time, state and moving-mass law.
 //!
 //! Lanes never mix: no operation reads another lane, the trigonometry is
-//! [`crate::trig`] (plain arithmetic, no fused multiply-add), and nodes past a lane's own
-//! count are masked out of its sums, so a lane's derivative is the same bits whatever the other
+//! [`crate::trig`] (plain arithmetic, no fused multiply-add), and nodes padding a lane to the
+//! longest lane's count add exact zeros to its sums, so a lane's derivative is the same bits whatever the other
 //! lanes hold, whichever lane it sits in, and whether the AVX2 or the portable build of the
 //! kernel runs.
 
@@ -45,8 +45,6 @@ pub struct LaneModel {
     /// Node positions and half weights 0.5 w dr per lane, node-major.
     r: Vec<Lane>,
     half_weight: Vec<Lane>,
-    /// Each lane's node count; nodes past it do not enter its sums.
-    nodes: [usize; LANES],
 }
 
 impl Default for LaneModel {
@@ -65,7 +63,6 @@ impl Default for LaneModel {
             cd0: [0.0; LANES],
             r: Vec::new(),
             half_weight: Vec::new(),
-            nodes: [0; LANES],
         }
     }
 }
@@ -107,7 +104,6 @@ impl LaneModel {
             self.r[j][lane] = r;
             self.half_weight[j][lane] = w;
         }
-        self.nodes[lane] = n;
     }
 
     /// dy/dt of every lane at its own time `t`, state `y` and moving-mass law `laws`.
@@ -246,13 +242,17 @@ fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneSta
 /// Blade-element loads (F_y, F_z, M_y, M_z) about Q of every lane (eqs 3-11 to 3-26), as
 /// [`crate::aero::BladeElement::loads`] with the thin-airfoil law (eq 3-20). Node-major, so one
 /// vector instruction serves all lanes at a node.
+///
+/// A lane with fewer nodes than another is padded with nodes of zero position and weight:
+/// their loads are +0 or -0 (q = 0), and adding a zero changes no sum, since a sum that starts
+/// at +0 can never become -0 in round-to-nearest. So padding leaves a lane's bits alone.
 #[inline(always)]
 fn blade_loads(m: &LaneModel, v: &[Lane; 3], omega: &[Lane; 3]) -> [Lane; 4] {
     let mut fy = [0.0; LANES];
     let mut fz = [0.0; LANES];
     let mut my = [0.0; LANES];
     let mut mz = [0.0; LANES];
-    for (j, (r, hw)) in m.r.iter().zip(&m.half_weight).enumerate() {
+    for (r, hw) in m.r.iter().zip(&m.half_weight) {
         for l in 0..LANES {
             let lever = r[l];
             // eq 3-11 (with eq 3-8)
@@ -271,12 +271,11 @@ fn blade_loads(m: &LaneModel, v: &[Lane; 3], omega: &[Lane; 3]) -> [Lane; 4] {
             let q = hw[l] * u2;
             let dfy = q * (sin_a * cl - cos_a * cd);
             let dfz = q * (cos_a * cl + sin_a * cd);
-            let live = j < m.nodes[l];
             // eq 3-23 and eq 3-26
-            fy[l] = if live { fy[l] + dfy } else { fy[l] };
-            fz[l] = if live { fz[l] + dfz } else { fz[l] };
-            my[l] = if live { my[l] - lever * dfz } else { my[l] };
-            mz[l] = if live { mz[l] + lever * dfy } else { mz[l] };
+            fy[l] += dfy;
+            fz[l] += dfz;
+            my[l] -= lever * dfz;
+            mz[l] += lever * dfy;
         }
     }
     for l in 0..LANES {
