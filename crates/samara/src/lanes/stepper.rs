@@ -146,6 +146,8 @@ struct Batch {
     y_prev: LaneState,
     f_now: LaneState,
     k: [LaneState; DENSE_STAGES],
+    rtol: Lane,
+    atol: Lane,
 }
 
 /// How a lane's flight ended.
@@ -164,6 +166,8 @@ impl Batch {
             y_prev: [[0.0; LANES]; 12],
             f_now: [[0.0; LANES]; 12],
             k: [[[0.0; LANES]; 12]; DENSE_STAGES],
+            rtol: [1.0; LANES],
+            atol: [1.0; LANES],
         }
     }
 
@@ -225,6 +229,8 @@ impl Batch {
         let ig = scenario.integrator;
         self.model.set_lane(l, &model);
         self.laws[l] = law;
+        self.rtol[l] = ig.rtol;
+        self.atol[l] = ig.atol;
         let mut flight = Flight {
             index,
             model,
@@ -353,27 +359,21 @@ impl Batch {
         if attempt.iter().all(|a| *a == Attempt::Idle) {
             return;
         }
-        let y_new = self.stages(&h);
-        // the error of every lane (RMS norm, dop853.f)
+        let (y_new, errs) = self.stages(&h);
         let mut accepted = [false; LANES];
         let mut fsal_t = self.t;
         let mut fsal_y = self.y;
-        let mut errs = [0.0; LANES];
         for l in 0..LANES {
             let Attempt::Step { .. } = attempt[l] else {
                 continue;
             };
             let fl = self.flights[l].as_ref().expect("a busy lane has a flight");
-            let (err, _) = lane_error(fl, &self.y, &y_new.0, &y_new.1, &y_new.2, l, h[l]);
-            errs[l] = err;
-            if !err.is_finite() {
-                continue;
-            }
-            if err <= 1.0 || fl.tiny_h.is_some() {
+            let err = errs[l];
+            if err.is_finite() && (err <= 1.0 || fl.tiny_h.is_some()) {
                 accepted[l] = true;
                 fsal_t[l] = self.t[l] + h[l];
                 for n in 0..12 {
-                    fsal_y[n][l] = y_new.0[n][l];
+                    fsal_y[n][l] = y_new[n][l];
                 }
             }
         }
@@ -412,7 +412,7 @@ impl Batch {
             self.t[l] = if last { fl.seg_end } else { self.t[l] + h[l] };
             for n in 0..12 {
                 self.y_prev[n][l] = self.y[n][l];
-                self.y[n][l] = y_new.0[n][l];
+                self.y[n][l] = y_new[n][l];
                 self.f_now[n][l] = f_new[n][l];
             }
             fl.h_used = h[l];
@@ -423,10 +423,28 @@ impl Batch {
         }
     }
 
-    /// The twelve stages of every lane's attempt with step `h`; returns (y_new, the error
-    /// sums e1, e2) with the stages in `self.k`.
-    #[allow(clippy::type_complexity)]
-    fn stages(&mut self, h: &Lane) -> (LaneState, LaneState, LaneState) {
+    /// The twelve stages of every lane's attempt with step `h` (stages kept in `self.k`);
+    /// returns the new states and each lane's error (Hairer's RMS norm, as
+    /// `integrator::Stepper::step`). The stage sums and the norm are compiled for AVX2 too.
+    fn stages(&mut self, h: &Lane) -> (LaneState, Lane) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::thesis::avx2_available() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { self.stages_avx2(h) };
+            }
+        }
+        self.stages_body(h)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn stages_avx2(&mut self, h: &Lane) -> (LaneState, Lane) {
+        self.stages_body(h)
+    }
+
+    #[inline(always)]
+    fn stages_body(&mut self, h: &Lane) -> (LaneState, Lane) {
         self.k[0] = self.f_now;
         let mut ystage = [[0.0; LANES]; 12];
         let mut ts = [0.0; LANES];
@@ -455,18 +473,24 @@ impl Batch {
             axpy(&mut e2, self.tab.bh[j], &self.k[j]);
         }
         let mut y_new = [[0.0; LANES]; 12];
+        let mut err = [0.0; LANES];
+        let mut err2 = [0.0; LANES];
         for n in 0..12 {
             for l in 0..LANES {
                 y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
+                let sk = self.atol[l] + self.rtol[l] * self.y[n][l].abs().max(y_new[n][l].abs());
+                err[l] += (e1[n][l] / sk).powi(2);
+                err2[l] += ((yseg[n][l] - e2[n][l]) / sk).powi(2);
             }
         }
-        // the second error sum is taken against yseg, as the scalar stepper
-        for n in 0..12 {
-            for l in 0..LANES {
-                e2[n][l] = yseg[n][l] - e2[n][l];
+        for l in 0..LANES {
+            let mut deno = err[l] + 0.01 * err2[l];
+            if deno <= 0.0 {
+                deno = 1.0;
             }
+            err[l] = h[l].abs() * err[l] * (1.0 / (12.0 * deno)).sqrt();
         }
-        (y_new, e1, e2)
+        (y_new, err)
     }
 
     /// After lane `l` accepted a step: health, events, the observer, and the segment's end
@@ -596,29 +620,6 @@ impl Batch {
     fn busy(&self) -> bool {
         self.flights.iter().any(Option::is_some)
     }
-}
-
-/// The RMS error of lane `l`'s attempt (dop853.f): err and the denominator.
-fn lane_error(
-    fl: &Flight,
-    y: &LaneState,
-    y_new: &LaneState,
-    e1: &LaneState,
-    e2: &LaneState,
-    l: usize,
-    h: f64,
-) -> (f64, f64) {
-    let (mut err, mut err2) = (0.0, 0.0);
-    for n in 0..12 {
-        let sk = fl.sk(y[n][l], y_new[n][l]);
-        err += (e1[n][l] / sk).powi(2);
-        err2 += (e2[n][l] / sk).powi(2);
-    }
-    let mut deno = err + 0.01 * err2;
-    if deno <= 0.0 {
-        deno = 1.0;
-    }
-    (h.abs() * err * (1.0 / (12.0 * deno)).sqrt(), deno)
 }
 
 /// The state at `t` in the step `span` from its dense output (dop853.f's contd8).

@@ -91,7 +91,8 @@ impl LaneModel {
         self.cd0[lane] = model.aero.law.cd0;
         let q = &model.aero.quadrature;
         let n = q.r.len();
-        while self.r.len() < n {
+        // an even number of rows: the loads take the nodes in pairs
+        while self.r.len() < n + n % 2 {
             self.r.push([0.0; LANES]);
             self.half_weight.push([0.0; LANES]);
         }
@@ -252,30 +253,44 @@ fn blade_loads(m: &LaneModel, v: &[Lane; 3], omega: &[Lane; 3]) -> [Lane; 4] {
     let mut fz = [0.0; LANES];
     let mut my = [0.0; LANES];
     let mut mz = [0.0; LANES];
-    for (r, hw) in m.r.iter().zip(&m.half_weight) {
+    // nodes in pairs (the node arrays have even length): 1/|U| of both from one division,
+    // 1/(|U_a| |U_b|), so the divider, which bounds this loop, does half the work
+    for (r, hw) in m.r.chunks_exact(2).zip(m.half_weight.chunks_exact(2)) {
         for l in 0..LANES {
-            let lever = r[l];
-            // eq 3-11 (with eq 3-8)
-            let vpy = v[1][l] + omega[2][l] * lever;
-            let vpz = v[2][l] - omega[1][l] * lever;
-            // eq 3-15; the smallest normal keeps |U| = 0 finite (as aero.rs)
-            let u2 = vpy * vpy + vpz * vpz;
-            let inv_u = 1.0 / (u2 + f64::MIN_POSITIVE).sqrt();
-            // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2)
-            let sin_a = -vpz * inv_u;
-            let cos_a = vpy * inv_u;
-            // eq 3-20
-            let cl = std::f64::consts::TAU * sin_a;
-            let cd = cl * sin_a + m.cd0[l];
-            // eq 3-22
-            let q = hw[l] * u2;
-            let dfy = q * (sin_a * cl - cos_a * cd);
-            let dfz = q * (cos_a * cl + sin_a * cd);
-            // eq 3-23 and eq 3-26
-            fy[l] += dfy;
-            fz[l] += dfz;
-            my[l] -= lever * dfz;
-            mz[l] += lever * dfy;
+            let mut vpy = [0.0; 2];
+            let mut vpz = [0.0; 2];
+            let mut u2 = [0.0; 2];
+            let mut u = [0.0; 2];
+            for p in 0..2 {
+                let lever = r[p][l];
+                // eq 3-11 (with eq 3-8)
+                vpy[p] = v[1][l] + omega[2][l] * lever;
+                vpz[p] = v[2][l] - omega[1][l] * lever;
+                // eq 3-15; the smallest normal keeps |U| = 0 finite (as aero.rs), and the
+                // product of two such |U| is still a normal number
+                u2[p] = vpy[p] * vpy[p] + vpz[p] * vpz[p];
+                u[p] = (u2[p] + f64::MIN_POSITIVE).sqrt();
+            }
+            let inv_both = 1.0 / (u[0] * u[1]);
+            let inv_u = [u[1] * inv_both, u[0] * inv_both];
+            for p in 0..2 {
+                let lever = r[p][l];
+                // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2)
+                let sin_a = -vpz[p] * inv_u[p];
+                let cos_a = vpy[p] * inv_u[p];
+                // eq 3-20
+                let cl = std::f64::consts::TAU * sin_a;
+                let cd = cl * sin_a + m.cd0[l];
+                // eq 3-22
+                let q = hw[p][l] * u2[p];
+                let dfy = q * (sin_a * cl - cos_a * cd);
+                let dfz = q * (cos_a * cl + sin_a * cd);
+                // eq 3-23 and eq 3-26
+                fy[l] += dfy;
+                fz[l] += dfz;
+                my[l] -= lever * dfz;
+                mz[l] += lever * dfy;
+            }
         }
     }
     for l in 0..LANES {
