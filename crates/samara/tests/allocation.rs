@@ -111,3 +111,32 @@ fn allocations_do_not_grow_with_run_length_in_wind_shear_and_turbulence() {
         );
     }
 }
+
+/// The batched right-hand side of `samara::lanes` allocates nothing either.
+#[test]
+fn the_lane_right_hand_side_does_not_allocate() {
+    use samara::formulation::{thesis::Thesis, Formulation};
+    use samara::lanes::{LaneModel, LaneState, LANES};
+    let s = Scenario::preset("case2").unwrap();
+    let model = Thesis::build(&s).unwrap();
+    let mut lanes = LaneModel::default();
+    for l in 0..LANES {
+        lanes.set_lane(l, &model);
+    }
+    let law = s.actuator.law_on(4.0, 5.0, 0.0);
+    let y0 = [
+        0.3, -0.2, -3.0, 0.2, -0.1, -0.85, 0.25, 260.0, 0.02, 0.4, 75.0, -0.3,
+    ];
+    let mut y: LaneState = [[0.0; LANES]; 12];
+    for (row, v) in y.iter_mut().zip(y0) {
+        *row = [v; LANES];
+    }
+    let mut dy: LaneState = [[0.0; LANES]; 12];
+    let before = allocations();
+    for i in 0..1000 {
+        y[7][i % LANES] += 1e-3;
+        lanes.derivative(&[4.5; LANES], &y, &[law; LANES], &mut dy);
+    }
+    assert_eq!(allocations() - before, 0);
+    assert!(dy.iter().flatten().all(|v| v.is_finite()));
+}

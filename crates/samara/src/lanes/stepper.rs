@@ -510,18 +510,23 @@ impl Batch {
             fl.g_curr[i] = e.value(&obs);
             if e.direction().crossed(fl.g_prev[i], fl.g_curr[i]) {
                 let g = |tt: f64, yy: &[f64; 12]| e.value(&fl.model.observe(tt, yy));
-                let dense = match fl.dense {
-                    Some(d) => d,
-                    None => {
-                        let d = self.dense(l, &fl);
-                        fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
-                        d
-                    }
+                // the dense output is built on the first interpolation, as the scalar
+                // stepper builds it (and counts its three evaluations)
+                let mut cache = fl.dense;
+                let mut built = false;
+                let interp = |c: f64| {
+                    let d = cache.get_or_insert_with(|| {
+                        built = true;
+                        self.dense(l, &fl)
+                    });
+                    interpolate(d, (t_prev, t_curr), fl.h_used, &y_curr, c)
                 };
-                let interp = |c: f64| interpolate(&dense, (t_prev, t_curr), fl.h_used, &y_curr, c);
                 let (g0, g1) = (fl.g_prev[i], fl.g_curr[i]);
                 let (te, ye) = locate_on((t_prev, t_curr), y_curr, interp, g, g0, g1);
-                fl.dense = Some(dense);
+                fl.dense = cache;
+                if built {
+                    fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+                }
                 crossings.push((te, i, ye));
             }
         }
@@ -567,7 +572,7 @@ impl Batch {
 
     /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
     /// stages, evaluated for this lane alone.
-    fn dense(&mut self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
+    fn dense(&self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
         let h = fl.h_used;
         let y_prev = Self::lane_state(&self.y_prev, l);
         let y = Self::lane_state(&self.y, l);
