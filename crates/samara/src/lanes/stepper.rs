@@ -48,30 +48,33 @@ struct Tableau {
     er: [f64; STAGES],
     bh: [f64; STAGES],
     bi: [[f64; DENSE_STAGES]; DENSE_STAGES],
+    /// The non-zero (j, a_ij) of each stage row, in order, and how many.
+    terms: [[(usize, f64); DENSE_STAGES]; DENSE_STAGES],
+    count: [usize; DENSE_STAGES],
 }
 
 impl Tableau {
     fn dop853() -> Self {
         let t = ButcherTableau::<f64, 12, 16>::dop853();
+        let mut terms = [[(0, 0.0); DENSE_STAGES]; DENSE_STAGES];
+        let mut count = [0; DENSE_STAGES];
+        for i in 0..DENSE_STAGES {
+            for j in 0..i {
+                if t.a[i][j] != 0.0 {
+                    terms[i][count[i]] = (j, t.a[i][j]);
+                    count[i] += 1;
+                }
+            }
+        }
         Self {
+            terms,
+            count,
             c: t.c,
             a: t.a,
             b: t.b,
             er: t.er.expect("DOP853 error weights"),
             bh: t.bh.expect("DOP853 third-order weights"),
             bi: t.bi.expect("DOP853 dense weights"),
-        }
-    }
-}
-
-/// out += a x over every lane and component, skipped for a = 0 (as `integrator::axpy`).
-#[inline(always)]
-fn axpy(out: &mut LaneState, a: f64, x: &LaneState) {
-    if a != 0.0 {
-        for n in 0..12 {
-            for l in 0..LANES {
-                out[n][l] += a * x[n][l];
-            }
         }
     }
 }
@@ -449,13 +452,18 @@ impl Batch {
         let mut ystage = [[0.0; LANES]; 12];
         let mut ts = [0.0; LANES];
         for i in 1..STAGES {
-            let mut acc = [[0.0; LANES]; 12];
-            for j in 0..i {
-                axpy(&mut acc, self.tab.a[i][j], &self.k[j]);
-            }
+            // component by component, so one accumulator per lane set stays in a register;
+            // the non-zero coefficients in the order of integrator::stage_state
+            let terms = &self.tab.terms[i][..self.tab.count[i]];
             for n in 0..12 {
+                let mut acc = [0.0; LANES];
+                for &(j, a) in terms {
+                    for l in 0..LANES {
+                        acc[l] += a * self.k[j][n][l];
+                    }
+                }
                 for l in 0..LANES {
-                    ystage[n][l] = self.y[n][l] + h[l] * acc[n][l];
+                    ystage[n][l] = self.y[n][l] + h[l] * acc[l];
                 }
             }
             for l in 0..LANES {
@@ -464,23 +472,34 @@ impl Batch {
             self.model
                 .derivative(&ts, &ystage, &self.laws, &mut self.k[i]);
         }
-        let mut yseg = [[0.0; LANES]; 12];
-        let mut e1 = [[0.0; LANES]; 12];
-        let mut e2 = [[0.0; LANES]; 12];
-        for j in 0..STAGES {
-            axpy(&mut yseg, self.tab.b[j], &self.k[j]);
-            axpy(&mut e1, self.tab.er[j], &self.k[j]);
-            axpy(&mut e2, self.tab.bh[j], &self.k[j]);
-        }
         let mut y_new = [[0.0; LANES]; 12];
         let mut err = [0.0; LANES];
         let mut err2 = [0.0; LANES];
         for n in 0..12 {
+            let mut yseg = [0.0; LANES];
+            let mut e1 = [0.0; LANES];
+            let mut e2 = [0.0; LANES];
+            for j in 0..STAGES {
+                let (b, er, bh) = (self.tab.b[j], self.tab.er[j], self.tab.bh[j]);
+                for l in 0..LANES {
+                    let k = self.k[j][n][l];
+                    // each sum skips its zero weights, as integrator::axpy
+                    if b != 0.0 {
+                        yseg[l] += b * k;
+                    }
+                    if er != 0.0 {
+                        e1[l] += er * k;
+                    }
+                    if bh != 0.0 {
+                        e2[l] += bh * k;
+                    }
+                }
+            }
             for l in 0..LANES {
-                y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
+                y_new[n][l] = self.y[n][l] + h[l] * yseg[l];
                 let sk = self.atol[l] + self.rtol[l] * self.y[n][l].abs().max(y_new[n][l].abs());
-                err[l] += (e1[n][l] / sk).powi(2);
-                err2[l] += ((yseg[n][l] - e2[n][l]) / sk).powi(2);
+                err[l] += (e1[l] / sk).powi(2);
+                err2[l] += ((yseg[l] - e2[l]) / sk).powi(2);
             }
         }
         for l in 0..LANES {
