@@ -56,36 +56,48 @@ fn reducible(x: f64) -> bool {
 /// with the caller's target features; see the module notes for the method and its accuracy.
 #[inline(always)]
 pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    let mut sin = [0.0; N];
-    let mut cos = [0.0; N];
-    let mut outside = false;
+    // written as whole-array steps, one simple loop each, which the compiler vectorises
+    // (a single loop with the integer quadrant logic inside it stays scalar)
+    let mut shifted = [0.0; N];
+    let mut r = [0.0; N];
     for i in 0..N {
-        let xi = x[i];
-        // k = nearest integer to x 2/pi, and its quadrant k mod 4 from the low bits
-        let shifted = xi * TWO_OVER_PI + ROUNDER;
-        let quadrant = shifted.to_bits() & 3;
-        let k = shifted - ROUNDER;
+        // k = nearest integer to x 2/pi; its quadrant k mod 4 is in the low bits of `shifted`
+        shifted[i] = x[i] * TWO_OVER_PI + ROUNDER;
+        let k = shifted[i] - ROUNDER;
         // Cody-Waite: r = ((x - k P1) - k P2) - k P3, the first two products exact
-        let r = ((xi - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
-        let z = r * r;
+        r[i] = ((x[i] - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+    }
+    let mut s = [0.0; N];
+    let mut c = [0.0; N];
+    for i in 0..N {
+        let (ri, z) = (r[i], r[i] * r[i]);
         // __kernel_sin
         let poly_s = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-        let s = r + z * r * (S1 + z * poly_s);
-        let s = if r.abs() < TINY { r } else { s };
+        let si = ri + z * ri * (S1 + z * poly_s);
+        // s = r where |r| < TINY, by a bit mask (a plain `if` becomes a branch that stops
+        // the vectorisation)
+        let tiny = 0u64.wrapping_sub((ri.abs() < TINY) as u64);
+        s[i] = f64::from_bits((ri.to_bits() & tiny) | (si.to_bits() & !tiny));
         // __kernel_cos, with 1 - z/2 compensated so the rounding of w is added back
         let poly_c = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
         let hz = 0.5 * z;
         let w = 1.0 - hz;
-        let c = w + (((1.0 - w) - hz) + z * poly_c);
-        // quadrant q: sin x = (s, c, -s, -c)[q], cos x = (c, -s, -c, s)[q]
-        let odd = quadrant & 1 == 1;
-        let (sv, cv) = if odd { (c, s) } else { (s, c) };
-        let sin_negative = quadrant & 2 == 2;
-        let cos_negative = (quadrant + 1) & 2 == 2;
-        sin[i] = if sin_negative { -sv } else { sv };
-        cos[i] = if cos_negative { -cv } else { cv };
-        outside |= !reducible(xi);
+        c[i] = w + (((1.0 - w) - hz) + z * poly_c);
     }
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for i in 0..N {
+        // quadrant q: sin x = (s, c, -s, -c)[q], cos x = (c, -s, -c, s)[q], picked and
+        // signed with bit operations (no branch)
+        let quadrant = shifted[i].to_bits() & 3;
+        let (sb, cb) = (s[i].to_bits(), c[i].to_bits());
+        let swap = 0u64.wrapping_sub(quadrant & 1);
+        let sv = (cb & swap) | (sb & !swap);
+        let cv = (sb & swap) | (cb & !swap);
+        sin[i] = f64::from_bits(sv ^ ((quadrant & 2) << 62));
+        cos[i] = f64::from_bits(cv ^ (((quadrant + 1) & 2) << 62));
+    }
+    let outside = x.iter().fold(false, |o, &xi| o | !reducible(xi));
     if outside {
         for i in 0..N {
             if !reducible(x[i]) {
