@@ -302,3 +302,69 @@ fn blade_loads(m: &LaneModel, v: &[Lane; 3], omega: &[Lane; 3]) -> [Lane; 4] {
     }
     [fy, fz, my, mz]
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::formulation::Formulation;
+    use crate::scenario::Scenario;
+
+    /// The AVX2 and the portable builds of the kernel give the same bits (no fused
+    /// multiply-add is written or contracted), over states spread by a fixed generator.
+    #[test]
+    fn both_builds_of_the_kernel_agree_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !avx2_available() {
+                return;
+            }
+            let mut model = LaneModel::default();
+            for (l, frac) in [0.0, 0.2, 0.5, 0.8].into_iter().enumerate() {
+                let s = Scenario::preset("baseline")
+                    .unwrap()
+                    .with("vehicle.moving_mass_fraction", frac)
+                    .unwrap()
+                    .with("aero.nodes_per_panel", 3 + l as i64)
+                    .unwrap();
+                model.set_lane(l, &Thesis::build(&s).unwrap());
+            }
+            let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+            let mut next = |scale: f64| {
+                seed = seed
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                scale * ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+            };
+            for _ in 0..2000 {
+                let mut y: LaneState = [[0.0; LANES]; 12];
+                for (n, row) in y.iter_mut().enumerate() {
+                    let scale = match n {
+                        6 => 2.6,
+                        7 => 3.2e3,
+                        8 => 6.0,
+                        9..=11 => 200.0,
+                        _ => 10.0,
+                    };
+                    for v in row.iter_mut() {
+                        *v = next(scale);
+                    }
+                }
+                let s: Lane = std::array::from_fn(|_| next(0.08));
+                let s_dot: Lane = std::array::from_fn(|_| next(0.2));
+                let (mut a, mut b) = ([[0.0; LANES]; 12], [[0.0; LANES]; 12]);
+                // SAFETY: AVX2 and FMA are present (checked above).
+                unsafe { kernel_avx2(&model, &y, &s, &s_dot, &mut a) };
+                kernel_portable(&model, &y, &s, &s_dot, &mut b);
+                for n in 0..12 {
+                    for l in 0..LANES {
+                        assert_eq!(
+                            a[n][l].to_bits(),
+                            b[n][l].to_bits(),
+                            "component {n} lane {l}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
