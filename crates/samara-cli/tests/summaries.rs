@@ -217,18 +217,34 @@ fn a_study_with_run_folders_has_the_summaries_only_table_with_the_same_metrics()
     ] {
         assert!(names(&a).iter().any(|x| x == n), "no column {n}");
     }
-    // every column equal, bit for bit, but the measured wall time and the evaluation count
-    // (the run folders' samples cost dense-output evaluations)
+    // every column equal but the measured wall time, the step and evaluation counts (the run
+    // folders' samples cost dense-output evaluations; the summaries-only study flies in SIMD
+    // lanes, see docs/lanes.md): text and counts bit for bit, metrics within the lanes'
+    // stated agreement with the scalar path (1e-7 of max(|value|, 1e-3))
     for (i, f) in a.schema().fields().iter().enumerate() {
-        if f.name() == "wall_time_s" || f.name() == "rhs_evaluations" {
+        if ["wall_time_s", "rhs_evaluations", "steps"].contains(&f.name().as_str()) {
             continue;
         }
-        assert_eq!(
-            a.column(i).to_data(),
-            b.column(i).to_data(),
-            "column {}",
-            f.name()
-        );
+        let (x, y) = (a.column(i), b.column(i));
+        match (
+            x.as_any().downcast_ref::<Float64Array>(),
+            y.as_any().downcast_ref::<Float64Array>(),
+        ) {
+            (Some(x), Some(y)) => {
+                assert_eq!(x.nulls(), y.nulls(), "nulls of {}", f.name());
+                for (p, q) in x.iter().zip(y.iter()) {
+                    if let (Some(p), Some(q)) = (p, q) {
+                        let scale = p.abs().max(1e-3);
+                        assert!(
+                            (p - q).abs() <= 1e-7 * scale,
+                            "column {}: {p} against {q}",
+                            f.name()
+                        );
+                    }
+                }
+            }
+            _ => assert_eq!(x.to_data(), y.to_data(), "column {}", f.name()),
+        }
     }
     let col = |t: &RecordBatch, n: &str| {
         t.column_by_name(n)
@@ -241,7 +257,7 @@ fn a_study_with_run_folders_has_the_summaries_only_table_with_the_same_metrics()
     };
     let (ea, eb) = (col(&a, "rhs_evaluations"), col(&b, "rhs_evaluations"));
     assert!(ea.iter().zip(&eb).all(|(x, y)| x < y), "{ea:?} {eb:?}");
-    // and each run's summary.json holds the same numbers under the same names
+    // and each run's summary.json holds its table's numbers under the same names
     let doc: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(full.join("runs/run-0002/summary.json")).unwrap(),
     )
@@ -252,7 +268,7 @@ fn a_study_with_run_folders_has_the_summaries_only_table_with_the_same_metrics()
         "descent_rate_m_s",
         "glide_ratio",
     ] {
-        let v = a
+        let v = b
             .column_by_name(n)
             .unwrap()
             .as_any()
