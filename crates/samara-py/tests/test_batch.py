@@ -57,15 +57,22 @@ def test_a_study_with_run_folders_loads_as_the_same_table(cli, study_file, tmp_p
     batch = samara.run_batch(study_file, threads=2)
     assert folders.schema.equals(batch.schema, check_metadata=True)
     assert folders.column_names == lean.column_names
-    # bit-identical metrics; the run folders' samples cost dense-output evaluations and the
-    # wall time is measured
-    measured = ["wall_time_s", "rhs_evaluations"]
-    assert folders.drop_columns(measured).equals(batch.drop_columns(measured))
-    assert folders.drop_columns(measured).equals(lean.drop_columns(measured))
-    ran = [i for i, t in enumerate(batch.column("termination").to_pylist()) if t != "invalid"]
-    evals = [folders.column("rhs_evaluations")[i].as_py() - batch.column("rhs_evaluations")[i].as_py()
-             for i in ran]
-    assert all(e > 0 for e in evals)
+    # run_batch and the summaries-only study fly the same SIMD lanes: bit-identical; the run
+    # folders fly the scalar path, so their metrics agree to the lanes' stated 1e-7 of
+    # max(|value|, 1e-3) and their text columns exactly. The wall time is measured, and the
+    # step and evaluation counts belong to each path.
+    measured = ["wall_time_s", "rhs_evaluations", "steps"]
+    assert lean.drop_columns(measured).equals(batch.drop_columns(measured))
+    for name in folders.drop_columns(measured).column_names:
+        a, b = folders.column(name), batch.column(name)
+        if pa.types.is_floating(a.type):
+            x = np.array(a.to_pylist(), dtype=float)
+            y = np.array(b.to_pylist(), dtype=float)
+            assert np.array_equal(np.isnan(x), np.isnan(y)), name
+            ok = ~np.isnan(x)
+            assert np.all(np.abs(x[ok] - y[ok]) <= 1e-7 * np.maximum(np.abs(x[ok]), 1e-3)), name
+        else:
+            assert a.equals(b), name
     assert folders.column("glide_ratio").null_count < folders.num_rows
 
 
