@@ -14,33 +14,136 @@ use crate::planform::SpanQuadrature;
 /// Nodes evaluated together in [`BladeElement::loads`].
 pub const LANES: usize = 4;
 
-/// 1/|U| for a lane of squared speeds. At |U| = 0 the result is finite (the smallest normal
-/// number is added, which changes no other u2), so the element's sin, cos and load are 0, not
-/// NaN. On x86-64 two lanes at a time with SSE2 (always present there).
-#[inline(always)]
-fn inverse_magnitude(u2: &[f64; LANES]) -> [f64; LANES] {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::x86_64::{
-            _mm_add_pd, _mm_div_pd, _mm_loadu_pd, _mm_set1_pd, _mm_sqrt_pd, _mm_storeu_pd,
-        };
-        let mut out = [0.0; LANES];
-        // SAFETY: SSE2 is part of the x86-64 baseline; loads and stores are unaligned and
-        // stay within the LANES-long arrays (LANES is even).
-        unsafe {
-            let one = _mm_set1_pd(1.0);
-            let tiny = _mm_set1_pd(f64::MIN_POSITIVE);
-            for k in (0..LANES).step_by(2) {
-                let v = _mm_add_pd(_mm_loadu_pd(u2.as_ptr().add(k)), tiny);
-                _mm_storeu_pd(out.as_mut_ptr().add(k), _mm_div_pd(one, _mm_sqrt_pd(v)));
+/// How [`BladeElement::loads`] runs its node loop. Both kernels execute the same source (one
+/// `#[inline(always)]` body over `[f64; LANES]` arrays with plain arithmetic, which Rust never
+/// contracts into fused multiply-adds), so they give bit-identical loads; the AVX2 one keeps
+/// four nodes in one 256-bit register instead of two 128-bit halves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum NodeKernel {
+    /// Compiled for the target's baseline (SSE2 on x86-64): runs everywhere.
+    Portable,
+    /// Compiled with AVX2 and FMA enabled (x86-64 only), chosen at run time where present.
+    Avx2Fma,
+}
+
+impl NodeKernel {
+    /// Every kernel, portable first.
+    pub const ALL: [NodeKernel; 2] = [NodeKernel::Portable, NodeKernel::Avx2Fma];
+
+    /// True if this CPU can run the kernel (`is_x86_feature_detected!`, cached by std).
+    pub fn available(self) -> bool {
+        match self {
+            NodeKernel::Portable => true,
+            #[cfg(target_arch = "x86_64")]
+            NodeKernel::Avx2Fma => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
             }
+            #[cfg(not(target_arch = "x86_64"))]
+            NodeKernel::Avx2Fma => false,
         }
-        out
     }
-    #[cfg(not(target_arch = "x86_64"))]
+
+    /// The fastest kernel this CPU can run.
+    pub fn detect() -> Self {
+        if NodeKernel::Avx2Fma.available() {
+            NodeKernel::Avx2Fma
+        } else {
+            NodeKernel::Portable
+        }
+    }
+}
+
+/// A kernel was asked for that this CPU cannot run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the {0:?} node kernel needs CPU features this machine lacks")]
+pub struct KernelUnavailable(pub NodeKernel);
+
+/// Partial sums (F_y, F_z, M_y, M_z) of the nodes in lane k, over all chunks of [`LANES`] nodes.
+type LaneSums = [[f64; LANES]; 4];
+
+/// The node loop: every chunk of [`LANES`] nodes, with separate partial sums per lane so the
+/// compiler keeps the whole loop in vector registers. Written once, with plain arithmetic
+/// only, and inlined into each kernel wrapper below.
+#[inline(always)]
+fn node_sums<L: LiftDrag>(
+    law: &L,
+    r_padded: &[f64],
+    half_weight: &[f64],
+    v_ref: &Vec3,
+    omega: &Vec3,
+    offset: f64,
+) -> LaneSums {
+    let mut fy = [0.0; LANES];
+    let mut fz = [0.0; LANES];
+    let mut my = [0.0; LANES];
+    let mut mz = [0.0; LANES];
+    for (rs, hws) in r_padded
+        .chunks_exact(LANES)
+        .zip(half_weight.chunks_exact(LANES))
     {
-        u2.map(|x| 1.0 / (x + f64::MIN_POSITIVE).sqrt())
+        let rs: &[f64; LANES] = rs.try_into().expect("chunks_exact yields LANES");
+        let hws: &[f64; LANES] = hws.try_into().expect("chunks_exact yields LANES");
+        for k in 0..LANES {
+            let lever = rs[k] - offset;
+            // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
+            let vpy = v_ref[1] + omega[2] * lever;
+            let vpz = v_ref[2] - omega[1] * lever;
+            // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
+            let u2 = vpy * vpy + vpz * vpz;
+            // 1/|U|; at |U| = 0 the smallest normal number keeps it finite (it changes no
+            // other u2), so the element's sin, cos and load are 0, not NaN
+            let inv_u = 1.0 / (u2 + f64::MIN_POSITIVE).sqrt();
+            // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
+            // with no trigonometric call
+            let sin_a = -vpz * inv_u;
+            let cos_a = vpy * inv_u;
+            let (cl, cd) = law.coefficients(sin_a, cos_a);
+            // eq 3-22: q w dr (sin a C_L - cos a C_D), q w dr (cos a C_L + sin a C_D), with
+            // the dynamic pressure's density applied to the sums
+            let q = hws[k] * u2;
+            let dfy = q * (sin_a * cl - cos_a * cd);
+            let dfz = q * (cos_a * cl + sin_a * cd);
+            fy[k] += dfy;
+            fz[k] += dfz;
+            // eq 3-26
+            my[k] -= lever * dfz;
+            mz[k] += lever * dfy;
+        }
     }
+    [fy, fz, my, mz]
+}
+
+/// [`node_sums`] compiled for the baseline target.
+#[inline(never)]
+fn node_sums_portable<L: LiftDrag>(
+    law: &L,
+    r_padded: &[f64],
+    half_weight: &[f64],
+    v_ref: &Vec3,
+    omega: &Vec3,
+    offset: f64,
+) -> LaneSums {
+    node_sums(law, r_padded, half_weight, v_ref, omega, offset)
+}
+
+/// [`node_sums`] compiled with AVX2 and FMA (no contraction happens: the body has no
+/// `mul_add`, so the results equal the portable kernel's bit for bit).
+///
+/// # Safety
+/// The CPU must support AVX2 and FMA ([`NodeKernel::available`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline(never)]
+unsafe fn node_sums_avx2<L: LiftDrag>(
+    law: &L,
+    r_padded: &[f64],
+    half_weight: &[f64],
+    v_ref: &Vec3,
+    omega: &Vec3,
+    offset: f64,
+) -> LaneSums {
+    node_sums(law, r_padded, half_weight, v_ref, omega, offset)
 }
 
 /// A lift and drag law: coefficients from the angle of attack, given as (sin alpha, cos alpha).
@@ -93,6 +196,8 @@ pub struct BladeElement<L: LiftDrag = ThinAirfoil> {
     pub law: L,
     /// When false the wing carries no load (for conservation tests and free fall).
     pub enabled: bool,
+    /// The node-loop kernel, the fastest available unless set otherwise.
+    kernel: NodeKernel,
 }
 
 impl<L: LiftDrag> BladeElement<L> {
@@ -110,7 +215,25 @@ impl<L: LiftDrag> BladeElement<L> {
             half_weight,
             law,
             enabled,
+            kernel: NodeKernel::detect(),
         }
+    }
+
+    /// The node-loop kernel in use.
+    pub fn kernel(&self) -> NodeKernel {
+        self.kernel
+    }
+
+    /// Forces a node-loop kernel (for tests and benchmarks; both give identical loads).
+    ///
+    /// # Errors
+    /// [`KernelUnavailable`] if this CPU cannot run it; the kernel is then left unchanged.
+    pub fn set_kernel(&mut self, kernel: NodeKernel) -> Result<(), KernelUnavailable> {
+        if !kernel.available() {
+            return Err(KernelUnavailable(kernel));
+        }
+        self.kernel = kernel;
+        Ok(())
     }
 
     /// Loads for the reference-point air-relative velocity `v_ref` (body frame, m/s) and body
@@ -118,54 +241,23 @@ impl<L: LiftDrag> BladeElement<L> {
     /// r_i - `offset` (m).
     ///
     /// Branch-free and in lanes of [`LANES`] nodes with separate partial sums, so the compiler
-    /// can keep it in vector registers; the node arrays are padded with zero-weight nodes.
+    /// can keep it in vector registers; the node arrays are padded with zero-weight nodes. The
+    /// loop runs in the [`NodeKernel`] chosen at construction (AVX2 where the CPU has it).
     #[inline]
     pub fn loads(&self, v_ref: &Vec3, omega: &Vec3, offset: f64, rho_air: f64) -> BladeLoads {
         if !self.enabled {
             return BladeLoads::default();
         }
-        let mut fy = [0.0; LANES];
-        let mut fz = [0.0; LANES];
-        let mut my = [0.0; LANES];
-        let mut mz = [0.0; LANES];
-        for (rs, hws) in self
-            .r_padded
-            .chunks_exact(LANES)
-            .zip(self.half_weight.chunks_exact(LANES))
-        {
-            let rs: &[f64; LANES] = rs.try_into().expect("chunks_exact yields LANES");
-            let hws: &[f64; LANES] = hws.try_into().expect("chunks_exact yields LANES");
-            let mut lever = [0.0; LANES];
-            let mut vpy = [0.0; LANES];
-            let mut vpz = [0.0; LANES];
-            let mut u2 = [0.0; LANES];
-            for k in 0..LANES {
-                lever[k] = rs[k] - offset;
-                // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
-                vpy[k] = v_ref[1] + omega[2] * lever[k];
-                vpz[k] = v_ref[2] - omega[1] * lever[k];
-                // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
-                u2[k] = vpy[k] * vpy[k] + vpz[k] * vpz[k];
-            }
-            let inv_u = inverse_magnitude(&u2);
-            for k in 0..LANES {
-                // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
-                // with no trigonometric call
-                let sin_a = -vpz[k] * inv_u[k];
-                let cos_a = vpy[k] * inv_u[k];
-                let (cl, cd) = self.law.coefficients(sin_a, cos_a);
-                // eq 3-22: q w dr (sin a C_L - cos a C_D), q w dr (cos a C_L + sin a C_D), with
-                // the dynamic pressure's density applied to the sums below
-                let q = hws[k] * u2[k];
-                let dfy = q * (sin_a * cl - cos_a * cd);
-                let dfz = q * (cos_a * cl + sin_a * cd);
-                fy[k] += dfy;
-                fz[k] += dfz;
-                // eq 3-26
-                my[k] -= lever[k] * dfz;
-                mz[k] += lever[k] * dfy;
-            }
-        }
+        let (r, hw) = (&self.r_padded[..], &self.half_weight[..]);
+        let [fy, fz, my, mz] = match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `kernel` is Avx2Fma only if `available()` said the CPU has AVX2 and FMA
+            // (`new` and `set_kernel` check it).
+            NodeKernel::Avx2Fma => unsafe {
+                node_sums_avx2(&self.law, r, hw, v_ref, omega, offset)
+            },
+            _ => node_sums_portable(&self.law, r, hw, v_ref, omega, offset),
+        };
         let sum = |a: [f64; LANES]| rho_air * a.iter().sum::<f64>();
         BladeLoads {
             fy: sum(fy),
