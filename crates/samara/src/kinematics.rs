@@ -171,13 +171,25 @@ pub fn body_rates_dot(e: &EulerTrig, rates: [f64; 3], accels: [f64; 3]) -> Vec3 
 /// body angular acceleration `omega_dot`. Divides by cos(theta): singular at |theta| = 90 deg.
 #[inline]
 pub fn euler_accelerations(e: &EulerTrig, rates: [f64; 3], omega_dot: Vec3) -> [f64; 3] {
+    euler_accelerations_sec(e, rates, omega_dot, 1.0 / e.ct)
+}
+
+/// [`euler_accelerations`] given sec(theta) = 1/cos(theta), for callers that get the
+/// reciprocal from a division they share with others.
+#[inline(always)]
+pub fn euler_accelerations_sec(
+    e: &EulerTrig,
+    rates: [f64; 3],
+    omega_dot: Vec3,
+    sec_theta: f64,
+) -> [f64; 3] {
     let [td, pd, sd] = rates;
-    // Move the velocity-product terms of eq B-10 to the left-hand side.
+    // eq B-10 inverted: move the velocity-product terms to the left-hand side.
     let a_y = omega_dot[1] + pd * td * e.st * e.ss - pd * sd * e.ct * e.cs - td * sd * e.ss;
     let a_z = omega_dot[2] + pd * td * e.st * e.cs + pd * sd * e.ct * e.ss - td * sd * e.cs;
     // a_y = phi_dd cos(theta) sin(psi) - theta_dd cos(psi)
     // a_z = phi_dd cos(theta) cos(psi) + theta_dd sin(psi)
-    let phi_dd = (a_y * e.ss + a_z * e.cs) / e.ct;
+    let phi_dd = (a_y * e.ss + a_z * e.cs) * sec_theta;
     let theta_dd = a_z * e.ss - a_y * e.cs;
     let psi_dd = omega_dot[0] - phi_dd * e.st - pd * td * e.ct;
     [theta_dd, phi_dd, psi_dd]

@@ -65,12 +65,17 @@ impl Vehicle {
     /// rho_x = (m_w (l+a)/2 + m_m s)/m, (rho_x dot)_r = m_m s'/m.
     #[inline]
     pub fn centre_of_mass(&self, s: f64, s_dot: f64) -> (f64, f64) {
-        let m = self.mass_kg;
+        self.centre_of_mass_with(1.0 / self.mass_kg, s, s_dot)
+    }
+
+    /// [`Vehicle::centre_of_mass`] given 1/m, so a right-hand side divides by m once.
+    #[inline(always)]
+    fn centre_of_mass_with(&self, inv_m: f64, s: f64, s_dot: f64) -> (f64, f64) {
         let mm = self.moving_mass();
         // eq C-1
         (
-            (self.wing_mass() * self.wing_centre() + mm * s) / m,
-            mm * s_dot / m,
+            (self.wing_mass() * self.wing_centre() + mm * s) * inv_m,
+            mm * s_dot * inv_m,
         )
     }
 
@@ -84,12 +89,14 @@ impl Vehicle {
             self.seed_length_l_m,
         );
         let d = self.wing_centre();
-        let rod = ms * l * l / 12.0;
+        // the twelfths of the rod and plate inertias, multiplied rather than divided
+        const TWELFTH: f64 = 1.0 / 12.0;
+        let rod = ms * l * l * TWELFTH;
         let particle = mm * s * s;
         // eq C-11
-        let ixx = mw * b * b / 12.0;
-        let iyy = rod + mw * (a * a / 12.0 + d * d) + particle;
-        let izz = rod + mw * ((a * a + b * b) / 12.0 + d * d) + particle;
+        let ixx = mw * b * b * TWELFTH;
+        let iyy = rod + mw * (a * a * TWELFTH + d * d) + particle;
+        let izz = rod + mw * ((a * a + b * b) * TWELFTH + d * d) + particle;
         let rate = 2.0 * mm * s * s_dot;
         ([ixx, iyy, izz], [0.0, rate, rate])
     }
@@ -99,14 +106,16 @@ impl Vehicle {
     #[inline]
     pub fn thesis_mass_properties(&self, s: f64, s_dot: f64) -> MassProperties {
         let m = self.mass_kg;
+        let inv_m = 1.0 / m;
         let mm = self.moving_mass();
         let ([ixx, iyy_q, izz_q], [_, iq_dot, _]) = self.inertia_about_q(s, s_dot);
-        let first_moment = self.wing_mass() * self.wing_centre() + mm * s; // m rho_x
-                                                                           // eq 3-3: + (1/m)(m_w (l+a)/2 + m_m s)^2
-        let extra = first_moment * first_moment / m;
+        // m rho_x
+        let first_moment = self.wing_mass() * self.wing_centre() + mm * s;
+        // eq 3-3: + (1/m)(m_w (l+a)/2 + m_m s)^2
+        let extra = first_moment * first_moment * inv_m;
         // eq 3-4: + (2 m_m / m)(m_w (l+a)/2 + m_m s) s'
-        let extra_dot = 2.0 * mm / m * first_moment * s_dot;
-        let (rho_x, rho_x_dot) = self.centre_of_mass(s, s_dot);
+        let extra_dot = 2.0 * mm * inv_m * first_moment * s_dot;
+        let (rho_x, rho_x_dot) = self.centre_of_mass_with(inv_m, s, s_dot);
         MassProperties {
             mass: m,
             ixx,
@@ -125,7 +134,7 @@ impl Vehicle {
     pub fn centroidal_mass_properties(&self, s: f64, s_dot: f64) -> MassProperties {
         let m = self.mass_kg;
         let ([ixx, iyy_q, izz_q], [_, iq_dot, _]) = self.inertia_about_q(s, s_dot);
-        let (rho_x, rho_x_dot) = self.centre_of_mass(s, s_dot);
+        let (rho_x, rho_x_dot) = self.centre_of_mass_with(1.0 / m, s, s_dot);
         let shift = m * rho_x * rho_x;
         let shift_dot = 2.0 * m * rho_x * rho_x_dot;
         MassProperties {

@@ -562,9 +562,34 @@ fn kernels() -> Vec<NodeKernel> {
         .collect()
 }
 
-/// Asserts `new` agrees with `old` to 1e-12 relative: as vectors, and per component wherever
-/// the component is not tiny against the vector's norm.
-fn assert_agrees(new: &[f64], old: &[f64], what: &str) {
+/// The round-off floor of each component of a right-hand side `f` at `y`: the largest change
+/// of the component when every state component moves by one or two ulps (four patterns). A
+/// component that sums large terms of opposite sign (the gyroscopic terms at 75 rad/s, the
+/// parallel-axis shift) cannot be reproduced more closely than this by any reordering of the
+/// same arithmetic.
+fn round_off_floor<const N: usize>(y: &[f64; N], f: impl Fn(&[f64; N], &mut [f64; N])) -> [f64; N] {
+    let mut base = [0.0; N];
+    f(y, &mut base);
+    let mut floor = [0.0f64; N];
+    for pattern in 0..4usize {
+        let mut yp = *y;
+        for (i, v) in yp.iter_mut().enumerate() {
+            let k = [-2.0, -1.0, 1.0, 2.0][(i + pattern * 3) % 4];
+            *v *= 1.0 + k * f64::EPSILON;
+        }
+        let mut out = [0.0; N];
+        f(&yp, &mut out);
+        for i in 0..N {
+            floor[i] = floor[i].max((out[i] - base[i]).abs());
+        }
+    }
+    floor
+}
+
+/// Asserts `new` agrees with `old` to 1e-12 relative as vectors, and per component to 1e-12
+/// of the component or within 10 times its round-off floor (see [`round_off_floor`]),
+/// wherever the component is not tiny against the vector's norm.
+fn assert_agrees(new: &[f64], old: &[f64], floor: &[f64], what: &str) {
     let norm = old.iter().map(|v| v * v).sum::<f64>().sqrt();
     let diff = new
         .iter()
@@ -579,9 +604,11 @@ fn assert_agrees(new: &[f64], old: &[f64], what: &str) {
     for (i, (a, b)) in new.iter().zip(old).enumerate() {
         assert!(a.is_finite(), "{what}: component {i} is {a}");
         if b.abs() > 1e-9 * norm {
+            let err = (a - b).abs();
             assert!(
-                (a - b).abs() <= 1e-12 * b.abs(),
-                "{what}: component {i}: new {a:e}, old {b:e}"
+                err <= 1e-12 * b.abs() || err <= 10.0 * floor[i],
+                "{what}: component {i}: new {a:e}, old {b:e}, round-off floor {:e}",
+                floor[i]
             );
         }
     }
@@ -628,15 +655,18 @@ proptest! {
             let mut model = Thesis::build(&scenario).unwrap();
             let blade = reference::Blade::of(&model.aero);
             let law = law(t, s, s_dot, phase);
+            let frozen = model.clone();
+            let reference = |y: &[f64; 12], out: &mut [f64; 12]| {
+                reference::thesis_derivative(&blade, &frozen.vehicle, &frozen.air, t, y, &law, out)
+            };
             let mut old = [0.0; 12];
-            reference::thesis_derivative(
-                &blade, &model.vehicle, &model.air, t, &y, &law, &mut old,
-            );
+            reference(&y, &mut old);
+            let floor = round_off_floor(&y, reference);
             for kernel in kernels() {
                 model.aero.set_kernel(kernel).unwrap();
                 let mut new = [0.0; 12];
                 model.derivative(t, &y, &law, &mut new);
-                assert_agrees(&new, &old, &format!("thesis {kernel:?} at {y:?}"));
+                assert_agrees(&new, &old, &floor, &format!("thesis {kernel:?} at {y:?}"));
             }
         }
     }
@@ -659,15 +689,18 @@ proptest! {
                 *q *= norm;
             }
             let law = law(t, s, s_dot, phase);
+            let frozen = model.clone();
+            let reference = |y: &[f64; 13], out: &mut [f64; 13]| {
+                reference::rigid_derivative(&blade, &frozen.vehicle, &frozen.air, t, y, &law, out)
+            };
             let mut old = [0.0; 13];
-            reference::rigid_derivative(
-                &blade, &model.vehicle, &model.air, t, &y13, &law, &mut old,
-            );
+            reference(&y13, &mut old);
+            let floor = round_off_floor(&y13, reference);
             for kernel in kernels() {
                 model.aero.set_kernel(kernel).unwrap();
                 let mut new = [0.0; 13];
                 model.derivative(t, &y13, &law, &mut new);
-                assert_agrees(&new, &old, &format!("rigid-body {kernel:?} at {y13:?}"));
+                assert_agrees(&new, &old, &floor, &format!("rigid-body {kernel:?} at {y13:?}"));
             }
         }
     }

@@ -59,14 +59,29 @@ pub struct RigidBody {
 /// omega_dot = I_C^-1 (M_C - I_C_dot omega - omega x I_C omega).
 #[inline]
 pub fn rotational_acceleration(mp: &MassProperties, w: &Vec3, m: &Vec3) -> Vec3 {
+    rotational_acceleration_with(mp, w, m, [1.0 / mp.ixx, 1.0 / mp.iyy, 1.0 / mp.izz])
+}
+
+/// [`rotational_acceleration`] given 1/I_xx, 1/I_yy, 1/I_zz.
+#[inline(always)]
+fn rotational_acceleration_with(mp: &MassProperties, w: &Vec3, m: &Vec3, inv: Vec3) -> Vec3 {
     let iw = [mp.ixx * w[0], mp.iyy * w[1], mp.izz * w[2]];
     let gyro = cross(w, &iw);
     // dI_xx/dt = 0 for the rod, plate and a particle on the x axis
     [
-        (m[0] - gyro[0]) / mp.ixx,
-        (m[1] - mp.iyy_dot * w[1] - gyro[1]) / mp.iyy,
-        (m[2] - mp.izz_dot * w[2] - gyro[2]) / mp.izz,
+        (m[0] - gyro[0]) * inv[0],
+        (m[1] - mp.iyy_dot * w[1] - gyro[1]) * inv[1],
+        (m[2] - mp.izz_dot * w[2] - gyro[2]) * inv[2],
     ]
+}
+
+/// The reciprocals of the principal moments from one division:
+/// 1/I_i = (prod_j!=i I_j) / (I_xx I_yy I_zz).
+#[inline(always)]
+fn inverse_inertia(mp: &MassProperties) -> Vec3 {
+    let yz = mp.iyy * mp.izz;
+    let r = 1.0 / (mp.ixx * yz);
+    [yz * r, mp.ixx * mp.izz * r, mp.ixx * mp.iyy * r]
 }
 
 /// Quaternion rate for body rates `w`: q' = 1/2 q (0, w), plus the norm stabilisation.
@@ -202,7 +217,8 @@ impl Dynamics<13> for RigidBody {
         let f = mat_vec(&r_bi, &[0.0, loads.fy, loads.fz]);
         let inv_m = 1.0 / mp.mass;
         // M_C = I_C w' + I_C' w + w x I_C w
-        let wd = rotational_acceleration(&mp, &w, &[0.0, loads.my, loads.mz]);
+        let wd =
+            rotational_acceleration_with(&mp, &w, &[0.0, loads.my, loads.mz], inverse_inertia(&mp));
         let qd = quaternion_rate(&q, &w);
         dy[0] = y[3];
         dy[1] = y[4];

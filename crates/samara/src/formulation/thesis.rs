@@ -13,7 +13,8 @@ use crate::formulation::{
     blade_element, initial_q_state, wind_row, Dynamics, Formulation, Observe, Output,
 };
 use crate::kinematics::{
-    body_rates, euler_accelerations, inertial_to_body, mat_t_vec, mat_vec, EulerTrig, Mat3, Vec3,
+    body_rates, euler_accelerations_sec, inertial_to_body, mat_t_vec, mat_vec, EulerTrig, Mat3,
+    Vec3,
 };
 use crate::observation::Observation;
 use crate::scenario::Scenario;
@@ -42,17 +43,35 @@ pub struct Thesis {
 #[inline]
 pub fn body_angular_acceleration(mp: &MassProperties, w: &Vec3, loads: &BladeLoads) -> Vec3 {
     let m_rho2 = mp.mass * mp.rho_x * mp.rho_x;
+    let inv = [
+        1.0 / mp.ixx,
+        1.0 / (mp.iyy + m_rho2),
+        1.0 / (mp.izz + m_rho2),
+    ];
+    body_angular_acceleration_with(mp, w, loads, inv)
+}
+
+/// [`body_angular_acceleration`] given the reciprocals of its divisors, 1/I_xx,
+/// 1/(I_yy + m rho_x^2) and 1/(I_zz + m rho_x^2).
+#[inline(always)]
+fn body_angular_acceleration_with(
+    mp: &MassProperties,
+    w: &Vec3,
+    loads: &BladeLoads,
+    inv: [f64; 3],
+) -> Vec3 {
+    let m_rho2 = mp.mass * mp.rho_x * mp.rho_x;
     let m_rho_rhodot = mp.mass * mp.rho_x * mp.rho_x_dot;
     // D-45: 0 = I_xx w_x' + (I_zz - I_yy) w_y w_z
-    let wx_dot = -(mp.izz - mp.iyy) * w[1] * w[2] / mp.ixx;
+    let wx_dot = -(mp.izz - mp.iyy) * w[1] * w[2] * inv[0];
     // D-46
     let wy_dot =
         (loads.my - (mp.ixx - mp.izz - m_rho2) * w[0] * w[2] - (mp.iyy_dot + m_rho_rhodot) * w[1])
-            / (mp.iyy + m_rho2);
+            * inv[1];
     // D-47
     let wz_dot =
         (loads.mz - (mp.iyy - mp.ixx + m_rho2) * w[0] * w[1] - (mp.izz_dot + m_rho_rhodot) * w[2])
-            / (mp.izz + m_rho2);
+            * inv[2];
     [wx_dot, wy_dot, wz_dot]
 }
 
@@ -157,6 +176,10 @@ impl BodyFrame {
 
 /// Euler accelerations from D-45..D-47 and inverted B-10, and the inertial acceleration of Q
 /// from E-3..E-5, for given mass properties and loads.
+///
+/// Divides twice: by m, and once for the four divisors I_xx, I_yy + m rho_x^2,
+/// I_zz + m rho_x^2 and cos(theta) together (1/x_i = (prod_j!=i x_j) / prod_j x_j). Neither
+/// depends on the loads, so both overlap the blade-element loop.
 #[inline]
 pub fn accelerations(
     frame: &BodyFrame,
@@ -165,8 +188,13 @@ pub fn accelerations(
     loads: &BladeLoads,
     gravity: f64,
 ) -> ([f64; 3], Vec3) {
-    let wd = body_angular_acceleration(mp, &frame.omega, loads);
-    let euler = euler_accelerations(&frame.trig, rates, wd);
+    let m_rho2 = mp.mass * mp.rho_x * mp.rho_x;
+    let (a, b, ct) = (mp.iyy + m_rho2, mp.izz + m_rho2, frame.trig.ct);
+    let (ab, xc) = (a * b, mp.ixx * ct);
+    let r = 1.0 / (ab * xc);
+    let inv = [ab * ct * r, b * xc * r, a * xc * r];
+    let wd = body_angular_acceleration_with(mp, &frame.omega, loads, inv);
+    let euler = euler_accelerations_sec(&frame.trig, rates, wd, ab * mp.ixx * r);
     // E-3, E-4, E-5 with F_xb = 0: v' = R^T F_b / m - g e_z
     let f = mat_t_vec(&frame.rot, &[0.0, loads.fy, loads.fz]);
     let inv_m = 1.0 / mp.mass;
