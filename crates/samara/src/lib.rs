@@ -52,6 +52,7 @@ pub mod summary_record;
 pub mod termination;
 pub mod thesis;
 pub mod trajectory;
+pub mod trig;
 pub mod turbulence;
 pub mod validate;
 pub mod vehicle;

@@ -1,0 +1,136 @@
+//! Sine and cosine of several angles at once, written so the compiler can keep them in vector
+//! registers (SSE2 two at a time, AVX2 four at a time when the caller is compiled for it).
+//!
+//! Method: Cody-Waite range reduction x = k pi/2 + r with pi/2 split in three parts
+//! ([`PIO2_1`] and [`PIO2_2`] have 33 significant bits, so k PIO2_1 and k PIO2_2 are exact
+//! for |k| < 2^20), then the fdlibm kernels `__kernel_sin` / `__kernel_cos` on |r| <= pi/4
+//! (minimax polynomials, error below 2^-58 on that interval), and the quadrant of k to pick
+//! and sign the results. The code is plain `+`, `-`, `*` with no explicit fused multiply-add
+//! (Rust does not contract `a * b + c`), so a lane's result is the same bits on every x86-64,
+//! with or without AVX2, and whichever lane it sits in.
+//!
+//! Valid range: |x| <= [`REDUCTION_LIMIT`] (1e6 rad). Lanes beyond it, infinities and NaN go
+//! to the standard library's `f64::sin_cos`, lane by lane. Accuracy against `f64::sin_cos`
+//! is within 2 ulp over [-1e5, 1e5] (tested with proptest in `tests/trig.rs`).
+
+/// Largest |x| (rad) reduced by the three-part Cody-Waite step; beyond it each lane falls back
+/// to `f64::sin_cos`. |x| / (pi/2) < 2^20 there, so k PIO2_1 and k PIO2_2 are exact.
+pub const REDUCTION_LIMIT: f64 = 1.0e6;
+
+/// 2/pi rounded to the nearest double.
+const TWO_OVER_PI: f64 = std::f64::consts::FRAC_2_PI;
+/// First part of pi/2: its leading 33 significant bits.
+pub const PIO2_1: f64 = 1.570_796_326_734_125_6;
+/// Second part of pi/2: the next 33 significant bits.
+pub const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+/// Third part of pi/2: the remainder pi/2 - PIO2_1 - PIO2_2 rounded to a double.
+pub const PIO2_3: f64 = 2.022_266_248_795_950_6e-21;
+/// 1.5 * 2^52: adding and subtracting it rounds |y| < 2^51 to the nearest integer (ties to
+/// even), and the low bits of the sum are that integer modulo a power of two.
+const ROUNDER: f64 = 6_755_399_441_055_744.0;
+/// Below this |r| sin(r) rounds to r (fdlibm's 2^-27 cut); returning r keeps the sign of -0.
+const TINY: f64 = 7.450_580_596_923_828e-9;
+
+// fdlibm __kernel_sin: sin(r) ~ r + S1 r^3 + ... + S6 r^13 on |r| <= pi/4.
+const S1: f64 = -0.16666666666666632;
+const S2: f64 = 0.00833333333332249;
+const S3: f64 = -0.0001984126982985795;
+const S4: f64 = 2.7557313707070068e-06;
+const S5: f64 = -2.5050760253406863e-08;
+const S6: f64 = 1.58969099521155e-10;
+// fdlibm __kernel_cos: cos(r) ~ 1 - r^2/2 + C1 r^4 + ... + C6 r^14 on |r| <= pi/4.
+const C1: f64 = 0.0416666666666666;
+const C2: f64 = -0.001388888888887411;
+const C3: f64 = 2.480158728947673e-05;
+const C4: f64 = -2.7557314351390663e-07;
+const C5: f64 = 2.087572321298175e-09;
+const C6: f64 = -1.1359647557788195e-11;
+
+/// Whether `x` is within the Cody-Waite range; false for infinities and NaN.
+#[inline(always)]
+fn reducible(x: f64) -> bool {
+    x.abs() <= REDUCTION_LIMIT
+}
+
+/// sin and cos of every lane of `x`, as (sin, cos). Inlined into the caller so it is compiled
+/// with the caller's target features; see the module notes for the method and its accuracy.
+#[inline(always)]
+pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    let mut outside = false;
+    for i in 0..N {
+        let xi = x[i];
+        // k = nearest integer to x 2/pi, and its quadrant k mod 4 from the low bits
+        let shifted = xi * TWO_OVER_PI + ROUNDER;
+        let quadrant = shifted.to_bits() & 3;
+        let k = shifted - ROUNDER;
+        // Cody-Waite: r = ((x - k P1) - k P2) - k P3, the first two products exact
+        let r = ((xi - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+        let z = r * r;
+        // __kernel_sin
+        let poly_s = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+        let s = r + z * r * (S1 + z * poly_s);
+        let s = if r.abs() < TINY { r } else { s };
+        // __kernel_cos, with 1 - z/2 compensated so the rounding of w is added back
+        let poly_c = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+        let hz = 0.5 * z;
+        let w = 1.0 - hz;
+        let c = w + (((1.0 - w) - hz) + z * poly_c);
+        // quadrant q: sin x = (s, c, -s, -c)[q], cos x = (c, -s, -c, s)[q]
+        let odd = quadrant & 1 == 1;
+        let (sv, cv) = if odd { (c, s) } else { (s, c) };
+        let sin_negative = quadrant & 2 == 2;
+        let cos_negative = (quadrant + 1) & 2 == 2;
+        sin[i] = if sin_negative { -sv } else { sv };
+        cos[i] = if cos_negative { -cv } else { cv };
+        outside |= !reducible(xi);
+    }
+    if outside {
+        for i in 0..N {
+            if !reducible(x[i]) {
+                (sin[i], cos[i]) = x[i].sin_cos();
+            }
+        }
+    }
+    (sin, cos)
+}
+
+/// sin and cos of four angles, as (sin, cos); see the module notes.
+#[inline(always)]
+pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+    sin_cos_lanes(x)
+}
+
+/// sin and cos of one angle from the same code as [`sin_cos4`], so a scalar caller gets the
+/// same bits as a lane.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    let (s, c) = sin_cos_lanes([x]);
+    (s[0], c[0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_three_parts_sum_to_half_pi() {
+        // P1 + P2 is pi/2 to 66 bits; adding P3 rounds back to the double nearest pi/2.
+        assert_eq!(PIO2_1 + (PIO2_2 + PIO2_3), std::f64::consts::FRAC_PI_2);
+        // the first two parts have at most 33 significant bits, so k P is exact for k < 2^20
+        for p in [PIO2_1, PIO2_2] {
+            assert_eq!(p.to_bits() & ((1 << 20) - 1), 0, "{p}");
+        }
+    }
+
+    #[test]
+    fn rounder_gives_the_quadrant_of_negative_multiples() {
+        for k in -9i64..=9 {
+            let x = k as f64 * std::f64::consts::FRAC_PI_2;
+            let shifted = x * TWO_OVER_PI + ROUNDER;
+            assert_eq!((shifted - ROUNDER) as i64, k);
+            assert_eq!(shifted.to_bits() & 3, k.rem_euclid(4) as u64);
+        }
+    }
+}
