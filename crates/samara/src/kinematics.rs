@@ -28,12 +28,11 @@ pub struct EulerTrig {
 }
 
 impl EulerTrig {
-    /// Trigonometric values of (theta, phi, psi).
+    /// Trigonometric values of (theta, phi, psi), all three from one vectorised sincos
+    /// ([`crate::trig::sin_cos4`]: within 2 ulp of `f64::sin_cos`, libm beyond 1e6 rad).
     #[inline]
     pub fn new(theta: f64, phi: f64, psi: f64) -> Self {
-        let (st, ct) = theta.sin_cos();
-        let (sp, cp) = phi.sin_cos();
-        let (ss, cs) = psi.sin_cos();
+        let ([st, sp, ss, _], [ct, cp, cs, _]) = crate::trig::sin_cos4([theta, phi, psi, 0.0]);
         Self {
             st,
             ct,
