@@ -6,7 +6,8 @@
 //! `formulation/rigid_body.rs`), using only what those changes left alone (the air, the
 //! moving-mass law, the span quadrature). At a few hundred random states, with the mass still
 //! and moving, in still air and in wind, the library's right-hand side must agree with it to
-//! 1e-12 relative, norm-wise and per component, on every node-loop kernel this machine has.
+//! 1e-12 relative, norm-wise and per component, on every kernel this machine has; and the
+//! kernels must agree with each other bit for bit.
 
 use proptest::prelude::*;
 use samara::actuator::MassLaw;
@@ -662,11 +663,16 @@ proptest! {
             let mut old = [0.0; 12];
             reference(&y, &mut old);
             let floor = round_off_floor(&y, reference);
+            let mut first: Option<[f64; 12]> = None;
             for kernel in kernels() {
                 model.aero.set_kernel(kernel).unwrap();
                 let mut new = [0.0; 12];
                 model.derivative(t, &y, &law, &mut new);
                 assert_agrees(&new, &old, &floor, &format!("thesis {kernel:?} at {y:?}"));
+                // plain arithmetic in every kernel: the same bits
+                let bits = |v: &[f64; 12]| v.map(f64::to_bits);
+                let first = *first.get_or_insert(new);
+                prop_assert_eq!(bits(&new), bits(&first), "thesis {:?}", kernel);
             }
         }
     }
@@ -696,11 +702,16 @@ proptest! {
             let mut old = [0.0; 13];
             reference(&y13, &mut old);
             let floor = round_off_floor(&y13, reference);
+            let mut first: Option<[f64; 13]> = None;
             for kernel in kernels() {
                 model.aero.set_kernel(kernel).unwrap();
                 let mut new = [0.0; 13];
                 model.derivative(t, &y13, &law, &mut new);
                 assert_agrees(&new, &old, &floor, &format!("rigid-body {kernel:?} at {y13:?}"));
+                // plain arithmetic in every kernel: the same bits
+                let bits = |v: &[f64; 13]| v.map(f64::to_bits);
+                let first = *first.get_or_insert(new);
+                prop_assert_eq!(bits(&new), bits(&first), "rigid-body {:?}", kernel);
             }
         }
     }
