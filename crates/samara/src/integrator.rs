@@ -75,14 +75,19 @@ struct Scheme {
     stages: usize,
     dense_stages: usize,
     c: [f64; MAX_STAGES],
-    a: [[f64; MAX_STAGES]; MAX_STAGES],
-    b: [f64; MAX_STAGES],
-    er: [f64; MAX_STAGES],
-    bh: Option<[f64; MAX_STAGES]>,
+    /// Row i of the Runge-Kutta matrix, its nonzero entries only.
+    a: [SparseRow; MAX_STAGES],
+    /// Weights of the solution, of the error estimate and (DOP853) of the third-order
+    /// estimate, nonzero entries only.
+    b: SparseRow,
+    er: SparseRow,
+    bh: Option<SparseRow>,
     /// Dense-output weights: DOPRI5 uses row 0 (Hairer's d), DOP853 rows 4 to 7.
     bi: [[f64; MAX_STAGES]; MAX_STAGES],
     order: usize,
     expo: f64,
+    /// expo = 1/8 (DOP853): err^expo is taken as three square roots instead of `powf`.
+    expo_is_eighth: bool,
     beta: f64,
     fac1: f64,
     fac2: f64,
@@ -102,8 +107,51 @@ fn pad2<const K: usize>(m: [[f64; K]; K]) -> [[f64; MAX_STAGES]; MAX_STAGES] {
     out
 }
 
+/// The nonzero entries of one row of coefficients, as (column, value) in column order: stage
+/// sums touch only these, with no test per coefficient (half of DOP853's matrix is zero).
+#[derive(Debug, Clone, Copy)]
+struct SparseRow {
+    len: usize,
+    col: [usize; MAX_STAGES],
+    val: [f64; MAX_STAGES],
+}
+
+impl SparseRow {
+    fn of(row: &[f64]) -> Self {
+        let mut out = SparseRow {
+            len: 0,
+            col: [0; MAX_STAGES],
+            val: [0.0; MAX_STAGES],
+        };
+        for (j, &v) in row.iter().enumerate().take(MAX_STAGES) {
+            if v != 0.0 {
+                out.col[out.len] = j;
+                out.val[out.len] = v;
+                out.len += 1;
+            }
+        }
+        out
+    }
+
+    /// sum_j row_j k_j over the nonzero entries, in column order (so the same sums, to the
+    /// bit, as a dense loop that skips the zeros).
+    #[inline(always)]
+    fn combine<const N: usize>(&self, k: &[[f64; N]; MAX_STAGES]) -> [f64; N] {
+        let mut acc = [0.0; N];
+        for e in 0..self.len.min(MAX_STAGES) {
+            let (j, a) = (self.col[e], self.val[e]);
+            let kj = &k[j % MAX_STAGES];
+            for n in 0..N {
+                acc[n] += a * kj[n];
+            }
+        }
+        acc
+    }
+}
+
 impl Scheme {
     fn of(method: Method) -> Self {
+        let rows = |a: [[f64; MAX_STAGES]; MAX_STAGES]| a.map(|r| SparseRow::of(&r));
         match method {
             Method::Dopri5 => {
                 let t = ButcherTableau::<f64, 7, 7>::dopri5();
@@ -111,14 +159,15 @@ impl Scheme {
                     stages: 7,
                     dense_stages: 7,
                     c: pad(t.c),
-                    a: pad2(t.a),
-                    b: pad(t.b),
-                    er: pad(t.er.expect("DOPRI5 error weights")),
+                    a: rows(pad2(t.a)),
+                    b: SparseRow::of(&t.b),
+                    er: SparseRow::of(&t.er.expect("DOPRI5 error weights")),
                     bh: None,
                     bi: pad2(t.bi.expect("DOPRI5 dense weights")),
                     order: 5,
                     // dopri5.f: expo1 = 0.2 - beta * 0.75, beta = 0.04, fac1 = 0.2, fac2 = 10
                     expo: 0.2 - 0.04 * 0.75,
+                    expo_is_eighth: false,
                     beta: 0.04,
                     fac1: 0.2,
                     fac2: 10.0,
@@ -130,14 +179,15 @@ impl Scheme {
                     stages: 12,
                     dense_stages: 16,
                     c: t.c,
-                    a: t.a,
-                    b: pad(t.b),
-                    er: pad(t.er.expect("DOP853 error weights")),
-                    bh: t.bh.map(pad),
+                    a: rows(t.a),
+                    b: SparseRow::of(&t.b),
+                    er: SparseRow::of(&t.er.expect("DOP853 error weights")),
+                    bh: t.bh.map(|bh| SparseRow::of(&bh)),
                     bi: t.bi.expect("DOP853 dense weights"),
                     order: 8,
                     // dop853.f: expo1 = 1/8 - beta * 0.2 with beta = 0, fac1 = 0.333, fac2 = 6
                     expo: 1.0 / 8.0,
+                    expo_is_eighth: true,
                     beta: 0.0,
                     fac1: 0.333,
                     fac2: 6.0,
@@ -167,29 +217,16 @@ pub enum StepError {
     },
 }
 
-/// out += a * x, skipped when a = 0 (the Dormand-Prince tableaux are sparse).
-#[inline(always)]
-fn axpy<const N: usize>(out: &mut [f64; N], a: f64, x: &[f64; N]) {
-    if a != 0.0 {
-        for (o, xi) in out.iter_mut().zip(x) {
-            *o += a * xi;
-        }
-    }
-}
-
-/// The argument of a stage: y + h sum_j a_j k_j.
+/// The argument of a stage: y + h sum_j a_j k_j over the row's nonzero a_j.
 #[inline(always)]
 fn stage_state<const N: usize>(
     out: &mut [f64; N],
     y: &[f64; N],
     h: f64,
-    a: &[f64],
+    a: &SparseRow,
     k: &[[f64; N]; MAX_STAGES],
 ) {
-    let mut acc = [0.0; N];
-    for (aj, kj) in a.iter().zip(k) {
-        axpy(&mut acc, *aj, kj);
-    }
+    let acc = a.combine(k);
     for n in 0..N {
         out[n] = y[n] + h * acc[n];
     }
@@ -365,27 +402,24 @@ impl<const N: usize> Stepper<N> {
             self.k[0] = self.f_now;
             let mut ystage = [0.0; N];
             for i in 1..s {
-                stage_state(&mut ystage, &self.y, h, &sc.a[i][..i], &self.k);
+                stage_state(&mut ystage, &self.y, h, &sc.a[i], &self.k);
                 f(self.t + sc.c[i] * h, &ystage, &mut self.k[i]);
             }
             self.evaluations += (s - 1) as u64;
             // new state, error estimates (RMS norm)
-            // weighted sums over the stages, one axpy per non-zero coefficient
-            let (mut yseg, mut e1, mut e2) = ([0.0; N], [0.0; N], [0.0; N]);
-            for j in 0..s {
-                axpy(&mut yseg, sc.b[j], &self.k[j]);
-                axpy(&mut e1, sc.er[j], &self.k[j]);
-                if let Some(bh) = &sc.bh {
-                    axpy(&mut e2, bh[j], &self.k[j]);
-                }
-            }
+            // weighted sums over the stages' nonzero weights
+            let yseg = sc.b.combine(&self.k);
+            let e1 = sc.er.combine(&self.k);
+            let e2 = sc.bh.map_or([0.0; N], |bh| bh.combine(&self.k));
             let mut y_new = [0.0; N];
             let (mut err, mut err2) = (0.0, 0.0);
             for n in 0..N {
                 y_new[n] = self.y[n] + h * yseg[n];
-                let sk = self.sk(self.y[n], y_new[n]);
-                err += (e1[n] / sk).powi(2);
-                err2 += ((yseg[n] - e2[n]) / sk).powi(2);
+                // one division per component for both estimates
+                let inv_sk = 1.0 / self.sk(self.y[n], y_new[n]);
+                let (d1, d2) = (e1[n] * inv_sk, (yseg[n] - e2[n]) * inv_sk);
+                err += d1 * d1;
+                err2 += d2 * d2;
             }
             if sc.stages == 7 {
                 // DOPRI5: the 7th stage is evaluated at y_new itself (FSAL)
@@ -403,10 +437,19 @@ impl<const N: usize> Stepper<N> {
             if !err.is_finite() {
                 return Err(StepError::NotFinite { t: self.t });
             }
-            let fac11 = err.powf(sc.expo);
+            // err^expo: DOP853's 1/8 as three square roots (exact up to their roundings)
+            let fac11 = if sc.expo_is_eighth {
+                err.sqrt().sqrt().sqrt()
+            } else {
+                err.powf(sc.expo)
+            };
             if err <= 1.0 || whole.is_some() {
-                // accepted
-                let fac = fac11 / self.facold.powf(sc.beta);
+                // accepted; the PI term facold^beta only where beta != 0 (DOPRI5)
+                let fac = if sc.beta == 0.0 {
+                    fac11
+                } else {
+                    fac11 / self.facold.powf(sc.beta)
+                };
                 let fac = (fac / 0.9).clamp(1.0 / sc.fac2, 1.0 / sc.fac1);
                 let mut h_new = h / fac;
                 self.facold = err.max(1e-4);
@@ -463,7 +506,7 @@ impl<const N: usize> Stepper<N> {
             self.k[sc.stages] = self.f_now;
             let mut ystage = [0.0; N];
             for i in sc.stages + 1..sc.dense_stages {
-                stage_state(&mut ystage, &self.y_prev, h, &sc.a[i][..i], &self.k);
+                stage_state(&mut ystage, &self.y_prev, h, &sc.a[i], &self.k);
                 f(self.t_prev + sc.c[i] * h, &ystage, &mut self.k[i]);
             }
             self.evaluations += (sc.dense_stages - sc.stages - 1) as u64;
