@@ -25,6 +25,18 @@ fn rhs(c: &mut Criterion) {
             black_box(dy[11])
         })
     });
+    // the same with the node loop forced to the portable (SSE2) kernel
+    let mut portable = model.clone();
+    portable
+        .aero
+        .set_kernel(samara::aero::NodeKernel::Portable)
+        .unwrap();
+    c.bench_function("rhs/thesis/portable", |b| {
+        b.iter(|| {
+            portable.derivative(black_box(4.5), black_box(&y), &law, &mut dy);
+            black_box(dy[11])
+        })
+    });
     let rb = RigidBody::build(&s).unwrap();
     let mut yq = [0.0; 12];
     yq.copy_from_slice(&y);

@@ -28,11 +28,11 @@ pub struct EulerTrig {
 }
 
 impl EulerTrig {
-    /// Trigonometric values of (theta, phi, psi), all three from one vectorised sincos
-    /// ([`crate::trig::sin_cos4`]: within 2 ulp of `f64::sin_cos`, libm beyond 1e6 rad).
+    /// Trigonometric values of (theta, phi, psi), all three from one call of
+    /// [`crate::trig::sin_cos_lanes`] (within 2 ulp of `f64::sin_cos`, libm beyond 1e6 rad).
     #[inline]
     pub fn new(theta: f64, phi: f64, psi: f64) -> Self {
-        let ([st, sp, ss, _], [ct, cp, cs, _]) = crate::trig::sin_cos4([theta, phi, psi, 0.0]);
+        let ([st, sp, ss], [ct, cp, cs]) = crate::trig::sin_cos_lanes([theta, phi, psi]);
         Self {
             st,
             ct,
