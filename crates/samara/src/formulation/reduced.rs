@@ -46,7 +46,8 @@ impl Reduced {
     /// (eq 3-6 and B-9 with v_x = v_y = psi = psi_dot = 0).
     #[inline]
     pub fn body_kinematics(vz: f64, theta: f64, theta_dot: f64, phi_dot: f64) -> (Vec3, Vec3) {
-        let (st, ct) = theta.sin_cos();
+        // the same sincos as the 6-DoF formulations (EulerTrig), so their loads agree to the bit
+        let (st, ct) = crate::trig::sin_cos(theta);
         (
             [vz * st, 0.0, vz * ct],
             [phi_dot * st, -theta_dot, phi_dot * ct],
@@ -63,7 +64,8 @@ impl Reduced {
         phi_dot: f64,
         loads: &BladeLoads,
     ) -> [f64; 3] {
-        let (st, ct) = theta.sin_cos();
+        // the same sincos as `body_kinematics`
+        let (st, ct) = crate::trig::sin_cos(theta);
         // D-62
         let theta_dd = -loads.my / self.iyy - phi_dot * phi_dot * st * ct;
         let phi_dd = loads.mz / (self.iyy * ct) + 2.0 * phi_dot * theta_dot * st / ct;
