@@ -76,16 +76,19 @@ impl LaneModel {
         let (ms, mw, mm) = (v.seed_mass(), v.wing_mass(), v.moving_mass());
         let (a, b, l) = (v.wing_span_a_m, v.wing_width_b_m, v.seed_length_l_m);
         let d = v.wing_centre();
-        let rod = ms * l * l / 12.0;
+        // the same operations as Vehicle::inertia_about_q (twelfths multiplied), so
+        // I_zz - I_yy, which cancels in D-45, rounds as in the scalar path
+        const TWELFTH: f64 = 1.0 / 12.0;
+        let rod = ms * l * l * TWELFTH;
         self.mass[lane] = m;
         self.inv_mass[lane] = 1.0 / m;
         self.moving_mass[lane] = mm;
         self.wing_moment[lane] = mw * d;
-        self.two_mm_over_m[lane] = 2.0 * mm / m;
+        self.two_mm_over_m[lane] = 2.0 * mm * (1.0 / m);
         // eq C-11 without the particle term m_m s^2
-        self.ixx[lane] = mw * b * b / 12.0;
-        self.iyy_fixed[lane] = rod + mw * (a * a / 12.0 + d * d);
-        self.izz_fixed[lane] = rod + mw * ((a * a + b * b) / 12.0 + d * d);
+        self.ixx[lane] = mw * b * b * TWELFTH;
+        self.iyy_fixed[lane] = rod + mw * (a * a * TWELFTH + d * d);
+        self.izz_fixed[lane] = rod + mw * ((a * a + b * b) * TWELFTH + d * d);
         self.gravity[lane] = model.air.gravity(&[0.0; 3]);
         self.density[lane] = model.air.density(&[0.0; 3]);
         self.cd0[lane] = model.aero.law.cd0;
@@ -193,15 +196,16 @@ fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneSta
         let first_moment = m.wing_moment[l] + mm * sl;
         // the same operations as Vehicle::thesis_mass_properties, so I_zz - I_yy (which
         // cancels to m_w b^2 / 12 in D-45) carries no extra round-off
-        let extra = first_moment * first_moment / mass;
+        let inv_mass = m.inv_mass[l];
+        let extra = first_moment * first_moment * inv_mass;
         let extra_dot = m.two_mm_over_m[l] * first_moment * sdl;
         let rate = 2.0 * mm * sl * sdl;
         let ixx = m.ixx[l];
         let iyy = m.iyy_fixed[l] + particle + extra;
         let izz = m.izz_fixed[l] + particle + extra;
         let i_dot = rate + extra_dot;
-        let rho_x = first_moment / mass;
-        let rho_x_dot = mm * sdl / mass;
+        let rho_x = first_moment * inv_mass;
+        let rho_x_dot = mm * sdl * inv_mass;
         let w = [omega[0][l], omega[1][l], omega[2][l]];
         let m_rho2 = mass * rho_x * rho_x;
         let m_rho_rhodot = mass * rho_x * rho_x_dot;
