@@ -11,6 +11,7 @@ use samara::scenario::PRESETS;
 mod captions;
 mod figures;
 mod flight;
+mod growth;
 mod optimise;
 mod output;
 mod reachable;

@@ -182,11 +182,9 @@ struct Taken {
     exclusive: bool,
     /// The fingerprints of the earlier definitions this folder grew from, oldest first.
     earlier: Vec<String>,
-    /// The definition changed now (the last of `earlier` is the one it grew from).
-    grown: bool,
 }
 
-fn open_lock(path: &Path) -> Result<std::fs::File> {
+pub(crate) fn open_lock(path: &Path) -> Result<std::fs::File> {
     std::fs::OpenOptions::new()
         .create(true)
         .truncate(false)
@@ -236,7 +234,6 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
         definition: opts.definition.clone(),
     };
     let manifest_path = out.join("study.json");
-    let mut grown = false;
     if manifest_path.exists() {
         let old: Manifest = serde_json::from_str(&std::fs::read_to_string(&manifest_path)?)
             .with_context(|| format!("reading {}", manifest_path.display()))?;
@@ -264,27 +261,37 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
             ));
         }
         if old.fingerprint != manifest.fingerprint {
-            if !exclusive || opts.summaries_only {
-                return input_error(format!(
-                    "refusing to resume into {}: its study definition (fingerprint {}) differs from this one ({}); {}. Choose another --out",
-                    out.display(),
-                    old.fingerprint,
-                    manifest.fingerprint,
-                    if opts.summaries_only {
-                        "a --summaries-only study cannot grow (its rows are indexed by case)"
-                    } else {
-                        "a study grows only when resumed whole, without --shard"
+            if !exclusive {
+                // growing moves the earlier runs aside: only with nobody else in the folder
+                // (every process takes `.lock` under the guard held here, so none can come
+                // in between)
+                lock.unlock()?;
+                match lock.try_lock() {
+                    Ok(()) => {}
+                    Err(std::fs::TryLockError::WouldBlock) => {
+                        return input_error(format!(
+                            "cannot grow the study in {} to a changed definition while other processes (shards of its earlier definition) run in it; wait for them, then resume",
+                            out.display()
+                        ))
                     }
-                ));
+                    Err(std::fs::TryLockError::Error(e)) => return Err(e.into()),
+                }
             }
             // a grown study: runs that fly the same flight are kept (by run fingerprint)
             manifest.earlier = old.earlier;
             manifest.earlier.push(old.fingerprint);
-            grown = true;
+            // the earlier runs and tables move aside before the new definition is recorded,
+            // so a kill in between grows the folder again from where it was
+            retire_runs(out, &manifest.earlier)?;
             write_atomic(
                 &manifest_path,
                 serde_json::to_string_pretty(&manifest)?.as_bytes(),
             )?;
+            if !exclusive {
+                lock.unlock()?;
+                lock.try_lock_shared()
+                    .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+            }
         } else {
             manifest.earlier = old.earlier;
         }
@@ -294,13 +301,47 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
             serde_json::to_string_pretty(&manifest)?.as_bytes(),
         )?;
     }
+    if opts.summaries_only {
+        // parts of an earlier definition (a grown study) go to previous/, whence their rows
+        // are reused by run fingerprint; a part of another study is refused
+        crate::growth::retire_parts(out, &manifest.fingerprint, &manifest.earlier)?;
+    }
     drop(guard);
     Ok(Taken {
         _lock: lock,
         exclusive,
         earlier: manifest.earlier,
-        grown,
     })
+}
+
+/// Moves the runs (`runs/`) and tables of the definition the study grew from (the last of
+/// `earlier`) to `previous/K-FINGERPRINT/` (a fresh `K-FINGERPRINT.N` if a killed growth left
+/// that one).
+fn retire_runs(out: &Path, earlier: &[String]) -> Result<()> {
+    let (Some(last), n) = (earlier.last(), earlier.len()) else {
+        return Ok(());
+    };
+    let mut generation = out.join("previous").join(format!("{n}-{last}"));
+    let runs = out.join("runs");
+    if runs.exists() {
+        let mut k = 1;
+        while generation.exists() {
+            generation = out.join("previous").join(format!("{n}-{last}.{k}"));
+            k += 1;
+        }
+        std::fs::create_dir_all(out.join("previous"))?;
+        std::fs::rename(&runs, &generation)
+            .with_context(|| format!("moving {} aside", runs.display()))?;
+    }
+    for table in ["summaries.parquet", "summaries.csv"] {
+        let p = out.join(table);
+        if p.exists() {
+            std::fs::create_dir_all(&generation)?;
+            std::fs::rename(&p, generation.join(table))
+                .with_context(|| format!("moving {} aside", p.display()))?;
+        }
+    }
+    Ok(())
 }
 
 /// Removes the temporary files that killed or failed writes left in a study folder.
@@ -371,6 +412,9 @@ fn previous_runs(out: &Path) -> Result<std::collections::HashMap<String, PathBuf
         };
         for r in runs {
             let dir = r?.path();
+            if !dir.is_dir() {
+                continue; // the tables of that definition
+            }
             if let Some(v) = read_summary(&dir)? {
                 if let Some(fp) = v.get("run_fingerprint").and_then(Value::as_str) {
                     map.insert(fp.to_string(), dir);
@@ -403,11 +447,6 @@ fn is_failure(summary: &Value) -> (bool, bool) {
 
 /// Runs `study` into `out`.
 pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
-    if opts.retry_failed && opts.summaries_only {
-        return input_error(
-            "--retry-failed reruns per-run folders; a --summaries-only study keeps one row per case (fly a failed case again with `samara rerun DIR CASE`)",
-        );
-    }
     if opts.retry_failed && !opts.resume {
         return input_error("--retry-failed goes with --resume");
     }
@@ -429,18 +468,6 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
     let mut known = taken.earlier.clone();
     known.push(fingerprint.clone());
     let runs_dir = out.join("runs");
-    if taken.grown && runs_dir.exists() {
-        // a grown study: the runs so far move aside, and each comes back under its new id
-        // when the grown study has the same flight (a kill before this move costs reuse,
-        // not correctness: each run's fingerprint is still checked)
-        let n = taken.earlier.len();
-        let previous = out
-            .join("previous")
-            .join(format!("{n}-{}", taken.earlier[n - 1]));
-        std::fs::create_dir_all(out.join("previous"))?;
-        std::fs::rename(&runs_dir, &previous)
-            .with_context(|| format!("moving {} aside", runs_dir.display()))?;
-    }
     let mut previous = previous_runs(out)?;
     let keys = study.keys();
     let meta = provenance(study, opts);
@@ -494,11 +521,19 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
                             if dir.exists() {
                                 std::fs::remove_dir_all(&dir)?;
                             }
-                            std::fs::rename(&src, &dir).with_context(|| {
-                                format!("moving {} to {}", src.display(), dir.display())
-                            })?;
-                            outcome.reused += 1;
-                            kept = Some(v);
+                            match std::fs::rename(&src, &dir) {
+                                Ok(()) => {
+                                    outcome.reused += 1;
+                                    kept = Some(v);
+                                }
+                                // a shard with a run of the same flight took it first
+                                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                                Err(e) => {
+                                    return Err(e).with_context(|| {
+                                        format!("moving {} to {}", src.display(), dir.display())
+                                    })
+                                }
+                            }
                         }
                     }
                 }
@@ -659,31 +694,52 @@ fn fly_run(
 }
 
 /// Summaries-only: every case's row streamed to part files (one per chunk of 512
-/// consecutive cases), merged into `summaries.parquet` when the study is complete.
+/// consecutive cases), merged into `summaries.parquet` when the study is complete. Each row
+/// carries its run's fingerprint: resumed, a case already in a part is kept, and a case whose
+/// flight an earlier definition of a grown study flew takes that row (see [`crate::growth`]).
 fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
+    use crate::growth::{self, Found, PreviousRows};
     use std::collections::HashSet;
 
     let keys = study.keys();
-    let finished = if opts.resume || opts.shard.is_some() {
+    let part_meta = [(growth::STUDY_KEY, study.fingerprint())];
+    let resuming = opts.resume || opts.shard.is_some();
+    let mut outcome = Outcome::default();
+    if opts.retry_failed {
+        // failed rows are flown again and replaced where they are
+        outcome.computed = growth::retry_failed(
+            study,
+            out,
+            opts.shard,
+            &keys,
+            &part_meta,
+            &out.join(".study.lock"),
+        )?;
+    }
+    let finished = if resuming {
         summaries::finished_cases(out)?
     } else {
         Vec::new()
     };
     let done: HashSet<u64> = finished.iter().map(|f| f.case).collect();
+    let previous = if resuming {
+        PreviousRows::scan(out, &keys)?
+    } else {
+        PreviousRows::default()
+    };
     // indices only: each case's scenario is built when it runs, so memory does not grow with
     // the number of cases
-    let mut outcome = Outcome::default();
     let mut todo = (0..study.len())
         .filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)))
         .filter(|&i| !done.contains(&(i as u64)));
     let total = (0..study.len())
         .filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)))
         .count();
-    outcome.skipped = done.len().min(total);
+    outcome.skipped = done.len().min(total).saturating_sub(outcome.computed);
     // cases run in chunks of consecutive cases, each chunk one part file when it completes:
     // memory holds one chunk, a kill loses at most the chunk in flight, and the parts of an
     // unsharded study cover disjoint ranges, so merging them in name order sorts the table
-    let bar = progress_bar(total - outcome.skipped, &study.name, opts.progress);
+    let bar = progress_bar(total - done.len().min(total), &study.name, opts.progress);
     // the failures of cases finished before a resume count towards the exit status too
     let earlier =
         |f: &&summaries::FinishedCase| opts.shard.is_none_or(|sh| sh.takes(f.case as usize));
@@ -693,6 +749,11 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         .filter(earlier)
         .filter(|f| f.invalid)
         .count();
+    /// A case of the chunk: flown now, or found flown by an earlier definition.
+    enum Case {
+        Flown(summaries::Row, String),
+        Found(RunSpec, Found),
+    }
     let mut chunk = Vec::with_capacity(512);
     loop {
         chunk.clear();
@@ -700,18 +761,50 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         if chunk.is_empty() {
             break;
         }
-        let rows: Vec<summaries::Row> = study::run_parallel(
+        let cases: Vec<Case> = study::run_parallel(
             &chunk,
-            |&i| samara::summary_record::case_row(study, i),
+            |&i| {
+                let spec = study.spec(i)?;
+                let fp = spec.fingerprint();
+                match previous.find(&fp) {
+                    Some(f) if !(opts.retry_failed && f.failed) => Some(Case::Found(spec, f)),
+                    _ => Some(Case::Flown(samara::summary_record::spec_row(spec), fp)),
+                }
+            },
             || bar.inc(1),
         )
         .into_iter()
         .flatten()
         .collect();
-        failed += rows.iter().filter(|r| r.failed()).count();
-        outcome.invalid += rows.iter().filter(|r| r.summary.is_none()).count();
-        outcome.computed += rows.len();
-        summaries::write_part(out, &rows, &keys)?;
+        let (mut flown, mut found) = (Vec::new(), Vec::new());
+        for c in cases {
+            match c {
+                Case::Flown(row, fp) => flown.push((row, fp)),
+                Case::Found(spec, f) => found.push((spec, f)),
+            }
+        }
+        failed += flown.iter().filter(|(r, _)| r.failed()).count();
+        failed += found.iter().filter(|(_, f)| f.failed).count();
+        outcome.invalid += flown.iter().filter(|(r, _)| r.summary.is_none()).count();
+        outcome.invalid += found.iter().filter(|(_, f)| f.invalid).count();
+        outcome.computed += flown.len();
+        outcome.skipped += found.len();
+        outcome.reused += found.len();
+        let mut batches = Vec::with_capacity(2);
+        if !flown.is_empty() {
+            batches.push(growth::flown_batch(&flown, &keys)?);
+        }
+        if !found.is_empty() {
+            batches.push(previous.rows(&found, &keys)?);
+        }
+        let part = match batches.as_slice() {
+            [one] => one.clone(),
+            _ => growth::sorted_by_case(&arrow_select::concat::concat_batches(
+                &batches[0].schema(),
+                &batches,
+            )?)?,
+        };
+        summaries::write_part_batch(out, &part, &part_meta)?;
     }
     bar.finish_and_clear();
     outcome.failed = failed;

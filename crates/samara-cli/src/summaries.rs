@@ -250,20 +250,46 @@ pub fn parts(out: &Path) -> Result<Vec<PathBuf>> {
     Ok(v)
 }
 
-/// Writes rows (in case order) as part file `part-{first case}.parquet`, atomically.
-pub fn write_part(out: &Path, rows: &[Row], keys: &Keys) -> Result<()> {
-    let Some(first) = rows.first() else {
+/// Writes a part's batch (rows in case order, with their [`RUN_FINGERPRINT`] column) as part
+/// file `part-{first case}.parquet`, atomically, with `metadata` (the study's fingerprint).
+pub fn write_part_batch(out: &Path, b: &RecordBatch, metadata: &[(&str, String)]) -> Result<()> {
+    let Some(first) = b
+        .column_by_name("case")
+        .and_then(|c| c.as_any().downcast_ref::<UInt64Array>())
+        .filter(|c| !c.is_empty())
+        .map(|c| c.value(0))
+    else {
         return Ok(());
     };
-    let b = batch(rows, keys)?;
-    write_atomic(
-        &out.join("parts")
-            .join(format!("part-{:012}.parquet", first.case)),
-        &parquet_of(&[b], &[])?,
+    write_part_file(
+        &out.join("parts").join(format!("part-{first:012}.parquet")),
+        b,
+        metadata,
     )
 }
 
-fn read_batches(path: &Path) -> Result<Vec<RecordBatch>> {
+/// Writes `b` to the part file `path`, atomically (a new part, or one rewritten in place).
+pub fn write_part_file(path: &Path, b: &RecordBatch, metadata: &[(&str, String)]) -> Result<()> {
+    write_atomic(path, &parquet_of(std::slice::from_ref(b), metadata)?)
+}
+
+/// The column of a part file that holds each row's run fingerprint (what resume and growth
+/// match rows by); the merged table leaves it out, so it equals the Python bindings' table.
+pub const RUN_FINGERPRINT: &str = "run_fingerprint";
+
+/// A part's batch as the merged table shows it: without [`RUN_FINGERPRINT`].
+fn without_bookkeeping(b: RecordBatch) -> Result<RecordBatch> {
+    match b.schema().index_of(RUN_FINGERPRINT) {
+        Ok(i) => {
+            let keep: Vec<usize> = (0..b.num_columns()).filter(|&j| j != i).collect();
+            Ok(b.project(&keep)?)
+        }
+        Err(_) => Ok(b),
+    }
+}
+
+/// Every record batch of a Parquet file.
+pub fn read_batches(path: &Path) -> Result<Vec<RecordBatch>> {
     let file = fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
     let reader = ParquetRecordBatchReaderBuilder::try_new(file)
         .with_context(|| format!("reading {}", path.display()))?
@@ -382,15 +408,19 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
     {
         // provenance on the Arrow schema too, so pyarrow's `schema.metadata` and pandas see it
         let schema = with_provenance(
-            &read_batches(&ranges[0].1)?
-                .first()
-                .context("an empty part")?
-                .schema(),
+            &without_bookkeeping(
+                read_batches(&ranges[0].1)?
+                    .into_iter()
+                    .next()
+                    .context("an empty part")?,
+            )?
+            .schema(),
             metadata,
         );
         let mut pq = ArrowWriter::try_new(fs::File::create(&pq_tmp)?, schema.clone(), Some(props))?;
         let mut csv = CsvBatches::create(&csv_tmp)?;
         let mut write = |b: &RecordBatch| -> Result<()> {
+            let b = &without_bookkeeping(b.clone())?;
             pq.write(&b.clone().with_schema(schema.clone())?)?;
             csv.write(b)?;
             rows += b.num_rows();

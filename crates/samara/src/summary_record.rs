@@ -9,7 +9,7 @@ use crate::column::Column;
 use crate::event::EventRecord;
 use crate::scenario::Scenario;
 use crate::simulation::RunOutput;
-use crate::study::{self, Study};
+use crate::study::{self, RunSpec, Study};
 use crate::summary::FlightSummary;
 use crate::summary::Summary;
 
@@ -35,12 +35,16 @@ pub struct CaseRow {
 /// Builds and flies case `index` of `study` keeping no trajectory (a pure function of the
 /// study and the index, wherever it runs); None past the end.
 pub fn case_row(study: &Study, index: usize) -> Option<CaseRow> {
-    let spec = study.spec(index)?;
+    Some(spec_row(study.spec(index)?))
+}
+
+/// Flies the run `spec` keeping no trajectory: its row (a pure function of the spec).
+pub fn spec_row(spec: RunSpec) -> CaseRow {
     let (summary, invalid) = match study::summarize(&spec) {
         Ok(s) => (Some(s), None),
         Err(e) => (None, Some(e.to_string())),
     };
-    Some(CaseRow {
+    CaseRow {
         case: spec.index as u64,
         seed: spec.seed,
         values: spec.point.into_iter().map(|(_, v)| v).collect(),
@@ -48,7 +52,7 @@ pub fn case_row(study: &Study, index: usize) -> Option<CaseRow> {
         label: spec.label,
         summary,
         invalid,
-    })
+    }
 }
 
 impl CaseRow {

@@ -138,6 +138,9 @@ def load_study(directory: Union[str, os.PathLike]) -> pa.Table:
         table = pq.read_table(merged)
     elif parts:
         table = pa.concat_tables([pq.read_table(p) for p in parts])
+        if "run_fingerprint" in table.column_names:
+            # the parts' bookkeeping (how resume and growth match rows); not in the table
+            table = table.drop_columns(["run_fingerprint"])
         order = np.argsort(table.column("case").to_numpy(), kind="stable")
         table = table.take(order)
         cases = table.column("case").to_numpy()
