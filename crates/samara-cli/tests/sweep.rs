@@ -162,8 +162,6 @@ fn a_grown_study_keeps_the_runs_that_did_not_change() {
         "a changed study without --resume is refused: {err}"
     );
     assert!(err.contains("--resume"), "{err}");
-    let (code, err) = sweep(&s, &["--resume", "--shard", "0/2"]);
-    assert_eq!(code, 2, "a study grows only whole: {err}");
     let (code, err) = sweep(&s, &["--resume"]);
     assert_eq!(code, 1, "{err}");
     assert!(

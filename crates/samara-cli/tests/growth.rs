@@ -1,0 +1,313 @@
+//! `--summaries-only` studies that grow and retry, through the binary: a resumed, changed
+//! definition keeps every row whose run did not change (by run fingerprint) and flies only
+//! the new or changed ones; `--retry-failed` flies the failed rows again and replaces them.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("samara-growth-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `samara sweep STUDY --out OUT --quiet --summaries-only EXTRA...`.
+fn sweep(study: &Path, out: &Path, extra: &[&str]) -> (i32, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_samara"))
+        .arg("sweep")
+        .arg(study)
+        .arg("--out")
+        .arg(out)
+        .args(["--quiet", "--summaries-only"])
+        .args(extra)
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn write(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, body).unwrap();
+    p
+}
+
+/// A study of case 1 over trigger times `values` (0.4-s flights).
+fn trigger_study(dir: &Path, name: &str, duration: &str, values: &str) -> PathBuf {
+    write(
+        dir,
+        name,
+        &format!(
+            "name = \"grow\"\npreset = \"case1\"\nset = [\"run.duration_s={duration}\"]\n\
+             [[sweep]]\nkey = \"actuator.t1_s\"\nvalues = {values}\n"
+        ),
+    )
+}
+
+/// The merged table as rows of named text cells (exactly as `summaries.csv` writes them).
+fn table(out: &Path) -> Vec<HashMap<String, String>> {
+    let mut r = csv::Reader::from_path(out.join("summaries.csv")).unwrap();
+    let names: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            names
+                .iter()
+                .cloned()
+                .zip(rec.iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+/// What a row's run produced: every cell from `termination` on (wall time included, so a
+/// row flown again differs).
+fn outcome(row: &HashMap<String, String>, names: &[String]) -> Vec<String> {
+    let start = names.iter().position(|n| n == "termination").unwrap();
+    names[start..].iter().map(|n| row[n].clone()).collect()
+}
+
+fn header(out: &Path) -> Vec<String> {
+    let mut r = csv::Reader::from_path(out.join("summaries.csv")).unwrap();
+    r.headers().unwrap().iter().map(String::from).collect()
+}
+
+fn by_value(out: &Path, key: &str) -> HashMap<String, Vec<String>> {
+    let names = header(out);
+    table(out)
+        .iter()
+        .map(|r| (r[key].clone(), outcome(r, &names)))
+        .collect()
+}
+
+#[test]
+fn a_sweep_extended_by_one_value_flies_only_that_run() {
+    let d = temp("extend");
+    let out = d.join("out");
+    let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3]");
+    assert_eq!(sweep(&a, &out, &[]).0, 0);
+    let before = std::fs::read_to_string(out.join("summaries.csv")).unwrap();
+    let old = by_value(&out, "actuator.t1_s");
+    // without --resume a changed definition is refused
+    let b = trigger_study(&d, "b.toml", "0.4", "[0.1, 0.2, 0.3, 0.35]");
+    let (code, err) = sweep(&b, &out, &[]);
+    assert_eq!(code, 2, "{err}");
+    let (code, err) = sweep(&b, &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("1 runs computed, 3 already finished (3 kept from an earlier definition)"),
+        "{err}"
+    );
+    // appended at the end: the three earlier rows keep case, run and label, so they are the
+    // same lines of text, wall times included
+    let after = std::fs::read_to_string(out.join("summaries.csv")).unwrap();
+    let old_lines: Vec<&str> = before.lines().collect();
+    let new_lines: Vec<&str> = after.lines().collect();
+    assert_eq!(new_lines.len(), 5);
+    assert_eq!(&new_lines[..4], &old_lines[..], "the kept rows changed");
+    // the earlier definition's parts and table are kept under previous/
+    let previous: Vec<PathBuf> = std::fs::read_dir(out.join("previous"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(previous.len(), 1);
+    assert!(previous[0].join("parts").is_dir());
+    assert_eq!(
+        std::fs::read_to_string(previous[0].join("summaries.csv")).unwrap(),
+        before
+    );
+    // a value in front moves every run: the rows follow their values, not their cases
+    let c = trigger_study(&d, "c.toml", "0.4", "[0.05, 0.1, 0.2, 0.3, 0.35]");
+    let (code, err) = sweep(&c, &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("1 runs computed, 4 already finished"), "{err}");
+    let now = by_value(&out, "actuator.t1_s");
+    for (v, o) in &old {
+        assert_eq!(&now[v], o, "t1_s = {v} was flown again");
+    }
+    let rows = table(&out);
+    let order: Vec<&str> = rows.iter().map(|r| r["actuator.t1_s"].as_str()).collect();
+    assert_eq!(order, ["0.05", "0.1", "0.2", "0.3", "0.35"]);
+    assert_eq!(rows[1]["run"], "run-0002");
+    // the merged table carries no bookkeeping column; the parts do
+    assert!(!header(&out).iter().any(|n| n == "run_fingerprint"));
+    // resumed once more: nothing to do
+    let (code, err) = sweep(&c, &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 runs computed, 5 already finished"), "{err}");
+}
+
+#[test]
+fn a_changed_base_flies_every_run_again() {
+    let d = temp("base");
+    let out = d.join("out");
+    let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2]");
+    assert_eq!(sweep(&a, &out, &[]).0, 0);
+    let b = trigger_study(&d, "b.toml", "0.5", "[0.1, 0.2]");
+    let (code, err) = sweep(&b, &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("2 runs computed, 0 already finished (0 kept"),
+        "{err}"
+    );
+    let rows = table(&out);
+    assert!(rows.iter().all(|r| r["t_final_s"] == "0.5"), "{rows:?}");
+}
+
+fn monte_carlo(dir: &Path, name: &str, samples: usize, sampling: &str) -> PathBuf {
+    write(
+        dir,
+        name,
+        &format!(
+            "name = \"mc\"\npreset = \"baseline\"\nset = [\"run.duration_s=0.3\", \"run.output_interval_s=0\"]\n\
+             samples = {samples}\nseed = 3\nsampling = \"{sampling}\"\n\
+             [[disperse]]\nkey = \"initial.theta_deg\"\ndist = \"normal\"\nmean = 0.0\nsd = 5.0\n"
+        ),
+    )
+}
+
+#[test]
+fn a_monte_carlo_with_more_cases_flies_only_the_new_cases() {
+    let d = temp("mc");
+    let out = d.join("out");
+    assert_eq!(
+        sweep(&monte_carlo(&d, "a.toml", 6, "random"), &out, &[]).0,
+        0
+    );
+    let before = std::fs::read_to_string(out.join("summaries.csv")).unwrap();
+    let (code, err) = sweep(&monte_carlo(&d, "b.toml", 9, "random"), &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    // random sampling: case k's draws come from (seed, k) alone
+    assert!(
+        err.contains("3 runs computed, 6 already finished (6 kept"),
+        "{err}"
+    );
+    let after = std::fs::read_to_string(out.join("summaries.csv")).unwrap();
+    let old: Vec<&str> = before.lines().collect();
+    assert_eq!(&after.lines().collect::<Vec<_>>()[..7], &old[..]);
+    assert_eq!(after.lines().count(), 10);
+    // Latin hypercube strata depend on the number of cases: every draw changes
+    let l = d.join("lhs");
+    assert_eq!(sweep(&monte_carlo(&d, "c.toml", 4, "lhs"), &l, &[]).0, 0);
+    let (code, err) = sweep(&monte_carlo(&d, "e.toml", 6, "lhs"), &l, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("6 runs computed, 0 already finished"), "{err}");
+}
+
+/// Four runs: two coning limits (5 deg fails in flight) by two mass fractions (0.95 is
+/// refused before flying).
+fn failing_study(dir: &Path) -> PathBuf {
+    write(
+        dir,
+        "f.toml",
+        "name = \"f\"\npreset = \"case1\"\nset = [\"run.duration_s=1.0\", \"actuator.t1_s=0.5\"]\n\
+         [[sweep]]\nkey = \"vehicle.moving_mass_fraction\"\nvalues = [0.6, 0.95, 0.4]\n\
+         [[sweep]]\nkey = \"run.max_coning_deg\"\nvalues = [89.0, 5.0]\n",
+    )
+}
+
+#[test]
+fn retry_failed_replaces_exactly_the_failed_rows() {
+    let d = temp("retry");
+    let out = d.join("out");
+    let s = failing_study(&d);
+    let (code, err) = sweep(&s, &out, &[]);
+    assert_eq!(code, 1, "{err}");
+    let before = table(&out);
+    let failed: Vec<usize> = (0..before.len())
+        .filter(|&i| matches!(before[i]["termination"].as_str(), "failed" | "invalid"))
+        .collect();
+    let flight_failures = failed
+        .iter()
+        .filter(|&&i| before[i]["termination"] == "failed")
+        .count();
+    assert!(
+        flight_failures >= 1 && failed.len() > flight_failures && failed.len() < before.len(),
+        "the study should mix finished, failed and invalid runs: {before:?}"
+    );
+    let (code, err) = sweep(&s, &out, &["--resume", "--retry-failed"]);
+    assert_eq!(code, 1, "the same input fails the same way: {err}");
+    assert!(
+        err.contains(&format!(
+            "{} runs computed, {} already finished",
+            failed.len(),
+            before.len() - failed.len()
+        )),
+        "{err}"
+    );
+    let after = table(&out);
+    assert_eq!(after.len(), before.len());
+    for (i, (a, b)) in after.iter().zip(&before).enumerate() {
+        assert_eq!(a["case"], b["case"]);
+        assert_eq!(a["termination"], b["termination"], "row {i}");
+        if !failed.contains(&i) {
+            assert_eq!(a, b, "row {i} did not fail and must be kept as it was");
+        } else if b["termination"] == "failed" {
+            // flown again: the same flight, another wall time
+            assert_ne!(
+                a["wall_time_s"], b["wall_time_s"],
+                "row {i} was not flown again"
+            );
+            assert_eq!(a["t_final_s"], b["t_final_s"]);
+        }
+    }
+    // a plain resume afterwards keeps everything
+    let (code, err) = sweep(&s, &out, &["--resume"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("0 runs computed, 6 already finished"), "{err}");
+}
+
+#[test]
+fn shards_grow_a_study_together_and_a_running_earlier_shard_stops_growth() {
+    let d = temp("shards");
+    let out = d.join("out");
+    let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3]");
+    for i in 0..2 {
+        let (code, err) = sweep(&a, &out, &["--shard", &format!("{i}/2")]);
+        assert_eq!(code, 0, "{err}");
+    }
+    assert_eq!(sweep(&a, &out, &["--resume"]).0, 0);
+    let old = by_value(&out, "actuator.t1_s");
+    let b = trigger_study(&d, "b.toml", "0.4", "[0.15, 0.1, 0.2, 0.3]");
+    {
+        // a shard of the earlier definition still holds the folder: growth must wait
+        let lock = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(out.join(".lock"))
+            .unwrap();
+        lock.lock_shared().unwrap();
+        let (code, err) = sweep(&b, &out, &["--resume", "--shard", "0/2"]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains("cannot grow"), "{err}");
+    }
+    // the four runs of the grown study: shard 0 takes cases 0 and 2, shard 1 cases 1 and 3
+    let mut computed = 0;
+    for i in 0..2 {
+        let (code, err) = sweep(&b, &out, &["--resume", "--shard", &format!("{i}/2")]);
+        assert_eq!(code, 0, "{err}");
+        let n: usize = err
+            .split(" runs computed")
+            .next()
+            .unwrap()
+            .rsplit(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        computed += n;
+    }
+    assert_eq!(computed, 1, "only t1_s = 0.15 is new");
+    let (code, err) = sweep(&b, &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 runs computed, 4 already finished"), "{err}");
+    let now = by_value(&out, "actuator.t1_s");
+    assert_eq!(now.len(), 4);
+    for (v, o) in &old {
+        assert_eq!(&now[v], o, "t1_s = {v} was flown again");
+    }
+}
