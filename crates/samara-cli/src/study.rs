@@ -472,6 +472,10 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
     let keys = study.keys();
     let meta = provenance(study, opts);
     let inputs: &[InputFile] = opts.definition.as_ref().map_or(&[], |d| &d.inputs);
+    let study_dir = opts
+        .definition
+        .as_ref()
+        .map_or(Path::new("."), |d| d.dir.as_path());
     let mut outcome = Outcome::default();
     let mut indices = (0..study.len()).filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)));
     outcome.total = (0..study.len())
@@ -558,7 +562,8 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
                 if stop.load(std::sync::atomic::Ordering::Relaxed) {
                     return None;
                 }
-                let r = fly_run(spec, &runs_dir, &fingerprint, inputs, &meta);
+                let mine = run_inputs(inputs, spec, study_dir);
+                let r = fly_run(spec, &runs_dir, &fingerprint, &mine, &meta);
                 if r.is_err() {
                     stop.store(true, std::sync::atomic::Ordering::Relaxed);
                 }
@@ -660,6 +665,23 @@ fn folder_rows(study: &Study, runs_dir: &Path) -> Result<Vec<summaries::FolderRo
         }
     }
     Ok(rows)
+}
+
+/// The input files run `spec` read: every file of the base scenario, and those of the
+/// overrides and sweep values that its scenario names (the library records those as
+/// `KEY (set)` and `KEY (sweep[i].values[j])`).
+fn run_inputs(inputs: &[InputFile], spec: &RunSpec, study_dir: &Path) -> Vec<InputFile> {
+    inputs
+        .iter()
+        .filter(|f| {
+            !f.key.contains(" (")
+                || spec
+                    .files
+                    .iter()
+                    .any(|w| study_dir.join(w).display().to_string() == f.path)
+        })
+        .cloned()
+        .collect()
 }
 
 /// Flies one run of a study into its folder, its summary stamped with the study's and the

@@ -311,3 +311,113 @@ fn shards_grow_a_study_together_and_a_running_earlier_shard_stops_growth() {
         assert_eq!(&now[v], o, "t1_s = {v} was flown again");
     }
 }
+
+/// A planform CSV of constant width `w` (w/b).
+fn planform(w: f64) -> String {
+    format!("r_over_R,w_over_b\n0.0,{w}\n1.0,{w}\n")
+}
+
+#[test]
+fn files_named_by_set_and_sweep_values_are_read_beside_the_study_and_fingerprinted() {
+    let d = temp("files");
+    std::fs::write(d.join("wide.csv"), planform(0.5)).unwrap();
+    std::fs::write(d.join("narrow.csv"), planform(0.4)).unwrap();
+    std::fs::write(
+        d.join("sounding.csv"),
+        "at,vx,vy,vz\n0,0.5,0,0\n100,0.5,0,0\n",
+    )
+    .unwrap();
+    let s = write(
+        &d,
+        "s.toml",
+        "name = \"files\"\npreset = \"baseline\"\n\
+         set = [\"run.duration_s=0.3\", \"environment.wind=[{kind=\\\"table\\\", file=\\\"sounding.csv\\\"}]\"]\n\
+         [[sweep]]\nkey = \"aero.planform\"\nvalues = [\"wide.csv\", \"narrow.csv\"]\n",
+    );
+    for summaries_only in [false, true] {
+        let out = d.join(format!("out-{summaries_only}"));
+        let mut args = vec!["sweep".to_string(), s.display().to_string()];
+        args.extend(["--out".into(), out.display().to_string(), "--quiet".into()]);
+        if summaries_only {
+            args.push("--summaries-only".into());
+        }
+        // run from another folder: relative paths resolve against the study file
+        let run = |extra: &[&str]| {
+            let o = Command::new(env!("CARGO_BIN_EXE_samara"))
+                .current_dir(std::env::temp_dir())
+                .args(&args)
+                .args(extra)
+                .output()
+                .unwrap();
+            (
+                o.status.code().unwrap_or(-1),
+                String::from_utf8_lossy(&o.stderr).into_owned(),
+            )
+        };
+        let (code, err) = run(&[]);
+        assert_eq!(code, 0, "{err}");
+        let rows = table(&out);
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[1]["aero.planform"], "narrow.csv");
+        // two wings, two flights: the files were read, not refused
+        assert!(
+            rows.iter().all(|r| r["termination"] == "end-time"),
+            "{rows:?}"
+        );
+        assert_ne!(rows[0]["descent_rate_m_s"], rows[1]["descent_rate_m_s"]);
+        // recorded by content in study.json (and each run's own files at the head of its
+        // scenario.toml)
+        let manifest = std::fs::read_to_string(out.join("study.json")).unwrap();
+        let narrow_hash = format!("{:016x}", fnv1a(planform(0.4).as_bytes()));
+        assert!(manifest.contains(&narrow_hash), "{manifest}");
+        assert!(
+            manifest.contains("aero.planform (sweep[0].values[1])"),
+            "{manifest}"
+        );
+        if !summaries_only {
+            let run2 = std::fs::read_to_string(out.join("runs/run-0002/scenario.toml")).unwrap();
+            assert!(run2.contains(&narrow_hash), "{run2}");
+            assert!(run2.contains("sounding.csv"), "{run2}");
+            let run1 = std::fs::read_to_string(out.join("runs/run-0001/scenario.toml")).unwrap();
+            assert!(
+                !run1.contains(&narrow_hash),
+                "run 1 flew the wide wing: {run1}"
+            );
+        }
+        // an edited file between a kill and --resume is refused, naming the key and the file
+        std::fs::write(d.join("narrow.csv"), planform(0.41)).unwrap();
+        let (code, err) = run(&["--resume"]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains("aero.planform (sweep[0].values[1])") && err.contains("narrow.csv"),
+            "{err}"
+        );
+        std::fs::write(d.join("narrow.csv"), planform(0.4)).unwrap();
+        let (code, err) = run(&["--resume"]);
+        assert_eq!(code, 0, "restored, the study resumes: {err}");
+        assert!(err.contains("0 runs computed, 2 already finished"), "{err}");
+    }
+    // a file that is not there fails before any run, naming the sweep value and the key
+    let s = write(
+        &d,
+        "missing.toml",
+        "name = \"m\"\npreset = \"baseline\"\n[[sweep]]\nkey = \"aero.planform\"\nvalues = [\"wide.csv\", \"gone.csv\"]\n",
+    );
+    let out = d.join("missing");
+    let (code, err) = sweep(&s, &out, &[]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("sweep[0].values[1]")
+            && err.contains("aero.planform")
+            && err.contains("gone.csv"),
+        "{err}"
+    );
+    assert!(!out.join("parts").exists());
+}
+
+/// FNV-1a 64, written out here to check the recorded hashes independently.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf29ce484222325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
+    })
+}

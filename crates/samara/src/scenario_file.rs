@@ -310,6 +310,97 @@ pub fn resolve_files(mut s: Scenario, read: Reader<'_>) -> Result<Scenario, Inpu
     Ok(s)
 }
 
+/// The input files a scenario names and has not read: `(key, path)` for a planform file and
+/// each wind-table file, paths as written.
+pub fn named_files(s: &Scenario) -> Vec<(String, String)> {
+    let mut named = Vec::new();
+    if let Some(p) = s.aero.planform.file() {
+        named.push(("aero.planform".to_string(), p.to_string()));
+    }
+    for (i, w) in s.environment.wind.iter().enumerate() {
+        if let crate::wind::WindSpec::Table { file: Some(p), .. } = w {
+            named.push((format!("environment.wind[{i}].file"), p.clone()));
+        }
+    }
+    named
+}
+
+/// A reader of the texts already read, by path as written.
+fn from_texts(files: &InputTexts) -> impl Fn(&str, &Path) -> Result<String, String> + '_ {
+    |_key: &str, p: &Path| {
+        files.get(&*p.to_string_lossy()).cloned().ok_or_else(|| {
+            "the study did not read it (a study reads the files its base, `set` and sweep values name)"
+                .to_string()
+        })
+    }
+}
+
+/// The texts of input files, by path as the study file writes it.
+pub type InputTexts = std::collections::BTreeMap<String, String>;
+
+/// `s` with the files it names read from `files` (see [`resolve_files`]), and the paths read.
+///
+/// # Errors
+/// A file not in `files`, or one that cannot be parsed or holds a table out of range, naming
+/// the key.
+pub fn resolve_from_texts(
+    s: Scenario,
+    files: &InputTexts,
+) -> Result<(Scenario, Vec<String>), InputError> {
+    let named = named_files(&s);
+    if named.is_empty() {
+        return Ok((s, Vec::new()));
+    }
+    let s = resolve_files(s, &from_texts(files))?;
+    Ok((s, named.into_iter().map(|(_, p)| p).collect()))
+}
+
+/// Reads the input files that a study's overrides (`set`) and sweep values name (planform and
+/// wind-table CSVs), relative paths against `dir` (the study file's folder), through `read`
+/// with the key `KEY (set)` or `KEY (sweep[i].values[j])`; each is parsed at once, so a bad
+/// file fails before any run, naming where it is named.
+fn value_files(
+    base: &Scenario,
+    overrides: &[(String, Value)],
+    sweep: &[study::Sweep],
+    dir: &Path,
+    origin: &str,
+    read: Reader<'_>,
+) -> Result<InputTexts, InputError> {
+    let mut files = InputTexts::new();
+    let mut take = |what: &str, probe: &Scenario| -> Result<(), InputError> {
+        for (key, path) in named_files(probe) {
+            if files.contains_key(&path) {
+                continue;
+            }
+            let full = dir.join(&path); // an absolute path stays as it is
+            let text = read(&format!("{key} ({what})"), &full).map_err(|e| InputError {
+                key: Some(key.clone()),
+                ..InputError::new(format!(
+                    "{origin}: {what}: {key} = `{}`: cannot read it: {e}",
+                    full.display()
+                ))
+            })?;
+            files.insert(path, text);
+        }
+        resolve_from_texts(probe.clone(), &files)
+            .map(|_| ())
+            .map_err(|e| e.within(&format!("{origin}: {what}")))
+    };
+    let Ok(with_set) = base.with_all(overrides.iter().map(|(k, v)| (k.as_str(), v.clone()))) else {
+        return Ok(files); // the study reports the bad override
+    };
+    take("set", &with_set)?;
+    for (i, s) in sweep.iter().enumerate() {
+        for (j, v) in s.values.iter().enumerate() {
+            if let Ok(probe) = with_set.with(&s.key, v.clone()) {
+                take(&format!("sweep[{i}].values[{j}]"), &probe)?;
+            }
+        }
+    }
+    Ok(files)
+}
+
 /// One swept key as the study file writes it.
 #[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -437,21 +528,26 @@ pub fn study_from_text(
                 labels: s.labels.clone(),
             })
         })
-        .collect::<Result<_, InputError>>()?;
+        .collect::<Result<Vec<_>, InputError>>()?;
+    let base = resolve_files(base, read)?;
+    let overrides = parse_overrides(&file.set)?;
+    let files = value_files(&base, &overrides, &sweep, dir, origin, read)?;
     let def = StudyDefinition {
         dispersion,
         name: file.name.clone(),
-        base: resolve_files(base, read)?,
-        overrides: parse_overrides(&file.set)?,
+        base,
+        overrides,
         mode: file.mode,
         sweep,
     };
-    Study::new(&def).map_err(|e| match e {
-        study::StudyError::Base(s) => {
-            InputError::scenario(&format!("{origin}: the study's base scenario"), &s)
-        }
-        other => InputError::new(format!("{origin}: {other}")),
-    })
+    Study::new(&def)
+        .map(|s| s.with_files(files))
+        .map_err(|e| match e {
+            study::StudyError::Base(s) => {
+                InputError::scenario(&format!("{origin}: the study's base scenario"), &s)
+            }
+            other => InputError::new(format!("{origin}: {other}")),
+        })
 }
 
 #[cfg(test)]
@@ -535,6 +631,49 @@ mod tests {
         .unwrap_err();
         assert_eq!(e.key.as_deref(), Some("integrator.rtol"));
         assert_eq!(e.value.as_deref(), Some("-1"));
+    }
+
+    #[test]
+    fn files_named_by_sweep_values_are_read_once_relative_to_the_study_and_fingerprinted() {
+        let text = "name = \"f\"\npreset = \"baseline\"\n[[sweep]]\nkey = \"aero.planform\"\nvalues = [\"a.csv\", \"builtin\", \"a.csv\"]\n";
+        let width = std::cell::Cell::new(0.5);
+        let seen = std::cell::RefCell::new(Vec::new());
+        let read = |key: &str, p: &Path| {
+            seen.borrow_mut().push((key.to_string(), p.to_path_buf()));
+            Ok(format!(
+                "r_over_R,w_over_b\n0.0,{w}\n1.0,{w}\n",
+                w = width.get()
+            ))
+        };
+        let study = study_from_text(text, Path::new("/studies"), "f.toml", &read).unwrap();
+        assert_eq!(
+            seen.borrow().as_slice(),
+            [(
+                "aero.planform (sweep[0].values[0])".to_string(),
+                PathBuf::from("/studies/a.csv")
+            )]
+        );
+        let spec = study.spec(2).unwrap();
+        assert_eq!(spec.files, ["a.csv"]);
+        let sc = spec.scenario.unwrap();
+        assert_eq!(sc.aero.planform.resolve().unwrap().widths(), &[0.5, 0.5]);
+        assert!(study.spec(1).unwrap().files.is_empty());
+        // the same flight in runs 0 and 2; another file content is another study and flight
+        assert_eq!(
+            study.spec(0).unwrap().fingerprint(),
+            study.spec(2).unwrap().fingerprint()
+        );
+        width.set(0.4);
+        let edited = study_from_text(text, Path::new("/studies"), "f.toml", &read).unwrap();
+        assert_ne!(study.fingerprint(), edited.fingerprint());
+        assert_ne!(
+            study.spec(0).unwrap().fingerprint(),
+            edited.spec(0).unwrap().fingerprint()
+        );
+        assert_eq!(
+            study.spec(1).unwrap().fingerprint(),
+            edited.spec(1).unwrap().fingerprint()
+        );
     }
 
     #[test]

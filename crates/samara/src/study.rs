@@ -157,6 +157,10 @@ pub struct RunSpec {
     pub seed: Option<u64>,
     /// The scenario, or why its values are invalid (recorded as that run's failure).
     pub scenario: Result<Scenario, ScenarioError>,
+    /// The input files its scenario read (planform or wind-table paths named by the study's
+    /// overrides or sweep values, as the study file writes them), from the texts the study
+    /// holds ([`Study::with_files`]).
+    pub files: Vec<String>,
 }
 
 /// A study: its runs, listed or generated on demand (a Monte Carlo study of 10^6 cases
@@ -181,6 +185,8 @@ enum Plan {
         /// Number of sweep points.
         points: usize,
         dispersion: Option<Dispersion>,
+        /// The texts of the input files the overrides and sweep values name, by path.
+        files: std::sync::Arc<crate::scenario_file::InputTexts>,
     },
 }
 
@@ -335,8 +341,21 @@ impl Study {
                 mode: def.mode,
                 points: points.unwrap_or(0),
                 dispersion: def.dispersion.clone(),
+                files: Default::default(),
             },
         })
+    }
+
+    /// This study with the texts of the input files (planform and wind-table CSVs) that its
+    /// overrides and sweep values name, by path as written: each run's scenario reads its
+    /// files from them (so the runs are self-contained and no run touches a file), and the
+    /// fingerprint covers their contents. [`crate::scenario_file::study_from_text`] reads them
+    /// through its reader.
+    pub fn with_files(mut self, texts: crate::scenario_file::InputTexts) -> Self {
+        if let Plan::Generated { files, .. } = &mut self.plan {
+            *files = std::sync::Arc::new(texts);
+        }
+        self
     }
 
     /// A study of the given labelled scenarios, run as they are.
@@ -354,6 +373,7 @@ impl Study {
                 point: Vec::new(),
                 seed: None,
                 scenario: Ok(scenario),
+                files: Vec::new(),
             })
             .collect();
         Self {
@@ -367,7 +387,10 @@ impl Study {
     pub fn base_scenario(&self) -> Option<Scenario> {
         match &self.plan {
             Plan::Listed(_) => None,
-            Plan::Generated { base, .. } => Scenario::from_value(base.clone()).ok(),
+            Plan::Generated { base, files, .. } => Scenario::from_value(base.clone())
+                .ok()
+                .and_then(|s| crate::scenario_file::resolve_from_texts(s, files).ok())
+                .map(|(s, _)| s),
         }
     }
 
@@ -396,6 +419,7 @@ impl Study {
                 sweep,
                 mode,
                 dispersion,
+                files,
                 ..
             } => {
                 if index >= self.len() {
@@ -412,14 +436,26 @@ impl Study {
                     None => (label, None),
                 };
                 let id = format!("run-{:04}", index + 1);
-                let scenario = Scenario::from_value_with(
-                    base,
-                    point.iter().map(|(k, v)| (k.as_str(), v.clone())),
-                )
-                .map(|mut sc| {
-                    sc.name = format!("{}/{id}", self.name);
-                    sc
-                });
+                let mut read = Vec::new();
+                let scenario =
+                    Scenario::from_value_with(
+                        base,
+                        point.iter().map(|(k, v)| (k.as_str(), v.clone())),
+                    )
+                    .and_then(|sc| {
+                        // a file named by an override or a sweep value, from the texts read
+                        let (sc, paths) = crate::scenario_file::resolve_from_texts(sc, files)
+                            .map_err(|e| ScenarioError::Key {
+                                key: e.key.clone().unwrap_or_default(),
+                                message: e.message,
+                            })?;
+                        read = paths;
+                        Ok(sc)
+                    })
+                    .map(|mut sc| {
+                        sc.name = format!("{}/{id}", self.name);
+                        sc
+                    });
                 Some(RunSpec {
                     index,
                     id,
@@ -427,6 +463,7 @@ impl Study {
                     point,
                     seed,
                     scenario,
+                    files: read,
                 })
             }
         }
@@ -490,6 +527,7 @@ impl Study {
                 sweep,
                 mode,
                 dispersion,
+                files,
                 ..
             } => {
                 eat(base.to_string().as_bytes());
@@ -508,6 +546,12 @@ impl Study {
                 }
                 if let Some(d) = dispersion {
                     eat(d.fingerprint_text().as_bytes());
+                }
+                // the input files by content: an edited file is another study
+                for (path, text) in files.iter() {
+                    eat(path.as_bytes());
+                    eat(&[0]);
+                    eat(Fnv::of(text.as_bytes()).as_bytes());
                 }
             }
         }
