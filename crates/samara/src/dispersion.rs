@@ -100,7 +100,7 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use crate::validate::InvalidValue;
+use crate::validate::{compact, InvalidValue};
 
 /// How the uniform numbers behind the draws are made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -191,8 +191,11 @@ impl ParamValue {
 
     fn text(&self) -> String {
         match self {
-            ParamValue::Scalar(x) => format!("{x}"),
-            ParamValue::Vector(v) => format!("{v:?}"),
+            ParamValue::Scalar(x) => compact(*x),
+            ParamValue::Vector(v) => format!(
+                "[{}]",
+                v.iter().map(|x| compact(*x)).collect::<Vec<_>>().join(", ")
+            ),
         }
     }
 }
@@ -436,11 +439,52 @@ fn below(rng: &mut ChaCha8Rng, n: u64) -> u64 {
 const DISTS: &str = "uniform, normal, truncated_normal, lognormal, choice, seed";
 const PARAMS: [&str; 7] = ["low", "high", "mean", "sd", "mu", "sigma", "values"];
 
-fn invalid(key: String, value: impl fmt::Display, allowed: impl Into<String>) -> InvalidValue {
+fn invalid(key: String, value: impl Shown, allowed: impl Into<String>) -> InvalidValue {
     InvalidValue {
         key,
-        value: value.to_string(),
+        value: value.shown(),
         allowed: allowed.into(),
+    }
+}
+
+/// A value as an error message shows it: numbers in [`compact`] form (never 300 digits).
+trait Shown {
+    fn shown(&self) -> String;
+}
+
+impl Shown for f64 {
+    fn shown(&self) -> String {
+        compact(*self)
+    }
+}
+
+impl Shown for &str {
+    fn shown(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl Shown for String {
+    fn shown(&self) -> String {
+        self.clone()
+    }
+}
+
+impl Shown for &String {
+    fn shown(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl Shown for usize {
+    fn shown(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl Shown for i32 {
+    fn shown(&self) -> String {
+        self.to_string()
     }
 }
 
@@ -627,7 +671,7 @@ fn plan(i: usize, s: &DisperseSpec, first_dim: usize) -> Result<Plan, InvalidVal
                     return Err(invalid(
                         ck("high"),
                         high,
-                        format!("finite and > low = {low}"),
+                        format!("finite and > low = {}", compact(low)),
                     ));
                 }
                 Marginal::Uniform { low, high }
@@ -648,7 +692,11 @@ fn plan(i: usize, s: &DisperseSpec, first_dim: usize) -> Result<Plan, InvalidVal
                     return Err(invalid(ck("high"), high, "a finite number or inf"));
                 }
                 if high <= low {
-                    return Err(invalid(ck("high"), high, format!("> low = {low}")));
+                    return Err(invalid(
+                        ck("high"),
+                        high,
+                        format!("> low = {}", compact(low)),
+                    ));
                 }
                 let (a, b) = ((low - mean) / sd, (high - mean) / sd);
                 let upper = a >= 0.0;
@@ -664,8 +712,12 @@ fn plan(i: usize, s: &DisperseSpec, first_dim: usize) -> Result<Plan, InvalidVal
                         ck("low"),
                         low,
                         format!(
-                            "a window [low, high] = [{low}, {high}] with probability > 0 \
-                             under N({mean}, {sd}) (within about 37 sd of the mean)"
+                            "a window [low, high] = [{}, {}] with probability > 0 \
+                             under N({}, {}) (within about 37 sd of the mean)",
+                            compact(low),
+                            compact(high),
+                            compact(mean),
+                            compact(sd)
                         ),
                     ));
                 }
@@ -705,7 +757,10 @@ fn plan(i: usize, s: &DisperseSpec, first_dim: usize) -> Result<Plan, InvalidVal
                     return Err(invalid(
                         ck(p),
                         get(p),
-                        format!("small enough that every draw is finite (a draw gave {x})"),
+                        format!(
+                            "small enough that every draw is finite (a draw gave {})",
+                            compact(x)
+                        ),
                     ));
                 }
             }

@@ -476,21 +476,28 @@ pub fn study_from_text(
         (Some(name), None) => preset(name)?,
         (None, Some(p)) => {
             let path = dir.join(p);
-            let text = read("scenario", &path).map_err(|e| {
-                InputError::new(format!("cannot read scenario {}: {e}", path.display()))
+            let text = read("scenario", &path).map_err(|e| InputError {
+                key: Some("scenario".into()),
+                ..InputError::new(format!("cannot read scenario {}: {e}", path.display()))
             })?;
             let folder = path.parent().unwrap_or(Path::new("."));
             scenario_from_text(&text, folder, &path.display().to_string())?
         }
         (Some(_), Some(_)) => {
-            return Err(InputError::new(format!(
-                "{origin}: give either `preset` or `scenario`, not both"
-            )))
+            return Err(InputError {
+                key: Some("scenario".into()),
+                ..InputError::new(format!(
+                    "{origin}: give either `preset` or `scenario`, not both"
+                ))
+            })
         }
         (None, None) => {
-            return Err(InputError::new(format!(
-                "{origin}: give the base as `preset = \"NAME\"` or `scenario = \"FILE.toml\"`"
-            )))
+            return Err(InputError {
+                key: Some("preset".into()),
+                ..InputError::new(format!(
+                    "{origin}: give the base as `preset = \"NAME\"` or `scenario = \"FILE.toml\"`"
+                ))
+            })
         }
     };
     let dispersion = match (&file.samples, file.disperse.is_empty()) {
@@ -510,13 +517,14 @@ pub fn study_from_text(
                 *n,
                 file.seed.unwrap_or(0),
             )
-            .map_err(|e| InputError::new(format!("{origin}: {e}")))?,
+            .map_err(|e| InputError::invalid(origin, &e))?,
         ),
     };
     let sweep = file
         .sweep
         .iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(i, s)| {
             Ok(study::Sweep {
                 key: s.key.clone(),
                 values: s
@@ -524,13 +532,19 @@ pub fn study_from_text(
                     .iter()
                     .map(serde_json::to_value)
                     .collect::<Result<_, _>>()
-                    .map_err(|e| InputError::new(format!("{origin}: {e}")))?,
+                    .map_err(|e| InputError {
+                        key: Some(format!("sweep[{i}].values")),
+                        ..InputError::new(format!("{origin}: sweep[{i}].values: {e}"))
+                    })?,
                 labels: s.labels.clone(),
             })
         })
         .collect::<Result<Vec<_>, InputError>>()?;
     let base = resolve_files(base, read)?;
-    let overrides = parse_overrides(&file.set)?;
+    let overrides = parse_overrides(&file.set).map_err(|e| InputError {
+        key: e.key.clone().or_else(|| Some("set".into())),
+        ..e.within(origin)
+    })?;
     let files = value_files(&base, &overrides, &sweep, dir, origin, read)?;
     let def = StudyDefinition {
         dispersion,
@@ -546,7 +560,23 @@ pub fn study_from_text(
             study::StudyError::Base(s) => {
                 InputError::scenario(&format!("{origin}: the study's base scenario"), &s)
             }
-            other => InputError::new(format!("{origin}: {other}")),
+            other => {
+                let key = match &other {
+                    study::StudyError::EmptySweep { index, .. } => format!("sweep[{index}].values"),
+                    study::StudyError::LabelCount { index, .. } => format!("sweep[{index}].labels"),
+                    study::StudyError::ZipLengths { .. } => "mode".into(),
+                    study::StudyError::Key(e) | study::StudyError::DisperseKey(e) => match e {
+                        ScenarioError::Key { key, .. } => key.clone(),
+                        ScenarioError::Invalid(v) => v.key.clone(),
+                    },
+                    study::StudyError::TooLarge { .. } => "sweep".into(),
+                    study::StudyError::Base(_) => unreachable!("matched above"),
+                };
+                InputError {
+                    key: Some(key),
+                    ..InputError::new(format!("{origin}: {other}"))
+                }
+            }
         })
 }
 

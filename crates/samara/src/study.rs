@@ -674,7 +674,12 @@ fn unreachable_index(i: usize) -> Result<RunOutput, RunError> {
 fn is_unknown_key(e: &ScenarioError) -> bool {
     match e {
         ScenarioError::Key { message, .. } => {
-            message.starts_with("unknown field") || message.contains("is not a table")
+            // unknown, malformed (`run..duration_s`, ``) or too deep: wrong whatever the value
+            message.starts_with("unknown field")
+                || message.contains("is not a table")
+                || message.contains("is not a key")
+                || message.contains("the key is empty")
+                || message.contains("dotted parts")
         }
         ScenarioError::Invalid(_) => false,
     }
