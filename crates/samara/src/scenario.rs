@@ -291,10 +291,51 @@ pub enum ScenarioError {
     Invalid(#[from] InvalidValue),
 }
 
-/// Parses the text of an override value: JSON (numbers, `true`/`false`, quoted strings,
-/// arrays, objects); anything else is taken as a bare string.
-pub fn parse_value(text: &str) -> Value {
-    serde_json::from_str(text.trim()).unwrap_or_else(|_| Value::String(text.trim().to_string()))
+/// Parses the text of the override value of `key`, as `--set`, study files and
+/// [`Scenario::with_overrides`] all read it: a TOML value (number, `true`/`false`, quoted
+/// string, array, inline table `{ kind = "steady" }`), else JSON (`{"kind": "steady"}`), else
+/// a bare string (`case1`).
+///
+/// # Errors
+/// A NaN or infinite number (TOML's `nan`, `inf`), naming `key` (or `key[i]`, `key.field`
+/// inside an array or table).
+pub fn parse_value(key: &str, text: &str) -> Result<Value, InvalidValue> {
+    let text = text.trim();
+    if let Some(v) = toml::from_str::<toml::Table>(&format!("v = {text}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+    {
+        reject_non_finite(&v, key)?;
+        if let Ok(v) = serde_json::to_value(v) {
+            return Ok(v);
+        }
+    }
+    Ok(serde_json::from_str(text).unwrap_or_else(|_| Value::String(text.to_string())))
+}
+
+/// Fails naming the full key path of the first NaN or infinite number in `v` (they cannot be
+/// valid scenario values, and the value tree has no room for them).
+pub(crate) fn reject_non_finite(v: &toml::Value, path: &str) -> Result<(), InvalidValue> {
+    match v {
+        toml::Value::Float(x) if !x.is_finite() => Err(InvalidValue {
+            key: path.to_string(),
+            value: x.to_string(),
+            allowed: "a finite number".into(),
+        }),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, x)| reject_non_finite(x, &format!("{path}[{i}]"))),
+        toml::Value::Table(t) => t.iter().try_for_each(|(k, x)| {
+            let p = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
+            reject_non_finite(x, &p)
+        }),
+        _ => Ok(()),
+    }
 }
 
 /// The most dotted parts a key may have (the deepest scenario key has 4:
@@ -555,7 +596,8 @@ impl Scenario {
     }
 
     /// This scenario with `key=value` overrides as a command line writes them
-    /// (`actuator.t1_s=4.0`); values are read by [`parse_value`].
+    /// (`actuator.t1_s=4.0`); values are read by [`parse_value`] (TOML, else JSON, else a
+    /// bare string).
     ///
     /// # Errors
     /// A text without `=`, and as [`Scenario::with`].
@@ -569,7 +611,7 @@ impl Scenario {
                     message: "expected section.key=value".into(),
                 });
             };
-            pairs.push((k.trim(), parse_value(v)));
+            pairs.push((k.trim(), parse_value(k.trim(), v)?));
         }
         self.with_all(pairs)
     }
@@ -783,6 +825,42 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn override_values_read_toml_then_json_then_bare_text_and_refuse_non_finite() {
+        let p = |t: &str| parse_value("k", t).unwrap();
+        assert_eq!(p(" 4.0 "), serde_json::json!(4.0));
+        assert_eq!(p("3"), serde_json::json!(3));
+        assert_eq!(p("true"), serde_json::json!(true));
+        assert_eq!(p("\"case1\""), serde_json::json!("case1"));
+        assert_eq!(p("case1"), serde_json::json!("case1"));
+        assert_eq!(p("[1, 2.5]"), serde_json::json!([1, 2.5]));
+        // one table in either notation
+        let toml_table = p("{ kind = \"steady\", velocity_m_s = [1.0, 0.0, 0.0] }");
+        let json_table = p("{\"kind\": \"steady\", \"velocity_m_s\": [1.0, 0.0, 0.0]}");
+        assert_eq!(toml_table, json_table);
+        assert_eq!(toml_table["kind"], "steady");
+        let e = parse_value("run.duration_s", "nan").unwrap_err();
+        assert_eq!(e.key, "run.duration_s");
+        let e = parse_value("environment.wind", "[{ velocity_m_s = [inf, 0, 0] }]").unwrap_err();
+        assert_eq!(e.key, "environment.wind[0].velocity_m_s[0]");
+        // the library's overrides read values as the command line does
+        let s = Scenario::preset("baseline").unwrap();
+        let a = s
+            .with_overrides(&[
+                "environment.wind=[{ kind = \"steady\", velocity_m_s = [0.5, 0, 0] }]",
+            ])
+            .unwrap();
+        let b = s
+            .with_overrides(&[
+                "environment.wind=[{\"kind\": \"steady\", \"velocity_m_s\": [0.5, 0, 0]}]",
+            ])
+            .unwrap();
+        assert_eq!(a, b);
+        assert_ne!(a, s);
+        let e = s.with_overrides(&["run.duration_s=inf"]).unwrap_err();
+        assert!(e.to_string().contains("run.duration_s"), "{e}");
+    }
 
     #[test]
     fn every_preset_is_valid() {

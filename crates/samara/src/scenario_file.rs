@@ -96,50 +96,13 @@ fn prefixed(origin: &str, e: &dyn std::fmt::Display) -> String {
     }
 }
 
-/// Fails naming the full key path of the first NaN or infinite number in `v` (they cannot be
-/// valid scenario values, and the library's value tree has no room for them).
+/// Fails naming the full key path of the first NaN or infinite number in `v`.
 fn reject_non_finite(v: &toml::Value, path: &str) -> Result<(), InputError> {
-    match v {
-        toml::Value::Float(x) if !x.is_finite() => Err(InputError::invalid(
-            "",
-            &InvalidValue {
-                key: path.to_string(),
-                value: x.to_string(),
-                allowed: "a finite number".into(),
-            },
-        )),
-        toml::Value::Array(a) => a
-            .iter()
-            .enumerate()
-            .try_for_each(|(i, x)| reject_non_finite(x, &format!("{path}[{i}]"))),
-        toml::Value::Table(t) => t.iter().try_for_each(|(k, x)| {
-            let p = if path.is_empty() {
-                k.clone()
-            } else {
-                format!("{path}.{k}")
-            };
-            reject_non_finite(x, &p)
-        }),
-        _ => Ok(()),
-    }
+    crate::scenario::reject_non_finite(v, path).map_err(|e| InputError::invalid("", &e))
 }
 
-/// Parses the text of an override value as a TOML value (number, bool, string, array, inline
-/// table); anything that is not valid TOML is taken as a bare string.
-pub fn parse_value(text: &str) -> Value {
-    toml_value(text)
-        .and_then(|v| serde_json::to_value(v).ok())
-        .unwrap_or_else(|| Value::String(text.to_string()))
-}
-
-/// `text` read as a TOML value (`v = TEXT`), or None if it is not one.
-fn toml_value(text: &str) -> Option<toml::Value> {
-    toml::from_str::<toml::Table>(&format!("v = {text}"))
-        .ok()?
-        .remove("v")
-}
-
-/// Splits `key=value` overrides into (key, value) pairs, values read by [`parse_value`].
+/// Splits `key=value` overrides into (key, value) pairs, values read by
+/// [`crate::scenario::parse_value`] (TOML, else JSON, else a bare string).
 ///
 /// # Errors
 /// A text without `=`, or a NaN or infinite number (naming the key).
@@ -147,14 +110,9 @@ pub fn parse_overrides(sets: &[String]) -> Result<Vec<(String, Value)>, InputErr
     sets.iter()
         .map(|s| match s.split_once('=') {
             Some((k, v)) => {
-                let (k, v) = (k.trim(), v.trim());
-                let value = match toml_value(v) {
-                    Some(x) => {
-                        reject_non_finite(&x, k)?;
-                        serde_json::to_value(x).unwrap_or_else(|_| Value::String(v.into()))
-                    }
-                    None => Value::String(v.to_string()),
-                };
+                let k = k.trim();
+                let value =
+                    crate::scenario::parse_value(k, v).map_err(|e| InputError::invalid("", &e))?;
                 Ok((k.to_string(), value))
             }
             None => Err(InputError::new(format!(
