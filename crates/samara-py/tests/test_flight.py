@@ -45,6 +45,20 @@ def test_arrays_hold_the_rust_buffers_without_a_copy():
     assert r.to_pandas()["z"].to_numpy() is not None
 
 
+def test_to_polars_is_the_trajectory_over_the_same_buffers():
+    import polars as pl  # pinned in requirements-test.txt
+    r = samara.run(short(seconds=1.0))
+    df = r.to_polars()
+    assert isinstance(df, pl.DataFrame)
+    assert df.columns == list(r.trajectory) and df.height == len(r) > 100
+    for name, a in r.trajectory.items():
+        assert df.schema[name] == pl.Float64, name
+        col = df[name].to_numpy()
+        np.testing.assert_array_equal(col, a)
+        # numpy -> Arrow -> polars without a copy: the column reads the Rust vector
+        assert col.ctypes.data == a.ctypes.data, name
+
+
 def test_record_false_keeps_no_samples_and_the_same_summary():
     s = short()
     kept, quiet = samara.run(s), samara.run(s, record=False)
