@@ -771,7 +771,9 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         .filter(earlier)
         .filter(|f| f.invalid)
         .count();
-    /// A case of the chunk: flown now, or found flown by an earlier definition.
+    /// A case of the chunk: flown now, or found flown by an earlier definition (at most 512
+    /// at a time, so their size does not matter).
+    #[allow(clippy::large_enum_variant)]
     enum Case {
         Flown(summaries::Row, String),
         Found(RunSpec, Found),
