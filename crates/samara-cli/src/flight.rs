@@ -128,6 +128,9 @@ impl<'a> TrajectoryWriter<'a> {
             // grows by as little as possible per row group
             .set_statistics_enabled(parquet::file::properties::EnabledStatistics::None)
             .set_offset_index_disabled(true)
+            // pages of 64 KiB, not 1 MiB: their buffers stay below glibc's mmap threshold and
+            // are reused from row group to row group instead of freed and grown again
+            .set_data_page_size_limit(64 * 1024)
             .build();
         let pq_path = self.parquet_path();
         let file = fs::File::create(&pq_path)
@@ -158,12 +161,29 @@ impl<'a> TrajectoryWriter<'a> {
             }
         }
         if let (Some(pq), Some(schema)) = (&mut self.parquet, &self.schema) {
-            let arrays: Vec<ArrayRef> = self
+            // the column vectors move into the batch without a copy and come back after the
+            // write, so every batch reuses the same buffers: nothing freed and grown again
+            let arrays: Vec<Float64Array> = self
                 .buffer
-                .iter()
-                .map(|c| Arc::new(Float64Array::from(c.clone())) as ArrayRef)
+                .iter_mut()
+                .map(|c| Float64Array::from(std::mem::take(c)))
                 .collect();
-            pq.write(&RecordBatch::try_new(schema.clone(), arrays)?)?;
+            let batch = RecordBatch::try_new(
+                schema.clone(),
+                arrays
+                    .iter()
+                    .map(|a| Arc::new(a.clone()) as ArrayRef)
+                    .collect(),
+            )?;
+            pq.write(&batch)?;
+            drop(batch);
+            for (c, a) in self.buffer.iter_mut().zip(arrays) {
+                let (_, values, _) = a.into_parts();
+                *c = values
+                    .into_inner()
+                    .into_vec::<f64>()
+                    .unwrap_or_else(|_| Vec::with_capacity(BATCH_ROWS));
+            }
         }
         for c in &mut self.buffer {
             c.clear();

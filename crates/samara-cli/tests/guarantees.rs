@@ -88,9 +88,9 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
                 "--set",
                 "integrator.atol=1e-6",
             ])
-            // glibc's sliding mmap threshold otherwise keeps freed batch buffers in the heap,
-            // which reads as growth that is not data: fix it, to measure what is held
-            .env("MALLOC_MMAP_THRESHOLD_", "65536")
+            // glibc's default tuning (no MALLOC_MMAP_THRESHOLD_): the writers reuse their
+            // buffers and write small pages, so freed memory is not regrown
+            .env_remove("MALLOC_MMAP_THRESHOLD_")
             .env("SAMARA_NO_FSYNC", "1");
         c
     };
