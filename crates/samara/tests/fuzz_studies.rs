@@ -355,3 +355,34 @@ fn study_files_fail_naming_a_key_or_expand() {
     // the fuzzer must reach expansion, not only the parser
     assert!(expanded.get() >= 800, "only {} expanded", expanded.get());
 }
+
+/// The cases the fuzzer found, minimised, kept as plain tests.
+#[test]
+fn what_the_fuzzer_found_stays_fixed() {
+    let study = |body: &str| {
+        study_from_text(
+            &format!("name = \"s\"\npreset = \"case1\"\n{body}"),
+            Path::new("/studies"),
+            "s.toml",
+            &reader,
+        )
+    };
+    // a dispersion parameter printed in 300 digits
+    let e = study(
+        "samples = 1\n[[disperse]]\nkey = \"actuator.t1_s\"\ndist = \"lognormal\"\nlow = 7.441286202204484e-241\n",
+    )
+    .unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("disperse[0].low"));
+    assert_eq!(e.value.as_deref(), Some("7.441286202204484e-241"));
+    // a malformed sweep key refused run by run instead of before any run
+    for key in ["", "run..duration_s"] {
+        let e = study(&format!("[[sweep]]\nkey = \"{key}\"\nvalues = [0.0]\n")).unwrap_err();
+        assert!(e.message.contains("sweep key"), "{e}");
+        assert!(e.key.is_some(), "{e:?}");
+    }
+    // study errors with no key
+    let e = study("scenario = \"base.toml\"\n").unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("scenario"));
+    let e = study("[[sweep]]\nkey = \"actuator.t1_s\"\nvalues = []\n").unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("sweep[0].values"));
+}
