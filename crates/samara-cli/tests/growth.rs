@@ -421,3 +421,54 @@ fn fnv1a(bytes: &[u8]) -> u64 {
         (h ^ u64::from(b)).wrapping_mul(0x100000001b3)
     })
 }
+
+#[test]
+fn shards_grow_a_study_with_run_folders_keeping_each_finished_run() {
+    let d = temp("shard-folders");
+    let out = d.join("out");
+    let run = |s: &Path, extra: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_samara"))
+            .arg("sweep")
+            .arg(s)
+            .arg("--out")
+            .arg(&out)
+            .arg("--quiet")
+            .args(extra)
+            .output()
+            .unwrap();
+        (
+            o.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3]");
+    assert_eq!(run(&a, &[]).0, 0);
+    let before: Vec<Vec<u8>> = (1..=3)
+        .map(|i| std::fs::read(out.join(format!("runs/run-{i:04}/summary.json"))).unwrap())
+        .collect();
+    let b = trigger_study(&d, "b.toml", "0.4", "[0.1, 0.2, 0.3, 0.35]");
+    let mut computed = 0;
+    for i in 0..2 {
+        let (code, err) = run(&b, &["--resume", "--shard", &format!("{i}/2")]);
+        assert_eq!(code, 0, "{err}");
+        let n: usize = err
+            .split(" runs computed")
+            .next()
+            .unwrap()
+            .rsplit(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        computed += n;
+    }
+    assert_eq!(computed, 1, "only t1_s = 0.35 is new");
+    for (i, bytes) in (1..=3).zip(&before) {
+        let now = std::fs::read(out.join(format!("runs/run-{i:04}/summary.json"))).unwrap();
+        assert_eq!(&now, bytes, "run {i} was flown again");
+    }
+    let (code, err) = run(&b, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 runs computed, 4 already finished"), "{err}");
+    assert_eq!(table(&out).len(), 4);
+}
