@@ -305,6 +305,9 @@ impl<'a> TrajectoryWriter<'a> {
             // grows by as little as possible per row group
             .set_statistics_enabled(parquet::file::properties::EnabledStatistics::None)
             .set_offset_index_disabled(true)
+            // pages of 64 KiB, not 1 MiB: their buffers stay below glibc's mmap threshold and
+            // are reused from row group to row group instead of freed and grown again
+            .set_data_page_size_limit(64 * 1024)
             .build();
         let pq_path = self.parquet_path();
         let file = fs::File::create(&pq_path)

@@ -8,7 +8,7 @@ use serde_json::Value;
 use crate::column::Column;
 use crate::event::EventRecord;
 use crate::simulation::RunOutput;
-use crate::study::{self, Study};
+use crate::study::{self, RunSpec, Study};
 use crate::summary::FlightSummary;
 use crate::termination::Termination;
 
@@ -35,15 +35,17 @@ pub struct CaseRow {
 /// study and the index, wherever it runs); None past the end.
 pub fn case_row(study: &Study, index: usize) -> Option<CaseRow> {
     let spec = study.spec(index)?;
+    Some(spec_row(spec))
+}
+
+/// Flies the run `spec` keeping no trajectory: its row (a pure function of the spec).
+pub fn spec_row(spec: RunSpec) -> CaseRow {
     let result = study::summarize(&spec);
-    Some(row_of(spec, result))
+    row_of(spec, result)
 }
 
 /// The row of a case from its spec and how it flew (shared with [`crate::lanes::case_rows`]).
-pub(crate) fn row_of(
-    spec: study::RunSpec,
-    result: Result<FlightSummary, study::RunError>,
-) -> CaseRow {
+pub(crate) fn row_of(spec: RunSpec, result: Result<FlightSummary, study::RunError>) -> CaseRow {
     let (summary, invalid) = match result {
         Ok(s) => (Some(s), None),
         Err(e) => (None, Some(e.to_string())),

@@ -40,7 +40,7 @@ pub fn batchable(scenario: &Scenario) -> bool {
 
 use rayon::prelude::*;
 
-use crate::study::{RunError, Study};
+use crate::study::{RunError, RunSpec, Study};
 use crate::summary::FlightSummary;
 use crate::summary_record::CaseRow;
 use crate::validate::SetupError;
@@ -86,25 +86,37 @@ pub fn summarize_batch(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, Set
 /// [`crate::summary_record::case_row`] builds them one at a time, with the batchable cases
 /// flown in lanes ([`summarize_batch`]); None for an index past the end.
 pub fn case_rows(study: &Study, indices: &[usize]) -> Vec<Option<CaseRow>> {
-    let specs: Vec<_> = indices.iter().map(|&i| study.spec(i)).collect();
+    let specs: Vec<Option<RunSpec>> = indices.iter().map(|&i| study.spec(i)).collect();
+    let present: Vec<bool> = specs.iter().map(Option::is_some).collect();
+    let mut rows = spec_rows(specs.into_iter().flatten().collect()).into_iter();
+    present
+        .into_iter()
+        .map(|p| p.then(|| rows.next().expect("one row per spec")))
+        .collect()
+}
+
+/// The rows of `specs`, in order, as [`crate::summary_record::spec_row`] gives them one by one,
+/// with the [`batchable`] ones flown in lanes (a pure function of each spec, as
+/// [`case_rows`]).
+pub fn spec_rows(specs: Vec<RunSpec>) -> Vec<CaseRow> {
     let flyable: Vec<&Scenario> = specs
         .iter()
-        .flatten()
         .filter_map(|s| s.scenario.as_ref().ok())
         .collect();
     let mut flown = summarize_batch(&flyable).into_iter();
+    let results: Vec<Result<FlightSummary, RunError>> = specs
+        .iter()
+        .map(|spec| match &spec.scenario {
+            Ok(_) => flown
+                .next()
+                .expect("one summary per scenario")
+                .map_err(RunError::from),
+            Err(e) => Err(RunError::from(e.clone())),
+        })
+        .collect();
     specs
         .into_iter()
-        .map(|spec| {
-            let spec = spec?;
-            let result: Result<FlightSummary, RunError> = match &spec.scenario {
-                Ok(_) => flown
-                    .next()
-                    .expect("one summary per scenario")
-                    .map_err(RunError::from),
-                Err(e) => Err(RunError::from(e.clone())),
-            };
-            Some(crate::summary_record::row_of(spec, result))
-        })
+        .zip(results)
+        .map(|(spec, result)| crate::summary_record::row_of(spec, result))
         .collect()
 }
