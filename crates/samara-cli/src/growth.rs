@@ -17,6 +17,7 @@ use std::sync::Arc;
 use anyhow::{Context, Result};
 use arrow_array::{Array, ArrayRef, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
+use rayon::prelude::*;
 use samara::study::{RunSpec, Shard, Study};
 
 use crate::scenario_file::input_error;
@@ -312,6 +313,20 @@ pub fn retry_failed(
     Ok(retried)
 }
 
+/// Flies `specs` (each with its run fingerprint) on the current rayon pool, the batchable
+/// ones four to a set of SIMD lanes (`samara::lanes`), calling `done(n)` as each group of `n`
+/// lands; the rows come back in order, each with its fingerprint.
+pub fn fly(specs: &[(RunSpec, String)], done: impl Fn(usize) + Sync) -> Vec<(Row, String)> {
+    specs
+        .par_chunks(samara::lanes::CHUNK)
+        .flat_map_iter(|group| {
+            let rows = samara::lanes::spec_rows(group.iter().map(|(s, _)| s.clone()).collect());
+            done(group.len());
+            rows.into_iter().zip(group.iter().map(|(_, fp)| fp.clone()))
+        })
+        .collect()
+}
+
 /// Flies the cases of `group` and writes each part with their new rows in place.
 fn replace_rows(
     study: &Study,
@@ -324,19 +339,15 @@ fn replace_rows(
         .iter()
         .flat_map(|(_, c)| c.iter().map(|&c| c as usize))
         .collect();
-    let flown: Vec<(Row, String)> = samara::study::run_parallel(
-        &cases,
-        |&i| {
-            study.spec(i).map(|spec| {
-                let fp = spec.fingerprint();
-                (samara::summary_record::spec_row(spec), fp)
-            })
-        },
-        || (),
-    )
-    .into_iter()
-    .flatten()
-    .collect();
+    let specs: Vec<(RunSpec, String)> = cases
+        .iter()
+        .filter_map(|&i| study.spec(i))
+        .map(|spec| {
+            let fp = spec.fingerprint();
+            (spec, fp)
+        })
+        .collect();
+    let flown = fly(&specs, |_| {});
     let by_case: HashMap<u64, usize> = flown
         .iter()
         .enumerate()

@@ -24,7 +24,6 @@
 
 use std::path::{Path, PathBuf};
 
-use rayon::prelude::*;
 use anyhow::{Context, Result};
 use samara::study::{self, RunError, RunSpec, Shard, Study};
 use samara::termination::TerminationKind;
@@ -814,15 +813,7 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         }
         bar.inc(found.len() as u64);
         // batchable cases fly four to a SIMD lane set (samara::lanes), the rest one by one
-        let flown: Vec<(summaries::Row, String)> = to_fly
-            .par_chunks(samara::lanes::CHUNK)
-            .flat_map_iter(|group| {
-                let specs = group.iter().map(|(spec, _)| spec.clone()).collect();
-                let rows = samara::lanes::spec_rows(specs);
-                bar.inc(group.len() as u64);
-                rows.into_iter().zip(group.iter().map(|(_, fp)| fp.clone()))
-            })
-            .collect();
+        let flown = growth::fly(&to_fly, |n| bar.inc(n as u64));
         failed += flown.iter().filter(|(r, _)| r.failed()).count();
         failed += found.iter().filter(|(_, f)| f.failed).count();
         outcome.invalid += flown.iter().filter(|(r, _)| r.summary.is_none()).count();
