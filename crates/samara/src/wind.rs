@@ -670,6 +670,22 @@ impl WindField {
         self.terms.is_empty()
     }
 
+    /// The wind if every component is `steady`: their sum, added in order from +0 as
+    /// [`WindField::at`] adds them (so still air is [+0, +0, +0]); None if any component varies
+    /// in time or space.
+    pub fn uniform(&self) -> Option<Vec3> {
+        let mut w = [0.0; 3];
+        for term in &self.terms {
+            let Term::Steady(tw) = term else {
+                return None;
+            };
+            for i in 0..3 {
+                w[i] += tw[i];
+            }
+        }
+        Some(w)
+    }
+
     /// The air velocity (m/s) at time `t` and position `pos`, and its derivative along the unit
     /// vector `dir` (1/s), summed over the components.
     #[inline]
@@ -797,6 +813,36 @@ mod tests {
         let (_, d) = f.at(0.0, &[0.0, 0.0, 5.0], &[0.0, 0.0, 1.0]);
         assert_eq!(d, [0.2, 0.4, 0.0]);
         assert!(WindField::default().is_still());
+    }
+
+    #[test]
+    fn steady_components_sum_to_the_uniform_wind_the_field_gives_everywhere() {
+        let steady = |v: [f64; 3]| WindSpec::Steady { velocity_m_s: v };
+        let specs = [
+            steady([0.1, -0.0, 2.5]),
+            steady([0.2, -0.0, -1.0 / 3.0]),
+            steady([1e-17, 0.0, 7.0]),
+        ];
+        let f = WindField::new(&specs, SPAN);
+        let w = f.uniform().unwrap();
+        // the same bits as the field at any time and place (0.1 + 0.2 rounds, -0 + -0 from +0
+        // stays +0)
+        for (t, pos) in [(0.0, [0.0; 3]), (13.0, [-40.0, 3.0, 1e3])] {
+            let v = f.velocity(t, &pos);
+            assert_eq!(w.map(f64::to_bits), v.map(f64::to_bits));
+        }
+        assert_eq!(w[0], 0.1 + 0.2);
+        assert_eq!(w[1].to_bits(), 0.0f64.to_bits());
+        assert_eq!(WindField::default().uniform(), Some([0.0; 3]));
+        let mut varying = specs.to_vec();
+        varying.push(WindSpec::Gust {
+            start_s: 1.0,
+            ramp_up_s: 1.0,
+            hold_s: 1.0,
+            ramp_down_s: 1.0,
+            amplitude_m_s: [1.0, 0.0, 0.0],
+        });
+        assert_eq!(WindField::new(&varying, SPAN).uniform(), None);
     }
 
     #[test]

@@ -11,16 +11,33 @@ use samara::scenario::Scenario;
 use samara::study::{Shard, Study};
 use samara::summary::FlightSummary;
 use samara::summary_record::{CaseRow, FLOAT_COLUMNS};
+use samara::wind::WindSpec;
 
-fn vehicle(frac: f64, mass: f64, nodes: usize) -> Thesis {
+/// `environment.wind` of steady components with these velocities (m/s); none is still air.
+fn steady_wind(terms: &[[f64; 3]]) -> String {
+    let parts: Vec<String> = terms
+        .iter()
+        .map(|w| {
+            format!(
+                "{{kind=\"steady\", velocity_m_s=[{}, {}, {}]}}",
+                w[0], w[1], w[2]
+            )
+        })
+        .collect();
+    format!("environment.wind=[{}]", parts.join(", "))
+}
+
+fn vehicle(frac: f64, mass: f64, nodes: usize, wind: &[[f64; 3]]) -> Thesis {
     let s = Scenario::preset("baseline")
         .unwrap()
         .with_overrides(&[
             &format!("vehicle.moving_mass_fraction={frac}"),
             &format!("vehicle.mass_kg={mass}"),
             &format!("aero.nodes_per_panel={nodes}"),
+            &steady_wind(wind),
         ])
         .unwrap();
+    assert!(lanes::batchable(&s));
     Thesis::build(&s).unwrap()
 }
 
@@ -53,16 +70,33 @@ fn state() -> impl Strategy<Value = [f64; 12]> {
         })
 }
 
-/// One lane: (moving-mass fraction, mass, nodes per panel), (law kind, law parameters), t, y.
-type LaneCase = ((f64, f64, usize), (u8, f64, f64), f64, [f64; 12]);
+/// A steady wind of 0 (still air) to 3 components, each within +-5.77/k m/s per axis for k
+/// components, so the sum's |W| is at most 10 m/s.
+fn wind() -> impl Strategy<Value = Vec<[f64; 3]>> {
+    (0usize..4).prop_flat_map(|k| {
+        let bound = 5.77 / k.max(1) as f64;
+        proptest::collection::vec(proptest::array::uniform3(-bound..bound), k)
+    })
+}
 
-/// One lane's vehicle, law and point.
+/// One lane: (moving-mass fraction, mass, nodes per panel), (law kind, law parameters), t, y,
+/// the steady wind's components.
+type LaneCase = (
+    (f64, f64, usize),
+    (u8, f64, f64),
+    f64,
+    [f64; 12],
+    Vec<[f64; 3]>,
+);
+
+/// One lane's vehicle, law, point and wind.
 fn lane_case() -> impl Strategy<Value = LaneCase> {
     (
         (0.0f64..0.8, 5e-5f64..5e-4, 2usize..8),
         (0u8..4, 0.0f64..0.03, -0.05f64..0.05),
         0.0f64..20.0,
         state(),
+        wind(),
     )
 }
 
@@ -73,8 +107,9 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
-    /// Each lane's derivative is the scalar one to 1e-12 relative: component i of lane l
-    /// against `Thesis::derivative`, relative to the size of the terms that make it up (the
+    /// Each lane's derivative is the scalar one to 1e-12 relative, in still air or a steady
+    /// wind of up to three components (|W| up to 10 m/s): component i of lane l against
+    /// `Thesis::derivative`, relative to the size of the terms that make it up (the
     /// largest |dy| among the translational components, or among the rotational ones and the
     /// products of two Euler rates).
     #[test]
@@ -86,8 +121,8 @@ proptest! {
         let mut y: LaneState = [[0.0; LANES]; 12];
         let mut laws = [MassLaw::hold(0.0); LANES];
         let mut scalar = Vec::new();
-        for (l, ((frac, mass, nodes), (kind, a, b), tl, yl)) in cases.iter().enumerate() {
-            let th = vehicle(*frac, *mass, *nodes);
+        for (l, ((frac, mass, nodes), (kind, a, b), tl, yl, w)) in cases.iter().enumerate() {
+            let th = vehicle(*frac, *mass, *nodes, w);
             model.set_lane(l, &th);
             t[l] = *tl;
             laws[l] = law(*kind, *a, *b);
@@ -116,7 +151,7 @@ proptest! {
     }
 
     /// A lane's derivative is the same bits whatever the other lanes hold and whichever lane
-    /// it sits in (other lanes get other vehicles, node counts, laws and states).
+    /// it sits in (other lanes get other vehicles, node counts, laws, states and winds).
     #[test]
     fn a_lane_is_bit_identical_whatever_its_neighbours(
         me in lane_case(), others in proptest::array::uniform3(lane_case()), slot in 0usize..LANES
@@ -126,8 +161,8 @@ proptest! {
             let mut t = [0.0; LANES];
             let mut y: LaneState = [[0.0; LANES]; 12];
             let mut laws = [MassLaw::hold(0.0); LANES];
-            for (l, ((frac, mass, nodes), (kind, a, b), tl, yl)) in cases.iter().enumerate() {
-                model.set_lane(l, &vehicle(*frac, *mass, *nodes));
+            for (l, ((frac, mass, nodes), (kind, a, b), tl, yl, w)) in cases.iter().enumerate() {
+                model.set_lane(l, &vehicle(*frac, *mass, *nodes, w));
                 t[l] = *tl;
                 laws[l] = law(*kind, *a, *b);
                 for n in 0..12 {
@@ -139,8 +174,8 @@ proptest! {
             dy
         };
         let mut mixed = others.to_vec();
-        mixed.insert(slot, me);
-        let alone = fill(&[me, me, me, me]);
+        mixed.insert(slot, me.clone());
+        let alone = fill(&[me.clone(), me.clone(), me.clone(), me]);
         let with_others = fill(&mixed);
         for n in 0..12 {
             prop_assert_eq!(with_others[n][slot].to_bits(), alone[n][0].to_bits());
@@ -151,6 +186,41 @@ proptest! {
 /// A study of `n` flights over moving-mass fractions 0..0.8 at rtol 1e-6 dropped from 12 m
 /// onto the ground, every third one with the Case 2 move of the mass (three segments).
 fn fraction_sweep(n: usize, extra: &[&str]) -> Study {
+    let extra: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+    sweep(n, |_| extra.clone())
+}
+
+/// [`fraction_sweep`] in steady winds, different for every case, all batchable: every fourth
+/// case in still air, the others in a wind of 0 to 2.5 m/s in any horizontal direction (with a
+/// vertical part in every second one), as one component or split into two; one in three of the
+/// windy cases is released at rest relative to the ground (the wind strikes it as a sudden
+/// gust), the others drifting with the air (`initial.moving_with_air`).
+fn windy_sweep(n: usize) -> Study {
+    sweep(n, |i| {
+        if i % 4 == 3 {
+            return Vec::new();
+        }
+        let speed = 2.5 * (0.618_034 * i as f64).fract();
+        let (s, c) = (2.4 * i as f64).sin_cos();
+        let vertical = if i % 2 == 0 { 0.0 } else { 0.1 * s };
+        let w = [speed * c, speed * s, vertical];
+        let terms = if i % 4 == 1 {
+            vec![
+                [0.5 * w[0], 0.25 * w[1], w[2]],
+                [0.5 * w[0], 0.75 * w[1], 0.0],
+            ]
+        } else {
+            vec![w]
+        };
+        vec![
+            steady_wind(&terms),
+            format!("initial.moving_with_air={}", i % 3 != 0),
+        ]
+    })
+}
+
+/// The study of [`fraction_sweep`] with overrides `extra(i)` for case i.
+fn sweep(n: usize, extra: impl Fn(usize) -> Vec<String>) -> Study {
     let runs = (0..n).map(|i| {
         let frac = 0.8 * i as f64 / n as f64;
         let base = Scenario::preset(if i % 3 == 2 { "case2" } else { "baseline" }).unwrap();
@@ -161,7 +231,7 @@ fn fraction_sweep(n: usize, extra: &[&str]) -> Study {
             "initial.z_m=12".to_string(),
             "run.ground_altitude_m=0".to_string(),
         ];
-        o.extend(extra.iter().map(|s| s.to_string()));
+        o.extend(extra(i));
         let refs: Vec<&str> = o.iter().map(String::as_str).collect();
         (format!("f{frac}"), base.with_overrides(&refs).unwrap())
     });
@@ -242,17 +312,32 @@ fn rows_bits(study: &Study, idx: &[usize]) -> Vec<Vec<Option<u64>>> {
 /// Largest relative difference of each summary metric between the lanes and the scalar path,
 /// over a sweep of `n` flights.
 fn worst_difference(n: usize, extra: &[&str]) -> Vec<(&'static str, f64)> {
-    let study = fraction_sweep(n, extra);
+    worst_difference_of(&fraction_sweep(n, extra)).0
+}
+
+/// Largest relative difference of each summary metric between the lanes and the scalar path
+/// over `study`, every case of which must be batchable, and each case's largest over its
+/// metrics; the terminations and events equal, the step counts within 3 %.
+fn worst_difference_of(study: &Study) -> (Vec<(&'static str, f64)>, Vec<f64>) {
+    let n = study.len();
+    for i in 0..n {
+        let spec = study.spec(i).unwrap();
+        assert!(
+            lanes::batchable(spec.scenario.as_ref().unwrap()),
+            "case {i}"
+        );
+    }
     let idx: Vec<usize> = (0..n).collect();
-    let batched = lanes::case_rows(&study, &idx);
+    let batched = lanes::case_rows(study, &idx);
     let mut worst: Vec<(&'static str, f64)> = FLOAT_COLUMNS
         .iter()
         .filter(|c| c.0 != "wall_time_s")
         .map(|c| (c.0, 0.0))
         .collect();
+    let mut per_case = vec![0.0f64; n];
     for (i, row) in batched.iter().enumerate() {
         let lane = row.as_ref().unwrap().summary.clone().unwrap();
-        let scalar = samara::summary_record::case_row(&study, i)
+        let scalar = samara::summary_record::case_row(study, i)
             .unwrap()
             .summary
             .unwrap();
@@ -264,6 +349,7 @@ fn worst_difference(n: usize, extra: &[&str]) -> Vec<(&'static str, f64)> {
                 (Some(a), Some(b)) => {
                     let d = (a - b).abs() / b.abs().max(1e-3);
                     w.1 = w.1.max(d);
+                    per_case[i] = per_case[i].max(d);
                 }
                 (None, None) => {}
                 other => panic!("case {i} {}: {other:?}", c.0),
@@ -278,12 +364,12 @@ fn worst_difference(n: usize, extra: &[&str]) -> Vec<(&'static str, f64)> {
             scalar.steps
         );
     }
-    worst
+    (worst, per_case)
 }
 
 /// Every summary metric of a batched flight agrees with the scalar `summarize` to 1e-7
 /// relative (metrics below 1e-3 in their unit: to 1e-10 absolute), on a 40-flight sweep with
-/// the ground and the Case 2 move of the mass; measured: 2e-9 here, 4e-9 over 200 flights
+/// the ground and the Case 2 move of the mass; measured: 1e-10 over 200 flights
 /// (docs/lanes.md).
 #[test]
 fn batched_summaries_agree_with_the_scalar_path() {
@@ -293,11 +379,72 @@ fn batched_summaries_agree_with_the_scalar_path() {
     }
 }
 
+/// The same in steady winds (one or two components, up to 2.5 m/s, with and without
+/// `initial.moving_with_air`; two of the flights tumble past the coning limit) on 40 flights;
+/// measured: 8e-9 here (docs/lanes.md for 200).
+#[test]
+fn batched_summaries_agree_with_the_scalar_path_in_steady_wind() {
+    let (worst, _) = worst_difference_of(&windy_sweep(40));
+    for (name, d) in &worst {
+        assert!(*d < 1e-7, "{name}: {d:e}");
+    }
+}
+
+/// Any wind that varies in time or space keeps a scenario on the scalar path.
+#[test]
+fn only_steady_winds_are_batchable() {
+    let base = Scenario::preset("baseline").unwrap();
+    let with = |w: &str| base.with_overrides(&[&format!("environment.wind=[{w}]")]);
+    let steady = "{kind=\"steady\", velocity_m_s=[1.0, 0.0, 0.0]}";
+    assert!(lanes::batchable(&with(steady).unwrap()));
+    assert!(lanes::batchable(
+        &with(&format!("{steady}, {steady}")).unwrap()
+    ));
+    for other in [
+        "{kind=\"power-law\", velocity_ref_m_s=[1.0, 0.0]}",
+        "{kind=\"log-law\", velocity_ref_m_s=[1.0, 0.0]}",
+        "{kind=\"gust\", start_s=1.0, amplitude_m_s=[1.0, 0.0, 0.0]}",
+        "{kind=\"table\", axis=\"time\", at=[0.0, 1.0], velocity_m_s=[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]}",
+        "{kind=\"turbulence\", severity=\"light\", seed=1}",
+    ] {
+        assert!(!lanes::batchable(&with(other).unwrap()), "{other}");
+        assert!(!lanes::batchable(&with(&format!("{steady}, {other}")).unwrap()), "{other}");
+    }
+}
+
 /// The measurement quoted in docs/lanes.md: 200 flights, printed (run with --ignored).
 #[test]
 #[ignore]
 fn measure_agreement_over_200_flights() {
     for (name, d) in worst_difference(200, &[]) {
         println!("{name}: {d:.3e}");
+    }
+    println!("in steady wind:");
+    let study = windy_sweep(200);
+    let (worst, per_case) = worst_difference_of(&study);
+    for (name, d) in worst {
+        println!("{name}: {d:.3e}");
+    }
+    // a case beyond 1e-7: how far the scalar path itself moves when the wind's x component
+    // changes by 1e-15 relative (the flight's own conditioning)
+    for (i, d) in per_case.iter().enumerate().filter(|(_, d)| **d > 1e-7) {
+        let scenario = study.spec(i).unwrap().scenario.unwrap();
+        let base = samara::simulation::summarize(&scenario).unwrap();
+        let mut nudged = scenario.clone();
+        if let Some(WindSpec::Steady { velocity_m_s }) = nudged.environment.wind.first_mut() {
+            velocity_m_s[0] *= 1.0 + 1e-15;
+        }
+        let other = samara::simulation::summarize(&nudged).unwrap();
+        let mut own = 0.0f64;
+        for c in FLOAT_COLUMNS.iter().filter(|c| c.0 != "wall_time_s") {
+            if let (Some(a), Some(b)) = (c.2(&other), c.2(&base)) {
+                own = own.max((a - b).abs() / b.abs().max(1e-3));
+            }
+        }
+        println!(
+            "case {i} ({:?}, moving with the air: {}): lanes against scalar {d:.3e}, scalar \
+             against scalar with W_x (1 + 1e-15) {own:.3e}",
+            scenario.environment.wind, scenario.initial.moving_with_air
+        );
     }
 }

@@ -21,9 +21,10 @@ pub use thesis::{Lane, LaneModel, LaneState, LANES};
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::integrator::Method;
 use crate::scenario::{FormulationKind, Scenario};
+use crate::wind::WindSpec;
 
-/// True if `scenario` can fly in a lane: the thesis formulation with DOP853, still air with
-/// constant gravity and density, the wing enabled, the scenario's own moving-mass profile (no
+/// True if `scenario` can fly in a lane: the thesis formulation with DOP853, still air or a
+/// wind of `steady` components only (uniform and constant), constant gravity and density, the wing enabled, the scenario's own moving-mass profile (no
 /// controller or sensors) and no events besides the ground and the coning limit.
 pub fn batchable(scenario: &Scenario) -> bool {
     let env = &scenario.environment;
@@ -32,7 +33,10 @@ pub fn batchable(scenario: &Scenario) -> bool {
         && scenario.controller.is_none()
         && scenario.sensors.is_none()
         && scenario.events.is_empty()
-        && env.wind.is_empty()
+        && env
+            .wind
+            .iter()
+            .all(|w| matches!(w, WindSpec::Steady { .. }))
         && env.atmosphere == AtmosphereModel::Constant
         && env.gravity_model == GravityModel::Constant
         && scenario.aero.enabled

@@ -25,7 +25,8 @@ pub type Lane = [f64; LANES];
 /// of [`crate::formulation::thesis`]'s state).
 pub type LaneState = [Lane; 12];
 
-/// Constants of the vehicles in the lanes (still air, constant gravity and density).
+/// Constants of the vehicles in the lanes (a uniform steady wind each, constant gravity and
+/// density).
 #[derive(Debug, Clone)]
 pub struct LaneModel {
     mass: Lane,
@@ -42,6 +43,9 @@ pub struct LaneModel {
     gravity: Lane,
     density: Lane,
     cd0: Lane,
+    /// The uniform steady wind W (m/s, inertial axes) of each lane, component-major; +0 in
+    /// still air, where subtracting it changes no bit.
+    wind: [Lane; 3],
     /// Node positions and half weights 0.5 w dr per lane, node-major.
     r: Vec<Lane>,
     half_weight: Vec<Lane>,
@@ -61,6 +65,7 @@ impl Default for LaneModel {
             gravity: [0.0; LANES],
             density: [0.0; LANES],
             cd0: [0.0; LANES],
+            wind: [[0.0; LANES]; 3],
             r: Vec::new(),
             half_weight: Vec::new(),
         }
@@ -69,7 +74,9 @@ impl Default for LaneModel {
 
 impl LaneModel {
     /// Puts `model`'s vehicle in lane `lane`. The caller has checked the model is batchable
-    /// (still air, constant gravity and density, the wing enabled).
+    /// (a wind of `steady` components only, constant gravity and density, the wing enabled):
+    /// the lane takes the wind's sum ([`crate::wind::WindField::uniform`]), gravity and
+    /// density at the origin.
     pub fn set_lane(&mut self, lane: usize, model: &Thesis) {
         let v = &model.vehicle;
         let m = v.mass_kg;
@@ -92,6 +99,15 @@ impl LaneModel {
         self.gravity[lane] = model.air.gravity(&[0.0; 3]);
         self.density[lane] = model.air.density(&[0.0; 3]);
         self.cd0[lane] = model.aero.law.cd0;
+        let wind = model.air.wind.uniform();
+        debug_assert!(
+            wind.is_some(),
+            "a batchable model's wind is uniform and steady"
+        );
+        let wind = wind.unwrap_or_default();
+        for i in 0..3 {
+            self.wind[i][lane] = wind[i];
+        }
         let q = &model.aero.quadrature;
         let n = q.r.len();
         // an even number of rows: the loads take the nodes in pairs
@@ -151,7 +167,8 @@ fn kernel_portable(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mu
 }
 
 /// The right-hand side of every lane: the same equations as
-/// [`crate::formulation::thesis::Thesis`]'s `derivative` in still air.
+/// [`crate::formulation::thesis::Thesis`]'s `derivative` in a uniform steady wind (still air
+/// included).
 #[inline(always)]
 fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneState) {
     let (st, ct) = sin_cos_lanes(y[6]);
@@ -180,9 +197,15 @@ fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneSta
         omega[0][l] = sd[l] + pd[l] * st[l];
         omega[1][l] = pd[l] * ct[l] * ss[l] - td[l] * cs[l];
         omega[2][l] = pd[l] * ct[l] * cs[l] + td[l] * ss[l];
-        // eq 3-6 in still air: v_body = R v
+        // eq 3-6 with the air-relative velocity v - W of Q (model notes, real air; as
+        // BodyFrame::in_air): v_body = R (v - W); W = +0 in still air changes no bit
+        let v_air = [
+            y[3][l] - m.wind[0][l],
+            y[4][l] - m.wind[1][l],
+            y[5][l] - m.wind[2][l],
+        ];
         for i in 0..3 {
-            v_body[i][l] = r[i][0] * y[3][l] + r[i][1] * y[4][l] + r[i][2] * y[5][l];
+            v_body[i][l] = r[i][0] * v_air[0] + r[i][1] * v_air[1] + r[i][2] * v_air[2];
             rot[i][0][l] = r[i][0];
             rot[i][1][l] = r[i][1];
             rot[i][2][l] = r[i][2];
@@ -323,12 +346,22 @@ mod tests {
                 return;
             }
             let mut model = LaneModel::default();
+            // still air in lane 0, steady winds (one or two components) in the others
+            let winds = [
+                "[]",
+                "[{kind=\"steady\", velocity_m_s=[0.3, 0.0, 0.0]}]",
+                "[{kind=\"steady\", velocity_m_s=[-4.0, 2.5, 0.7]}]",
+                "[{kind=\"steady\", velocity_m_s=[1.0, -1.0, 0.0]}, \
+                  {kind=\"steady\", velocity_m_s=[0.5, 6.0, -0.2]}]",
+            ];
             for (l, frac) in [0.0, 0.2, 0.5, 0.8].into_iter().enumerate() {
                 let s = Scenario::preset("baseline")
                     .unwrap()
                     .with("vehicle.moving_mass_fraction", frac)
                     .unwrap()
                     .with("aero.nodes_per_panel", 3 + l as i64)
+                    .unwrap()
+                    .with_overrides(&[&format!("environment.wind={}", winds[l])])
                     .unwrap();
                 model.set_lane(l, &Thesis::build(&s).unwrap());
             }
