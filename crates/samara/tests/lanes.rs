@@ -369,7 +369,7 @@ fn worst_difference_of(study: &Study) -> (Vec<(&'static str, f64)>, Vec<f64>) {
 
 /// Every summary metric of a batched flight agrees with the scalar `summarize` to 1e-7
 /// relative (metrics below 1e-3 in their unit: to 1e-10 absolute), on a 40-flight sweep with
-/// the ground and the Case 2 move of the mass; measured: 1e-10 over 200 flights
+/// the ground and the Case 2 move of the mass; measured: 1.6e-9 over 200 flights
 /// (docs/lanes.md).
 #[test]
 fn batched_summaries_agree_with_the_scalar_path() {
