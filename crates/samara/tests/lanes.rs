@@ -257,7 +257,18 @@ fn bits(s: &FlightSummary) -> Vec<Option<u64>> {
 
 #[test]
 fn a_case_row_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
-    let study = fraction_sweep(13, &["run.duration_s=6"]);
+    rows_do_not_depend_on_placement(&fraction_sweep(13, &["run.duration_s=6"]));
+}
+
+/// The same in steady winds, each case its own (so every lane's neighbours fly in other winds).
+#[test]
+fn a_case_row_in_steady_wind_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
+    rows_do_not_depend_on_placement(&windy_sweep(13));
+}
+
+/// Flies `study` (13 cases) on one and two threads, reversed, one case at a time and in three
+/// shards, and requires each row (the wall time aside) to be the same bits every time.
+fn rows_do_not_depend_on_placement(study: &Study) {
     let all: Vec<usize> = (0..study.len()).collect();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -268,37 +279,37 @@ fn a_case_row_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
         .build()
         .unwrap();
     let reference: Vec<String> = one
-        .install(|| lanes::case_rows(&study, &all))
+        .install(|| lanes::case_rows(study, &all))
         .iter()
         .map(|r| key(r.as_ref().unwrap()))
         .collect();
     // two threads
-    let rows = two.install(|| lanes::case_rows(&study, &all));
+    let rows = two.install(|| lanes::case_rows(study, &all));
     for (r, k) in rows.iter().zip(&reference) {
         assert_eq!(&key(r.as_ref().unwrap()), k);
     }
     // reversed order (every case in another lane, beside other companions)
     let rev: Vec<usize> = all.iter().rev().copied().collect();
-    let rows = two.install(|| lanes::case_rows(&study, &rev));
+    let rows = two.install(|| lanes::case_rows(study, &rev));
     for (i, r) in rev.iter().zip(&rows) {
         assert_eq!(&key(r.as_ref().unwrap()), &reference[*i]);
     }
     // each case alone, and in shards of 3
     for i in [0, 5, 12] {
-        let r = lanes::case_rows(&study, &[i]);
+        let r = lanes::case_rows(study, &[i]);
         assert_eq!(key(r[0].as_ref().unwrap()), reference[i]);
     }
     for s in 0..3 {
         let shard = Shard { index: s, count: 3 };
         let idx: Vec<usize> = study.shard(shard).collect();
-        let rows = one.install(|| lanes::case_rows(&study, &idx));
+        let rows = one.install(|| lanes::case_rows(study, &idx));
         for (i, r) in idx.iter().zip(&rows) {
             assert_eq!(&key(r.as_ref().unwrap()), &reference[*i]);
         }
     }
     // an index past the end is None; a mixed batch with a scalar-only case keeps the others
-    assert!(lanes::case_rows(&study, &[99])[0].is_none());
-    let summaries: Vec<_> = rows_bits(&study, &all);
+    assert!(lanes::case_rows(study, &[99])[0].is_none());
+    let summaries: Vec<_> = rows_bits(study, &all);
     assert_eq!(summaries.len(), 13);
 }
 
