@@ -52,10 +52,7 @@ pub fn flown_batch(rows: &[(Row, String)], keys: &Keys) -> Result<RecordBatch> {
 /// The fingerprint of the definition that wrote a part file (None for parts of an older
 /// samara, which wrote none).
 fn part_study(path: &Path) -> Result<Option<String>> {
-    let file = std::fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    let builder = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
-        .with_context(|| format!("reading {}", path.display()))?;
-    Ok(builder
+    Ok(summaries::open_parquet(path)?
         .metadata()
         .file_metadata()
         .key_value_metadata()
@@ -185,14 +182,14 @@ impl PreviousRows {
                 let Some(key) = fp_key(fps.value(row)) else {
                     continue;
                 };
-                let t = termination.value(row);
+                let (failed, invalid) = summaries::ended(termination.value(row));
                 found.index.insert(
                     key,
                     Found {
                         part,
                         row: row as u32,
-                        failed: t == "failed" || t == "invalid",
-                        invalid: t == "invalid",
+                        failed,
+                        invalid,
                     },
                 );
             }
@@ -316,13 +313,22 @@ pub fn retry_failed(
 /// Flies `specs` (each with its run fingerprint) on the current rayon pool, the batchable
 /// ones four to a set of SIMD lanes (`samara::lanes`), calling `done(n)` as each group of `n`
 /// lands; the rows come back in order, each with its fingerprint.
-pub fn fly(specs: &[(RunSpec, String)], done: impl Fn(usize) + Sync) -> Vec<(Row, String)> {
-    specs
-        .par_chunks(samara::lanes::CHUNK)
+pub fn fly(specs: Vec<(RunSpec, String)>, done: impl Fn(usize) + Sync) -> Vec<(Row, String)> {
+    // the specs move into their groups: no scenario is cloned
+    let mut specs = specs.into_iter();
+    let groups: Vec<Vec<(RunSpec, String)>> = std::iter::from_fn(|| {
+        let group: Vec<_> = specs.by_ref().take(samara::lanes::CHUNK).collect();
+        (!group.is_empty()).then_some(group)
+    })
+    .collect();
+    groups
+        .into_par_iter()
         .flat_map_iter(|group| {
-            let rows = samara::lanes::spec_rows(group.iter().map(|(s, _)| s.clone()).collect());
-            done(group.len());
-            rows.into_iter().zip(group.iter().map(|(_, fp)| fp.clone()))
+            let n = group.len();
+            let (specs, fps): (Vec<RunSpec>, Vec<String>) = group.into_iter().unzip();
+            let rows = samara::lanes::spec_rows(specs);
+            done(n);
+            rows.into_iter().zip(fps)
         })
         .collect()
 }
@@ -347,7 +353,7 @@ fn replace_rows(
             (spec, fp)
         })
         .collect();
-    let flown = fly(&specs, |_| {});
+    let flown = fly(specs, |_| {});
     let by_case: HashMap<u64, usize> = flown
         .iter()
         .enumerate()

@@ -725,6 +725,7 @@ fn fly_run(
 /// flight an earlier definition of a grown study flew takes that row (see [`crate::growth`]).
 fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
     use crate::growth::{self, Found, PreviousRows};
+    use rayon::prelude::*;
     use std::collections::HashSet;
 
     let keys = study.keys();
@@ -789,21 +790,17 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         if chunk.is_empty() {
             break;
         }
-        let cases: Vec<Case> = study::run_parallel(
-            &chunk,
-            |&i| {
+        let cases: Vec<Case> = chunk
+            .par_iter()
+            .filter_map(|&i| {
                 let spec = study.spec(i)?;
                 let fp = spec.fingerprint();
                 match previous.find(&fp) {
                     Some(f) if !(opts.retry_failed && f.failed) => Some(Case::Found(spec, f)),
                     _ => Some(Case::ToFly(spec, fp)),
                 }
-            },
-            || {},
-        )
-        .into_iter()
-        .flatten()
-        .collect();
+            })
+            .collect();
         let (mut to_fly, mut found) = (Vec::new(), Vec::new());
         for c in cases {
             match c {
@@ -813,7 +810,7 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
         }
         bar.inc(found.len() as u64);
         // batchable cases fly four to a SIMD lane set (samara::lanes), the rest one by one
-        let flown = growth::fly(&to_fly, |n| bar.inc(n as u64));
+        let flown = growth::fly(to_fly, |n| bar.inc(n as u64));
         failed += flown.iter().filter(|(r, _)| r.failed()).count();
         failed += found.iter().filter(|(_, f)| f.failed).count();
         outcome.invalid += flown.iter().filter(|(r, _)| r.summary.is_none()).count();

@@ -233,12 +233,16 @@ fn without_bookkeeping(b: RecordBatch) -> Result<RecordBatch> {
     }
 }
 
+/// A Parquet file opened with its footer read (its metadata, ready to read its batches).
+pub fn open_parquet(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<fs::File>> {
+    let file = fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
+    ParquetRecordBatchReaderBuilder::try_new(file)
+        .with_context(|| format!("reading {}", path.display()))
+}
+
 /// Every record batch of a Parquet file.
 pub fn read_batches(path: &Path) -> Result<Vec<RecordBatch>> {
-    let file = fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    let reader = ParquetRecordBatchReaderBuilder::try_new(file)
-        .with_context(|| format!("reading {}", path.display()))?
-        .build()?;
+    let reader = open_parquet(path)?.build()?;
     reader
         .collect::<Result<Vec<_>, _>>()
         .with_context(|| format!("reading {}", path.display()))
@@ -248,10 +252,7 @@ pub fn read_batches(path: &Path) -> Result<Vec<RecordBatch>> {
 pub fn count_rows(out: &Path) -> Result<usize> {
     let mut n = 0;
     for p in parts(out)? {
-        let file = fs::File::open(&p).with_context(|| format!("opening {}", p.display()))?;
-        let meta = ParquetRecordBatchReaderBuilder::try_new(file)
-            .with_context(|| format!("reading {}", p.display()))?;
-        n += meta.metadata().file_metadata().num_rows() as usize;
+        n += open_parquet(&p)?.metadata().file_metadata().num_rows() as usize;
     }
     Ok(n)
 }
@@ -265,6 +266,13 @@ pub struct FinishedCase {
     pub failed: bool,
     /// It was refused before integrating (`termination` is `invalid`).
     pub invalid: bool,
+}
+
+/// How a row's `termination` ended it: (its flight failed or it was refused, it was refused
+/// before integrating).
+pub fn ended(termination: &str) -> (bool, bool) {
+    let invalid = termination == "invalid";
+    (invalid || termination == "failed", invalid)
 }
 
 /// The cases the part files already hold, with how each ended (so a resumed study's exit
@@ -282,11 +290,11 @@ pub fn finished_cases(out: &Path) -> Result<Vec<FinishedCase>> {
                 .and_then(|c| c.as_any().downcast_ref::<StringArray>())
                 .with_context(|| format!("{}: no termination column", p.display()))?;
             cases.extend(c.values().iter().zip(t.iter()).map(|(&case, t)| {
-                let kind = t.unwrap_or("invalid");
+                let (failed, invalid) = ended(t.unwrap_or("invalid"));
                 FinishedCase {
                     case,
-                    failed: kind == "failed" || kind == "invalid",
-                    invalid: kind == "invalid",
+                    failed,
+                    invalid,
                 }
             }));
         }
@@ -297,9 +305,7 @@ pub fn finished_cases(out: &Path) -> Result<Vec<FinishedCase>> {
 /// The first and last case of a part file, from its footer's column statistics.
 fn footer_case_range(path: &Path) -> Result<Option<(u64, u64)>> {
     use parquet::file::statistics::Statistics;
-    let file = fs::File::open(path).with_context(|| format!("opening {}", path.display()))?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file)
-        .with_context(|| format!("reading {}", path.display()))?;
+    let builder = open_parquet(path)?;
     let meta = builder.metadata();
     let mut range: Option<(u64, u64)> = None;
     for rg in meta.row_groups() {
