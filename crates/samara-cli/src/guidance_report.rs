@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use samara::actuator::MovingMassProfile;
 use samara::column::Column;
 use samara::footprint::footprint;
-use samara::guidance::{miss_distance, ControllerKind, ControllerSpec};
+use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec};
 use samara::optimise::{Objective, Outcome, Problem, Solver, SolverKind, Variable};
 use samara::reachable::{reachable_set, Reach, ReachGrid};
 use samara::scenario::{Scenario, THESIS_TRIGGER_S};
@@ -43,17 +43,7 @@ const WIND_ERROR_M_S: f64 = 0.5;
 const WIND_TAU_S: f64 = 5.0;
 
 fn base(fraction: f64) -> Result<Scenario> {
-    Ok(Scenario::preset("baseline")
-        .ok_or_else(|| anyhow!("no baseline preset"))?
-        .with_overrides(&[
-            "initial.z_m=30",
-            "run.ground_altitude_m=0",
-            "run.duration_s=120",
-            "run.output_interval_s=0",
-            "integrator.rtol=1e-6",
-            "integrator.atol=1e-6",
-        ])?
-        .with("vehicle.moving_mass_fraction", fraction)?)
+    Ok(drop_30m(fraction)?)
 }
 
 fn landing(s: &Scenario) -> Option<([f64; 2], f64)> {

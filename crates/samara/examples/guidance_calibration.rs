@@ -13,7 +13,7 @@
 //! vehicle; without them it prints the table of `samara::guidance::offsets`).
 
 use rayon::prelude::*;
-use samara::guidance::{ControllerKind, ControllerSpec};
+use samara::guidance::{drop_30m, ControllerKind, ControllerSpec};
 use samara::scenario::{FormulationKind, Scenario};
 use samara::simulation::summarize;
 
@@ -25,19 +25,7 @@ fn wrap(a: f64) -> f64 {
 }
 
 fn base(formulation: FormulationKind, fraction: f64) -> Scenario {
-    let mut s = Scenario::preset("baseline")
-        .unwrap()
-        .with_overrides(&[
-            "initial.z_m=30",
-            "run.ground_altitude_m=0",
-            "run.duration_s=120",
-            "run.output_interval_s=0",
-            "integrator.rtol=1e-6",
-            "integrator.atol=1e-6",
-        ])
-        .unwrap()
-        .with("vehicle.moving_mass_fraction", fraction)
-        .unwrap();
+    let mut s = drop_30m(fraction).unwrap();
     s.formulation = formulation;
     s
 }

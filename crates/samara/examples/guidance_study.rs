@@ -9,7 +9,7 @@
 
 use rayon::prelude::*;
 use samara::footprint::footprint;
-use samara::guidance::{miss_distance, ControllerKind, ControllerSpec};
+use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec};
 use samara::scenario::{FormulationKind, Scenario};
 use samara::sensors::{SensorKind, SensorsSpec};
 use samara::simulation::summarize;
@@ -18,19 +18,7 @@ use serde_json::json;
 const DROP_M: f64 = 30.0;
 
 fn base(formulation: FormulationKind, fraction: f64) -> Scenario {
-    let mut s = Scenario::preset("baseline")
-        .unwrap()
-        .with_overrides(&[
-            "initial.z_m=30",
-            "run.ground_altitude_m=0",
-            "run.duration_s=120",
-            "run.output_interval_s=0",
-            "integrator.rtol=1e-6",
-            "integrator.atol=1e-6",
-        ])
-        .unwrap()
-        .with("vehicle.moving_mass_fraction", fraction)
-        .unwrap();
+    let mut s = drop_30m(fraction).unwrap();
     s.formulation = formulation;
     s
 }

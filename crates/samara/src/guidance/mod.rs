@@ -4,6 +4,10 @@
 //! a predictive law ([`predictive`]). The controller is an [`Actuator`], so it runs with
 //! every formulation that has a moving mass (`thesis`, `rigid-body`).
 //!
+//! The thesis leaves closed-loop control as future work, so no equation here has a thesis
+//! number: each is samara's own and says so where it is written; the pulses the laws fire
+//! are the thesis's Case 1-3 manoeuvres (Eqs 4-1 to 4-3) with free timing.
+//!
 //! ```
 //! use samara::scenario::Scenario;
 //! let s = Scenario::preset("baseline").unwrap().with_overrides(&[
@@ -27,7 +31,7 @@ use crate::column::Column;
 use crate::control::Actuator;
 use crate::estimation::{Estimate, Estimator};
 use crate::observation::Observation;
-use crate::scenario::{FormulationKind, Scenario};
+use crate::scenario::{FormulationKind, Scenario, ScenarioError};
 use crate::sensors::{SensorKind, SensorSuite, SensorsSpec};
 use crate::simulation::RunOutput;
 use crate::validate::{check, finite, finite_at_least, positive, InvalidValue};
@@ -229,6 +233,7 @@ pub struct Aim {
 impl Aim {
     /// Time left to the ground at the estimated mean descent rate (s).
     pub fn time_to_go(&self, est: &Estimate) -> f64 {
+        // t_go = (z - z_ground) / max(-w, 0.05): samara's, not in the thesis
         let descent = (-est.drift_velocity[2]).max(0.05);
         ((est.position[2] - self.ground_m) / descent).max(0.0)
     }
@@ -240,7 +245,8 @@ impl Aim {
     /// swamp the prediction.)
     pub fn predicted_landing(&self, est: &Estimate) -> [f64; 2] {
         let tg = self.time_to_go(est);
-        // the drift relative to the air, assumed to die away over DRIFT_DECAY_S
+        // x_land = x + w_air t_go + (v_drift - w_air) min(t_go, DRIFT_DECAY_S): samara's, not
+        // in the thesis; the drift relative to the air is assumed to die away over DRIFT_DECAY_S
         let carry = tg.min(DRIFT_DECAY_S);
         [
             est.position[0]
@@ -255,6 +261,7 @@ impl Aim {
     /// Target minus the estimated position carried by the known wind for the time to go (m).
     pub fn miss_at_rest(&self, est: &Estimate) -> [f64; 2] {
         let tg = self.time_to_go(est);
+        // target - (x + w_air t_go): samara's, not in the thesis
         [
             self.target[0] - est.position[0] - self.wind_m_s[0] * tg,
             self.target[1] - est.position[1] - self.wind_m_s[1] * tg,
@@ -294,6 +301,8 @@ pub struct GuidedActuator {
 /// is the wind plus its own glide relative to the air (a few cm/s passive; up to about
 /// 0.5 m/s while a law pumps, which then leaks into the estimate).
 fn follow_wind(wind: [f64; 2], est: &Estimate, dt: f64, tau_s: f64) -> [f64; 2] {
+    // exact first-order low-pass over dt, w += (1 - e^(-dt/tau)) (v_drift - w): samara's, not
+    // in the thesis
     let a = 1.0 - (-dt / tau_s).exp();
     [
         wind[0] + a * (est.drift_velocity[0] - wind[0]),
@@ -410,6 +419,28 @@ impl Actuator<MassLaw> for GuidedActuator {
         };
         self.servo.command(t_start, t_end, command)
     }
+}
+
+/// The guidance studies' drop: the `baseline` preset released at 30 m over ground at 0 m,
+/// 120 s long with only the final row kept, at rtol = atol = 1e-6, flying the moving-mass
+/// `fraction`. `samara reproduce`'s guidance section and the `guidance_study` and
+/// `guidance_calibration` examples all start from it.
+///
+/// # Errors
+///
+/// [`ScenarioError`] for a `fraction` out of range.
+pub fn drop_30m(fraction: f64) -> Result<Scenario, ScenarioError> {
+    Scenario::preset("baseline")
+        .expect("the baseline preset is built in")
+        .with_overrides(&[
+            "initial.z_m=30",
+            "run.ground_altitude_m=0",
+            "run.duration_s=120",
+            "run.output_interval_s=0",
+            "integrator.rtol=1e-6",
+            "integrator.atol=1e-6",
+        ])?
+        .with("vehicle.moving_mass_fraction", fraction)
 }
 
 /// Horizontal distance from the landing (final) point of `run` to the scenario's

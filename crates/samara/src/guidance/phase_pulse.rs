@@ -3,7 +3,7 @@
 //!
 //! A single out-hold-back pulse displaces the landing point by a fraction of a metre in a
 //! direction fixed, relative to the precession phase at the trigger, by the vehicle (thesis
-//! cases 1-3: the drift direction is set by when the mass moves relative to the precession
+//! cases 1-3, Eqs 4-1 to 4-3: the drift direction is set by when the mass moves relative to the precession
 //! cycle). The law predicts the landing point ([`Aim`]), waits for the precession phase chi
 //! at which `chi + phase_offset` points along the miss, and fires a pulse whose stroke grows
 //! with the miss (full travel from `full_pulse_distance_m` on) and that it only fires while
@@ -117,7 +117,8 @@ impl PhasePulse {
                 let miss = aim.miss(est);
                 let d = miss[0].hypot(miss[1]);
                 let bearing = miss[1].atan2(miss[0]);
-                // where a pulse fired now would push the landing point, against the miss
+                // where a pulse fired now would push the landing point, against the miss:
+                // e = wrap(chi + offset - bearing), samara's law, not in the thesis
                 let e = wrap(est.precession_phase() + p.phase_offset_deg.to_radians() - bearing);
                 let prev = self.last_error.replace(e);
                 let go = t >= since
@@ -126,6 +127,7 @@ impl PhasePulse {
                     && est.precession_speed() > 1e-4
                     && prev.is_some_and(|e0| (e0 < 0.0) != (e < 0.0) && (e - e0).abs() < 1.0);
                 if go {
+                    // stroke = travel min(1, d / d_full): samara's, not in the thesis
                     let stroke = travel_m * (d / p.full_pulse_distance_m).min(1.0);
                     self.stage = Stage::Out {
                         until: t + p.hold_s,

@@ -44,6 +44,8 @@ impl Predictive {
         }
         let miss = aim.miss_at_rest(est);
         let d = miss[0].hypot(miss[1]);
+        // dv = miss / t_go - (v_drift - w_air), s = travel min(1, |dv| / v_full) max(0, cos e):
+        // samara's law, not in the thesis
         let scale = if d <= p.deadband_m { 0.0 } else { 1.0 / tg };
         let dv = [
             miss[0] * scale - (est.drift_velocity[0] - aim.wind_m_s[0]),

@@ -10,6 +10,9 @@
 //! mass inside the travel and ends at rest on a point of the travel, so the position never
 //! leaves it, the speed never exceeds the limit and the acceleration never exceeds its
 //! limit (property-tested).
+//!
+//! The servo and its constant-acceleration kinematics are samara's, not the thesis's (its
+//! manoeuvres, Eqs 4-1 to 4-3, prescribe the mass position directly).
 
 use crate::actuator::MassLaw;
 
@@ -85,9 +88,10 @@ fn plan(l: RailLimits, t0: f64, s0: f64, v0: f64, command: f64) -> MassLaw {
         };
     }
     let dir = gap.signum();
-    let u0 = dir * v0; // speed towards the command (negative: moving away)
-    let dist = dir * (c - s0); // distance to go along dir
-                               // accelerate from u0 to u_p, brake from u_p to 0: (2 u_p^2 - u0^2) / (2 a) = dist
+    // speed towards the command (negative: moving away) and distance to go along dir
+    let u0 = dir * v0;
+    let dist = dir * (c - s0);
+    // accelerate from u0 to u_p, brake from u_p to 0: (2 u_p^2 - u0^2) / (2 a) = dist
     let u_peak = ((2.0 * a_max * dist + u0 * u0) / 2.0).max(0.0).sqrt();
     let (t1, t2, t3) = if u_peak > v_max {
         let cruise = dist - (2.0 * v_max * v_max - u0 * u0) / (2.0 * a_max);
