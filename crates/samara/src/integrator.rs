@@ -197,6 +197,67 @@ impl Scheme {
     }
 }
 
+/// The equal step that crosses a tiny segment [t0, t_end] (see [`TINY_SEGMENT`]), if it is one.
+#[inline]
+pub(crate) fn tiny_step(t0: f64, t_end: f64) -> Option<f64> {
+    let span = t_end - t0;
+    (span > 0.0 && span <= TINY_SEGMENT * t_end.abs().max(1.0)).then(|| span / TINY_SEGMENT_STEPS)
+}
+
+/// Hairer's initial-step heuristic (`hinit` of `dopri5.f` / `dop853.f`; Hairer, Norsett &
+/// Wanner, Solving ODEs I, 2nd ed., section II.4, "Starting step size"): the first step from
+/// (t0, y0) with derivative `f0`, for a method of order `order` heading for `t_end`; `eval`
+/// gives the derivative at the trial point (one evaluation). Shared by [`Stepper`] and the lanes.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn initial_step<const N: usize>(
+    atol: f64,
+    rtol: f64,
+    order: f64,
+    t0: f64,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    t_end: f64,
+    eval: impl FnOnce(f64, &[f64; N]) -> [f64; N],
+) -> f64 {
+    // sk_i = atol + rtol |y_i|, the error weights of dopri5.f / dop853.f
+    let sk = |a: f64, b: f64| atol + rtol * a.abs().max(b.abs());
+    let hmax = (t_end - t0).abs();
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..N {
+        let sk = sk(y0[i], y0[i]);
+        dnf += (f0[i] / sk).powi(2);
+        dny += (y0[i] / sk).powi(2);
+    }
+    // h0 = 0.01 ||y0|| / ||f0||
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(hmax);
+    // explicit Euler trial step, y1 = y0 + h0 f0
+    let mut y1 = [0.0; N];
+    for i in 0..N {
+        y1[i] = y0[i] + h * f0[i];
+    }
+    let f1 = eval(t0 + h, &y1);
+    // der2 = ||f1 - f0|| / h0, an estimate of the second derivative
+    let mut der2 = 0.0;
+    for i in 0..N {
+        der2 += ((f1[i] - f0[i]) / sk(y0[i], y0[i])).powi(2);
+    }
+    let der2 = der2.sqrt() / h;
+    // h1 = (0.01 / max(der2, ||f0||))^(1/order)
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / order)
+    };
+    (100.0 * h).min(h1).min(hmax)
+}
+
 /// Why an integration could not go on.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepError {
@@ -327,44 +388,24 @@ impl<const N: usize> Stepper<N> {
         self.facold = 1e-4;
         self.last_rejected = false;
         self.dense_ready = false;
-        let span = t_end - t0;
-        self.tiny_h = (span > 0.0 && span <= TINY_SEGMENT * t_end.abs().max(1.0))
-            .then(|| span / TINY_SEGMENT_STEPS);
+        self.tiny_h = tiny_step(t0, t_end);
         f(t0, y0, &mut self.f_now);
         self.evaluations += 1;
-        // hinit of dopri5.f / dop853.f
-        let hmax = (t_end - t0).abs();
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..N {
-            let sk = self.sk(y0[i], y0[i]);
-            dnf += (self.f_now[i] / sk).powi(2);
-            dny += (y0[i] / sk).powi(2);
-        }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
-        h = h.min(hmax);
-        let mut y1 = [0.0; N];
-        for i in 0..N {
-            y1[i] = y0[i] + h * self.f_now[i];
-        }
         let mut f1 = [0.0; N];
-        f(t0 + h, &y1, &mut f1);
+        self.h = initial_step(
+            self.atol,
+            self.rtol,
+            self.scheme.order as f64,
+            t0,
+            y0,
+            &self.f_now,
+            t_end,
+            |t, y| {
+                f(t, y, &mut f1);
+                f1
+            },
+        );
         self.evaluations += 1;
-        let mut der2 = 0.0;
-        for i in 0..N {
-            der2 += ((f1[i] - self.f_now[i]) / self.sk(y0[i], y0[i])).powi(2);
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / self.scheme.order as f64)
-        };
-        self.h = (100.0 * h).min(h1).min(hmax);
     }
 
     /// Takes one accepted step towards `t_end` (never past it), retrying rejected ones.

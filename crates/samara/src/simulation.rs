@@ -173,14 +173,7 @@ impl<'a> Simulation<'a> {
         // The mass's initial position sets the initial state of formulations that track the
         // centre of mass; the actuator sees the initial conditions as given (for Q).
         let q0 = crate::formulation::initial_q_state(sc, model.air());
-        let obs_q = Observation {
-            t: 0.0,
-            position: [q0[0], q0[1], q0[2]],
-            velocity: [q0[3], q0[4], q0[5]],
-            attitude: [q0[6], q0[7], q0[8]],
-            attitude_rate: [q0[9], q0[10], q0[11]],
-            body_rates: [0.0; 3],
-        };
+        let obs_q = initial_observation(&q0);
         let first_end = crate::propagate::segment_end(&actuator, 0.0, sc.run.duration_s);
         let law0 = actuator.inner.input(0.0, first_end, &obs_q);
         actuator.first = Some(law0);
@@ -317,4 +310,18 @@ pub fn summarize(scenario: &Scenario) -> Result<FlightSummary, SetupError> {
     let mut quiet = scenario.clone();
     quiet.run.output_interval_s = 0.0;
     Ok(Simulation::new(&quiet).record(false).run()?.flight)
+}
+
+/// What the actuator sees at t = 0: the initial conditions as given (Q state; body rates not
+/// yet known). Shared with the lanes, which start each flight as `Simulation::run` does.
+#[inline]
+pub(crate) fn initial_observation(q0: &[f64; 12]) -> Observation {
+    Observation {
+        t: 0.0,
+        position: [q0[0], q0[1], q0[2]],
+        velocity: [q0[3], q0[4], q0[5]],
+        attitude: [q0[6], q0[7], q0[8]],
+        attitude_rate: [q0[9], q0[10], q0[11]],
+        body_rates: [0.0; 3],
+    }
 }

@@ -22,11 +22,11 @@ use crate::control::Actuator;
 use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
-use crate::integrator::{StepError, TINY_SEGMENT, TINY_SEGMENT_STEPS};
-use crate::observation::Observation;
+use crate::integrator::{initial_step, tiny_step, StepError};
 use crate::observer::Observer;
 use crate::propagate::{locate_on, segment_end, step_failure};
 use crate::scenario::Scenario;
+use crate::simulation::initial_observation;
 use crate::summary::{FlightSummary, RunStats, SummaryObserver};
 use crate::termination::{Failure, Termination};
 use crate::validate::SetupError;
@@ -34,7 +34,8 @@ use crate::validate::SetupError;
 /// Stages of a DOP853 step; three more build the dense output.
 const STAGES: usize = 12;
 const DENSE_STAGES: usize = 16;
-/// dop853.f's controller: expo1 = 1/8 (beta = 0), fac1 = 0.333, fac2 = 6; order 8.
+/// dop853.f's controller: expo1 = 1/8 (beta = 0, so no facold term), fac1 = 0.333, fac2 = 6;
+/// order 8.
 const EXPO: f64 = 1.0 / 8.0;
 const FAC1: f64 = 0.333;
 const FAC2: f64 = 6.0;
@@ -108,12 +109,9 @@ struct Flight {
     t_end: f64,
     seg_end: f64,
     max_steps: usize,
-    rtol: f64,
-    atol: f64,
     /// Integrator scalars of the lane (see `integrator::Stepper`).
     h: f64,
     h_used: f64,
-    facold: f64,
     last_rejected: bool,
     segment_steps: usize,
     tiny_h: Option<f64>,
@@ -122,12 +120,6 @@ struct Flight {
     started: Instant,
     /// Dense output of the last accepted step, once built.
     dense: Option<[[f64; 12]; 8]>,
-}
-
-impl Flight {
-    fn sk(&self, a: f64, b: f64) -> f64 {
-        self.atol + self.rtol * a.abs().max(b.abs())
-    }
 }
 
 /// What a round decided for a lane's attempted step.
@@ -206,14 +198,7 @@ impl Batch {
         let mut actuator = scenario.actuator.actuator();
         let t_end = scenario.run.duration_s;
         let q0 = initial_q_state(scenario, model.air());
-        let obs_q = Observation {
-            t: 0.0,
-            position: [q0[0], q0[1], q0[2]],
-            velocity: [q0[3], q0[4], q0[5]],
-            attitude: [q0[6], q0[7], q0[8]],
-            attitude_rate: [q0[9], q0[10], q0[11]],
-            body_rates: [0.0; 3],
-        };
+        let obs_q = initial_observation(&q0);
         let first_end = segment_end(&actuator, 0.0, t_end);
         let law = actuator.input(0.0, first_end, &obs_q);
         let (s0, s_dot0) = law.eval(0.0, q0[7], q0[10]);
@@ -246,11 +231,8 @@ impl Batch {
             t_end,
             seg_end: first_end,
             max_steps: ig.max_steps,
-            rtol: ig.rtol,
-            atol: ig.atol,
             h: 0.0,
             h_used: 0.0,
-            facold: 1e-4,
             last_rejected: false,
             segment_steps: 0,
             tiny_h: None,
@@ -285,42 +267,22 @@ impl Batch {
         }
         self.laws[l] = fl.law;
         fl.segment_steps = 0;
-        fl.facold = 1e-4;
         fl.last_rejected = false;
         fl.dense = None;
-        let span = t_end - t0;
-        fl.tiny_h = (span > 0.0 && span <= TINY_SEGMENT * t_end.abs().max(1.0))
-            .then(|| span / TINY_SEGMENT_STEPS);
+        fl.tiny_h = tiny_step(t0, t_end);
         let f0 = self.eval_one(l, t0, y0);
         fl.evaluations += 1;
-        let hmax = span.abs();
-        let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..12 {
-            let sk = fl.sk(y0[i], y0[i]);
-            dnf += (f0[i] / sk).powi(2);
-            dny += (y0[i] / sk).powi(2);
-        }
-        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-            1e-6
-        } else {
-            (dny / dnf).sqrt() * 0.01
-        };
-        h = h.min(hmax);
-        let y1: [f64; 12] = std::array::from_fn(|i| y0[i] + h * f0[i]);
-        let f1 = self.eval_one(l, t0 + h, &y1);
+        fl.h = initial_step(
+            self.atol[l],
+            self.rtol[l],
+            ORDER,
+            t0,
+            y0,
+            &f0,
+            t_end,
+            |t, y| self.eval_one(l, t, y),
+        );
         fl.evaluations += 1;
-        let mut der2 = 0.0;
-        for i in 0..12 {
-            der2 += ((f1[i] - f0[i]) / fl.sk(y0[i], y0[i])).powi(2);
-        }
-        let der2 = der2.sqrt() / h;
-        let der12 = der2.abs().max(dnf.sqrt());
-        let h1 = if der12 <= 1e-15 {
-            (h * 1e-3).max(1e-6)
-        } else {
-            (0.01 / der12).powf(1.0 / ORDER)
-        };
-        fl.h = (100.0 * h).min(h1).min(hmax);
         for n in 0..12 {
             self.f_now[n][l] = f0[n];
         }
@@ -405,7 +367,6 @@ impl Batch {
             }
             let fac = (fac11 / 0.9).clamp(1.0 / FAC2, 1.0 / FAC1);
             let mut h_new = h[l] / fac;
-            fl.facold = err.max(1e-4);
             fl.evaluations += 1;
             if fl.last_rejected {
                 h_new = h_new.min(h[l]);
