@@ -79,7 +79,7 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
     // the reduced model (7 columns) keeps the 3600-s files at about 0.55 GB
     let flight = |duration: &str, out: &str| {
         let mut c = samara();
-        c.args(["run", "--preset", "reduced", "--out"])
+        c.args(["run", "--preset", "reduced", "--force", "--out"])
             .arg(d.join(out))
             .args(["--set", &format!("run.duration_s={duration}")])
             .args([
@@ -88,14 +88,23 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
                 "--set",
                 "integrator.atol=1e-6",
             ])
-            // glibc's default tuning (no MALLOC_MMAP_THRESHOLD_): the writers reuse their
-            // buffers and write small pages, so freed memory is not regrown
-            .env_remove("MALLOC_MMAP_THRESHOLD_")
+            // glibc's allocator pinned: with its default sliding mmap threshold and one arena
+            // per writer thread, the peak of freed-but-kept memory depends on how the writer
+            // threads are scheduled (a 60-s flight read 12.4 to 15 MB), which is allocator
+            // slack, not data; pinned, the peaks measure what is held
+            .env("MALLOC_MMAP_THRESHOLD_", "65536")
+            .env("MALLOC_ARENA_MAX", "1")
             .env("SAMARA_NO_FSYNC", "1");
         c
     };
-    let (short, code) = peak_kb(flight("60", "short"));
-    assert_eq!(code, 0);
+    // the short flight's peak is the noisy side (it ends before the writer threads' queues
+    // settle): its largest of three runs is the reference
+    let mut short = 0;
+    for _ in 0..3 {
+        let (kb, code) = peak_kb(flight("60", "short"));
+        assert_eq!(code, 0);
+        short = short.max(kb);
+    }
     let (long, code) = peak_kb(flight("3600", "long"));
     assert_eq!(code, 0);
     let rows = std::fs::read_to_string(d.join("long/trajectory.csv"))
