@@ -76,10 +76,10 @@ fn peak_kb(mut c: Command) -> (u64, i32) {
 #[test]
 fn a_long_fine_output_streams_to_disk_in_flat_memory() {
     let d = temp("flat");
-    // the reduced model (7 columns) keeps the 3600-s files at about 0.55 GB
+    // the full thesis model (15 columns): the 3600-s files take about 1.1 GB, removed at once
     let flight = |duration: &str, out: &str| {
         let mut c = samara();
-        c.args(["run", "--preset", "reduced", "--force", "--out"])
+        c.args(["run", "--preset", "baseline", "--force", "--out"])
             .arg(d.join(out))
             .args(["--set", &format!("run.duration_s={duration}")])
             .args([
@@ -107,25 +107,32 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
     }
     let (long, code) = peak_kb(flight("3600", "long"));
     assert_eq!(code, 0);
-    let rows = std::fs::read_to_string(d.join("long/trajectory.csv"))
-        .unwrap()
-        .lines()
-        .count();
-    assert_eq!(rows, 1 + 3_600_001, "every sample written");
-    // held in memory, 3.6 M samples would be 200 MB; streamed, the peak stays that of 60 s
-    // but for the flight summary's history of the last half's steps (32 bytes a step, in a
-    // buffer that grows by doubling: at most 64 bytes a step of the flight)
+    let csv = d.join("long/trajectory.csv");
+    let rows = {
+        use std::io::Read;
+        let mut f = std::io::BufReader::with_capacity(1 << 20, std::fs::File::open(&csv).unwrap());
+        let (mut buf, mut n) = (vec![0u8; 1 << 20], 0usize);
+        loop {
+            let k = f.read(&mut buf).unwrap();
+            if k == 0 {
+                break n;
+            }
+            n += buf[..k].iter().filter(|&&b| b == b'\n').count();
+        }
+    };
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("long/summary.json")).unwrap())
             .unwrap();
+    let _ = std::fs::remove_dir_all(&d);
+    assert_eq!(rows, 1 + 3_600_001, "every sample written");
+    // held in memory, 3.6 M samples would be 430 MB; streamed, and with the flight summary's
+    // marks bounded (256 KiB whatever the steps), the peak stays that of 60 s
     let steps = summary["steps"].as_u64().unwrap();
-    let history_kb = (64 * steps / 1024) as f64;
+    assert!(steps > 100_000, "{steps} steps: the marks are thinned");
     assert!(
-        (long as f64) < 1.10 * short as f64 + history_kb,
+        (long as f64) < 1.10 * short as f64,
         "peak RSS {long} kB for 3600 s against {short} kB for 60 s ({steps} steps)"
     );
-    assert!(history_kb < 4096.0, "{steps} steps");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]

@@ -2,7 +2,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::analysis;
 use crate::column::Column;
 use crate::termination::{Failure, Termination, TerminationKind};
 use crate::trajectory::Trajectory;
@@ -256,17 +255,108 @@ pub struct FlightSummary {
     pub wall_time_s: f64,
 }
 
-/// The observer that builds a [`FlightSummary`]: it keeps (t, theta, phi_dot, z) of the steps
-/// that can still fall in the last half of the flight (steps before half the current time are
-/// dropped as the flight goes on, so it holds at most about half the steps, none of the
-/// trajectory), the release and the latest point, and the ground event.
-#[derive(Debug, Clone, Default)]
+/// Most marks the [`SummaryObserver`] keeps of the last half of a flight (64 bytes each, 256 KiB
+/// in all): past this it keeps every other one, so its memory is bounded whatever the number
+/// of steps.
+pub const MAX_MARKS: usize = 4096;
+
+/// One step as the summary needs it: time, the three windowed signals (theta, phi_dot, z),
+/// the vertical velocity (dz/dt) and the trapezoid integrals of theta and phi_dot from the
+/// release, and the step's number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Mark {
+    t: f64,
+    theta: f64,
+    phi_dot: f64,
+    z: f64,
+    vz: f64,
+    area: [f64; 2],
+    step: u64,
+}
+
+impl Mark {
+    /// The integrals of theta and phi_dot from the release, and z, at `at` in [a.t, b.t]:
+    /// exact for the trapezoid rule when `b` is the step after `a` (linear interpolation
+    /// within the step, as [`crate::analysis::interval_mean`]); otherwise cubic Hermite between two
+    /// marks, the integrals' derivatives being theta and phi_dot, z's being vz.
+    fn between(a: &Self, b: &Self, at: f64) -> ([f64; 2], f64) {
+        let h = b.t - a.t;
+        if h <= 0.0 {
+            return (a.area, a.z);
+        }
+        let f = ((at - a.t) / h).clamp(0.0, 1.0);
+        if b.step == a.step + 1 {
+            let lerp = |p: f64, q: f64| p + f * (q - p);
+            let (theta, phi_dot) = (lerp(a.theta, b.theta), lerp(a.phi_dot, b.phi_dot));
+            let dt = at - a.t;
+            return (
+                [
+                    a.area[0] + 0.5 * (a.theta + theta) * dt,
+                    a.area[1] + 0.5 * (a.phi_dot + phi_dot) * dt,
+                ],
+                lerp(a.z, b.z),
+            );
+        }
+        let (f2, f3) = (f * f, f * f * f);
+        let (h00, h10, h01, h11) = (
+            2.0 * f3 - 3.0 * f2 + 1.0,
+            f3 - 2.0 * f2 + f,
+            3.0 * f2 - 2.0 * f3,
+            f3 - f2,
+        );
+        let hermite =
+            |pa: f64, da: f64, pb: f64, db: f64| h00 * pa + h10 * h * da + h01 * pb + h11 * h * db;
+        (
+            [
+                hermite(a.area[0], a.theta, b.area[0], b.theta),
+                hermite(a.area[1], a.phi_dot, b.area[1], b.phi_dot),
+            ],
+            hermite(a.z, a.vz, b.z, b.vz),
+        )
+    }
+}
+
+/// The observer that builds a [`FlightSummary`] in memory bounded whatever the flight's length.
+///
+/// The windows are [t_f / 2, t_f] for the final time t_f, by the trapezoid rule over the
+/// accepted steps: the mean of theta (or phi_dot) is the difference of its running integral
+/// from the release at the two ends, over t_f / 2. The integral at t_f is the running total.
+/// At t_f / 2 it is taken at the step that crosses half the planned end (`run.duration_s`),
+/// exactly, when the flight ends there; a flight an event or a failure ends earlier reads it
+/// off the marks it keeps of the steps that can still fall in its last half (exact while they
+/// are at most [`MAX_MARKS`]; past that every other mark is dropped, and the value between two
+/// marks is their cubic Hermite interpolant). It also keeps the release and the latest point,
+/// and the ground event.
+#[derive(Debug, Clone)]
 pub struct SummaryObserver {
-    history: std::collections::VecDeque<[f64; 4]>,
+    marks: std::collections::VecDeque<Mark>,
+    /// Steps between kept marks (doubles at each thinning).
+    stride: u64,
+    /// The latest step.
+    current: Option<Mark>,
+    /// Half the planned end, and the integrals and z there once a step has crossed it.
+    planned_half: f64,
+    at_planned_half: Option<([f64; 2], f64)>,
     start: Option<[f64; 3]>,
     last: Option<crate::observation::Observation>,
     impact: Option<crate::observation::Observation>,
     target: Option<[f64; 2]>,
+}
+
+impl Default for SummaryObserver {
+    fn default() -> Self {
+        Self {
+            marks: std::collections::VecDeque::new(),
+            stride: 1,
+            current: None,
+            planned_half: f64::NAN,
+            at_planned_half: None,
+            start: None,
+            last: None,
+            impact: None,
+            target: None,
+        }
+    }
 }
 
 impl crate::observer::Observer for SummaryObserver {
@@ -277,15 +367,65 @@ impl crate::observer::Observer for SummaryObserver {
         if self.start.is_none() {
             self.start = Some(obs.position);
         }
-        // the window of the summary is [t / 2, t] for the final t, which only grows: a step
-        // before half the current time is never in it again, except the last one before it
-        // (for the interpolation at the window's start)
-        let half = 0.5 * obs.t;
-        while self.history.len() >= 2 && self.history[1][0] < half {
-            self.history.pop_front();
+        let (theta, phi_dot, z) = (obs.coning_angle(), obs.phi_dot(), obs.altitude());
+        let mark = match self.current {
+            None => Mark {
+                t: obs.t,
+                theta,
+                phi_dot,
+                z,
+                vz: obs.velocity[2],
+                area: [0.0; 2],
+                step: 0,
+            },
+            Some(p) => {
+                let dt = obs.t - p.t;
+                Mark {
+                    t: obs.t,
+                    theta,
+                    phi_dot,
+                    z,
+                    vz: obs.velocity[2],
+                    // trapezoid rule, step by step from the release
+                    area: [
+                        p.area[0] + 0.5 * (p.theta + theta) * dt,
+                        p.area[1] + 0.5 * (p.phi_dot + phi_dot) * dt,
+                    ],
+                    step: p.step + 1,
+                }
+            }
+        };
+        if let Some(p) = self.current {
+            if self.at_planned_half.is_none()
+                && p.t < self.planned_half
+                && mark.t >= self.planned_half
+            {
+                self.at_planned_half = Some(Mark::between(&p, &mark, self.planned_half));
+            }
         }
-        self.history
-            .push_back([obs.t, obs.coning_angle(), obs.phi_dot(), obs.altitude()]);
+        // the window is [t / 2, t] for the final t, which only grows: a mark before half the
+        // current time is never needed again, except the last one before it
+        let half = 0.5 * obs.t;
+        while self.marks.len() >= 2 && self.marks[1].t < half {
+            self.marks.pop_front();
+        }
+        let due = self
+            .marks
+            .back()
+            .is_none_or(|b| mark.step >= b.step + self.stride);
+        if due {
+            if self.marks.len() == MAX_MARKS {
+                // thinned before the push, so the buffer never grows past MAX_MARKS
+                let mut i = 0;
+                self.marks.retain(|_| {
+                    i += 1;
+                    i % 2 == 1
+                });
+                self.stride *= 2;
+            }
+            self.marks.push_back(mark);
+        }
+        self.current = Some(mark);
         self.last = Some(*obs);
     }
     fn event(&mut self, record: &crate::event::EventRecord) {
@@ -296,10 +436,12 @@ impl crate::observer::Observer for SummaryObserver {
 }
 
 impl SummaryObserver {
-    /// An observer for a flight of `scenario`: its `[controller]` target, if any, gives the
+    /// An observer for a flight of `scenario`: its planned end (`run.duration_s`) fixes the
+    /// window of a flight that runs to it, and its `[controller]` target, if any, gives the
     /// miss distance.
     pub fn for_scenario(scenario: &crate::scenario::Scenario) -> Self {
         Self {
+            planned_half: 0.5 * scenario.run.duration_s,
             target: scenario
                 .controller
                 .as_ref()
@@ -308,25 +450,34 @@ impl SummaryObserver {
         }
     }
 
+    /// The integrals of theta and phi_dot from the release, and z, at `at` (between the first
+    /// mark and the latest step); None outside.
+    fn at(&self, at: f64) -> Option<([f64; 2], f64)> {
+        let cur = self.current?;
+        let first = self.marks.front()?;
+        if !(first.t <= at && at <= cur.t) {
+            return None;
+        }
+        let i = self.marks.partition_point(|m| m.t <= at);
+        let a = &self.marks[i.max(1) - 1];
+        let b = self.marks.get(i).unwrap_or(&cur);
+        Some(Mark::between(a, b, at))
+    }
+
     /// The summary, given how the run ended and its counters.
     pub fn finish(&self, termination: &Termination, stats: RunStats) -> FlightSummary {
-        let (t, h): (Vec<f64>, &std::collections::VecDeque<[f64; 4]>) =
-            (self.history.iter().map(|r| r[0]).collect(), &self.history);
-        let col = |k: usize| h.iter().map(|r| r[k]).collect::<Vec<f64>>();
-        let t_final = t.last().copied().unwrap_or(0.0);
+        let t_final = self.current.map_or(0.0, |c| c.t);
         let half = 0.5 * t_final;
         // exactly [t_final / 2, t_final], whatever the steps' times
-        let coning = analysis::interval_mean(&t, &col(1), half, t_final).map(f64::to_degrees);
-        let rotation =
-            analysis::interval_mean(&t, &col(2), half, t_final).map(|w| w / std::f64::consts::TAU);
-        let z = col(3);
-        let descent = match (
-            analysis::value_at(&t, &z, half),
-            analysis::value_at(&t, &z, t_final),
-        ) {
-            (Some(a), Some(b)) if t_final > half => Some((a - b) / (t_final - half)),
-            _ => None,
+        let at_half = match self.at_planned_half {
+            Some(v) if half == self.planned_half => Some(v),
+            _ => self.at(half),
         };
+        let window = self.current.zip(at_half).filter(|_| t_final > half);
+        let mean = |k: usize| window.map(|(c, (area, _))| (c.area[k] - area[k]) / (t_final - half));
+        let coning = mean(0).map(f64::to_degrees);
+        let rotation = mean(1).map(|w| w / std::f64::consts::TAU);
+        let descent = window.map(|(c, (_, z))| (z - c.z) / (t_final - half));
         let end = self.last.map_or([0.0; 3], |o| o.position);
         let start = self.start.unwrap_or(end);
         let (dx, dy) = (end[0] - start[0], end[1] - start[1]);
@@ -367,6 +518,7 @@ impl SummaryObserver {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis;
 
     #[test]
     fn the_sampled_summary_is_the_window_analysis_of_the_trajectory_bit_for_bit() {
@@ -438,8 +590,8 @@ mod tests {
             run.steps + 1,
             "the initial state and every step"
         );
-        // the windows over every step, computed from the whole history (the observer drops
-        // the steps of the first half as it goes: the same numbers, bit for bit)
+        // the windows over every step, computed from the whole history (the observer keeps
+        // running integrals from the release instead: the same trapezoids, to round-off)
         let t: Vec<f64> = steps.iter().map(|o| o.t).collect();
         let of = |g: fn(&crate::observation::Observation) -> f64| -> Vec<f64> {
             steps.iter().map(g).collect()
@@ -447,19 +599,16 @@ mod tests {
         let tf = *t.last().unwrap();
         assert_eq!(f.t_final_s, tf);
         let w = |y: &[f64]| analysis::interval_mean(&t, y, 0.5 * tf, tf).unwrap();
-        assert_eq!(
-            f.mean_coning_angle_deg,
-            Some(w(&of(|o| o.coning_angle())).to_degrees())
-        );
-        assert_eq!(
-            f.mean_rotation_rate_rev_s,
-            Some(w(&of(|o| o.phi_dot())) / std::f64::consts::TAU)
-        );
         let z = of(|o| o.altitude());
         let zh = analysis::value_at(&t, &z, 0.5 * tf).unwrap();
-        assert_eq!(
-            f.descent_rate_m_s,
-            Some((zh - z[z.len() - 1]) / (tf - 0.5 * tf))
+        assert_close(
+            windows(f),
+            [
+                w(&of(|o| o.coning_angle())),
+                w(&of(|o| o.phi_dot())),
+                (zh - z[z.len() - 1]) / (tf - 0.5 * tf),
+            ],
+            1e-12,
         );
         // displacement, direction and glide ratio between the release and the final point
         let x = run.trajectory.column(Column::X).unwrap();
@@ -503,8 +652,126 @@ mod tests {
             crate::observer::Observer::step(&mut o, &obs);
         }
         // steps at 5.00 ..= 10.00 and the one before 5.00
-        assert_eq!(o.history.len(), 502);
-        assert!(o.history[0][0] < 5.0 && o.history[1][0] >= 5.0);
+        assert_eq!(o.marks.len(), 502);
+        assert!(o.marks[0].t < 5.0 && o.marks[1].t >= 5.0);
+    }
+
+    /// A synthetic flight of `n` steps of `dt` with smooth signals, its observer (planned to end
+    /// at `planned` s) and the full record of its steps.
+    fn synthetic(n: u32, dt: f64, planned: f64) -> (SummaryObserver, Vec<[f64; 4]>) {
+        let mut o = SummaryObserver {
+            planned_half: 0.5 * planned,
+            ..SummaryObserver::default()
+        };
+        let mut all = Vec::with_capacity(n as usize + 1);
+        for i in 0..=n {
+            // uneven steps, as an adaptive integrator's
+            let t = dt * (f64::from(i) + 0.3 * (f64::from(i) * 0.37).sin());
+            let obs = crate::observation::Observation {
+                t,
+                position: [0.0, 0.0, 500.0 - 1.8 * t + 0.4 * (0.9 * t).sin()],
+                velocity: [0.0, 0.0, -1.8 + 0.36 * (0.9 * t).cos()],
+                attitude: [0.3 + 0.1 * (1.3 * t).sin(), 0.0, 0.0],
+                attitude_rate: [0.0, 30.0 + 2.0 * (0.7 * t).cos(), 0.0],
+                body_rates: [0.0; 3],
+            };
+            crate::observer::Observer::step(&mut o, &obs);
+            all.push([t, obs.coning_angle(), obs.phi_dot(), obs.altitude()]);
+        }
+        (o, all)
+    }
+
+    /// The windows over the full record: theta's and phi_dot's means, and the descent rate.
+    fn full_windows(all: &[[f64; 4]]) -> [f64; 3] {
+        let col = |k: usize| all.iter().map(|r| r[k]).collect::<Vec<f64>>();
+        let t = col(0);
+        let tf = *t.last().unwrap();
+        let m = |k: usize| analysis::interval_mean(&t, &col(k), 0.5 * tf, tf).unwrap();
+        let z = col(3);
+        let zh = analysis::value_at(&t, &z, 0.5 * tf).unwrap();
+        [m(1), m(2), (zh - z[z.len() - 1]) / (0.5 * tf)]
+    }
+
+    fn windows(f: &FlightSummary) -> [f64; 3] {
+        [
+            f.mean_coning_angle_deg.unwrap().to_radians(),
+            f.mean_rotation_rate_rev_s.unwrap() * std::f64::consts::TAU,
+            f.descent_rate_m_s.unwrap(),
+        ]
+    }
+
+    fn assert_close(got: [f64; 3], want: [f64; 3], rel: f64) {
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).abs() <= rel * w.abs(), "{g} against {w} ({rel})");
+        }
+    }
+
+    #[test]
+    fn a_million_steps_are_summarised_in_bounded_memory_exactly_at_the_planned_end() {
+        let (n, dt) = (1_000_000, 1e-3);
+        // planned to end at the last step's time (the same expression as the steps')
+        let tf = dt * (f64::from(n) + 0.3 * (f64::from(n) * 0.37).sin());
+        let (o, all) = synthetic(n, dt, tf);
+        assert!(o.at_planned_half.is_some());
+        assert!(o.marks.len() <= MAX_MARKS, "{} marks", o.marks.len());
+        assert!(o.marks.capacity() < 2 * MAX_MARKS, "{}", o.marks.capacity());
+        assert!(o.stride > 1, "thinned");
+        let f = o.finish(&Termination::EndTime, RunStats::default());
+        // the same trapezoids summed in another order: round-off apart
+        assert_close(windows(&f), full_windows(&all), 1e-12);
+    }
+
+    #[test]
+    fn a_flight_ended_early_reads_its_window_off_the_thinned_marks() {
+        let (n, dt) = (1_000_000, 1e-3);
+        // planned for three times as long: an event ended it, so the window's start comes
+        // from the marks, 64 or more steps apart by now
+        let (o, all) = synthetic(n, dt, 3.0 * dt * f64::from(n));
+        assert!(o.at_planned_half.is_none());
+        assert!(o.stride >= 64, "stride {}", o.stride);
+        let f = o.finish(&Termination::EndTime, RunStats::default());
+        assert_close(windows(&f), full_windows(&all), 1e-9);
+        // before thinning, an early end is exact to round-off
+        let (o, all) = synthetic(3000, dt, 10.0);
+        assert_eq!(o.stride, 1);
+        let f = o.finish(&Termination::EndTime, RunStats::default());
+        assert_close(windows(&f), full_windows(&all), 1e-12);
+    }
+
+    #[test]
+    fn a_long_flight_the_ground_ends_agrees_with_the_window_over_every_step() {
+        // a 300-s plan the ground ends near 225 s: about 24 k steps in the last half, more
+        // than the marks hold, so the window's start is read off thinned marks
+        let s = crate::scenario::Scenario::preset("baseline")
+            .unwrap()
+            .with_overrides(&[
+                "run.duration_s=300.0",
+                "run.output_interval_s=0",
+                "run.ground_altitude_m=-180.0",
+            ])
+            .unwrap();
+        let mut all = AllSteps::default();
+        let run = crate::simulation::Simulation::new(&s)
+            .observer(&mut all)
+            .run()
+            .unwrap();
+        let f = &run.flight;
+        assert!(
+            run.termination.is_event(crate::event::GROUND),
+            "{:?}",
+            run.termination
+        );
+        assert!(f.t_final_s < 290.0 && f.impact_t_s == Some(f.t_final_s));
+        let last_half = all.0.iter().filter(|o| o.t >= 0.5 * f.t_final_s).count();
+        assert!(last_half > MAX_MARKS, "{last_half} steps in the last half");
+        let rows: Vec<[f64; 4]> = all
+            .0
+            .iter()
+            .map(|o| [o.t, o.coning_angle(), o.phi_dot(), o.altitude()])
+            .collect();
+        // thinned to every 8th step (about 40 ms apart), the Hermite start is off by 1.1e-9
+        // relative (measured); the lanes and the scalar path agree only to 1e-7
+        assert_close(windows(f), full_windows(&rows), 1e-8);
     }
 
     #[test]

@@ -210,7 +210,7 @@ impl Batch {
         events.push(BuiltIn::Coning(ConingLimit {
             limit: scenario.run.max_coning_deg.to_radians(),
         }));
-        let mut observer = SummaryObserver::default();
+        let mut observer = SummaryObserver::for_scenario(scenario);
         let obs0 = model.observe(0.0, &y0);
         observer.step(&obs0);
         let g_prev: Vec<f64> = events.iter().map(|e| e.event().value(&obs0)).collect();
