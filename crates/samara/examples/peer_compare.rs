@@ -313,7 +313,8 @@ fn report(files: &[String]) -> Res<()> {
             c.times[0] * 1e3,
             c.times.len(),
             t * 1e9 / c.evals as f64,
-            c.instructions.map_or("-".into(), |n| format!("{:.1}", n * 1e-6))
+            c.instructions
+                .map_or("-".into(), |n| format!("{:.1}", n * 1e-6))
         );
         if c.err > 0.0 {
             times.entry(code.clone()).or_default().push((c.err, t));
@@ -371,8 +372,10 @@ fn main() -> Res<()> {
             )
         }
         Some("report") => report(&args[1..]),
-        _ => Err("usage: peer_compare header | rhs N SEED | endpoint METHOD RTOL | \
+        _ => Err(
+            "usage: peer_compare header | rhs N SEED | endpoint METHOD RTOL | \
                   sweep TRUTH K METHOD RTOL... | report FILE..."
-            .into()),
+                .into(),
+        ),
     }
 }

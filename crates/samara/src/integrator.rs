@@ -409,7 +409,37 @@ impl<const N: usize> Stepper<N> {
     }
 
     /// Takes one accepted step towards `t_end` (never past it), retrying rejected ones.
+    ///
+    /// Where the CPU has AVX2 the step (stage sums, error norm, and whatever of `f` is
+    /// inlined into it) is compiled for AVX2, as the lanes' stages are: four components per
+    /// instruction instead of two. No fused multiply-add is written and Rust contracts none,
+    /// so the results are the same bits as the baseline (SSE2) build's.
+    #[inline]
     pub fn step<F>(&mut self, f: &F, t_end: f64) -> Result<(), StepError>
+    where
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
+    {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2 (checked just above).
+                return unsafe { self.step_avx2(f, t_end) };
+            }
+        }
+        self.step_body(f, t_end)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn step_avx2<F>(&mut self, f: &F, t_end: f64) -> Result<(), StepError>
+    where
+        F: Fn(f64, &[f64; N], &mut [f64; N]),
+    {
+        self.step_body(f, t_end)
+    }
+
+    #[inline(always)]
+    fn step_body<F>(&mut self, f: &F, t_end: f64) -> Result<(), StepError>
     where
         F: Fn(f64, &[f64; N], &mut [f64; N]),
     {
@@ -611,6 +641,46 @@ mod tests {
         }
         let y = *s.y();
         (s, y)
+    }
+
+    /// A nonlinear system of 12 components (a chain of coupled pendulums, damped), so the
+    /// stage sums fill whole AVX2 registers.
+    fn chain(_t: f64, y: &[f64; 12], d: &mut [f64; 12]) {
+        for i in 0..6 {
+            let left = if i > 0 { y[i - 1] } else { 0.0 };
+            let right = if i < 5 { y[i + 1] } else { 0.0 };
+            d[i] = y[6 + i];
+            d[6 + i] = -y[i].sin() + 0.3 * (left + right - 2.0 * y[i]) - 0.05 * y[6 + i];
+        }
+    }
+
+    #[test]
+    fn the_avx2_step_gives_the_bits_of_the_portable_step() {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if !std::arch::is_x86_feature_detected!("avx2") {
+                return;
+            }
+            let y0 = [
+                0.3, -0.2, 0.9, 0.0, 1.4, -0.7, 0.0, 0.5, -0.1, 0.2, 0.0, 0.8,
+            ];
+            for method in [Method::Dopri5, Method::Dop853] {
+                let mut a = Stepper::<12>::new(method, 1e-9, 1e-9, 1_000_000);
+                let mut b = a.clone();
+                a.init(&chain, 0.0, &y0, 30.0);
+                b.init(&chain, 0.0, &y0, 30.0);
+                while a.t() < 30.0 {
+                    // SAFETY: the CPU has AVX2 (checked above)
+                    unsafe { a.step_avx2(&chain, 30.0) }.unwrap();
+                    b.step_body(&chain, 30.0).unwrap();
+                    assert_eq!(a.t().to_bits(), b.t().to_bits(), "{method:?}");
+                    assert_eq!(a.y().map(f64::to_bits), b.y().map(f64::to_bits));
+                }
+                assert_eq!(b.t(), 30.0);
+                assert_eq!(a.evaluations(), b.evaluations());
+                assert!(a.evaluations() > 1000, "{method:?}: {}", a.evaluations());
+            }
+        }
     }
 
     #[test]
