@@ -8,8 +8,10 @@
 //                       prints the largest relative difference of its own derivatives
 //   peer endpoint TOL   the state at 20 s (eps_abs = eps_rel = TOL)
 //   peer sweep TRUTH K TOL...
-//                       per TOL: K flights, "sweep peer-rkf78 TOL TIME_S STEPS EVALS ERROR"
-//                       with the error norm of samara's examples/peer_compare.rs
+//                       per TOL: K flights,
+//                       "sweep peer-rkf78 TOL WALL_S CPU_S STEPS EVALS ERROR" (median wall
+//                       and thread CPU times) with the error norm of samara's
+//                       examples/peer_compare.rs
 //
 // State: x y z vx vy vz theta phi psi theta_dot phi_dot psi_dot (SI, radians), as samara's
 // thesis formulation.
@@ -27,6 +29,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <time.h>
 
 #include "baseline_data.hpp"
 
@@ -184,6 +188,19 @@ Flight fly(double tol) {
   return {x, steps, rejects, g_evals};
 }
 
+// CPU time of this thread (s): leaves out the time it waits while another process runs.
+double thread_cpu_time() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 bool read_numbers(const std::string& path, std::vector<double>& out) {
   std::ifstream f(path);
   double v;
@@ -252,17 +269,18 @@ int main(int argc, char** argv) {
     const int k = std::max(1, std::atoi(argv[3]));
     for (int a = 4; a < argc; ++a) {
       const double tol = std::atof(argv[a]);
-      std::vector<double> times;
+      std::vector<double> walls, cpus;
       Flight f{};
       for (int rep = 0; rep < k; ++rep) {
         const auto start = std::chrono::steady_clock::now();
+        const double cpu = thread_cpu_time();
         f = fly(tol);
-        times.push_back(
+        cpus.push_back(thread_cpu_time() - cpu);
+        walls.push_back(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       }
-      std::sort(times.begin(), times.end());
-      const double med = k % 2 ? times[k / 2] : 0.5 * (times[k / 2 - 1] + times[k / 2]);
-      std::printf("sweep peer-rkf78 %s %.6e %llu %llu %.6e\n", argv[a], med, f.steps, f.evals,
+      std::printf("sweep peer-rkf78 %s %.6e %.6e %llu %llu %.6e\n", argv[a], median(walls),
+                  median(cpus), f.steps, f.evals,
                   error_norm(f.y, truth));
     }
     return 0;

@@ -28,6 +28,34 @@ use std::time::Instant;
 
 type Res<T> = Result<T, Box<dyn Error>>;
 
+/// CPU time of the calling thread (s): on a shared machine it leaves out the time the
+/// thread waits while another process runs. Linux's clock_gettime(CLOCK_THREAD_CPUTIME_ID).
+#[cfg(target_os = "linux")]
+fn thread_cpu_time() -> f64 {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on x86-64 Linux) to `ts`.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    if rc == 0 {
+        ts.sec as f64 + ts.nsec as f64 * 1e-9
+    } else {
+        f64::NAN
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn thread_cpu_time() -> f64 {
+    f64::NAN
+}
+
 fn baseline() -> Res<Scenario> {
     let mut s = Scenario::preset("baseline").ok_or("no baseline preset")?;
     s.run.output_interval_s = 0.0;
@@ -46,17 +74,17 @@ fn method(name: &str) -> Res<Method> {
     }
 }
 
-/// One flight: (state at 20 s, steps, evaluations, wall time in s).
-fn flight(s: &Scenario) -> Res<([f64; 12], u64, u64, f64)> {
-    let start = Instant::now();
+/// One flight: (state at 20 s, steps, evaluations, wall time in s, thread CPU time in s).
+fn flight(s: &Scenario) -> Res<([f64; 12], u64, u64, f64, f64)> {
+    let (start, cpu) = (Instant::now(), thread_cpu_time());
     let run = simulate(s)?;
-    let wall = start.elapsed().as_secs_f64();
+    let (wall, cpu) = (start.elapsed().as_secs_f64(), thread_cpu_time() - cpu);
     if run.termination != samara::termination::Termination::EndTime {
         return Err(format!("flight stopped early: {:?}", run.termination).into());
     }
     let mut y = [0.0; 12];
     y.copy_from_slice(&run.final_row[1..13]);
-    Ok((y, run.steps, run.rhs_evaluations, wall))
+    Ok((y, run.steps, run.rhs_evaluations, wall, cpu))
 }
 
 /// The error norm of the module notes.
@@ -158,7 +186,7 @@ fn endpoint(method_name: &str, rtol: f64) -> Res<()> {
     s.integrator.method = method(method_name)?;
     s.integrator.rtol = rtol;
     s.integrator.atol = rtol;
-    let (y, steps, evals, _) = flight(&s)?;
+    let (y, steps, evals, _, _) = flight(&s)?;
     let line: Vec<String> = y.iter().map(|v| format!("{v:e}")).collect();
     println!("{}", line.join(" "));
     eprintln!("{method_name} rtol {rtol:e}: {steps} steps, {evals} evaluations");
@@ -185,7 +213,8 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-/// Prints `sweep CODE TOL TIME_S STEPS EVALS ERROR` per tolerance (the peer prints the same).
+/// Prints `sweep CODE TOL WALL_S CPU_S STEPS EVALS ERROR` per tolerance, times the medians
+/// of K flights (the peer prints the same).
 fn sweep(truth: &str, k: usize, method_name: &str, rtols: &[f64]) -> Res<()> {
     let truth = read_state(truth)?;
     let mut s = baseline()?;
@@ -193,17 +222,19 @@ fn sweep(truth: &str, k: usize, method_name: &str, rtols: &[f64]) -> Res<()> {
     for &rtol in rtols {
         s.integrator.rtol = rtol;
         s.integrator.atol = rtol;
-        let mut times = Vec::with_capacity(k);
+        let (mut walls, mut cpus) = (Vec::with_capacity(k), Vec::with_capacity(k));
         let mut last = None;
         for _ in 0..k.max(1) {
-            let (y, steps, evals, wall) = flight(&s)?;
-            times.push(wall);
+            let (y, steps, evals, wall, cpu) = flight(&s)?;
+            walls.push(wall);
+            cpus.push(cpu);
             last = Some((y, steps, evals));
         }
         let (y, steps, evals) = last.ok_or("no flight")?;
         println!(
-            "sweep samara-{method_name} {rtol:e} {:e} {steps} {evals} {:e}",
-            median(&mut times),
+            "sweep samara-{method_name} {rtol:e} {:e} {:e} {steps} {evals} {:e}",
+            median(&mut walls),
+            median(&mut cpus),
             error(&y, &truth)
         );
     }
@@ -215,6 +246,7 @@ fn sweep(truth: &str, k: usize, method_name: &str, rtols: &[f64]) -> Res<()> {
 #[derive(Default)]
 struct Cell {
     times: Vec<f64>,
+    cpu: Vec<f64>,
     steps: u64,
     evals: u64,
     err: f64,
@@ -273,13 +305,14 @@ fn report(files: &[String]) -> Res<()> {
         for line in std::fs::read_to_string(f)?.lines() {
             let w: Vec<&str> = line.split_whitespace().collect();
             match (w.first(), w.len()) {
-                (Some(&"sweep"), 7) => {
+                (Some(&"sweep"), 8) => {
                     let tol: f64 = w[2].parse()?;
                     let c = cells.entry((w[1].to_string(), tol.to_bits())).or_default();
                     c.times.push(w[3].parse()?);
-                    c.steps = w[4].parse()?;
-                    c.evals = w[5].parse()?;
-                    c.err = w[6].parse()?;
+                    c.cpu.push(w[4].parse()?);
+                    c.steps = w[5].parse()?;
+                    c.evals = w[6].parse()?;
+                    c.err = w[7].parse()?;
                 }
                 (Some(&"instr"), 4) => {
                     let tol: f64 = w[2].parse()?;
@@ -291,11 +324,12 @@ fn report(files: &[String]) -> Res<()> {
         }
     }
     println!(
-        "| code | tol | error at 20 s | steps | RHS evals | median ms/flight | min ms | rounds | \
-         ns/eval | M instr/flight |"
+        "| code | tol | error at 20 s | steps | RHS evals | median wall ms | median CPU ms | \
+         rounds | CPU ns/eval | M instr/flight |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     let mut times: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
+    let mut cpu: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     let mut instr: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     let mut evals: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
     for ((code, tol), c) in cells.iter_mut() {
@@ -303,6 +337,7 @@ fn report(files: &[String]) -> Res<()> {
             continue;
         }
         let t = median(&mut c.times);
+        let tc = median(&mut c.cpu);
         println!(
             "| {code} | {:.0e} | {:.2e} | {} | {} | {:.3} | {:.3} | {} | {:.1} | {} |",
             f64::from_bits(*tol),
@@ -310,14 +345,15 @@ fn report(files: &[String]) -> Res<()> {
             c.steps,
             c.evals,
             t * 1e3,
-            c.times[0] * 1e3,
+            tc * 1e3,
             c.times.len(),
-            t * 1e9 / c.evals as f64,
+            tc * 1e9 / c.evals as f64,
             c.instructions
                 .map_or("-".into(), |n| format!("{:.1}", n * 1e-6))
         );
         if c.err > 0.0 {
             times.entry(code.clone()).or_default().push((c.err, t));
+            cpu.entry(code.clone()).or_default().push((c.err, tc));
             evals
                 .entry(code.clone())
                 .or_default()
@@ -331,13 +367,18 @@ fn report(files: &[String]) -> Res<()> {
         .values_mut()
         .chain(instr.values_mut())
         .chain(evals.values_mut())
+        .chain(cpu.values_mut())
     {
         rows.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
     println!();
-    println!("Time per flight at equal error (log-log interpolation between tolerances):");
+    println!("Wall time per flight at equal error (log-log interpolation between tolerances):");
     println!();
     equal_error_table(&times, "ms", 1e3);
+    println!();
+    println!("Thread CPU time per flight at equal error:");
+    println!();
+    equal_error_table(&cpu, "ms", 1e3);
     println!();
     println!("Right-hand-side evaluations per flight at equal error (thousands):");
     println!();
