@@ -2,7 +2,8 @@
 // right-hand side (12 states, mass at rest, still air, 20 blade-element nodes) integrated by
 // Boost.Odeint's runge_kutta_fehlberg78 in a controlled stepper (a hand loop of try_step that
 // reuses the derivative after a rejected step). Plain C++, no intrinsics: g++ -O3
-// -march=native -fno-math-errno vectorises the node loop.
+// -march=native -fno-math-errno vectorises the node loop. Sines and cosines come from libm;
+// -DPEER_FAST_TRIG swaps in a vectorisable port of samara's trig.rs (see README.md).
 //
 //   peer rhs            reads lines "y[12] dy[12]" (samara's derivatives) from stdin and
 //                       prints the largest relative difference of its own derivatives
@@ -23,7 +24,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -73,13 +76,57 @@ struct Model {
 const Model MODEL;
 unsigned long long g_evals = 0;
 
+#ifdef PEER_FAST_TRIG
+// sin and cos of four angles without a library call (built with -DPEER_FAST_TRIG): Cody-Waite
+// reduction by pi/2 in three parts and the fdlibm kernels, as samara's trig.rs, in loops
+// that g++ vectorises. For |x| <= 1e6 (the flight's angles stay below 2e3 rad).
+inline void sin_cos4(const double x[4], double sn[4], double cs[4]) {
+  constexpr double TWO_OVER_PI = 0.6366197723675814, ROUNDER = 6755399441055744.0;
+  constexpr double P1 = 1.5707963267341256, P2 = 6.077100506303966e-11,
+                   P3 = 2.0222662487959506e-21;
+  constexpr double S1 = -0.16666666666666632, S2 = 0.00833333333332249,
+                   S3 = -0.0001984126982985795, S4 = 2.7557313707070068e-06,
+                   S5 = -2.5050760253406863e-08, S6 = 1.58969099521155e-10;
+  constexpr double C1 = 0.0416666666666666, C2 = -0.001388888888887411,
+                   C3 = 2.480158728947673e-05, C4 = -2.7557314351390663e-07,
+                   C5 = 2.087572321298175e-09, C6 = -1.1359647557788195e-11;
+  for (int i = 0; i < 4; ++i) {
+    const double shifted = x[i] * TWO_OVER_PI + ROUNDER;
+    const double k = shifted - ROUNDER;
+    const double r = ((x[i] - k * P1) - k * P2) - k * P3;
+    const double z = r * r;
+    const double s = r + z * r * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    const double hz = 0.5 * z, w = 1.0 - hz;
+    const double c =
+        w + (((1.0 - w) - hz) + z * (z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))))));
+    std::uint64_t q, sb, cb;
+    std::memcpy(&q, &shifted, 8);
+    std::memcpy(&sb, &s, 8);
+    std::memcpy(&cb, &c, 8);
+    q &= 3;
+    const std::uint64_t swap = 0 - (q & 1);
+    const std::uint64_t sv = ((cb & swap) | (sb & ~swap)) ^ ((q & 2) << 62);
+    const std::uint64_t cv = ((sb & swap) | (cb & ~swap)) ^ (((q + 1) & 2) << 62);
+    std::memcpy(&sn[i], &sv, 8);
+    std::memcpy(&cs[i], &cv, 8);
+  }
+}
+#endif
+
 // The right-hand side.
 inline void derivative(const State& y, State& dy) {
   const Model& m = MODEL;
   ++g_evals;
+#ifdef PEER_FAST_TRIG
+  const double ang[4] = {y[6], y[7], y[8], 0.0};
+  double sn[4], cn[4];
+  sin_cos4(ang, sn, cn);
+  const double st = sn[0], ct = cn[0], sp = sn[1], cp = cn[1], ss = sn[2], cs = cn[2];
+#else
   const double st = std::sin(y[6]), ct = std::cos(y[6]);
   const double sp = std::sin(y[7]), cp = std::cos(y[7]);
   const double ss = std::sin(y[8]), cs = std::cos(y[8]);
+#endif
   const double td = y[9], pd = y[10], sd = y[11];
   // eq A-7: inertial to body, rows 2 and 3 (row 1, the span, carries no load)
   const double r10 = -sp * cs - cp * st * ss, r11 = cp * cs - sp * st * ss, r12 = ct * ss;
