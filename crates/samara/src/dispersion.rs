@@ -57,10 +57,12 @@
 //!
 //! * `random`: `ChaCha8Rng` seeded with [`Dispersion::case_seed`]`(k)`, stream 0, one
 //!   `next_u64` per dimension in order, its top 53 bits as `u`;
-//! * `lhs`: `u = (perm_d[k] + jitter(seed, k, d)) / samples`, `perm_d` a Fisher-Yates
-//!   permutation of `0..samples` from a `ChaCha8Rng` keyed by `(seed, d)`, the jitter a
-//!   SplitMix64 hash of `(seed, k, d)`: each of the `samples` strata of each dimension holds
-//!   exactly one case;
+//! * `lhs`: `u = (perm_d(k) + jitter(seed, k, d)) / samples`, `perm_d` a permutation of
+//!   `0..samples` keyed by `(seed, d)` and computed from `k` alone (an 8-round Feistel
+//!   network on the smallest power of two of at least 4 that holds `samples`, SplitMix64
+//!   round functions, cycle-walked back into `0..samples`), the jitter a SplitMix64 hash of
+//!   `(seed, k, d)`: each of the `samples` strata of each dimension holds exactly one case,
+//!   and nothing is stored per case (a study of 10^9 cases costs what one of ten does);
 //! * `sobol`: `sobol_burley::sample(k, d, s)` with `s` a 32-bit hash of the seed, moved to the
 //!   middle of its `2^-23` cell (so never 0); `sobol_burley` supports at most 2^16 = 65 536
 //!   cases and 256 dimensions, and [`Dispersion::new`] refuses more.
@@ -401,8 +403,8 @@ pub struct Dispersion {
     samples: usize,
     seed: u64,
     dims: usize,
-    /// LHS permutations, dimension-major: `lhs[d * samples + k]`.
-    lhs: Vec<u32>,
+    /// LHS: one permutation of `0..samples` per dimension, each computed from the case.
+    lhs: Vec<IndexPermutation>,
     sobol_seed: u32,
 }
 
@@ -424,15 +426,62 @@ fn unit(x: u64) -> f64 {
     (x >> 11) as f64 * U_LO
 }
 
-/// A uniform integer in `0..n` (`n > 0`), Lemire's multiply-and-reject: ours, so the mapping
-/// from the generator's stream to a permutation cannot change under us.
-fn below(rng: &mut ChaCha8Rng, n: u64) -> u64 {
-    let threshold = n.wrapping_neg() % n;
-    loop {
-        let m = u128::from(rng.next_u64()) * u128::from(n);
-        if (m as u64) >= threshold {
-            return (m >> 64) as u64;
+/// Rounds of [`IndexPermutation`]'s Feistel network.
+const FEISTEL_ROUNDS: usize = 8;
+
+/// A keyed pseudo-random permutation of `0..n`, evaluated at one index in O(1) time and
+/// memory: a Feistel network on `b`-bit numbers (`2^b` the smallest power of two of at least
+/// 4 and `n`; the low half has `b / 2` bits, the high half the rest; round `r` XORs into one
+/// half the SplitMix64 hash of the other half and the round's key, the halves alternating),
+/// which is a bijection of `0..2^b`, restricted to `0..n` by cycle walking (applied again
+/// until the value is below `n`: a bijection of `0..n`, since the walk from `i < n` follows
+/// `i`'s own cycle; `2^b` is below `2n` for `n >= 3`, so on average under two passes).
+#[derive(Debug, Clone)]
+struct IndexPermutation {
+    n: u64,
+    lo_bits: u32,
+    hi_bits: u32,
+    keys: [u64; FEISTEL_ROUNDS],
+}
+
+impl IndexPermutation {
+    fn new(n: u64, key: u64) -> Self {
+        let bits = (64 - n.saturating_sub(1).leading_zeros()).max(2);
+        let mut keys = [0; FEISTEL_ROUNDS];
+        for (r, k) in keys.iter_mut().enumerate() {
+            *k = splitmix64(key ^ (r as u64 + 1).wrapping_mul(GOLDEN));
         }
+        Self {
+            n,
+            lo_bits: bits / 2,
+            hi_bits: bits - bits / 2,
+            keys,
+        }
+    }
+
+    /// One pass of the network over `0..2^b`.
+    fn feistel(&self, x: u64) -> u64 {
+        let lo_mask = (1u64 << self.lo_bits) - 1;
+        let hi_mask = (1u64 << self.hi_bits) - 1;
+        let (mut lo, mut hi) = (x & lo_mask, x >> self.lo_bits);
+        for (r, k) in self.keys.iter().enumerate() {
+            if r % 2 == 0 {
+                lo ^= splitmix64(hi ^ k) & lo_mask;
+            } else {
+                hi ^= splitmix64(lo ^ k) & hi_mask;
+            }
+        }
+        (hi << self.lo_bits) | lo
+    }
+
+    /// The image of `i < n`.
+    fn at(&self, i: u64) -> u64 {
+        debug_assert!(i < self.n);
+        let mut x = self.feistel(i);
+        while x >= self.n {
+            x = self.feistel(x);
+        }
+        x
     }
 }
 
@@ -775,8 +824,8 @@ fn plan(i: usize, s: &DisperseSpec, first_dim: usize) -> Result<Plan, InvalidVal
 }
 
 impl Dispersion {
-    /// Validates every spec and prepares the sampling plan (for `lhs`, one permutation of
-    /// `0..samples` per dimension, `4 * samples * dimensions` bytes).
+    /// Validates every spec and prepares the sampling plan: O(dimensions) time and memory
+    /// whatever `samples` (an `lhs` permutation is computed from the case, never stored).
     ///
     /// # Errors
     /// An [`InvalidValue`] naming the full key: `samples` when it is 0 (or, for `sobol`, above
@@ -857,22 +906,20 @@ impl Dispersion {
             }
             plans.push(p);
         }
-        let mut lhs = Vec::new();
-        if sampling == Sampling::Lhs {
-            lhs.reserve_exact(samples * dims);
-            for d in 0..dims {
-                let mut rng = ChaCha8Rng::seed_from_u64(splitmix64(
-                    splitmix64(seed ^ SALT_LHS_PERM) ^ (d as u64).wrapping_mul(GOLDEN),
-                ));
-                let start = lhs.len();
-                lhs.extend((0..samples).map(|k| k as u32));
-                let perm = &mut lhs[start..];
-                for j in (1..samples).rev() {
-                    let r = below(&mut rng, j as u64 + 1) as usize;
-                    perm.swap(j, r);
-                }
-            }
-        }
+        let lhs = if sampling == Sampling::Lhs {
+            (0..dims)
+                .map(|d| {
+                    IndexPermutation::new(
+                        samples as u64,
+                        splitmix64(
+                            splitmix64(seed ^ SALT_LHS_PERM) ^ (d as u64).wrapping_mul(GOLDEN),
+                        ),
+                    )
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         Ok(Self {
             specs: specs.to_vec(),
             plans,
@@ -949,7 +996,7 @@ impl Dispersion {
                 let jitter_key = splitmix64(self.seed ^ SALT_LHS_JITTER);
                 (0..self.dims)
                     .map(|d| {
-                        let p = f64::from(self.lhs[d * self.samples + case]);
+                        let p = self.lhs[d].at(case as u64) as f64;
                         let h = splitmix64(
                             splitmix64(jitter_key ^ (case as u64).wrapping_mul(GOLDEN))
                                 ^ (d as u64).wrapping_mul(GOLDEN),
@@ -1035,15 +1082,21 @@ impl Dispersion {
     }
 
     /// A text of everything that decides the draws (specs, sampling, samples, seed), for a
-    /// study's fingerprint.
+    /// study's fingerprint. With `lhs` it also names the permutation (`"lhs": "feistel8"`):
+    /// the strata of an earlier samara came from a stored Fisher-Yates shuffle, so an `lhs`
+    /// study begun by it is another study now, and a resume grows it (every case flies
+    /// again) instead of mixing the two permutations' strata in one table.
     pub fn fingerprint_text(&self) -> String {
-        serde_json::json!({
+        let mut v = serde_json::json!({
             "specs": self.specs,
             "sampling": self.sampling,
             "samples": self.samples,
             "seed": self.seed,
-        })
-        .to_string()
+        });
+        if self.sampling == Sampling::Lhs {
+            v["lhs"] = Value::from("feistel8");
+        }
+        v.to_string()
     }
 
     /// The keys every case sets, in order (for table columns; vector specs give one per key).
@@ -1345,6 +1398,118 @@ mod tests {
                 assert_ne!(col(0), col(1));
             }
         }
+    }
+
+    #[test]
+    fn the_index_permutation_is_a_bijection_of_every_size() {
+        for n in (1..=300).chain([511, 512, 513, 4097, 65_537]) {
+            for key in [0, 1, 0xDEAD_BEEF] {
+                let p = IndexPermutation::new(n, key);
+                let mut seen = vec![false; n as usize];
+                for i in 0..n {
+                    let j = p.at(i);
+                    assert!(j < n, "n = {n}: {i} -> {j}");
+                    assert!(!seen[j as usize], "n = {n}, key {key}: {j} twice");
+                    seen[j as usize] = true;
+                }
+            }
+        }
+        // Other keys, other permutations.
+        let image = |key| {
+            (0..1000)
+                .map(|i| IndexPermutation::new(1000, key).at(i))
+                .collect::<Vec<_>>()
+        };
+        assert_ne!(image(1), image(2));
+    }
+
+    /// Spearman's rank correlation of two permutations of `0..n` given as ranks.
+    fn rank_correlation(a: &[u64], b: &[u64]) -> f64 {
+        let n = a.len() as f64;
+        let d2: f64 = a
+            .iter()
+            .zip(b)
+            .map(|(&x, &y)| (x as f64 - y as f64).powi(2))
+            .sum();
+        1.0 - 6.0 * d2 / (n * (n * n - 1.0))
+    }
+
+    #[test]
+    fn lhs_dimensions_are_independent_permutations() {
+        // Rank correlations between dimensions and with the case index are those of random
+        // permutations (sd 1 / sqrt(n - 1)), and every pair of dimensions fills an 8 x 8 grid
+        // of cells evenly (chi-square with 63 degrees of freedom below its 0.1 % point, 103.4).
+        let n = 6400;
+        let specs: Vec<DisperseSpec> = (0..4)
+            .map(|i| uniform(&format!("k{i}"), 0.0, 1.0))
+            .collect();
+        for seed in [0, 5] {
+            let d = Dispersion::new(&specs, Sampling::Lhs, n, seed).unwrap();
+            let cols: Vec<Vec<u64>> = (0..4)
+                .map(|dim| {
+                    (0..n)
+                        .map(|k| (d.uniforms(k)[dim] * n as f64) as u64)
+                        .collect()
+                })
+                .collect();
+            let index: Vec<u64> = (0..n as u64).collect();
+            let limit = 4.0 / (n as f64 - 1.0).sqrt();
+            for a in 0..4 {
+                let r = rank_correlation(&cols[a], &index);
+                assert!(r.abs() < limit, "seed {seed}: dimension {a} against k: {r}");
+                for b in a + 1..4 {
+                    let r = rank_correlation(&cols[a], &cols[b]);
+                    assert!(r.abs() < limit, "seed {seed}: dimensions {a}, {b}: {r}");
+                    let mut cells = [0u32; 64];
+                    for k in 0..n {
+                        cells[(cols[a][k] * 8 / n as u64 * 8 + cols[b][k] * 8 / n as u64)
+                            as usize] += 1;
+                    }
+                    let e = n as f64 / 64.0;
+                    let chi2: f64 = cells.iter().map(|&c| (c as f64 - e).powi(2) / e).sum();
+                    assert!(
+                        chi2 < 103.4,
+                        "seed {seed}: dimensions {a}, {b}: chi2 = {chi2}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn lhs_of_the_most_samples_holds_nothing_per_case() {
+        // 2^32 cases of 6 dimensions: a stored permutation would be 96 GiB; the computed one
+        // draws any case at once, and distinct cases fall in distinct strata.
+        let n = 1usize << 32;
+        let specs: Vec<DisperseSpec> = (0..6)
+            .map(|i| uniform(&format!("k{i}"), 0.0, 1.0))
+            .collect();
+        let d = Dispersion::new(&specs, Sampling::Lhs, n, 9).unwrap();
+        let cases: Vec<usize> = (0..2000)
+            .map(|j| (splitmix64(j) % n as u64) as usize)
+            .chain([0, 1, n - 2, n - 1])
+            .collect();
+        for dim in 0..6 {
+            let mut strata: Vec<u64> = cases
+                .iter()
+                .map(|&k| {
+                    let u = d.uniforms(k)[dim];
+                    assert!((0.0..1.0).contains(&u));
+                    (u * n as f64).floor() as u64
+                })
+                .collect();
+            let mut ks = cases.clone();
+            ks.sort_unstable();
+            ks.dedup();
+            strata.sort_unstable();
+            strata.dedup();
+            assert_eq!(
+                strata.len(),
+                ks.len(),
+                "two cases share a stratum of dimension {dim}"
+            );
+        }
+        assert!(Dispersion::new(&specs, Sampling::Lhs, n + 1, 9).is_err());
     }
 
     #[test]
