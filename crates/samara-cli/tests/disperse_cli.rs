@@ -87,3 +87,83 @@ fn rerun_replays_a_dispersed_case_with_full_output() {
     assert_eq!(code, 2);
     assert!(err.contains("cases 0 to 7"), "{err}");
 }
+
+#[test]
+fn a_latin_hypercube_of_a_billion_cases_starts_at_once_and_absurd_ones_are_refused() {
+    let d = temp("huge-lhs");
+    let study = |samples: u64| {
+        let p = d.join(format!("s{samples}.toml"));
+        std::fs::write(
+            &p,
+            format!(
+                "name = \"big\"\npreset = \"baseline\"\nset = [\"run.duration_s=0.3\", \"run.output_interval_s=0.05\"]\n\
+                 samples = {samples}\nseed = 3\nsampling = \"lhs\"\n\
+                 [[disperse]]\nkey = \"initial.theta_deg\"\ndist = \"uniform\"\nlow = -5.0\nhigh = 5.0\n\
+                 [[disperse]]\nkey = \"initial.phi_dot_rev_s\"\ndist = \"uniform\"\nlow = 0.0\nhigh = 2.0\n"
+            ),
+        )
+        .unwrap();
+        p
+    };
+    // 10^9 cases (the most a study may have): the last shard of 10^9 flies the last case;
+    // a stored permutation would be 8 GB before the first run
+    let s = study(1_000_000_000);
+    let out = d.join("out");
+    let last = "999999999";
+    let (code, err) = samara(&[
+        "sweep".as_ref(),
+        s.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+        "--summaries-only".as_ref(),
+        "--shard".as_ref(),
+        format!("{last}/1000000000").as_ref(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("1 runs computed"), "{err}");
+    // ... and `rerun` draws it again from the stored definition
+    let (code, err) = samara(&["rerun".as_ref(), out.as_os_str(), last.as_ref()]);
+    assert_eq!(code, 0, "{err}");
+    let scenario =
+        std::fs::read_to_string(out.join(format!("rerun/case-{last}/scenario.toml"))).unwrap();
+    let theta: f64 = scenario
+        .lines()
+        .find(|l| l.starts_with("theta_deg"))
+        .and_then(|l| l.split('=').nth(1))
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    assert!((-5.0..5.0).contains(&theta), "{theta}");
+    // more cases than a study may have: refused before anything runs, naming the limit
+    let out = d.join("too-many");
+    let (code, err) = samara(&[
+        "sweep".as_ref(),
+        study(2_000_000_000).as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+        "--summaries-only".as_ref(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("2000000000 runs") && err.contains("1000000000"),
+        "{err}"
+    );
+    // beyond lhs's own range: the key, the value and the range
+    let (code, err) = samara(&[
+        "sweep".as_ref(),
+        study(5_000_000_000).as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+        "--summaries-only".as_ref(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("samples") && err.contains("5000000000") && err.contains("4294967296"),
+        "{err}"
+    );
+    assert!(!out.join("parts").exists(), "no run may start");
+}

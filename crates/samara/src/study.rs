@@ -229,6 +229,28 @@ impl Shard {
     pub fn takes(&self, index: usize) -> bool {
         index % self.count == self.index
     }
+
+    /// The indices below `len` that this shard takes, in order: every N-th from i, so a shard
+    /// of a study of 10^9 runs walks its own runs, never the others'.
+    pub fn indices(&self, len: usize) -> std::iter::StepBy<std::ops::Range<usize>> {
+        (self.index.min(len)..len).step_by(self.count)
+    }
+
+    /// How many of the indices below `len` this shard takes.
+    pub fn count_below(&self, len: usize) -> usize {
+        len.saturating_sub(self.index).div_ceil(self.count)
+    }
+}
+
+/// The indices below `len` that `shard` takes (all of them without one), in order.
+pub fn shard_indices(
+    len: usize,
+    shard: Option<Shard>,
+) -> std::iter::StepBy<std::ops::Range<usize>> {
+    match shard {
+        Some(sh) => sh.indices(len),
+        None => (0..len).step_by(1),
+    }
 }
 
 /// The text of a swept value for labels and tables: strings bare, the rest as JSON.
@@ -477,7 +499,7 @@ impl Study {
 
     /// The indices of one shard's runs, in order.
     pub fn shard(&self, shard: Shard) -> impl Iterator<Item = usize> {
-        (0..self.len()).filter(move |&i| shard.takes(i))
+        shard.indices(self.len())
     }
 
     /// The keys every run sets (swept, then drawn), each with whether its values are numbers
@@ -762,6 +784,42 @@ mod tests {
         assert_ne!(grid.fingerprint(), zip.fingerprint());
         let shard: Vec<usize> = grid.shard(Shard { index: 1, count: 3 }).collect();
         assert_eq!(shard, vec![1]);
+    }
+
+    #[test]
+    fn a_shard_walks_exactly_the_indices_it_takes() {
+        for len in [0, 1, 2, 7, 30] {
+            let mut all = Vec::new();
+            for count in 1..=9 {
+                for index in 0..count {
+                    let sh = Shard { index, count };
+                    let want: Vec<usize> = (0..len).filter(|&i| sh.takes(i)).collect();
+                    let got: Vec<usize> = sh.indices(len).collect();
+                    assert_eq!(got, want, "{index}/{count} of {len}");
+                    assert_eq!(sh.count_below(len), want.len());
+                    if count == 4 {
+                        all.extend(got);
+                    }
+                }
+            }
+            all.sort_unstable();
+            assert_eq!(
+                all,
+                (0..len).collect::<Vec<_>>(),
+                "the shards of 4 cover {len}"
+            );
+            assert_eq!(
+                shard_indices(len, None).collect::<Vec<_>>(),
+                (0..len).collect::<Vec<_>>()
+            );
+        }
+        // The last run of the largest study, at once.
+        let sh = Shard {
+            index: MAX_RUNS - 1,
+            count: MAX_RUNS,
+        };
+        assert_eq!(sh.indices(MAX_RUNS).collect::<Vec<_>>(), [MAX_RUNS - 1]);
+        assert_eq!(sh.count_below(MAX_RUNS), 1);
     }
 
     #[test]
