@@ -68,13 +68,23 @@ pub fn generation_dir(out: &Path, earlier: &[String], fp: &str) -> Option<PathBu
 }
 
 /// Moves every part file written by an earlier definition of the study (`earlier`) to its
-/// generation's `previous/K-FP/parts/`, keeping those of the `current` one (and unstamped
-/// ones); refuses (exit 2) a folder holding a part of another study. Returns the number
+/// generation's `previous/K-FP/parts/`, keeping those of the `current` one; refuses (exit 2)
+/// a folder holding a part of another study. A part of an older samara carries no study
+/// fingerprint: it is kept as the current definition's, unless `unstamped` names the
+/// definition the folder grows from now (then it moves with that one's parts; its rows have
+/// no run fingerprints either, so no case takes them and they fly again). Returns the number
 /// moved.
-pub fn retire_parts(out: &Path, current: &str, earlier: &[String]) -> Result<usize> {
+pub fn retire_parts(
+    out: &Path,
+    current: &str,
+    earlier: &[String],
+    unstamped: Option<&str>,
+) -> Result<usize> {
     let mut moved = 0;
     for p in summaries::parts(out)? {
-        let Some(fp) = part_study(&p)? else { continue };
+        let Some(fp) = part_study(&p)?.or_else(|| unstamped.map(str::to_string)) else {
+            continue;
+        };
         if fp == current {
             continue;
         }
@@ -182,7 +192,8 @@ impl PreviousRows {
                 let Some(key) = fp_key(fps.value(row)) else {
                     continue;
                 };
-                let (failed, invalid) = summaries::ended(termination.value(row));
+                let (failed, invalid) =
+                    summaries::ended(summaries::termination_at(termination, row));
                 found.index.insert(
                     key,
                     Found {
@@ -244,7 +255,19 @@ impl PreviousRows {
             Ok(arrow_select::interleave::interleave(&arrays, &indices)?)
         };
         for f in &schema.fields()[start..] {
-            cols.push(taken(f.name())?);
+            let mut c = taken(f.name())?;
+            if !f.is_nullable() && c.null_count() > 0 {
+                // a null termination (a part not of this samara) is written as what it
+                // counts as: `invalid` (see summaries::ended)
+                let text = c
+                    .as_any()
+                    .downcast_ref::<StringArray>()
+                    .with_context(|| format!("an earlier part's {} is not text", f.name()))?;
+                c = Arc::new(StringArray::from_iter_values(
+                    text.iter().map(|x| x.unwrap_or("invalid")),
+                ));
+            }
+            cols.push(c);
         }
         let b = RecordBatch::try_new(schema, cols)?;
         let fps = taken(RUN_FINGERPRINT)?;
@@ -293,7 +316,7 @@ pub fn retry_failed(
         let case = column::<UInt64Array>(&b, "case", p)?;
         let termination = column::<StringArray>(&b, "termination", p)?;
         let failed: Vec<u64> = (0..b.num_rows())
-            .filter(|&i| matches!(termination.value(i), "failed" | "invalid"))
+            .filter(|&i| summaries::ended(summaries::termination_at(termination, i)).0)
             .map(|i| case.value(i))
             .filter(|&c| shard.is_none_or(|sh| sh.takes(c as usize)))
             .collect();

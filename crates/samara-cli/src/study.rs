@@ -283,6 +283,14 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
             // the earlier runs and tables move aside before the new definition is recorded,
             // so a kill in between grows the folder again from where it was
             retire_runs(out, &manifest.earlier)?;
+            // parts of an older samara carry no fingerprint: they are the definition's the
+            // folder grows from, and move with it before the new one is recorded
+            crate::growth::retire_parts(
+                out,
+                &manifest.fingerprint,
+                &manifest.earlier,
+                manifest.earlier.last().map(String::as_str),
+            )?;
             write_atomic(
                 &manifest_path,
                 serde_json::to_string_pretty(&manifest)?.as_bytes(),
@@ -304,7 +312,7 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
     if opts.summaries_only {
         // parts of an earlier definition (a grown study) go to previous/, whence their rows
         // are reused by run fingerprint; a part of another study is refused
-        crate::growth::retire_parts(out, &manifest.fingerprint, &manifest.earlier)?;
+        crate::growth::retire_parts(out, &manifest.fingerprint, &manifest.earlier, None)?;
     }
     drop(guard);
     Ok(Taken {
@@ -437,12 +445,9 @@ fn read_summary(dir: &Path) -> Result<Option<Value>> {
     }
 }
 
+/// How a run's `summary.json` says it ended: [`summaries::ended`] of its `termination`.
 fn is_failure(summary: &Value) -> (bool, bool) {
-    let t = summary.get("termination").and_then(Value::as_str);
-    (
-        matches!(t, Some("failed" | "invalid")),
-        t == Some("invalid"),
-    )
+    summaries::ended(summary.get("termination").and_then(Value::as_str))
 }
 
 /// Runs `study` into `out`.
@@ -477,10 +482,8 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
         .as_ref()
         .map_or(Path::new("."), |d| d.dir.as_path());
     let mut outcome = Outcome::default();
-    let mut indices = (0..study.len()).filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)));
-    outcome.total = (0..study.len())
-        .filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)))
-        .count();
+    let mut indices = study::shard_indices(study.len(), opts.shard);
+    outcome.total = indices.len();
     let bar = progress_bar(outcome.total, &study.name, opts.progress);
     let stop = std::sync::atomic::AtomicBool::new(false);
     let mut rows: Vec<summaries::Row> = Vec::new();
@@ -756,12 +759,9 @@ fn run_summaries_only(study: &Study, out: &Path, opts: &Options) -> Result<Outco
     };
     // indices only: each case's scenario is built when it runs, so memory does not grow with
     // the number of cases
-    let mut todo = (0..study.len())
-        .filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)))
-        .filter(|&i| !done.contains(&(i as u64)));
-    let total = (0..study.len())
-        .filter(|&i| opts.shard.is_none_or(|sh| sh.takes(i)))
-        .count();
+    let mine = study::shard_indices(study.len(), opts.shard);
+    let total = mine.len();
+    let mut todo = mine.filter(|&i| !done.contains(&(i as u64)));
     outcome.skipped = done.len().min(total).saturating_sub(outcome.computed);
     // cases run in chunks of consecutive cases, each chunk one part file when it completes:
     // memory holds one chunk, a kill loses at most the chunk in flight, and the parts of an

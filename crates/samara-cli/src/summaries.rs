@@ -269,10 +269,21 @@ pub struct FinishedCase {
 }
 
 /// How a row's `termination` ended it: (its flight failed or it was refused, it was refused
-/// before integrating).
-pub fn ended(termination: &str) -> (bool, bool) {
-    let invalid = termination == "invalid";
-    (invalid || termination == "failed", invalid)
+/// before integrating). The one rule for every reader of part files and run summaries:
+/// `end-time` and `event` finished, `failed` failed, and anything else (`invalid`, a null or
+/// empty cell, a word this samara does not know) counts as refused, so it is never taken for
+/// a finished flight and `--retry-failed` flies it again.
+pub fn ended(termination: Option<&str>) -> (bool, bool) {
+    match termination {
+        Some("end-time" | "event") => (false, false),
+        Some("failed") => (true, false),
+        _ => (true, true),
+    }
+}
+
+/// The `termination` cell of row `i` (None if null).
+pub fn termination_at(column: &StringArray, i: usize) -> Option<&str> {
+    column.is_valid(i).then(|| column.value(i))
 }
 
 /// The cases the part files already hold, with how each ended (so a resumed study's exit
@@ -290,7 +301,7 @@ pub fn finished_cases(out: &Path) -> Result<Vec<FinishedCase>> {
                 .and_then(|c| c.as_any().downcast_ref::<StringArray>())
                 .with_context(|| format!("{}: no termination column", p.display()))?;
             cases.extend(c.values().iter().zip(t.iter()).map(|(&case, t)| {
-                let (failed, invalid) = ended(t.unwrap_or("invalid"));
+                let (failed, invalid) = ended(t);
                 FinishedCase {
                     case,
                     failed,
@@ -333,12 +344,39 @@ fn footer_case_range(path: &Path) -> Result<Option<(u64, u64)>> {
 /// ranges (any unsharded study) are streamed one at a time in case order, so memory holds one
 /// part; overlapping ones (shards) are sorted in memory. The parts stay: they are the
 /// resumable record.
+///
+/// A part of an older samara without the [`RUN_FINGERPRINT`] column merges with the others
+/// (the merged table leaves that column out anyway); a part whose table columns differ from
+/// the first part's (names or types, in order) is refused, naming both and what to do.
 pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
     let mut ranges = Vec::new();
+    let mut first: Option<(PathBuf, Vec<(String, DataType)>)> = None;
     for p in parts(out)? {
         // the case range from the footer's statistics (every part is written with them)
         let r = footer_case_range(&p)?
             .with_context(|| format!("{}: no statistics for the case column", p.display()))?;
+        let columns = table_columns(&p)?;
+        match &first {
+            None => first = Some((p.clone(), columns)),
+            Some((q, want)) if *want != columns => {
+                let show = |c: &[(String, DataType)]| {
+                    c.iter()
+                        .map(|(n, t)| format!("{n}: {t}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                return crate::scenario_file::input_error(format!(
+                    "cannot merge the parts of {}: {} has the columns [{}], {} has [{}] (parts written by different samara versions); move {} aside and resume to fly its cases again, or run the study into a new --out",
+                    out.display(),
+                    p.display(),
+                    show(&columns),
+                    q.display(),
+                    show(want),
+                    p.display()
+                ));
+            }
+            Some(_) => {}
+        }
         ranges.push((r, p));
     }
     ranges.sort_by_key(|(r, _)| r.0);
@@ -371,8 +409,8 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
         let mut pq = ArrowWriter::try_new(fs::File::create(&pq_tmp)?, schema.clone(), Some(props))?;
         let mut csv = CsvBatches::create(&csv_tmp)?;
         let mut write = |b: &RecordBatch| -> Result<()> {
-            let b = &without_bookkeeping(b.clone())?;
-            pq.write(&b.clone().with_schema(schema.clone())?)?;
+            let b = &conform(b, &schema)?;
+            pq.write(b)?;
             csv.write(b)?;
             rows += b.num_rows();
             Ok(())
@@ -384,11 +422,15 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
                 }
             }
         } else {
+            // parts with and without the fingerprint column (an older samara's) side by side:
+            // each in the merged table's columns first
             let mut batches = Vec::new();
             for (_, p) in &ranges {
-                batches.extend(read_batches(p)?);
+                for b in read_batches(p)? {
+                    batches.push(conform(&b, &schema)?);
+                }
             }
-            let all = arrow_select::concat::concat_batches(&batches[0].schema(), &batches)?;
+            let all = arrow_select::concat::concat_batches(&schema, &batches)?;
             let case = all
                 .column_by_name("case")
                 .and_then(|c| c.as_any().downcast_ref::<UInt64Array>())
@@ -414,6 +456,33 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
         fs::remove_file(&csv_tmp)?;
     }
     Ok(rows)
+}
+
+/// The table columns of a part file (all but [`RUN_FINGERPRINT`]), by name and type, from its
+/// footer.
+fn table_columns(path: &Path) -> Result<Vec<(String, DataType)>> {
+    Ok(open_parquet(path)?
+        .schema()
+        .fields()
+        .iter()
+        .filter(|f| f.name() != RUN_FINGERPRINT)
+        .map(|f| (f.name().clone(), f.data_type().clone()))
+        .collect())
+}
+
+/// `b`'s columns of `schema` (by name, in its order) under `schema`: drops the bookkeeping
+/// column, whatever field metadata the part's writer gave.
+fn conform(b: &RecordBatch, schema: &Arc<Schema>) -> Result<RecordBatch> {
+    let cols = schema
+        .fields()
+        .iter()
+        .map(|f| {
+            b.column_by_name(f.name())
+                .cloned()
+                .with_context(|| format!("a part has no {} column", f.name()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(RecordBatch::try_new(schema.clone(), cols)?)
 }
 
 /// `schema` with samara's provenance (version, commit, study, scenario) as its metadata.

@@ -472,3 +472,176 @@ fn shards_grow_a_study_with_run_folders_keeping_each_finished_run() {
     assert!(err.contains("0 runs computed, 4 already finished"), "{err}");
     assert_eq!(table(&out).len(), 4);
 }
+
+/// Rewrites every part file of `out` through `edit` (its batch), keeping the footer's study
+/// fingerprint only if `stamped` (an older samara wrote none).
+fn rewrite_parts(
+    out: &Path,
+    stamped: bool,
+    edit: impl Fn(arrow_array::RecordBatch) -> arrow_array::RecordBatch,
+) {
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    for e in std::fs::read_dir(out.join("parts")).unwrap() {
+        let p = e.unwrap().path();
+        let r = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(&p).unwrap()).unwrap();
+        let kv = r
+            .metadata()
+            .file_metadata()
+            .key_value_metadata()
+            .cloned()
+            .unwrap_or_default();
+        let batches: Vec<_> = r.build().unwrap().map(|b| b.unwrap()).collect();
+        let b = edit(arrow_select::concat::concat_batches(&batches[0].schema(), &batches).unwrap());
+        let props = parquet::file::properties::WriterProperties::builder()
+            .set_key_value_metadata(stamped.then_some(kv))
+            .build();
+        let mut buf = Vec::new();
+        let mut w =
+            parquet::arrow::ArrowWriter::try_new(&mut buf, b.schema(), Some(props)).unwrap();
+        w.write(&b).unwrap();
+        w.close().unwrap();
+        std::fs::write(&p, buf).unwrap();
+    }
+}
+
+/// The number in "N runs computed" of a sweep's report.
+fn computed(err: &str) -> usize {
+    err.split(" runs computed")
+        .next()
+        .unwrap()
+        .rsplit(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn parts_of_an_older_samara_without_fingerprints_merge_with_new_shards_and_fly_again_on_growth() {
+    let d = temp("old-parts");
+    let out = d.join("out");
+    let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3, 0.35]");
+    // shard 0 ran under an older samara: its part (cases 0 and 2) has no run_fingerprint
+    // column and no study fingerprint
+    let (code, err) = sweep(&a, &out, &["--shard", "0/2"]);
+    assert_eq!(code, 0, "{err}");
+    rewrite_parts(&out, false, |b| {
+        let keep: Vec<usize> = (0..b.num_columns())
+            .filter(|&i| b.schema().field(i).name() != "run_fingerprint")
+            .collect();
+        b.project(&keep).unwrap()
+    });
+    // shard 1 runs now, beside it (cases 1 and 3: the parts' case ranges overlap), and the
+    // table merges both
+    let (code, err) = sweep(&a, &out, &["--shard", "1/2"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, err) = sweep(&a, &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 runs computed, 4 already finished"), "{err}");
+    let rows = table(&out);
+    let cases: Vec<&str> = rows.iter().map(|r| r["case"].as_str()).collect();
+    assert_eq!(cases, ["0", "1", "2", "3"]);
+    assert!(!header(&out).iter().any(|n| n == "run_fingerprint"));
+    let old = by_value(&out, "actuator.t1_s");
+    // grown with a value in front (every case renumbered): the rows without fingerprints
+    // cannot be matched to a run, so t1_s = 0.1 and 0.3 fly again with the new 0.05; the
+    // stamped rows of shard 1 are kept
+    let b = trigger_study(&d, "b.toml", "0.4", "[0.05, 0.1, 0.2, 0.3, 0.35]");
+    let (code, err) = sweep(&b, &out, &["--resume"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("3 runs computed, 2 already finished (2 kept"),
+        "{err}"
+    );
+    let rows = table(&out);
+    let order: Vec<&str> = rows.iter().map(|r| r["actuator.t1_s"].as_str()).collect();
+    assert_eq!(order, ["0.05", "0.1", "0.2", "0.3", "0.35"]);
+    let now = by_value(&out, "actuator.t1_s");
+    for v in ["0.2", "0.35"] {
+        assert_eq!(now[v], old[v], "t1_s = {v} was flown again");
+    }
+    for v in ["0.1", "0.3"] {
+        assert_ne!(now[v], old[v], "t1_s = {v} was not flown again");
+    }
+    // the older part moved aside with its definition
+    let moved = std::fs::read_dir(out.join("previous"))
+        .unwrap()
+        .map(|g| g.unwrap().path().join("parts/part-000000000000.parquet"))
+        .filter(|p| p.exists())
+        .count();
+    assert_eq!(moved, 1, "the older part is under previous/");
+}
+
+#[test]
+fn a_part_of_other_columns_is_refused_naming_it() {
+    let d = temp("other-columns");
+    let out = d.join("out");
+    let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2]");
+    assert_eq!(sweep(&a, &out, &["--shard", "0/2"]).0, 0);
+    // a part of a samara whose table had no glide ratio
+    rewrite_parts(&out, true, |b| {
+        let keep: Vec<usize> = (0..b.num_columns())
+            .filter(|&i| b.schema().field(i).name() != "glide_ratio")
+            .collect();
+        b.project(&keep).unwrap()
+    });
+    let (code, err) = sweep(&a, &out, &["--shard", "1/2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("cannot merge")
+            && err.contains("part-000000000000.parquet")
+            && err.contains("glide_ratio"),
+        "{err}"
+    );
+}
+
+#[test]
+fn an_empty_termination_counts_as_refused_for_resume_growth_and_retries() {
+    use arrow_array::{Array, StringArray};
+    let d = temp("empty-termination");
+    let out = d.join("out");
+    let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3]");
+    assert_eq!(sweep(&a, &out, &[]).0, 0);
+    // case 1's termination cell null, case 2's empty
+    rewrite_parts(&out, true, |b| {
+        let i = b.schema().index_of("termination").unwrap();
+        let mut fields: Vec<_> = b
+            .schema()
+            .fields()
+            .iter()
+            .map(|f| f.as_ref().clone())
+            .collect();
+        fields[i] = fields[i].clone().with_nullable(true);
+        let mut cols = b.columns().to_vec();
+        cols[i] = std::sync::Arc::new(StringArray::from(vec![Some("end-time"), None, Some("")]));
+        assert_eq!(cols[i].null_count(), 1);
+        arrow_array::RecordBatch::try_new(
+            std::sync::Arc::new(arrow_schema::Schema::new(fields)),
+            cols,
+        )
+        .unwrap()
+    });
+    // resumed: both count as refused runs (exit 1), none is flown
+    let (code, err) = sweep(&a, &out, &["--resume"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("0 runs computed, 3 already finished"), "{err}");
+    assert!(err.contains("2 failed (2 invalid"), "{err}");
+    // grown by a value: the earlier rows are taken as they are, so the two still count
+    let b = trigger_study(&d, "b.toml", "0.4", "[0.1, 0.2, 0.3, 0.35]");
+    let (code, err) = sweep(&b, &out, &["--resume"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("1 runs computed, 3 already finished (3 kept"),
+        "{err}"
+    );
+    assert!(err.contains("2 failed (2 invalid"), "{err}");
+    // and --retry-failed flies exactly those two again
+    let (code, err) = sweep(&b, &out, &["--resume", "--retry-failed"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(computed(&err), 2, "{err}");
+    let rows = table(&out);
+    assert!(
+        rows.iter().all(|r| r["termination"] == "end-time"),
+        "{rows:?}"
+    );
+}
