@@ -256,3 +256,104 @@ fn shards_together_cover_the_study_once() {
     ]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// A planform CSV of constant width `w` (w/b).
+fn planform(w: f64) -> String {
+    format!("r_over_R,w_over_b\n0.0,{w}\n1.0,{w}\n")
+}
+
+/// The named column of every row of `out/summaries.csv`.
+fn column(out: &Path, name: &str) -> Vec<String> {
+    let mut r = csv::Reader::from_path(out.join("summaries.csv")).unwrap();
+    let i = r.headers().unwrap().iter().position(|h| h == name).unwrap();
+    r.records().map(|x| x.unwrap()[i].to_string()).collect()
+}
+
+#[test]
+fn files_named_only_beside_another_sweep_value_or_by_a_choice_are_read_before_any_run() {
+    let d = temp("combined-files");
+    std::fs::write(d.join("wide.csv"), planform(0.5)).unwrap();
+    std::fs::write(d.join("narrow.csv"), planform(0.4)).unwrap();
+    // the whole `aero` table of sweep[0] names the planform with r0 above rf: invalid alone,
+    // valid with sweep[1]'s r0
+    let combined = d.join("combined.toml");
+    std::fs::write(
+        &combined,
+        "name = \"c\"\npreset = \"baseline\"\nset = [\"run.duration_s=0.3\"]\n\
+         [[sweep]]\nkey = \"aero\"\nvalues = [{enabled = true, cd0 = 0.126, planform = \"narrow.csv\", radius_m = 0.035, r0_over_radius = 0.95, rf_over_radius = 0.9, nodes_per_panel = 5}]\n\
+         [[sweep]]\nkey = \"aero.r0_over_radius\"\nvalues = [0.2, 0.3]\n",
+    )
+    .unwrap();
+    // a Monte Carlo choosing between two wings
+    let chosen = d.join("choice.toml");
+    std::fs::write(
+        &chosen,
+        "name = \"m\"\npreset = \"baseline\"\nset = [\"run.duration_s=0.3\"]\nsamples = 6\nseed = 2\n\
+         [[disperse]]\nkey = \"aero.planform\"\ndist = \"choice\"\nvalues = [\"wide.csv\", \"narrow.csv\"]\n",
+    )
+    .unwrap();
+    for (s, named) in [
+        (&combined, "aero.planform (sweep[0].values[0])"),
+        (&chosen, "aero.planform (disperse[0].values[1])"),
+    ] {
+        for summaries_only in [false, true] {
+            let out = d.join(format!(
+                "out-{}-{summaries_only}",
+                s.file_stem().unwrap().to_string_lossy()
+            ));
+            let mut args: Vec<&std::ffi::OsStr> = vec![
+                "sweep".as_ref(),
+                s.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+                "--quiet".as_ref(),
+            ];
+            if summaries_only {
+                args.push("--summaries-only".as_ref());
+            }
+            let (code, err) = run(&args);
+            assert_eq!(code, 0, "{}: {err}", s.display());
+            let ends = column(&out, "termination");
+            assert!(ends.iter().all(|t| t == "end-time"), "{ends:?}");
+            let manifest = std::fs::read_to_string(out.join("study.json")).unwrap();
+            assert!(manifest.contains(named), "{manifest}");
+            if !summaries_only {
+                let first =
+                    std::fs::read_to_string(out.join("runs/run-0001/scenario.toml")).unwrap();
+                assert!(
+                    first.contains(".csv"),
+                    "the run lists the file it read: {first}"
+                );
+            }
+        }
+    }
+    // the chooser flew both wings: two descent rates
+    let out = d.join("out-choice-true");
+    let mut rates = column(&out, "descent_rate_m_s");
+    let wings = column(&out, "aero.planform");
+    assert!(
+        wings.iter().any(|w| w == "wide.csv") && wings.iter().any(|w| w == "narrow.csv"),
+        "{wings:?}"
+    );
+    rates.sort();
+    rates.dedup();
+    assert_eq!(rates.len(), 2, "{rates:?}");
+    // a chosen file that is not there: exit 2 before any run, naming the value and the file
+    std::fs::remove_file(d.join("wide.csv")).unwrap();
+    let out = d.join("missing");
+    let (code, err) = run(&[
+        "sweep".as_ref(),
+        chosen.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("disperse[0].values[0]")
+            && err.contains("aero.planform")
+            && err.contains("wide.csv"),
+        "{err}"
+    );
+    assert!(!out.join("runs").exists());
+}

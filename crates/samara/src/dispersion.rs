@@ -1099,6 +1099,25 @@ impl Dispersion {
         v.to_string()
     }
 
+    /// The `choice` specs: (spec index, key, the values it chooses from), one per key (a key
+    /// list gives each key), in spec order; for a study to read, before any case, the input
+    /// files that chosen values name.
+    pub fn choices(&self) -> Vec<(usize, &str, &[Value])> {
+        let mut out = Vec::new();
+        for (i, plan) in self.plans.iter().enumerate() {
+            let keys: Vec<&str> = match &plan.target {
+                Target::Scalar(k) | Target::Array(k) => vec![k.as_str()],
+                Target::Keys(ks) => ks.iter().map(String::as_str).collect(),
+            };
+            for (c, m) in plan.components.iter().enumerate() {
+                if let (Marginal::Choice(values), Some(k)) = (m, keys.get(c).or(keys.first())) {
+                    out.push((i, *k, values.as_slice()));
+                }
+            }
+        }
+        out
+    }
+
     /// The keys every case sets, in order (for table columns; vector specs give one per key).
     pub fn keys(&self) -> Vec<String> {
         let mut out = Vec::new();

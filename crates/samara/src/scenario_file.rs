@@ -287,7 +287,7 @@ pub fn named_files(s: &Scenario) -> Vec<(String, String)> {
 fn from_texts(files: &InputTexts) -> impl Fn(&str, &Path) -> Result<String, String> + '_ {
     |_key: &str, p: &Path| {
         files.get(&*p.to_string_lossy()).cloned().ok_or_else(|| {
-            "the study did not read it (a study reads the files its base, `set` and sweep values name)"
+            "the study did not read it (a study reads the files that its base, `set`, `choice` values and each sweep value, alone or beside one value of another sweep, name)"
                 .to_string()
         })
     }
@@ -313,14 +313,17 @@ pub fn resolve_from_texts(
     Ok((s, named.into_iter().map(|(_, p)| p).collect()))
 }
 
-/// Reads the input files that a study's overrides (`set`) and sweep values name (planform and
-/// wind-table CSVs), relative paths against `dir` (the study file's folder), through `read`
-/// with the key `KEY (set)` or `KEY (sweep[i].values[j])`; each is parsed at once, so a bad
-/// file fails before any run, naming where it is named.
+/// Reads the input files that a study's overrides (`set`), sweep values and `choice`
+/// dispersions name (planform and wind-table CSVs), relative paths against `dir` (the study
+/// file's folder), through `read` with the key `KEY (set)`, `KEY (sweep[i].values[j])` or
+/// `KEY (disperse[i].values[j])`; each is parsed at once, so a bad file fails before any run,
+/// naming where it is named. A sweep value that is invalid alone is tried beside each value
+/// of the other sweeps until one makes a valid scenario.
 fn value_files(
     base: &Scenario,
     overrides: &[(String, Value)],
     sweep: &[study::Sweep],
+    dispersion: Option<&crate::dispersion::Dispersion>,
     dir: &Path,
     origin: &str,
     read: Reader<'_>,
@@ -349,10 +352,40 @@ fn value_files(
         return Ok(files); // the study reports the bad override
     };
     take("set", &with_set)?;
+    // a value valid only beside a value of another sweep is probed with the first such value
+    // (in sweep order, as a run sets them), at most PAIR_PROBES such probes in all
+    const PAIR_PROBES: usize = 10_000;
+    let mut pair_probes = 0;
     for (i, s) in sweep.iter().enumerate() {
         for (j, v) in s.values.iter().enumerate() {
-            if let Ok(probe) = with_set.with(&s.key, v.clone()) {
+            let probe = with_set.with(&s.key, v.clone()).ok().or_else(|| {
+                let mut others = sweep
+                    .iter()
+                    .enumerate()
+                    .filter(|&(k, _)| k != i)
+                    .flat_map(|(k, o)| o.values.iter().map(move |w| (k, o.key.as_str(), w)));
+                others.find_map(|(k, key, w)| {
+                    pair_probes += 1;
+                    if pair_probes > PAIR_PROBES {
+                        return None;
+                    }
+                    let mut sets = [(key, w.clone()), (s.key.as_str(), v.clone())];
+                    if k > i {
+                        sets.swap(0, 1);
+                    }
+                    with_set.with_all(sets).ok()
+                })
+            });
+            if let Some(probe) = probe {
                 take(&format!("sweep[{i}].values[{j}]"), &probe)?;
+            }
+        }
+    }
+    // and the values of `choice` dispersions
+    for (i, key, values) in dispersion.map(|d| d.choices()).unwrap_or_default() {
+        for (j, v) in values.iter().enumerate() {
+            if let Ok(probe) = with_set.with(key, v.clone()) {
+                take(&format!("disperse[{i}].values[{j}]"), &probe)?;
             }
         }
     }
@@ -503,7 +536,15 @@ pub fn study_from_text(
         key: e.key.clone().or_else(|| Some("set".into())),
         ..e.within(origin)
     })?;
-    let files = value_files(&base, &overrides, &sweep, dir, origin, read)?;
+    let files = value_files(
+        &base,
+        &overrides,
+        &sweep,
+        dispersion.as_ref(),
+        dir,
+        origin,
+        read,
+    )?;
     let def = StudyDefinition {
         dispersion,
         name: file.name.clone(),
