@@ -115,12 +115,28 @@ pub struct Found {
     pub invalid: bool,
 }
 
-/// The rows of earlier definitions of a study (`DIR/previous/*/parts/`), by run fingerprint.
+/// The rows of earlier definitions of a study (`DIR/previous/*/parts/`), by run fingerprint:
+/// 16 bytes a row (the fingerprint, the part, the row and how it ended), in one vector
+/// sorted by fingerprint and sized from the parts' footers, so 10^6 earlier rows take 16 MB.
 #[derive(Debug, Default)]
 pub struct PreviousRows {
     parts: Vec<PathBuf>,
-    index: HashMap<u64, Found>,
+    index: Vec<Entry>,
 }
+
+/// One indexed row: its run fingerprint, its part, and its row with the two flags of
+/// [`Found`] in the top bits.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    fp: u64,
+    part: u32,
+    row_flags: u32,
+}
+
+const FAILED_BIT: u32 = 1 << 31;
+const INVALID_BIT: u32 = 1 << 30;
+/// The most rows a part may have (its row number shares 32 bits with the flags).
+const MAX_PART_ROWS: usize = 1 << 30;
 
 /// The hexadecimal fingerprint as a number (the index holds 8 bytes a row, not a string).
 fn fp_key(fp: &str) -> Option<u64> {
@@ -153,7 +169,8 @@ fn column<'a, T: 'static>(b: &'a RecordBatch, name: &str, path: &Path) -> Result
 
 impl PreviousRows {
     /// Indexes the rows of every earlier part whose outcome columns match the table of `keys`
-    /// (parts of an older samara with other columns are left out: their cases fly again).
+    /// (parts of an older samara with other columns, or without run fingerprints, are left
+    /// out: their cases fly again). Only the fingerprint and termination columns are read.
     pub fn scan(out: &Path, keys: &Keys) -> Result<Self> {
         let want = outcome_fields(keys)?;
         let mut found = Self::default();
@@ -173,45 +190,90 @@ impl PreviousRows {
             }
         }
         files.sort();
+        // the parts that fit, from their footers, and the room their rows need
+        let mut fitting = Vec::new();
+        let mut rows = 0usize;
         for p in files {
-            let b = read_part(&p)?;
+            let builder = summaries::open_parquet(&p)?;
+            let schema = builder.schema();
             let fits = want.iter().all(|f| {
-                b.schema()
+                schema
                     .field_with_name(f.name())
                     .is_ok_and(|g| g.data_type() == f.data_type())
-            });
-            let Ok(fps) = column::<StringArray>(&b, RUN_FINGERPRINT, &p) else {
-                continue;
-            };
-            if !fits {
-                continue;
+            }) && schema
+                .field_with_name(RUN_FINGERPRINT)
+                .is_ok_and(|f| f.data_type() == &DataType::Utf8);
+            if fits {
+                let n = builder.metadata().file_metadata().num_rows() as usize;
+                if n > MAX_PART_ROWS {
+                    return input_error(format!(
+                        "{}: {n} rows, more than the {MAX_PART_ROWS} a part may have",
+                        p.display()
+                    ));
+                }
+                rows += n;
+                fitting.push(p);
             }
+        }
+        found.index.reserve_exact(rows);
+        for p in fitting {
+            let builder = summaries::open_parquet(&p)?;
+            let mask = parquet::arrow::ProjectionMask::columns(
+                builder.parquet_schema(),
+                [RUN_FINGERPRINT, "termination"],
+            );
+            let b = {
+                let batches = builder
+                    .with_projection(mask)
+                    .build()?
+                    .collect::<Result<Vec<_>, _>>()
+                    .with_context(|| format!("reading {}", p.display()))?;
+                let schema = batches.first().context("an empty part")?.schema();
+                arrow_select::concat::concat_batches(&schema, &batches)?
+            };
+            let fps = column::<StringArray>(&b, RUN_FINGERPRINT, &p)?;
             let termination = column::<StringArray>(&b, "termination", &p)?;
             let part = found.parts.len() as u32;
-            for row in 0..b.num_rows() {
-                let Some(key) = fp_key(fps.value(row)) else {
+            for row in 0..b.num_rows().min(MAX_PART_ROWS) {
+                let Some(fp) = fps.is_valid(row).then(|| fp_key(fps.value(row))).flatten() else {
                     continue;
                 };
                 let (failed, invalid) =
                     summaries::ended(summaries::termination_at(termination, row));
-                found.index.insert(
-                    key,
-                    Found {
-                        part,
-                        row: row as u32,
-                        failed,
-                        invalid,
-                    },
-                );
+                let flags =
+                    if failed { FAILED_BIT } else { 0 } | if invalid { INVALID_BIT } else { 0 };
+                found.index.push(Entry {
+                    fp,
+                    part,
+                    row_flags: row as u32 | flags,
+                });
             }
             found.parts.push(p);
         }
+        // by fingerprint; of rows with one fingerprint the last read (the latest generation's)
+        // first, and only it kept. In place: no second copy of the index.
+        found.index.sort_unstable_by(|a, b| {
+            a.fp.cmp(&b.fp).then(b.part.cmp(&a.part)).then(
+                (b.row_flags & !(FAILED_BIT | INVALID_BIT))
+                    .cmp(&(a.row_flags & !(FAILED_BIT | INVALID_BIT))),
+            )
+        });
+        found.index.dedup_by_key(|e| e.fp);
+        found.index.shrink_to_fit();
         Ok(found)
     }
 
     /// The earlier row of the run with fingerprint `fp`.
     pub fn find(&self, fp: &str) -> Option<Found> {
-        fp_key(fp).and_then(|k| self.index.get(&k).copied())
+        let key = fp_key(fp)?;
+        let i = self.index.binary_search_by_key(&key, |e| e.fp).ok()?;
+        let e = self.index[i];
+        Some(Found {
+            part: e.part,
+            row: e.row_flags & !(FAILED_BIT | INVALID_BIT),
+            failed: e.row_flags & FAILED_BIT != 0,
+            invalid: e.row_flags & INVALID_BIT != 0,
+        })
     }
 
     /// The rows of the runs `picks` (each with where its earlier row is) as one part batch:
