@@ -162,7 +162,10 @@ fn a_latin_hypercube_of_a_billion_cases_starts_at_once_and_absurd_ones_are_refus
     ]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("samples") && err.contains("5000000000") && err.contains("4294967296"),
+        err.contains("samples")
+            && err.contains("5000000000")
+            && err.contains("4294967296")
+            && err.contains("use random"),
         "{err}"
     );
     assert!(!out.join("parts").exists(), "no run may start");

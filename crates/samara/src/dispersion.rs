@@ -859,10 +859,11 @@ impl Dispersion {
                 format!(
                     "1 to {max_samples} with sampling = \"{}\"{}",
                     sampling.name(),
-                    if sampling == Sampling::Sobol {
-                        " (the length of sobol_burley's sequence); use lhs or random beyond"
-                    } else {
-                        ""
+                    match sampling {
+                        Sampling::Sobol =>
+                            " (the length of sobol_burley's sequence); use lhs or random beyond",
+                        Sampling::Lhs => " (strata of at least 2^-32); use random beyond",
+                        Sampling::Random => "",
                     }
                 ),
             ));
