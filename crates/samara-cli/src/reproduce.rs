@@ -6,7 +6,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
-use indicatif::ProgressBar;
+use indicatif::{MultiProgress, ProgressBar};
 use samara::planform::Planform;
 use samara::thesis::claims::{claims, ClaimInputs};
 use samara::thesis::studies::{self, Study, CASES};
@@ -17,15 +17,15 @@ use crate::output::write_atomic;
 use crate::report;
 use crate::thesis_figures::{self as figs, Sink};
 
-/// A progress bar titled `what` over `n` runs.
-fn progress(what: &str, n: usize) -> ProgressBar {
-    crate::output::progress_bar(n, what, true)
+/// A progress bar titled `what` over `n` runs, drawn among the other sections' bars.
+fn progress(bars: &MultiProgress, what: &str, n: usize) -> ProgressBar {
+    bars.add(crate::output::progress_bar(n, what, true))
 }
 
 /// Runs the scenarios of `studies` with a progress bar titled `what`.
-fn run(what: &str, studies: impl IntoIterator<Item = Study>) -> Result<Vec<Run>> {
+fn run(bars: &MultiProgress, what: &str, studies: impl IntoIterator<Item = Study>) -> Result<Vec<Run>> {
     let jobs: Vec<Labelled> = studies.into_iter().flat_map(|s| s.runs).collect();
-    let bar = progress(what, jobs.len());
+    let bar = progress(bars, what, jobs.len());
     let runs = run_all(jobs, &|| bar.inc(1))?;
     bar.finish();
     Ok(runs)
@@ -66,16 +66,25 @@ fn figure_entry(f: &figs::Saved, claims: &[samara::thesis::claims::Claim]) -> re
     }
 }
 
-/// Runs the whole reproduction into `out`.
-pub fn reproduce(out: &Path) -> Result<()> {
-    let start = Instant::now();
-    std::fs::create_dir_all(out)?;
+/// What the thesis sections (chapters 3 to 5, the comparison and the wind study) leave for
+/// the report: their figures (in `sink`), notes, claims and tables.
+struct ThesisPart {
+    sink: Sink,
+    notes: Vec<String>,
+    claims: Vec<samara::thesis::claims::Claim>,
+    heads: Vec<comparison::Headline>,
+    wind_table: (Vec<String>, Vec<Vec<String>>),
+}
+
+/// Flies the thesis's studies, the comparison and the wind study, and saves their figures.
+fn thesis_part(out: &Path, bars: &MultiProgress) -> Result<ThesisPart> {
     let mut sink = Sink::new(out);
     let mut notes = Vec::new();
     sink.save("fig-3-5", figs::planform(&Planform::default_table()), &[])?;
 
     // Section 4.1 and 4.2: baseline (60 s), reduced model, baseline mass sweep.
     let mut done = run(
+        bars,
         "baseline studies",
         [
             studies::baseline_60s(),
@@ -102,6 +111,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     let mut case4_trigger_sweeps = (Vec::new(), Vec::new());
     for case in &CASES {
         let mut all = run(
+            bars,
             &format!("{} studies", case.name),
             [
                 studies::case_mass_sweep(case),
@@ -149,7 +159,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     sink.save("fig-4-9", figs::profiles(&chosen), &chosen)?;
 
     // Chapter 5.
-    let ch5 = run("chapter 5", [studies::chapter5(base.t_p)])?;
+    let ch5 = run(bars, "chapter 5", [studies::chapter5(base.t_p)])?;
     let triggers = studies::programmed_triggers(base.t_p);
     let obstacles = studies::obstacles(ch5[1].trajectory(), &triggers)?;
     notes.extend(studies::chapter5_notes(&triggers, &obstacles));
@@ -177,7 +187,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     )?;
 
     // The thesis's formulation against the rigid-body one.
-    let cmp = run("formulation comparison", [studies::comparison()])?;
+    let cmp = run(bars, "formulation comparison", [studies::comparison()])?;
     let heads = comparison::headlines(&cmp)?;
     for (stem, fig) in ["fig-cmp-1", "fig-cmp-2"]
         .into_iter()
@@ -187,7 +197,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
     }
 
     // Beyond the thesis: the cases in wind, shear and turbulence.
-    let air = run("wind and turbulence", [wind::drift_study()])?;
+    let air = run(bars, "wind and turbulence", [wind::drift_study()])?;
     let conditions = wind::conditions();
     for (stem, fig) in ["fig-wind-1", "fig-wind-2"]
         .into_iter()
@@ -197,11 +207,58 @@ pub fn reproduce(out: &Path) -> Result<()> {
     }
     let wind_table = wind::table(&wind::drifts(&air)?);
 
-    // Beyond the thesis: landing footprints of dispersed drops.
+    Ok(ThesisPart {
+        sink,
+        notes,
+        claims,
+        heads,
+        wind_table,
+    })
+}
+
+/// Runs the whole reproduction into `out`. Three independent parts share the rayon pool, so
+/// both cores stay busy while one part waits on its slowest flight or draws its figures: the
+/// thesis sections (in order, each study's figures drawn after its flights), the landing
+/// footprints, and the guidance section (its figures drawn into a sink of its own, listed
+/// after the footprint's).
+pub fn reproduce(out: &Path) -> Result<()> {
+    let start = Instant::now();
+    std::fs::create_dir_all(out)?;
+    let bars = MultiProgress::new();
     let cases = footprint::SAMPLES;
-    let bar = progress("landing footprints", 2 * cases);
-    let feet = footprint::footprints(cases, &|| bar.inc(1));
-    bar.finish();
+    let (thesis, (feet, guidance)) = rayon::join(
+        || thesis_part(out, &bars),
+        || {
+            rayon::join(
+                || {
+                    let bar = progress(
+                        &bars,
+                        "landing footprints",
+                        footprint::VEHICLES.len() * (cases + 1),
+                    );
+                    let feet = footprint::footprints(cases, &|| bar.inc(1));
+                    bar.finish();
+                    feet
+                },
+                || -> Result<(Sink, Vec<report::Block>)> {
+                    let mut gsink = Sink::new(out);
+                    let blocks = crate::guidance_report::section(&mut gsink, out)?;
+                    gsink.flush()?;
+                    Ok((gsink, blocks))
+                },
+            )
+        },
+    );
+    let ThesisPart {
+        mut sink,
+        notes,
+        claims,
+        heads,
+        wind_table,
+    } = thesis?;
+    let (gsink, guidance) = guidance?;
+
+    // Beyond the thesis: landing footprints of dispersed drops.
     for (stem, fig) in ["fig-mc-1", "fig-mc-2", "fig-mc-3"]
         .into_iter()
         .zip(figs::footprint(&feet))
@@ -223,8 +280,8 @@ pub fn reproduce(out: &Path) -> Result<()> {
     )?;
     let footprint_table = footprint::table(&feet);
 
-    let guidance = crate::guidance_report::section(&mut sink, out)?;
     sink.flush()?;
+    sink.append(gsink);
     let figures: Vec<report::FigureEntry> = sink
         .saved
         .iter()

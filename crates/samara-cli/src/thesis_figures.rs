@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use samara::column::Column;
 use samara::planform::Planform;
+use samara::scenario::Scenario;
 use samara::thesis::studies::BaselineAnalysis;
 use samara::thesis::Run;
 use samara::trajectory::Trajectory;
@@ -48,8 +49,10 @@ pub struct Sink {
     out: PathBuf,
     /// Every figure saved so far.
     pub saved: Vec<Saved>,
-    /// `(address, length)` of each run slice already written, and its data stem.
-    written: Vec<((usize, usize), String)>,
+    /// The runs (label and scenario, in order) of each data file already written, and its
+    /// stem. Keyed by content, not by the slice's address: a study's runs are dropped after
+    /// its figures and the next study's may be allocated at the same address.
+    written: Vec<(Vec<(String, Scenario)>, String)>,
     /// Figures waiting to be drawn, in parallel, a few at a time.
     pending: Vec<(String, Figure)>,
 }
@@ -83,7 +86,10 @@ impl Sink {
         let data = if runs.is_empty() {
             None
         } else {
-            let key = (runs.as_ptr() as usize, runs.len());
+            let key: Vec<(String, Scenario)> = runs
+                .iter()
+                .map(|r| (r.label.clone(), r.scenario.clone()))
+                .collect();
             match self.written.iter().find(|(k, _)| *k == key) {
                 Some((_, d)) => Some(d.clone()),
                 None => {
@@ -110,6 +116,14 @@ impl Sink {
             self.flush()?;
         }
         Ok(())
+    }
+
+    /// Takes over the figures of `other` (a sink of the same directory, flushed), listed after
+    /// this one's.
+    pub fn append(&mut self, other: Sink) {
+        debug_assert!(other.pending.is_empty(), "append a flushed sink");
+        self.saved.extend(other.saved);
+        self.pending.extend(other.pending);
     }
 
     /// The trajectory, inertial and rotational figures of one study, numbered `first` to

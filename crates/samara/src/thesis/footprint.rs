@@ -6,8 +6,7 @@
 use crate::dispersion::{DisperseSpec, Dispersion, KeySpec, ParamValue, Sampling};
 use crate::footprint::{bootstrap, footprint, Footprint, FootprintIntervals};
 use crate::scenario::Scenario;
-use crate::simulation::summarize;
-use crate::study::{run_parallel, Study, StudyDefinition};
+use crate::study::{Study, StudyDefinition};
 use crate::summary::FlightSummary;
 use crate::termination::TerminationKind;
 
@@ -107,28 +106,49 @@ pub struct VehicleFootprint {
     pub cases: Vec<FlightSummary>,
 }
 
-/// Flies every case of both vehicles and computes their footprints (`done` after each case).
+/// Flies every case of both vehicles and computes their footprints (`done` after each flight:
+/// the cases and each vehicle's undispersed drop, `VEHICLES.len() * (samples + 1)` in all).
+/// The cases and the undispersed drop fly in SIMD lanes ([`crate::lanes::summarize_batch`],
+/// chunks of [`crate::lanes::CHUNK`] in parallel): each summary is a pure function of its
+/// scenario, and agrees with the scalar `summarize` to the lanes' round-off (impact points
+/// within about 2e-7 m, docs/lanes.md).
 pub fn footprints(samples: usize, done: &(dyn Fn() + Sync)) -> Vec<VehicleFootprint> {
-    VEHICLES
+    use rayon::prelude::*;
+    // per vehicle: its cases' scenarios, then the undispersed drop; both vehicles in one batch
+    let per_vehicle: Vec<Vec<Scenario>> = VEHICLES
         .iter()
         .map(|v| {
             let st = study(v, samples);
-            let indices: Vec<usize> = (0..st.len()).collect();
-            let cases: Vec<FlightSummary> = run_parallel(
-                &indices,
-                |&i| {
-                    st.spec(i)
-                        .and_then(|spec| crate::study::summarize(&spec).ok())
-                },
-                done,
-            )
-            .into_iter()
-            .flatten()
-            .collect();
-            let nominal = summarize(&base(v))
-                .ok()
+            (0..st.len())
+                .filter_map(|i| st.spec(i)?.scenario.ok())
+                .chain(std::iter::once(base(v)))
+                .collect()
+        })
+        .collect();
+    let all: Vec<&Scenario> = per_vehicle.iter().flatten().collect();
+    let mut flown = all
+        .par_chunks(crate::lanes::CHUNK)
+        .flat_map_iter(|chunk| {
+            let out = crate::lanes::summarize_batch(chunk);
+            for _ in chunk {
+                done();
+            }
+            out.into_iter().map(Result::ok)
+        })
+        .collect::<Vec<Option<FlightSummary>>>()
+        .into_iter();
+    VEHICLES
+        .iter()
+        .zip(&per_vehicle)
+        .map(|(v, scenarios)| {
+            let mut mine: Vec<Option<FlightSummary>> =
+                flown.by_ref().take(scenarios.len()).collect();
+            let nominal = mine
+                .pop()
+                .flatten()
                 .and_then(|f| Some([f.impact_x_m?, f.impact_y_m?]))
                 .unwrap_or([f64::NAN; 2]);
+            let cases: Vec<FlightSummary> = mine.into_iter().flatten().collect();
             let impacts: Vec<[f64; 2]> = cases
                 .iter()
                 .filter(|c| c.termination == TerminationKind::Event)

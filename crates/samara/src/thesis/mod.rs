@@ -79,16 +79,49 @@ pub struct RunError {
 }
 
 /// Runs `jobs` in parallel with samara's one runner ([`crate::study::run_parallel`]), in
-/// order; `on_done` is called after each run (for a progress bar).
+/// order; `on_done` is called after each job (for a progress bar). A scenario that several jobs
+/// share (a sweep's run that another sweep repeats, e.g. a case's T_phi and T_P sweeps both
+/// start at its mass sweep's run at the preset fraction) is flown once and its output copied:
+/// a flight is a pure function of its scenario, so the copy is the output flying it again
+/// would give (its wall time aside).
 ///
 /// # Errors
 /// The first run whose scenario cannot be set up.
 pub fn run_all(jobs: Vec<Labelled>, on_done: &(dyn Fn() + Sync)) -> Result<Vec<Run>, RunError> {
-    let results = run_parallel(&jobs, |j| simulate(&j.scenario), on_done);
+    // the first job with each scenario flies; the others point at it
+    let mut flown: Vec<usize> = Vec::new();
+    let source: Vec<usize> = (0..jobs.len())
+        .map(|i| {
+            let same = flown
+                .iter()
+                .position(|&u| jobs[u].scenario == jobs[i].scenario);
+            same.unwrap_or_else(|| {
+                flown.push(i);
+                flown.len() - 1
+            })
+        })
+        .collect();
+    let results = run_parallel(&flown, |&u| simulate(&jobs[u].scenario), on_done);
+    for _ in flown.len()..jobs.len() {
+        on_done();
+    }
+    // the last job of each flight takes its output, the others copy it
+    let mut last = vec![0; flown.len()];
+    for (i, &u) in source.iter().enumerate() {
+        last[u] = i;
+    }
+    let mut results: Vec<Option<_>> = results.into_iter().map(Some).collect();
     jobs.into_iter()
-        .zip(results)
-        .map(|(j, r)| {
-            let run = r.map_err(|source| RunError {
+        .zip(source)
+        .enumerate()
+        .map(|(i, (j, u))| {
+            let out = if last[u] == i {
+                results[u].take()
+            } else {
+                results[u].clone()
+            };
+            let run = out.expect("a flight's output is taken by its last job");
+            let run = run.map_err(|source| RunError {
                 label: j.label.clone(),
                 source,
             })?;
