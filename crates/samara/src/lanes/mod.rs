@@ -86,6 +86,61 @@ pub fn summarize_batch(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, Set
         .collect()
 }
 
+/// Recorded flights flown by one task of [`simulate_batch`]: two per lane, so a study of a
+/// few runs still spreads over the pool's threads.
+pub const RECORDED_CHUNK: usize = 2 * LANES;
+
+/// Run outputs of `scenarios`, in order, as [`crate::simulation::simulate`] gives them
+/// (trajectories kept): [`batchable`] scenarios fly in lanes ([`stepper::fly_recorded`],
+/// chunks of [`RECORDED_CHUNK`] in parallel on the current rayon pool), every other one
+/// through the scalar path; `on_done` is called after each flight's chunk or scalar run, once
+/// per flight. A scenario's output depends on nothing but the scenario.
+pub fn simulate_batch(
+    scenarios: &[&Scenario],
+    on_done: &(dyn Fn() + Sync),
+) -> Vec<Result<crate::simulation::RunOutput, SetupError>> {
+    let lanes: Vec<usize> = (0..scenarios.len())
+        .filter(|&i| batchable(scenarios[i]))
+        .collect();
+    let scalar: Vec<usize> = (0..scenarios.len())
+        .filter(|&i| !batchable(scenarios[i]))
+        .collect();
+    let (batched, alone) = rayon::join(
+        || {
+            lanes
+                .par_chunks(RECORDED_CHUNK)
+                .map(|chunk| {
+                    let group: Vec<&Scenario> = chunk.iter().map(|&i| scenarios[i]).collect();
+                    let out = stepper::fly_recorded(&group);
+                    chunk.iter().for_each(|_| on_done());
+                    out
+                })
+                .collect::<Vec<_>>()
+        },
+        || {
+            scalar
+                .par_iter()
+                .map(|&i| {
+                    let out = crate::simulation::simulate(scenarios[i]);
+                    on_done();
+                    out
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    let mut out: Vec<Option<Result<crate::simulation::RunOutput, SetupError>>> =
+        (0..scenarios.len()).map(|_| None).collect();
+    for (i, r) in lanes.iter().zip(batched.into_iter().flatten()) {
+        out[*i] = Some(r);
+    }
+    for (i, r) in scalar.iter().zip(alone) {
+        out[*i] = Some(r);
+    }
+    out.into_iter()
+        .map(|r| r.expect("every scenario was flown"))
+        .collect()
+}
+
 /// The summaries-table rows of cases `indices` of `study`, as
 /// [`crate::summary_record::case_row`] builds them one at a time, with the batchable cases
 /// flown in lanes ([`summarize_batch`]); None for an index past the end.

@@ -26,7 +26,9 @@ use crate::integrator::{initial_step, tiny_step, StepError};
 use crate::observer::Observer;
 use crate::propagate::{locate_on, segment_end, step_failure};
 use crate::scenario::Scenario;
-use crate::simulation::initial_observation;
+use crate::formulation::Output;
+use crate::simulation::{initial_observation, RunOutput};
+use crate::trajectory::Trajectory;
 use crate::summary::{FlightSummary, RunStats, SummaryObserver};
 use crate::termination::{Failure, Termination};
 use crate::validate::SetupError;
@@ -120,6 +122,96 @@ struct Flight {
     started: Instant,
     /// Dense output of the last accepted step, once built.
     dense: Option<[[f64; 12]; 8]>,
+    /// The samples, events and final row, for a flight that keeps its trajectory.
+    rec: Option<Recording>,
+}
+
+/// What a recorded flight keeps besides its summary, as `propagate`'s sampler and
+/// `Simulation::run` keep it: samples at t_k = k dt interpolated on the dense output, the
+/// events that fired, and the final row.
+struct Recording {
+    /// Output interval (None: the first and last states only).
+    dt: Option<f64>,
+    next_k: u64,
+    row: Vec<f64>,
+    last_emitted: Option<f64>,
+    trajectory: Trajectory,
+    events: Vec<crate::event::EventRecord>,
+}
+
+impl Recording {
+    fn new(model: &Thesis, scenario: &Scenario) -> Self {
+        let dt = scenario.run.output_interval_s;
+        Self {
+            dt: (dt > 0.0).then_some(dt),
+            next_k: 0,
+            row: vec![0.0; model.columns().len()],
+            last_emitted: None,
+            trajectory: Trajectory::new(model.columns()),
+            events: Vec::new(),
+        }
+    }
+
+    fn emit(&mut self, model: &Thesis, law: &MassLaw, t: f64, y: &[f64; 12]) {
+        model.output_row(t, y, law, &mut self.row);
+        self.trajectory.push_row(&self.row);
+        self.last_emitted = Some(t);
+    }
+
+    /// The first sample time still due at `upto` that needs the dense output of the step
+    /// ending at `upto` (one not within the slack of `upto`), as `propagate`'s sampler asks it.
+    fn needs_dense(&self, t_prev: f64, upto: f64) -> bool {
+        let Some(dt) = self.dt else { return false };
+        let tk = self.next_k as f64 * dt;
+        let slack = 1e-9 * dt;
+        tk <= upto + slack && (tk - upto).abs() > slack && tk.clamp(t_prev, upto) != upto
+    }
+
+    /// `propagate`'s `Sampler::emit_samples` (t0 = 0): every sample time t_k <= `upto` (and
+    /// < `upto` when `strict`) of the step from `t_prev`, interpolated by `interp`.
+    #[allow(clippy::too_many_arguments)]
+    fn emit_samples(
+        &mut self,
+        model: &Thesis,
+        law: &MassLaw,
+        t_prev: f64,
+        upto: f64,
+        strict: bool,
+        y_at_upto: &[f64; 12],
+        mut interp: impl FnMut(f64) -> [f64; 12],
+    ) {
+        let Some(dt) = self.dt else { return };
+        loop {
+            let tk = 0.0 + self.next_k as f64 * dt;
+            let slack = 1e-9 * dt;
+            let due = if strict {
+                tk < upto - slack
+            } else {
+                tk <= upto + slack
+            };
+            if !due {
+                break;
+            }
+            let y = if (tk - upto).abs() <= slack {
+                *y_at_upto
+            } else {
+                interp(tk.clamp(t_prev, upto))
+            };
+            self.emit(model, law, tk.min(upto), &y);
+            self.next_k += 1;
+        }
+    }
+
+    /// The final state closes the record unless a sample already sits on it (as
+    /// `propagate`).
+    fn close(&mut self, model: &Thesis, law: &MassLaw, t: f64, y: &[f64; 12]) {
+        let tol = 1e-9 * self.dt.unwrap_or(1.0).min(t.abs().max(1e-300));
+        if self.last_emitted.is_none_or(|ts| (ts - t).abs() > tol) {
+            self.emit(model, law, t, y);
+        } else {
+            model.output_row(t, y, law, &mut self.row);
+        }
+    }
 }
 
 /// What a round decided for a lane's attempted step.
@@ -145,8 +237,8 @@ struct Batch {
     atol: Lane,
 }
 
-/// How a lane's flight ended.
-type Finished = (usize, Result<FlightSummary, SetupError>);
+/// How a lane's flight ended: its summary and, for a recorded flight, its run output.
+type Finished = (usize, Result<(FlightSummary, Option<RunOutput>), SetupError>);
 
 impl Batch {
     fn new() -> Self {
@@ -186,7 +278,13 @@ impl Batch {
 
     /// Starts flight `index` of `scenario` in lane `l`, as `Simulation::run` and `propagate`
     /// start it; Some(result) if it ends before its first step.
-    fn start(&mut self, l: usize, index: usize, scenario: &Scenario) -> Option<Finished> {
+    fn start(
+        &mut self,
+        l: usize,
+        index: usize,
+        scenario: &Scenario,
+        record: bool,
+    ) -> Option<Finished> {
         let started = Instant::now();
         if let Err(e) = scenario.validate() {
             return Some((index, Err(e.into())));
@@ -211,6 +309,7 @@ impl Batch {
             limit: scenario.run.max_coning_deg.to_radians(),
         }));
         let mut observer = SummaryObserver::default();
+        let rec = record.then(|| Recording::new(&model, scenario));
         let obs0 = model.observe(0.0, &y0);
         observer.step(&obs0);
         let g_prev: Vec<f64> = events.iter().map(|e| e.event().value(&obs0)).collect();
@@ -240,15 +339,20 @@ impl Batch {
             steps: 0,
             started,
             dense: None,
+            rec,
         };
         if let Err(cause) = check_finite(0.0, &y0) {
             let termination = Termination::Failed(Failure::InitialState {
                 cause: Box::new(cause),
             });
-            return Some((index, Ok(finish(&flight, &termination))));
+            return Some(conclude(flight, termination, 0.0, &y0));
+        }
+        if let Some(rec) = flight.rec.as_mut().filter(|r| r.dt.is_none()) {
+            // no output interval: the first state is a sample (as `propagate`)
+            rec.emit(&flight.model, &flight.law, 0.0, &y0);
         }
         if t_end <= 0.0 {
-            return Some((index, Ok(finish(&flight, &Termination::EndTime))));
+            return Some(conclude(flight, Termination::EndTime, 0.0, &y0));
         }
         self.init_lane(l, &mut flight, 0.0, &y0);
         self.flights[l] = Some(flight);
@@ -286,6 +390,10 @@ impl Batch {
         for n in 0..12 {
             self.f_now[n][l] = f0[n];
         }
+        if let Some(rec) = fl.rec.as_mut() {
+            // a sample that falls on the segment start (the state itself)
+            rec.emit_samples(&fl.model, &fl.law, t0, t0, false, y0, |_| *y0);
+        }
     }
 
     /// One lock-step round: each busy lane attempts a step; returns the flights that ended.
@@ -299,7 +407,7 @@ impl Batch {
             let t = self.t[l];
             if fl.segment_steps >= fl.max_steps {
                 let failure = step_failure(&StepError::MaxSteps { t });
-                self.end(l, Termination::Failed(failure), done);
+                self.end_here(l, Termination::Failed(failure), done);
                 continue;
             }
             fl.segment_steps += 1;
@@ -315,7 +423,7 @@ impl Batch {
             }
             if hl.abs() <= 10.0 * f64::EPSILON * t.abs().max(1e-300) {
                 let failure = step_failure(&StepError::StepSize { t });
-                self.end(l, Termination::Failed(failure), done);
+                self.end_here(l, Termination::Failed(failure), done);
                 continue;
             }
             h[l] = hl;
@@ -347,6 +455,7 @@ impl Batch {
             self.model
                 .derivative(&fsal_t, &fsal_y, &self.laws, &mut f_new);
         }
+        let mut stepped = [false; LANES];
         for l in 0..LANES {
             let Attempt::Step { last } = attempt[l] else {
                 continue;
@@ -356,7 +465,7 @@ impl Batch {
             fl.evaluations += (STAGES - 1) as u64;
             if !err.is_finite() {
                 let failure = step_failure(&StepError::NotFinite { t: self.t[l] });
-                self.end(l, Termination::Failed(failure), done);
+                self.end_here(l, Termination::Failed(failure), done);
                 continue;
             }
             let fac11 = err.powf(EXPO);
@@ -383,7 +492,31 @@ impl Batch {
             fl.h = h_new;
             fl.dense = None;
             fl.steps += 1;
-            self.after_step(l, done);
+            stepped[l] = true;
+        }
+        // the dense outputs the recorded lanes' samples need, all lanes at once
+        let need: [bool; LANES] = std::array::from_fn(|l| {
+            stepped[l]
+                && self.flights[l].as_ref().is_some_and(|fl| {
+                    fl.rec
+                        .as_ref()
+                        .is_some_and(|r| r.needs_dense(self.t_prev[l], self.t[l]))
+                        && check_finite(self.t_prev[l], &Self::lane_state(&self.y, l)).is_ok()
+                })
+        });
+        if need.contains(&true) {
+            let dense = self.dense_lanes(&need);
+            for l in 0..LANES {
+                if let (Some(d), Some(fl)) = (dense[l], self.flights[l].as_mut()) {
+                    fl.dense = Some(d);
+                    fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+                }
+            }
+        }
+        for l in 0..LANES {
+            if stepped[l] {
+                self.after_step(l, done);
+            }
         }
     }
 
@@ -479,7 +612,8 @@ impl Batch {
         let (t_prev, t_curr) = (self.t_prev[l], self.t[l]);
         let y_curr = Self::lane_state(&self.y, l);
         if let Err(cause) = check_finite(t_prev, &y_curr) {
-            self.end(l, Termination::Failed(cause), done);
+            let y_prev = Self::lane_state(&self.y_prev, l);
+            self.end(l, Termination::Failed(cause), (t_prev, y_prev), done);
             return;
         }
         let mut fl = self.flights[l].take().expect("a busy lane has a flight");
@@ -520,6 +654,9 @@ impl Batch {
                 observation: obs_e,
             };
             fl.observer.event(&record);
+            if let Some(rec) = fl.rec.as_mut() {
+                rec.events.push(record.clone());
+            }
             let stop = match e.action(&obs_e) {
                 EventAction::Record => None,
                 EventAction::Stop => Some(Termination::Event {
@@ -530,16 +667,18 @@ impl Batch {
             };
             if let Some(stop) = stop {
                 fl.observer.step(&obs_e);
+                self.record_samples(l, &mut fl, te, true, &ye);
                 self.flights[l] = Some(fl);
-                self.end(l, stop, done);
+                self.end(l, stop, (te, ye), done);
                 return;
             }
         }
         fl.observer.step(&obs);
+        self.record_samples(l, &mut fl, t_curr, false, &y_curr);
         if t_curr >= fl.seg_end {
             if t_curr >= fl.t_end {
                 self.flights[l] = Some(fl);
-                self.end(l, Termination::EndTime, done);
+                self.end(l, Termination::EndTime, (t_curr, y_curr), done);
                 return;
             }
             fl.seg_end = segment_end(&fl.actuator, t_curr, fl.t_end);
@@ -550,12 +689,80 @@ impl Batch {
         self.flights[l] = Some(fl);
     }
 
+    /// Shows the samples due up to `upto` in lane `l`'s last step to its recording, if it
+    /// keeps one (the dense output built if a sample needs it and not built yet).
+    fn record_samples(&self, l: usize, fl: &mut Flight, upto: f64, strict: bool, y_up: &[f64; 12]) {
+        let Some(mut rec) = fl.rec.take() else {
+            return;
+        };
+        let (t_prev, t_curr) = (self.t_prev[l], self.t[l]);
+        let y_curr = Self::lane_state(&self.y, l);
+        let mut cache = fl.dense;
+        let mut built = false;
+        rec.emit_samples(&fl.model, &fl.law, t_prev, upto, strict, y_up, |c| {
+            let d = cache.get_or_insert_with(|| {
+                built = true;
+                self.dense(l, fl)
+            });
+            interpolate(d, (t_prev, t_curr), fl.h_used, &y_curr, c)
+        });
+        fl.dense = cache;
+        if built {
+            fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+        }
+        fl.rec = Some(rec);
+    }
+
+    /// [`Batch::dense`] of every lane in `which` at once: their three extra stages evaluated
+    /// together (lanes do not mix, so each is the same bits as alone).
+    fn dense_lanes(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
+        let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
+        let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
+        for i in STAGES + 1..DENSE_STAGES {
+            let mut ts = self.t;
+            let mut ys = self.y;
+            for l in (0..LANES).filter(|&l| which[l]) {
+                for n in 0..12 {
+                    let mut acc = 0.0;
+                    for j in 0..i {
+                        let a = self.tab.a[i][j];
+                        if a != 0.0 {
+                            let k = match j {
+                                j if j < STAGES => self.k[j][n][l],
+                                STAGES => self.f_now[n][l],
+                                j => extra[j - STAGES - 1][n][l],
+                            };
+                            acc += a * k;
+                        }
+                    }
+                    ys[n][l] = self.y_prev[n][l] + h[l] * acc;
+                }
+                ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
+            }
+            let mut out = [[0.0; LANES]; 12];
+            self.model.derivative(&ts, &ys, &self.laws, &mut out);
+            extra[i - STAGES - 1] = out;
+        }
+        std::array::from_fn(|l| {
+            which[l].then(|| {
+                let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
+                for j in 0..STAGES {
+                    k[j] = Self::lane_state(&self.k[j], l);
+                }
+                k[STAGES] = Self::lane_state(&self.f_now, l);
+                for i in STAGES + 1..DENSE_STAGES {
+                    k[i] = Self::lane_state(&extra[i - STAGES - 1], l);
+                }
+                self.contd8(l, h[l], &k)
+            })
+        })
+    }
+
     /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
     /// stages, evaluated for this lane alone.
     fn dense(&self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
         let h = fl.h_used;
         let y_prev = Self::lane_state(&self.y_prev, l);
-        let y = Self::lane_state(&self.y, l);
         let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
         for j in 0..STAGES {
             k[j] = Self::lane_state(&self.k[j], l);
@@ -574,6 +781,13 @@ impl Batch {
             let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
             k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys);
         }
+        self.contd8(l, h, &k)
+    }
+
+    /// The contd8 coefficients of lane `l`'s last step of size `h` from its sixteen stages.
+    fn contd8(&self, l: usize, h: f64, k: &[[f64; 12]; DENSE_STAGES]) -> [[f64; 12]; 8] {
+        let y_prev = Self::lane_state(&self.y_prev, l);
+        let y = Self::lane_state(&self.y, l);
         let mut cont = [[0.0; 12]; 8];
         for n in 0..12 {
             let ydiff = y[n] - y_prev[n];
@@ -595,11 +809,24 @@ impl Batch {
         cont
     }
 
-    /// Ends lane `l`'s flight with `termination` and frees the lane.
-    fn end(&mut self, l: usize, termination: Termination, done: &mut Vec<Finished>) {
+    /// Ends lane `l`'s flight with `termination` at (t, y) (its final state) and frees the
+    /// lane.
+    fn end(
+        &mut self,
+        l: usize,
+        termination: Termination,
+        at: (f64, [f64; 12]),
+        done: &mut Vec<Finished>,
+    ) {
         if let Some(fl) = self.flights[l].take() {
-            done.push((fl.index, Ok(finish(&fl, &termination))));
+            done.push(conclude(fl, termination, at.0, &at.1));
         }
+    }
+
+    /// [`Batch::end`] at the lane's current state (a step that could not be taken).
+    fn end_here(&mut self, l: usize, termination: Termination, done: &mut Vec<Finished>) {
+        let at = (self.t[l], Self::lane_state(&self.y, l));
+        self.end(l, termination, at, done);
     }
 
     fn busy(&self) -> bool {
@@ -640,12 +867,53 @@ fn finish(fl: &Flight, termination: &Termination) -> FlightSummary {
     )
 }
 
+/// The end of flight `fl` with `termination` at its final state (t, y): its summary and, if
+/// it keeps a recording, its run output (the record closed by the final state).
+fn conclude(mut fl: Flight, termination: Termination, t: f64, y: &[f64; 12]) -> Finished {
+    let summary = finish(&fl, &termination);
+    let out = fl.rec.take().map(|mut rec| {
+        rec.close(&fl.model, &fl.law, t, y);
+        RunOutput {
+            trajectory: rec.trajectory,
+            termination,
+            events: rec.events,
+            final_row: rec.row,
+            flight: summary.clone(),
+            rhs_evaluations: fl.evaluations,
+            steps: fl.steps,
+            wall_time_s: summary.wall_time_s,
+        }
+    });
+    (fl.index, Ok((summary, out)))
+}
+
 /// Flies every scenario of `scenarios` in lanes, four at a time, a lane taking the next
 /// scenario as soon as its flight ends; results in the order given. Every scenario must be
 /// [`super::batchable`] (the caller decides); the summary of each is the one
 /// [`crate::simulation::summarize`] computes, up to the round-off of the lane kernel.
 pub fn fly(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
-    let mut results: Vec<Option<Result<FlightSummary, SetupError>>> =
+    fly_all(scenarios, false)
+        .into_iter()
+        .map(|r| r.map(|(summary, _)| summary))
+        .collect()
+}
+
+/// [`fly`] keeping each flight's trajectory: the run output [`crate::simulation::simulate`]
+/// gives (samples every `run.output_interval_s` interpolated on each lane's own dense output,
+/// the events, the final row and the summary), up to the round-off of the lane kernel. A
+/// flight's output is the same bits whatever its lane and companions.
+pub fn fly_recorded(scenarios: &[&Scenario]) -> Vec<Result<RunOutput, SetupError>> {
+    fly_all(scenarios, true)
+        .into_iter()
+        .map(|r| r.map(|(_, out)| out.expect("a recorded flight has its output")))
+        .collect()
+}
+
+fn fly_all(
+    scenarios: &[&Scenario],
+    record: bool,
+) -> Vec<Result<(FlightSummary, Option<RunOutput>), SetupError>> {
+    let mut results: Vec<Option<Result<(FlightSummary, Option<RunOutput>), SetupError>>> =
         (0..scenarios.len()).map(|_| None).collect();
     let mut batch = Batch::new();
     let mut next = 0;
@@ -653,7 +921,7 @@ pub fn fly(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
     loop {
         for l in 0..LANES {
             while batch.flights[l].is_none() && next < scenarios.len() {
-                if let Some(f) = batch.start(l, next, scenarios[next]) {
+                if let Some(f) = batch.start(l, next, scenarios[next], record) {
                     done.push(f);
                 }
                 next += 1;

@@ -15,8 +15,7 @@ pub mod wind;
 use thiserror::Error;
 
 use crate::scenario::Scenario;
-use crate::simulation::{simulate, RunOutput, SetupError};
-use crate::study::run_parallel;
+use crate::simulation::{RunOutput, SetupError};
 use crate::trajectory::Trajectory;
 
 /// A scenario with the label its curve carries in a figure legend.
@@ -78,8 +77,10 @@ pub struct RunError {
     pub source: SetupError,
 }
 
-/// Runs `jobs` in parallel with samara's one runner ([`crate::study::run_parallel`]), in
-/// order; `on_done` is called after each job (for a progress bar). A scenario that several jobs
+/// Runs `jobs` in parallel, in order, through [`crate::lanes::simulate_batch`]: the
+/// thesis-formulation flights four at a time in SIMD lanes (trajectories sampled on each
+/// lane's dense output), the others (reduced, rigid-body, turbulent air) through the scalar
+/// `simulate`; `on_done` is called after each job (for a progress bar). A scenario that several jobs
 /// share (a sweep's run that another sweep repeats, e.g. a case's T_phi and T_P sweeps both
 /// start at its mass sweep's run at the preset fraction) is flown once and its output copied:
 /// a flight is a pure function of its scenario, so the copy is the output flying it again
@@ -101,7 +102,8 @@ pub fn run_all(jobs: Vec<Labelled>, on_done: &(dyn Fn() + Sync)) -> Result<Vec<R
             })
         })
         .collect();
-    let results = run_parallel(&flown, |&u| simulate(&jobs[u].scenario), on_done);
+    let scenarios: Vec<&Scenario> = flown.iter().map(|&u| &jobs[u].scenario).collect();
+    let results = crate::lanes::simulate_batch(&scenarios, on_done);
     for _ in flown.len()..jobs.len() {
         on_done();
     }
