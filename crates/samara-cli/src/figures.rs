@@ -167,6 +167,21 @@ fn log_tick(v: &f64) -> String {
     }
 }
 
+/// A tick label on a log10 axis that spans whole decades: 10^v at a whole v, nothing between
+/// (a half-decade tick would read 0.3162).
+fn decade_tick(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        log_tick(&v.round())
+    } else {
+        String::new()
+    }
+}
+
+/// Whole decades inside the log10 range [y0, y1] (as counted on the axis: 10^-2 to 10^0 is 3).
+fn whole_decades(y0: f64, y1: f64) -> f64 {
+    y1.floor() - y0.ceil() + 1.0
+}
+
 /// The y-value a panel draws for `y` (its log10 on a log axis; `None`: not drawn).
 fn panel_y(p: &Panel, y: f64) -> Option<f64> {
     if p.log_y {
@@ -231,7 +246,17 @@ where
         .x_label_area_size(38)
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    let y_ticks: &dyn Fn(&f64) -> String = if p.log_y { &log_tick } else { &tick };
+    // a log axis over two decades or more is ticked at whole decades only
+    let decades = whole_decades(y0, y1);
+    let decade_axis = p.log_y && decades >= 2.0;
+    let y_ticks: &dyn Fn(&f64) -> String = if decade_axis {
+        &decade_tick
+    } else if p.log_y {
+        &log_tick
+    } else {
+        &tick
+    };
+    let y_labels = if decade_axis { decades as usize } else { 6 };
     chart
         .configure_mesh()
         .x_desc(&p.x_label)
@@ -239,7 +264,7 @@ where
         .label_style(("sans-serif", 12))
         .axis_desc_style(("sans-serif", 14))
         .x_labels(6)
-        .y_labels(6)
+        .y_labels(y_labels)
         .x_label_formatter(&tick)
         .y_label_formatter(&y_ticks)
         .light_line_style(RGBColor(235, 235, 235))
@@ -467,6 +492,19 @@ pub struct Figure {
     pub size: (u32, u32),
 }
 
+impl Figure {
+    /// A figure of one 2-D panel, `size` pixels.
+    pub fn single(title: impl Into<String>, panel: Panel, size: (u32, u32)) -> Self {
+        Self {
+            title: title.into(),
+            view3d: None,
+            panels: vec![panel],
+            columns: 1,
+            size,
+        }
+    }
+}
+
 fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), AnyErr>
 where
     DB::ErrorType: 'static,
@@ -533,6 +571,13 @@ mod tests {
         assert_eq!(tick(&-0.00004), "-0.00004");
         assert_eq!(log_tick(&-2.0), "0.01");
         assert_eq!(log_tick(&-4.0), "1e-4");
+        // a log axis over whole decades labels 10^k only, never a half decade
+        assert_eq!(decade_tick(&-1.0), "0.1");
+        assert_eq!(decade_tick(&(-2.0 + 1e-12)), "0.01");
+        assert_eq!(decade_tick(&-0.5), "");
+        assert_eq!(decade_tick(&-1.5), "");
+        assert_eq!(whole_decades(-2.3, 0.4), 3.0);
+        assert_eq!(whole_decades(-0.9, -0.2), 0.0);
     }
 
     #[test]

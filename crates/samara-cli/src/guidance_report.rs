@@ -349,15 +349,13 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     )?;
     sink.save_linked(
         "fig-guide-2",
-        Figure {
-            title: format!(
+        Figure::single(
+            format!(
                 "Guidance: closed-loop landings, phase-pulse law, fraction {FRACTION}, still air"
             ),
-            view3d: None,
-            panels: vec![grid_panel],
-            columns: 1,
-            size: (760, 760),
-        },
+            grid_panel,
+            (760, 760),
+        ),
         Some("fig-guide-2"),
     )?;
 
@@ -424,13 +422,7 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     )?;
     sink.save_linked(
         "fig-guide-3",
-        Figure {
-            title: "Guidance: open-loop Case 2 trigger time and size optimised against the planned 3 m/s wind".into(),
-            view3d: None,
-            panels: vec![conv],
-            columns: 1,
-            size: (900, 560),
-        },
+        Figure::single("Guidance: open-loop Case 2 trigger time and size optimised against the planned 3 m/s wind", conv, (900, 560)),
         Some("fig-guide-3"),
     )?;
     let open_loop = problem.scenario(&best.best)?;

@@ -23,7 +23,11 @@ fn progress(bars: &MultiProgress, what: &str, n: usize) -> ProgressBar {
 }
 
 /// Runs the scenarios of `studies` with a progress bar titled `what`.
-fn run(bars: &MultiProgress, what: &str, studies: impl IntoIterator<Item = Study>) -> Result<Vec<Run>> {
+fn run(
+    bars: &MultiProgress,
+    what: &str,
+    studies: impl IntoIterator<Item = Study>,
+) -> Result<Vec<Run>> {
     let jobs: Vec<Labelled> = studies.into_iter().flat_map(|s| s.runs).collect();
     let bar = progress(bars, what, jobs.len());
     let runs = run_all(jobs, &|| bar.inc(1))?;

@@ -385,10 +385,9 @@ pub fn planform(planform: &Planform) -> Figure {
             (x, planform.w_over_b_at(x))
         })
         .collect();
-    Figure {
-        title: "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)".into(),
-        view3d: None,
-        panels: vec![Panel::new(
+    Figure::single(
+        "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)",
+        Panel::new(
             "normalised width",
             "r / R",
             "w / b",
@@ -396,10 +395,9 @@ pub fn planform(planform: &Planform) -> Figure {
                 "built-in stand-in shape, scaled by 0.64616: calibrated to the published phi(3.4263 s)",
                 pts,
             ),
-        )],
-        columns: 1,
-        size: (800, 520),
-    }
+        ),
+        (800, 520),
+    )
 }
 
 /// Figure 4-1: the 6-DoF model's first 20 s against the reduced-order model.
@@ -644,13 +642,7 @@ pub fn wind(runs: &[Run], conditions: &[samara::thesis::wind::AirCondition]) -> 
             columns: 3,
             size: (1500, 900),
         },
-        Figure {
-            title: "Wind 2. Drift of the uncontrolled vehicle in each air condition (20 m drop, wind towards +x)".into(),
-            view3d: None,
-            panels: vec![overhead],
-            columns: 1,
-            size: (1100, 700),
-        },
+        Figure::single("Wind 2. Drift of the uncontrolled vehicle in each air condition (20 m drop, wind towards +x)", overhead, (1100, 700)),
     ]
 }
 
@@ -727,13 +719,7 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
             .collect(),
     );
     [
-        Figure {
-            title: "Footprint 1. Landing points of dispersed drops from 30 m in a light breeze (grey discs: nominal landing points)".into(),
-            view3d: None,
-            panels: vec![scatter_panel],
-            columns: 1,
-            size: (1100, 900),
-        },
+        Figure::single("Footprint 1. Landing points of dispersed drops from 30 m in a light breeze (grey discs: nominal landing points)", scatter_panel, (1100, 900)),
         Figure {
             title: "Footprint 2. Landing density".into(),
             view3d: None,
@@ -741,13 +727,7 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
             columns: 2,
             size: (1400, 700),
         },
-        Figure {
-            title: "Footprint 3. Convergence of CEP50 with the number of cases".into(),
-            view3d: None,
-            panels: vec![convergence],
-            columns: 1,
-            size: (1000, 600),
-        },
+        Figure::single("Footprint 3. Convergence of CEP50 with the number of cases", convergence, (1000, 600)),
     ]
 }
 

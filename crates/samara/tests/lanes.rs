@@ -459,3 +459,124 @@ fn measure_agreement_over_200_flights() {
         );
     }
 }
+
+/// Scenarios with trajectories for the recorded-flight tests: short Case 1 to 4 flights and
+/// baseline drops onto the ground (a terminal event, so the last samples come before it and
+/// the record closes at the located impact), at a few output intervals (one of them not a
+/// divisor of the duration, one zero: first and last states only).
+fn recorded_scenarios() -> Vec<Scenario> {
+    let mut out = Vec::new();
+    for (k, preset) in ["case1", "case2", "case3", "case4", "baseline"]
+        .iter()
+        .enumerate()
+    {
+        let mut s = Scenario::preset(preset).unwrap();
+        s.run.duration_s = 4.0 + 0.25 * k as f64;
+        s.run.output_interval_s = [0.001, 0.0037, 0.01, 0.0, 0.002][k];
+        out.push(s);
+    }
+    for (k, frac) in [0.2, 0.5, 0.7].iter().enumerate() {
+        let mut s = Scenario::preset("case2").unwrap();
+        s.vehicle.moving_mass_fraction = *frac;
+        s.initial.z_m = 3.0 + k as f64;
+        s.run.ground_altitude_m = Some(0.0);
+        s.run.duration_s = 20.0;
+        s.run.output_interval_s = 0.005;
+        out.push(s);
+    }
+    for s in &out {
+        assert!(lanes::batchable(s));
+    }
+    out
+}
+
+/// Everything of a run output but its wall time, as bits.
+fn output_bits(o: &samara::simulation::RunOutput) -> (Vec<Vec<u64>>, Vec<u64>, String, String) {
+    (
+        o.trajectory
+            .columns
+            .iter()
+            .map(|c| c.iter().map(|v| v.to_bits()).collect())
+            .collect(),
+        o.final_row.iter().map(|v| v.to_bits()).collect(),
+        format!("{:?}", o.termination),
+        format!("{:?}", o.events),
+    )
+}
+
+#[test]
+fn a_recorded_flight_is_the_same_bits_whatever_its_lane_and_companions() {
+    let all = recorded_scenarios();
+    let refs: Vec<&Scenario> = all.iter().collect();
+    let forward = lanes::stepper::fly_recorded(&refs);
+    let reversed: Vec<&Scenario> = refs.iter().rev().copied().collect();
+    let mut backward = lanes::stepper::fly_recorded(&reversed);
+    backward.reverse();
+    for (i, s) in all.iter().enumerate() {
+        let alone = lanes::stepper::fly_recorded(&[s]);
+        let a = output_bits(alone[0].as_ref().unwrap());
+        assert_eq!(
+            output_bits(forward[i].as_ref().unwrap()),
+            a,
+            "case {i} among all"
+        );
+        assert_eq!(
+            output_bits(backward[i].as_ref().unwrap()),
+            a,
+            "case {i} reversed"
+        );
+    }
+    // and through the batch entry point, in chunks on the pool
+    let batch = lanes::simulate_batch(&refs, &|| {});
+    for (i, r) in batch.iter().enumerate() {
+        assert_eq!(
+            output_bits(r.as_ref().unwrap()),
+            output_bits(forward[i].as_ref().unwrap()),
+            "case {i} in simulate_batch"
+        );
+    }
+}
+
+#[test]
+fn recorded_flights_agree_with_the_scalar_simulate() {
+    for (i, s) in recorded_scenarios().iter().enumerate() {
+        let lane = lanes::stepper::fly_recorded(&[s]).pop().unwrap().unwrap();
+        let scalar = samara::simulation::simulate(s).unwrap();
+        let (tl, ts) = (&lane.trajectory, &scalar.trajectory);
+        assert_eq!(tl.names, ts.names, "case {i}");
+        assert_eq!(tl.len(), ts.len(), "case {i}: sample count");
+        assert!(tl.len() >= 2, "case {i}");
+        assert_eq!(
+            format!("{:?}", lane.termination).split('{').next(),
+            format!("{:?}", scalar.termination).split('{').next(),
+            "case {i}"
+        );
+        assert_eq!(lane.events.len(), scalar.events.len(), "case {i}");
+        // sample times are k dt in both (the last one, at a located event, within 1e-9 s)
+        let n = tl.len();
+        assert_eq!(
+            tl.columns[0][..n - 1],
+            ts.columns[0][..n - 1],
+            "case {i}: times"
+        );
+        for (j, (cl, cs)) in tl.columns.iter().zip(&ts.columns).enumerate() {
+            let scale = cs.iter().fold(1e-3_f64, |m, v| m.max(v.abs()));
+            let worst = cl
+                .iter()
+                .zip(cs)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= 1e-7 * scale,
+                "case {i}, column {:?}: {worst:e} of {scale:e}",
+                tl.names[j]
+            );
+        }
+        for (a, b) in lane.final_row.iter().zip(&scalar.final_row) {
+            assert!(
+                (a - b).abs() <= 1e-7 * b.abs().max(1.0),
+                "case {i}: final row"
+            );
+        }
+    }
+}

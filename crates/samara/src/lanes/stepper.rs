@@ -21,16 +21,16 @@ use crate::actuator::{MassLaw, ProfileActuator};
 use crate::control::Actuator;
 use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
+use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
 use crate::integrator::{initial_step, tiny_step, StepError};
 use crate::observer::Observer;
 use crate::propagate::{locate_on, segment_end, step_failure};
 use crate::scenario::Scenario;
-use crate::formulation::Output;
 use crate::simulation::{initial_observation, RunOutput};
-use crate::trajectory::Trajectory;
 use crate::summary::{FlightSummary, RunStats, SummaryObserver};
 use crate::termination::{Failure, Termination};
+use crate::trajectory::Trajectory;
 use crate::validate::SetupError;
 
 /// Stages of a DOP853 step; three more build the dense output.
@@ -238,7 +238,10 @@ struct Batch {
 }
 
 /// How a lane's flight ended: its summary and, for a recorded flight, its run output.
-type Finished = (usize, Result<(FlightSummary, Option<RunOutput>), SetupError>);
+type Finished = (
+    usize,
+    Result<(FlightSummary, Option<RunOutput>), SetupError>,
+);
 
 impl Batch {
     fn new() -> Self {
