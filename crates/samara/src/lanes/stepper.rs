@@ -237,11 +237,11 @@ struct Batch {
     atol: Lane,
 }
 
-/// How a lane's flight ended: its summary and, for a recorded flight, its run output.
-type Finished = (
-    usize,
-    Result<(FlightSummary, Option<RunOutput>), SetupError>,
-);
+/// A flight's result: its summary and, for a recorded flight, its run output.
+type Flown = Result<(FlightSummary, Option<RunOutput>), SetupError>;
+
+/// How a lane's flight ended: its index and result.
+type Finished = (usize, Flown);
 
 impl Batch {
     fn new() -> Self {
@@ -912,12 +912,8 @@ pub fn fly_recorded(scenarios: &[&Scenario]) -> Vec<Result<RunOutput, SetupError
         .collect()
 }
 
-fn fly_all(
-    scenarios: &[&Scenario],
-    record: bool,
-) -> Vec<Result<(FlightSummary, Option<RunOutput>), SetupError>> {
-    let mut results: Vec<Option<Result<(FlightSummary, Option<RunOutput>), SetupError>>> =
-        (0..scenarios.len()).map(|_| None).collect();
+fn fly_all(scenarios: &[&Scenario], record: bool) -> Vec<Flown> {
+    let mut results: Vec<Option<Flown>> = (0..scenarios.len()).map(|_| None).collect();
     let mut batch = Batch::new();
     let mut next = 0;
     let mut done: Vec<Finished> = Vec::new();
