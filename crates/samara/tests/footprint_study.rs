@@ -68,3 +68,44 @@ fn a_dispersed_case_is_bit_identical_alone_sharded_and_on_many_threads() {
         );
     }
 }
+
+/// The footprint's tolerance is converged for what the report prints (millimetres): the first
+/// cases of both vehicles land within 1e-5 m of where tolerances 100 times tighter put them
+/// (8.3e-6 m at most over all 300 cases of Case 2; 7e-5 m at 1e-6, which this would catch).
+#[test]
+fn regress_the_footprint_tolerance_moves_no_landing_by_10_micrometres() {
+    use samara::thesis::footprint::FOOTPRINT_TOLERANCE;
+    for v in ["baseline", "case2"] {
+        let st = study(v, 300);
+        let at: Vec<samara::scenario::Scenario> = (0..24)
+            .map(|i| st.spec(i).unwrap().scenario.unwrap())
+            .collect();
+        assert!(at.iter().all(|s| s.integrator.rtol == FOOTPRINT_TOLERANCE));
+        let tight: Vec<samara::scenario::Scenario> = at
+            .iter()
+            .map(|s| {
+                let mut s = s.clone();
+                s.integrator.rtol = FOOTPRINT_TOLERANCE / 100.0;
+                s.integrator.atol = FOOTPRINT_TOLERANCE / 100.0;
+                s
+            })
+            .collect();
+        let fly = |ss: &[samara::scenario::Scenario]| {
+            let refs: Vec<&samara::scenario::Scenario> = ss.iter().collect();
+            samara::lanes::summarize_batch(&refs)
+        };
+        let (a, b) = (fly(&at), fly(&tight));
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(a, b)| {
+                let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+                let dx = a.impact_x_m.unwrap() - b.impact_x_m.unwrap();
+                let dy = a.impact_y_m.unwrap() - b.impact_y_m.unwrap();
+                dx.hypot(dy)
+            })
+            .fold(0.0, f64::max);
+        eprintln!("{v}: largest landing shift {worst:e} m");
+        assert!(worst < 1e-5, "{v}: {worst:e} m");
+    }
+}
