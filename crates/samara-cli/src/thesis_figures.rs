@@ -743,6 +743,36 @@ mod tests {
         [t, p, v]
     }
 
+    /// Figure data is found again by its runs, not by where they sit: a study dropped and
+    /// the next allocated in its place gets a data file of its own, and the same runs link to
+    /// the file already written.
+    #[test]
+    fn figure_data_is_keyed_by_its_runs_not_by_their_address() {
+        let dir = std::env::temp_dir().join(format!("samara-sink-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let runs = |label: &str| -> Vec<Run> {
+            let mut s = Scenario::preset("baseline").unwrap();
+            s.run.duration_s = 0.02;
+            let jobs = vec![samara::thesis::Labelled::new(label, s)];
+            samara::thesis::run_all(jobs, &|| {}).unwrap()
+        };
+        let fig = || Figure::single("t", Panel::new("p", "x", "y", vec![]), (10, 10));
+        let mut sink = Sink::new(&dir);
+        let first = runs("first");
+        sink.save("fig-a", fig(), &first).unwrap();
+        drop(first);
+        let second = runs("second");
+        sink.save("fig-b", fig(), &second).unwrap();
+        let again = runs("second");
+        sink.save("fig-c", fig(), &again).unwrap();
+        let data: Vec<Option<&str>> = sink.saved.iter().map(|f| f.data.as_deref()).collect();
+        assert_eq!(data, [Some("fig-a"), Some("fig-b"), Some("fig-b")]);
+        let legend = std::fs::read_to_string(dir.join("fig-b.runs.csv")).unwrap();
+        assert!(legend.contains("second"), "{legend}");
+        sink.pending.clear();
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
     #[test]
     fn a_revolution_mean_removes_the_rotation_and_the_band_spans_it() {
         // 12 rev/s, amplitude 3 about 1.5: mean 1.5, range [-1.5, 4.5]
