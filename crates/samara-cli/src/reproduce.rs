@@ -7,9 +7,10 @@ use std::time::Instant;
 
 use anyhow::Result;
 use indicatif::{MultiProgress, ProgressBar};
+use rayon::prelude::*;
 use samara::planform::Planform;
 use samara::thesis::claims::{claims, ClaimInputs};
-use samara::thesis::studies::{self, Study, CASES};
+use samara::thesis::studies::{self, Case, Study, CASES};
 use samara::thesis::{comparison, footprint, run_all, wind, Labelled, Run};
 
 use crate::captions;
@@ -80,13 +81,21 @@ struct ThesisPart {
     wind_table: (Vec<String>, Vec<Vec<String>>),
 }
 
-/// Flies the thesis's studies, the comparison and the wind study, and saves their figures.
-fn thesis_part(out: &Path, bars: &MultiProgress) -> Result<ThesisPart> {
+/// A section drawn into a sink of its own (flushed), so sections can run side by side; the
+/// caller appends the sinks in report order.
+fn drawn<T>(out: &Path, f: impl FnOnce(&mut Sink) -> Result<T>) -> Result<(Sink, T)> {
     let mut sink = Sink::new(out);
-    let mut notes = Vec::new();
-    sink.save("fig-3-5", figs::planform(&Planform::default_table()), &[])?;
+    let value = f(&mut sink)?;
+    sink.flush()?;
+    Ok((sink, value))
+}
 
-    // Section 4.1 and 4.2: baseline (60 s), reduced model, baseline mass sweep.
+/// What the baseline section leaves: the 60-s baseline and the reduced model, the mass sweep,
+/// the baseline's analysis and the trigger note.
+type BaselinePart = (Vec<Run>, Vec<Run>, studies::BaselineAnalysis, String);
+
+/// Section 4.1 and 4.2: baseline (60 s), reduced model, baseline mass sweep.
+fn baseline_section(sink: &mut Sink, bars: &MultiProgress) -> Result<BaselinePart> {
     let mut done = run(
         bars,
         "baseline studies",
@@ -107,52 +116,128 @@ fn thesis_part(out: &Path, bars: &MultiProgress) -> Result<ThesisPart> {
     let b60s = std::slice::from_ref(b60);
     sink.study(2, "Baseline case", " (60 s)", b60s)?;
     sink.save("fig-4-5", figs::precession(b60, &base), b60s)?;
-    notes.push(studies::trigger_note(b60.trajectory(), &base)?);
+    let note = studies::trigger_note(b60.trajectory(), &base)?;
     sink.study(6, "Baseline", ", varying moving-mass size", &sweep)?;
+    Ok((done, sweep, base, note))
+}
 
-    // Section 4.3: each case's mass, T_phi and T_P sweeps.
+/// One case's studies (section 4.3.x): its mass, T_phi and T_P sweeps and the note on the runs
+/// that stopped early.
+struct CaseStudies {
+    mass: Vec<Run>,
+    tphi: Vec<Run>,
+    tp: Vec<Run>,
+    note: Option<String>,
+}
+
+/// Section 4.3.x: a case's mass, T_phi and T_P sweeps and their nine figures.
+fn case_section(case: &Case, sink: &mut Sink, bars: &MultiProgress) -> Result<CaseStudies> {
+    let mut all = run(
+        bars,
+        &format!("{} studies", case.name),
+        [
+            studies::case_mass_sweep(case),
+            studies::case_tphi_sweep(case),
+            studies::case_tp_sweep(case),
+        ],
+    )?;
+    let tp = all.split_off(13);
+    let tphi = all.split_off(8);
+    let blocks = [
+        (0, &all, "varying moving-mass size"),
+        (
+            3,
+            &tphi,
+            "varying trigger time about the autorotation (T_phi)",
+        ),
+        (
+            6,
+            &tp,
+            "varying trigger time about the precession cycle (T_P)",
+        ),
+    ];
+    for (k, block, what) in blocks {
+        sink.study(
+            case.first_figure + k,
+            case.name,
+            &format!(", {what}"),
+            block,
+        )?;
+    }
+    let note = studies::failed_note(case.name, all.iter().chain(&tphi).chain(&tp));
+    Ok(CaseStudies {
+        mass: all,
+        tphi,
+        tp,
+        note,
+    })
+}
+
+/// The thesis's formulation against the rigid-body one: its figures and headlines.
+fn comparison_section(sink: &mut Sink, bars: &MultiProgress) -> Result<Vec<comparison::Headline>> {
+    let cmp = run(bars, "formulation comparison", [studies::comparison()])?;
+    let heads = comparison::headlines(&cmp)?;
+    for (stem, fig) in ["fig-cmp-1", "fig-cmp-2"]
+        .into_iter()
+        .zip(figs::comparison(&cmp))
+    {
+        sink.save(stem, fig, &cmp)?;
+    }
+    Ok(heads)
+}
+
+/// Beyond the thesis: the cases in wind, shear and turbulence; figures and table.
+fn wind_section(sink: &mut Sink, bars: &MultiProgress) -> Result<(Vec<String>, Vec<Vec<String>>)> {
+    let air = run(bars, "wind and turbulence", [wind::drift_study()])?;
+    let conditions = wind::conditions();
+    for (stem, fig) in ["fig-wind-1", "fig-wind-2"]
+        .into_iter()
+        .zip(figs::wind(&air, &conditions))
+    {
+        sink.save(stem, fig, &air)?;
+    }
+    Ok(wind::table(&wind::drifts(&air)?))
+}
+
+/// Flies the thesis's studies, the comparison and the wind study, and saves their figures.
+/// The baseline, the four cases, the comparison and the wind study are independent and run
+/// side by side, each into a sink of its own; chapter 5 needs the baseline's precession
+/// period and follows. The figures are listed in the thesis's order whatever finished first.
+fn thesis_part(out: &Path, bars: &MultiProgress) -> Result<ThesisPart> {
+    let mut sink = Sink::new(out);
+    sink.save("fig-3-5", figs::planform(&Planform::default_table()), &[])?;
+    let (baseline, (cases, (cmp, air))) = rayon::join(
+        || drawn(out, |s| baseline_section(s, bars)),
+        || {
+            rayon::join(
+                || {
+                    CASES
+                        .par_iter()
+                        .map(|case| drawn(out, |s| case_section(case, s, bars)))
+                        .collect::<Vec<_>>()
+                },
+                || {
+                    rayon::join(
+                        || drawn(out, |s| comparison_section(s, bars)),
+                        || drawn(out, |s| wind_section(s, bars)),
+                    )
+                },
+            )
+        },
+    );
+    let (bsink, (done, sweep, base, trigger_note)) = baseline?;
+    sink.append(bsink);
+    let mut notes = vec![trigger_note];
+    let (b60, reduced) = (&done[0], &done[1]);
     let mut mass_sweeps = Vec::new();
     let mut case4_trigger_sweeps = (Vec::new(), Vec::new());
-    for case in &CASES {
-        let mut all = run(
-            bars,
-            &format!("{} studies", case.name),
-            [
-                studies::case_mass_sweep(case),
-                studies::case_tphi_sweep(case),
-                studies::case_tp_sweep(case),
-            ],
-        )?;
-        let tp_runs = all.split_off(13);
-        let tphi_runs = all.split_off(8);
-        let blocks = [
-            (0, &all, "varying moving-mass size"),
-            (
-                3,
-                &tphi_runs,
-                "varying trigger time about the autorotation (T_phi)",
-            ),
-            (
-                6,
-                &tp_runs,
-                "varying trigger time about the precession cycle (T_P)",
-            ),
-        ];
-        for (k, block, what) in blocks {
-            sink.study(
-                case.first_figure + k,
-                case.name,
-                &format!(", {what}"),
-                block,
-            )?;
-        }
-        notes.extend(studies::failed_note(
-            case.name,
-            all.iter().chain(&tphi_runs).chain(&tp_runs),
-        ));
-        mass_sweeps.push(all);
+    for (case, drawn_case) in CASES.iter().zip(cases) {
+        let (csink, c) = drawn_case?;
+        sink.append(csink);
+        notes.extend(c.note);
+        mass_sweeps.push(c.mass);
         if case.index == 3 {
-            case4_trigger_sweeps = (tphi_runs, tp_runs);
+            case4_trigger_sweeps = (c.tphi, c.tp);
         }
     }
     let chosen: Vec<Run> = CASES
@@ -189,28 +274,11 @@ fn thesis_part(out: &Path, bars: &MultiProgress) -> Result<ThesisPart> {
         figs::trajectory(title, &ch5[1..], &obstacles),
         &ch5[1..],
     )?;
-
-    // The thesis's formulation against the rigid-body one.
-    let cmp = run(bars, "formulation comparison", [studies::comparison()])?;
-    let heads = comparison::headlines(&cmp)?;
-    for (stem, fig) in ["fig-cmp-1", "fig-cmp-2"]
-        .into_iter()
-        .zip(figs::comparison(&cmp))
-    {
-        sink.save(stem, fig, &cmp)?;
-    }
-
-    // Beyond the thesis: the cases in wind, shear and turbulence.
-    let air = run(bars, "wind and turbulence", [wind::drift_study()])?;
-    let conditions = wind::conditions();
-    for (stem, fig) in ["fig-wind-1", "fig-wind-2"]
-        .into_iter()
-        .zip(figs::wind(&air, &conditions))
-    {
-        sink.save(stem, fig, &air)?;
-    }
-    let wind_table = wind::table(&wind::drifts(&air)?);
-
+    sink.flush()?;
+    let (cmp_sink, heads) = cmp?;
+    sink.append(cmp_sink);
+    let (wind_sink, wind_table) = air?;
+    sink.append(wind_sink);
     Ok(ThesisPart {
         sink,
         notes,
