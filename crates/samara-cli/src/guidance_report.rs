@@ -349,15 +349,13 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     )?;
     sink.save_linked(
         "fig-guide-2",
-        Figure {
-            title: format!(
+        Figure::single(
+            format!(
                 "Guidance: closed-loop landings, phase-pulse law, fraction {FRACTION}, still air"
             ),
-            view3d: None,
-            panels: vec![grid_panel],
-            columns: 1,
-            size: (760, 760),
-        },
+            grid_panel,
+            (760, 760),
+        ),
         Some("fig-guide-2"),
     )?;
 
@@ -424,13 +422,7 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     )?;
     sink.save_linked(
         "fig-guide-3",
-        Figure {
-            title: "Guidance: open-loop Case 2 trigger time and size optimised against the planned 3 m/s wind".into(),
-            view3d: None,
-            panels: vec![conv],
-            columns: 1,
-            size: (900, 560),
-        },
+        Figure::single("Guidance: open-loop Case 2 trigger time and size optimised against the planned 3 m/s wind", conv, (900, 560)),
         Some("fig-guide-3"),
     )?;
     let open_loop = problem.scenario(&best.best)?;
@@ -533,7 +525,7 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
             best.best[1] * 1e3,
         )),
         t(format!(
-            "The seeded runs aim at ({}, {}) m, 0.67 m from the release point, with the default sensors (MEMS gyro, magnetometer, barometer, 5-Hz consumer GNSS). In wind the believed wind is the true {WIND_M_S} m/s along +x plus a uniform error of +-{WIND_ERROR_M_S} m/s per axis drawn per seed, the release point is planned from it (target minus believed wind times the still-air fall time), and the vehicle is released drifting with the air. The wind-estimating closed loop replaces the believed wind by a {WIND_TAU_S}-s low-pass of the measured drift. CEP50 and R95 are about the target. Reduced run counts ({STILL_SEEDS} seeds in still air, {WIND_SEEDS} per wind condition, rtol 1e-6) keep this section to {elapsed:.1} s of this reproduction; `cargo run --release -p samara --example guidance_study` flies 200 seeds per row for the passive drop and both closed loops (not the open-loop plan). The plan's landing in the planned wind is {:.3} m from the target; the wind error (up to 0.5 m/s over a {t_fall:.0}-s fall, about 18 m) is far beyond the control authority, so in wind no column lands near the target: what the vehicle cannot do is as much the result as what it can.",
+            "The seeded runs aim at ({}, {}) m, 0.67 m from the release point, with the default sensors (MEMS gyro, magnetometer, barometer, 5-Hz consumer GNSS). In wind the believed wind is the true {WIND_M_S} m/s along +x plus a uniform error of +-{WIND_ERROR_M_S} m/s per axis drawn per seed, the release point is planned from it (target minus believed wind times the still-air fall time), and the vehicle is released drifting with the air. The wind-estimating closed loop replaces the believed wind by a {WIND_TAU_S}-s low-pass of the measured drift. CEP50 and R95 are about the target. Reduced run counts ({STILL_SEEDS} seeds in still air, {WIND_SEEDS} per wind condition, rtol 1e-6) keep this section to {elapsed:.1} s of this reproduction (wall time, flown beside the other sections); `cargo run --release -p samara --example guidance_study` flies 200 seeds per row for the passive drop and both closed loops (not the open-loop plan). The plan's landing in the planned wind is {:.3} m from the target; the wind error (up to 0.5 m/s over a {t_fall:.0}-s fall, about 18 m) is far beyond the control authority, so in wind no column lands near the target: what the vehicle cannot do is as much the result as what it can.",
             TARGET[0], TARGET[1], best_eval.objective_m,
         )),
         Block::Table(head.map(String::from).to_vec(), rows.iter().map(|r| cells(r)).collect()),

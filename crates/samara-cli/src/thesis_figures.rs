@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use samara::column::Column;
 use samara::planform::Planform;
+use samara::scenario::Scenario;
 use samara::thesis::studies::BaselineAnalysis;
 use samara::thesis::Run;
 use samara::trajectory::Trajectory;
@@ -48,8 +49,10 @@ pub struct Sink {
     out: PathBuf,
     /// Every figure saved so far.
     pub saved: Vec<Saved>,
-    /// `(address, length)` of each run slice already written, and its data stem.
-    written: Vec<((usize, usize), String)>,
+    /// The runs (label and scenario, in order) of each data file already written, and its
+    /// stem. Keyed by content, not by the slice's address: a study's runs are dropped after
+    /// its figures and the next study's may be allocated at the same address.
+    written: Vec<(Vec<(String, Scenario)>, String)>,
     /// Figures waiting to be drawn, in parallel, a few at a time.
     pending: Vec<(String, Figure)>,
 }
@@ -83,7 +86,10 @@ impl Sink {
         let data = if runs.is_empty() {
             None
         } else {
-            let key = (runs.as_ptr() as usize, runs.len());
+            let key: Vec<(String, Scenario)> = runs
+                .iter()
+                .map(|r| (r.label.clone(), r.scenario.clone()))
+                .collect();
             match self.written.iter().find(|(k, _)| *k == key) {
                 Some((_, d)) => Some(d.clone()),
                 None => {
@@ -110,6 +116,14 @@ impl Sink {
             self.flush()?;
         }
         Ok(())
+    }
+
+    /// Takes over the figures of `other` (a sink of the same directory, flushed), listed after
+    /// this one's.
+    pub fn append(&mut self, other: Sink) {
+        debug_assert!(other.pending.is_empty(), "append a flushed sink");
+        self.saved.extend(other.saved);
+        self.pending.extend(other.pending);
     }
 
     /// The trajectory, inertial and rotational figures of one study, numbered `first` to
@@ -371,10 +385,9 @@ pub fn planform(planform: &Planform) -> Figure {
             (x, planform.w_over_b_at(x))
         })
         .collect();
-    Figure {
-        title: "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)".into(),
-        view3d: None,
-        panels: vec![Panel::new(
+    Figure::single(
+        "Figure 3-5. Normalised samara width (BET bounds 0.2R to 0.9R)",
+        Panel::new(
             "normalised width",
             "r / R",
             "w / b",
@@ -382,10 +395,9 @@ pub fn planform(planform: &Planform) -> Figure {
                 "built-in stand-in shape, scaled by 0.64616: calibrated to the published phi(3.4263 s)",
                 pts,
             ),
-        )],
-        columns: 1,
-        size: (800, 520),
-    }
+        ),
+        (800, 520),
+    )
 }
 
 /// Figure 4-1: the 6-DoF model's first 20 s against the reduced-order model.
@@ -630,13 +642,7 @@ pub fn wind(runs: &[Run], conditions: &[samara::thesis::wind::AirCondition]) -> 
             columns: 3,
             size: (1500, 900),
         },
-        Figure {
-            title: "Wind 2. Drift of the uncontrolled vehicle in each air condition (20 m drop, wind towards +x)".into(),
-            view3d: None,
-            panels: vec![overhead],
-            columns: 1,
-            size: (1100, 700),
-        },
+        Figure::single("Wind 2. Drift of the uncontrolled vehicle in each air condition (20 m drop, wind towards +x)", overhead, (1100, 700)),
     ]
 }
 
@@ -713,13 +719,7 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
             .collect(),
     );
     [
-        Figure {
-            title: "Footprint 1. Landing points of dispersed drops from 30 m in a light breeze (grey discs: nominal landing points)".into(),
-            view3d: None,
-            panels: vec![scatter_panel],
-            columns: 1,
-            size: (1100, 900),
-        },
+        Figure::single("Footprint 1. Landing points of dispersed drops from 30 m in a light breeze (grey discs: nominal landing points)", scatter_panel, (1100, 900)),
         Figure {
             title: "Footprint 2. Landing density".into(),
             view3d: None,
@@ -727,13 +727,7 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
             columns: 2,
             size: (1400, 700),
         },
-        Figure {
-            title: "Footprint 3. Convergence of CEP50 with the number of cases".into(),
-            view3d: None,
-            panels: vec![convergence],
-            columns: 1,
-            size: (1000, 600),
-        },
+        Figure::single("Footprint 3. Convergence of CEP50 with the number of cases", convergence, (1000, 600)),
     ]
 }
 
@@ -747,6 +741,36 @@ mod tests {
         let p: Vec<f64> = t.iter().map(|&t| phi(t)).collect();
         let v: Vec<f64> = t.iter().zip(&p).map(|(&t, &p)| y(t, p)).collect();
         [t, p, v]
+    }
+
+    /// Figure data is found again by its runs, not by where they sit: a study dropped and
+    /// the next allocated in its place gets a data file of its own, and the same runs link to
+    /// the file already written.
+    #[test]
+    fn figure_data_is_keyed_by_its_runs_not_by_their_address() {
+        let dir = std::env::temp_dir().join(format!("samara-sink-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let runs = |label: &str| -> Vec<Run> {
+            let mut s = Scenario::preset("baseline").unwrap();
+            s.run.duration_s = 0.02;
+            let jobs = vec![samara::thesis::Labelled::new(label, s)];
+            samara::thesis::run_all(jobs, &|| {}).unwrap()
+        };
+        let fig = || Figure::single("t", Panel::new("p", "x", "y", vec![]), (10, 10));
+        let mut sink = Sink::new(&dir);
+        let first = runs("first");
+        sink.save("fig-a", fig(), &first).unwrap();
+        drop(first);
+        let second = runs("second");
+        sink.save("fig-b", fig(), &second).unwrap();
+        let again = runs("second");
+        sink.save("fig-c", fig(), &again).unwrap();
+        let data: Vec<Option<&str>> = sink.saved.iter().map(|f| f.data.as_deref()).collect();
+        assert_eq!(data, [Some("fig-a"), Some("fig-b"), Some("fig-b")]);
+        let legend = std::fs::read_to_string(dir.join("fig-b.runs.csv")).unwrap();
+        assert!(legend.contains("second"), "{legend}");
+        sink.pending.clear();
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

@@ -6,8 +6,7 @@
 use crate::dispersion::{DisperseSpec, Dispersion, KeySpec, ParamValue, Sampling};
 use crate::footprint::{bootstrap, footprint, Footprint, FootprintIntervals};
 use crate::scenario::Scenario;
-use crate::simulation::summarize;
-use crate::study::{run_parallel, Study, StudyDefinition};
+use crate::study::{Study, StudyDefinition};
 use crate::summary::FlightSummary;
 use crate::termination::TerminationKind;
 
@@ -19,6 +18,9 @@ pub const RELEASE_HEIGHT_M: f64 = 30.0;
 
 /// Cases per vehicle in the report.
 pub const SAMPLES: usize = 300;
+
+/// Relative and absolute integrator tolerance of the drops.
+pub const FOOTPRINT_TOLERANCE: f64 = 1e-7;
 
 /// The dispersions of the drop.
 pub fn dispersions() -> Vec<DisperseSpec> {
@@ -59,7 +61,10 @@ pub fn dispersions() -> Vec<DisperseSpec> {
 }
 
 /// The base scenario of `vehicle`: released at 30 m into a light breeze along +x, drifting with
-/// it, landing on the ground at z = 0; tolerances 1e-8 and no samples (summaries only).
+/// it, landing on the ground at z = 0; tolerances 1e-7 and no samples (summaries only).
+/// 1e-7 is converged for the footprint: over the report's 300 cases per vehicle the landing
+/// points move by at most 8.3e-6 m against tolerances of 1e-9 (6.1e-7 m for the baseline),
+/// while the table prints millimetres (`tests/footprint_study.rs` checks a subset).
 pub fn base(vehicle: &str) -> Scenario {
     let mut s = Scenario::preset(vehicle).expect("built-in preset");
     s.initial.z_m = RELEASE_HEIGHT_M;
@@ -67,8 +72,8 @@ pub fn base(vehicle: &str) -> Scenario {
     s.run.ground_altitude_m = Some(0.0);
     s.run.duration_s = 120.0;
     s.run.output_interval_s = 0.0;
-    s.integrator.rtol = 1e-8;
-    s.integrator.atol = 1e-8;
+    s.integrator.rtol = FOOTPRINT_TOLERANCE;
+    s.integrator.atol = FOOTPRINT_TOLERANCE;
     s.environment.wind = vec![crate::wind::WindSpec::Steady {
         velocity_m_s: [0.3, 0.0, 0.0],
     }];
@@ -107,28 +112,49 @@ pub struct VehicleFootprint {
     pub cases: Vec<FlightSummary>,
 }
 
-/// Flies every case of both vehicles and computes their footprints (`done` after each case).
+/// Flies every case of both vehicles and computes their footprints (`done` after each flight:
+/// the cases and each vehicle's undispersed drop, `VEHICLES.len() * (samples + 1)` in all).
+/// The cases and the undispersed drop fly in SIMD lanes ([`crate::lanes::summarize_batch`],
+/// chunks of [`crate::lanes::CHUNK`] in parallel): each summary is a pure function of its
+/// scenario, and agrees with the scalar `summarize` to the lanes' round-off (impact points
+/// within about 2e-7 m, docs/lanes.md).
 pub fn footprints(samples: usize, done: &(dyn Fn() + Sync)) -> Vec<VehicleFootprint> {
-    VEHICLES
+    use rayon::prelude::*;
+    // per vehicle: its cases' scenarios, then the undispersed drop; both vehicles in one batch
+    let per_vehicle: Vec<Vec<Scenario>> = VEHICLES
         .iter()
         .map(|v| {
             let st = study(v, samples);
-            let indices: Vec<usize> = (0..st.len()).collect();
-            let cases: Vec<FlightSummary> = run_parallel(
-                &indices,
-                |&i| {
-                    st.spec(i)
-                        .and_then(|spec| crate::study::summarize(&spec).ok())
-                },
-                done,
-            )
-            .into_iter()
-            .flatten()
-            .collect();
-            let nominal = summarize(&base(v))
-                .ok()
+            (0..st.len())
+                .filter_map(|i| st.spec(i)?.scenario.ok())
+                .chain(std::iter::once(base(v)))
+                .collect()
+        })
+        .collect();
+    let all: Vec<&Scenario> = per_vehicle.iter().flatten().collect();
+    let mut flown = all
+        .par_chunks(crate::lanes::CHUNK)
+        .flat_map_iter(|chunk| {
+            let out = crate::lanes::summarize_batch(chunk);
+            for _ in chunk {
+                done();
+            }
+            out.into_iter().map(Result::ok)
+        })
+        .collect::<Vec<Option<FlightSummary>>>()
+        .into_iter();
+    VEHICLES
+        .iter()
+        .zip(&per_vehicle)
+        .map(|(v, scenarios)| {
+            let mut mine: Vec<Option<FlightSummary>> =
+                flown.by_ref().take(scenarios.len()).collect();
+            let nominal = mine
+                .pop()
+                .flatten()
                 .and_then(|f| Some([f.impact_x_m?, f.impact_y_m?]))
                 .unwrap_or([f64::NAN; 2]);
+            let cases: Vec<FlightSummary> = mine.into_iter().flatten().collect();
             let impacts: Vec<[f64; 2]> = cases
                 .iter()
                 .filter(|c| c.termination == TerminationKind::Event)
