@@ -50,6 +50,80 @@ pub struct Flown {
     pub summary: serde_json::Value,
 }
 
+/// Bytes written to a trajectory file between two hand-overs to the disk ([`WriteBehind`]).
+const WRITE_BEHIND_BYTES: u64 = 256 * 1024;
+
+/// A trajectory file whose bytes are handed to the disk as they are written (Linux:
+/// `sync_file_range(SYNC_FILE_RANGE_WRITE)` starts their writeback and does not wait), so the
+/// fsync that finishes the file has little left to write: the 5 MB of a 20-s run at 1 ms are
+/// mostly on the disk by the end of the flight. The fsync is still what makes the file
+/// durable; only when it runs at all (not under `SAMARA_NO_FSYNC`) is the writeback started.
+struct WriteBehind {
+    file: fs::File,
+    /// Bytes written.
+    written: u64,
+    /// Bytes whose writeback was started.
+    handed: u64,
+}
+
+impl WriteBehind {
+    fn new(file: fs::File) -> Self {
+        Self {
+            file,
+            written: 0,
+            handed: 0,
+        }
+    }
+
+    /// Starts the writeback of what was written since the last call.
+    fn hand_over(&mut self) {
+        #[cfg(target_os = "linux")]
+        if crate::output::durable() && self.written > self.handed {
+            use std::os::fd::AsRawFd;
+            let (from, len) = (self.handed, self.written - self.handed);
+            if let (Ok(from), Ok(len)) = (i64::try_from(from), i64::try_from(len)) {
+                // SAFETY: a system call on the file's open descriptor, touching no memory of
+                // this process. Its result is ignored: it only starts the writeback early,
+                // and a failed write of these bytes comes back from the fsync
+                let _ = unsafe {
+                    libc::sync_file_range(
+                        self.file.as_raw_fd(),
+                        from,
+                        len,
+                        libc::SYNC_FILE_RANGE_WRITE,
+                    )
+                };
+            }
+        }
+        self.handed = self.written;
+    }
+
+    /// Syncs the file (unless `SAMARA_NO_FSYNC`).
+    fn sync(&self, path: &Path) -> Result<()> {
+        if crate::output::durable() {
+            self.file
+                .sync_all()
+                .with_context(|| format!("syncing {}", path.display()))?;
+        }
+        Ok(())
+    }
+}
+
+impl Write for WriteBehind {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.written += n as u64;
+        if self.written - self.handed >= WRITE_BEHIND_BYTES {
+            self.hand_over();
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
 /// A trajectory file being written from batches of samples.
 trait Encode: Send {
     /// Writes one batch.
@@ -60,7 +134,7 @@ trait Encode: Send {
 
 /// The CSV file: the header, then each batch's rows formatted and written.
 struct CsvFile {
-    file: fs::File,
+    file: WriteBehind,
     text: Vec<u8>,
     path: PathBuf,
 }
@@ -78,18 +152,13 @@ impl Encode for CsvFile {
         self.file
             .write_all(&self.text)
             .with_context(|| format!("writing {}", self.path.display()))?;
-        if crate::output::durable() {
-            self.file
-                .sync_all()
-                .with_context(|| format!("syncing {}", self.path.display()))?;
-        }
-        Ok(())
+        self.file.sync(&self.path)
     }
 }
 
 /// The Parquet file.
 struct ParquetFile {
-    writer: ArrowWriter<BufWriter<fs::File>>,
+    writer: ArrowWriter<BufWriter<WriteBehind>>,
     path: PathBuf,
 }
 
@@ -103,11 +172,7 @@ impl Encode for ParquetFile {
         let file = w
             .into_inner()
             .map_err(|e| anyhow::anyhow!("writing trajectory.parquet: {e}"))?;
-        if crate::output::durable() {
-            file.sync_all()
-                .with_context(|| format!("syncing {}", self.path.display()))?;
-        }
-        Ok(())
+        file.sync(&self.path)
     }
 }
 
@@ -178,6 +243,40 @@ impl Drop for Sink {
     }
 }
 
+/// `scenario.toml`'s temporary file: known before the flight, so with writer threads it is
+/// written and synced by a thread of its own while the flight goes on (its fsync off the
+/// end of the run), else in the flight's thread when the trajectory files are finished.
+enum ScenarioFile {
+    Pending(PathBuf, Vec<u8>),
+    Thread(std::thread::JoinHandle<Result<()>>),
+    Done,
+}
+
+impl ScenarioFile {
+    /// Starts writing it in its own thread (if still pending).
+    fn start(&mut self) -> Result<()> {
+        if let Self::Pending(path, bytes) = std::mem::replace(self, Self::Done) {
+            let job = std::thread::Builder::new()
+                .name("samara-scenario".into())
+                .spawn(move || write_synced_temp(&path, &bytes))
+                .context("starting the scenario.toml writer")?;
+            *self = Self::Thread(job);
+        }
+        Ok(())
+    }
+
+    /// Writes it now, or waits for its thread.
+    fn finish(&mut self) -> Result<()> {
+        match std::mem::replace(self, Self::Done) {
+            Self::Pending(path, bytes) => write_synced_temp(&path, &bytes),
+            Self::Thread(job) => job
+                .join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("the scenario.toml writer panicked"))),
+            Self::Done => Ok(()),
+        }
+    }
+}
+
 /// The CSV text of a batch's rows, appended to `out`: floats in shortest round-trip form,
 /// comma-separated (a float never needs quoting), one row a line.
 fn csv_rows(b: &RecordBatch, out: &mut Vec<u8>) {
@@ -187,13 +286,15 @@ fn csv_rows(b: &RecordBatch, out: &mut Vec<u8>) {
         .filter_map(|c| c.as_any().downcast_ref::<Float64Array>())
         .map(|c| c.values().as_ref())
         .collect();
-    let mut fmt = ryu::Buffer::new();
+    let mut fmt = zmij::Buffer::new();
+    // a float is at most 24 bytes, 25 with its separator: one allocation for the batch
+    out.reserve(b.num_rows() * (25 * cols.len() + 1));
     for i in 0..b.num_rows() {
         for (j, c) in cols.iter().enumerate() {
             if j > 0 {
                 out.push(b',');
             }
-            out.extend_from_slice(crate::output::shortest(c[i], &mut fmt).as_bytes());
+            crate::output::push_shortest(c[i], &mut fmt, out);
         }
         out.push(b'\n');
     }
@@ -217,6 +318,8 @@ struct TrajectoryWriter<'a> {
     expected: usize,
     /// The first error; writing stops there and the run's files are not finished.
     error: Option<anyhow::Error>,
+    /// `scenario.toml`, written by the time the trajectory files are finished.
+    scenario: ScenarioFile,
 }
 
 impl<'a> TrajectoryWriter<'a> {
@@ -225,12 +328,14 @@ impl<'a> TrajectoryWriter<'a> {
         metadata: &'a [(&'a str, String)],
         threads: bool,
         expected: usize,
+        scenario_toml: Vec<u8>,
     ) -> Self {
         Self {
             dir,
             metadata,
             threads,
             expected,
+            scenario: ScenarioFile::Pending(dir.join("scenario.toml"), scenario_toml),
             names: Vec::new(),
             buffer: Vec::new(),
             csv: None,
@@ -264,7 +369,7 @@ impl<'a> TrajectoryWriter<'a> {
         let file = fs::File::create(&csv_path)
             .with_context(|| format!("creating {}", csv_path.display()))?;
         let csv = CsvFile {
-            file,
+            file: WriteBehind::new(file),
             text: header,
             path: csv_path,
         };
@@ -312,13 +417,21 @@ impl<'a> TrajectoryWriter<'a> {
         let pq_path = self.parquet_path();
         let file = fs::File::create(&pq_path)
             .with_context(|| format!("creating {}", pq_path.display()))?;
-        let writer = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))?;
+        let writer = ArrowWriter::try_new(
+            // a page (about 50 kB) and its header in one write, not two
+            BufWriter::with_capacity(WRITE_BEHIND_BYTES as usize, WriteBehind::new(file)),
+            schema.clone(),
+            Some(props),
+        )?;
         let pq = ParquetFile {
             writer,
             path: pq_path,
         };
         self.parquet = Some(Sink::new("parquet", Box::new(pq), self.threads)?);
         self.schema = Some(schema);
+        if self.threads {
+            self.scenario.start()?;
+        }
         Ok(())
     }
 
@@ -360,15 +473,17 @@ impl<'a> TrajectoryWriter<'a> {
         pq.context("writing trajectory.parquet")
     }
 
-    /// Flushes and closes both files (synced by their threads); `also` runs meanwhile. The
-    /// caller renames them into place ([`TrajectoryWriter::rename`]).
+    /// Flushes and closes both files (synced by their threads) and `scenario.toml`; `also`
+    /// runs meanwhile. The caller renames them into place ([`TrajectoryWriter::rename`]).
     fn finish(&mut self, also: impl FnOnce() -> Result<()>) -> Result<usize> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
         self.flush()?;
         let other = also();
+        let scenario = self.scenario.finish();
         self.close()?;
+        scenario?;
         other?;
         Ok(self.samples)
     }
@@ -381,6 +496,15 @@ impl<'a> TrajectoryWriter<'a> {
         fs::rename(self.csv_path(), self.dir.join("trajectory.csv"))?;
         fs::rename(self.parquet_path(), self.dir.join("trajectory.parquet"))?;
         Ok(())
+    }
+}
+
+impl Drop for TrajectoryWriter<'_> {
+    fn drop(&mut self) {
+        // never leave a thread writing a file that is about to be removed
+        if let ScenarioFile::Thread(_) = self.scenario {
+            let _ = self.scenario.finish();
+        }
     }
 }
 
@@ -439,6 +563,23 @@ fn expected_samples(scenario: &Scenario) -> usize {
     }
 }
 
+/// Turns the output of `scenario` on if it is off (`run.output_interval_s = 0`: the first and
+/// the last state only), for a rerun "with full output": the default interval (1 ms), or the
+/// finest that `run.max_output_samples` allows over `run.duration_s`. Returns the interval
+/// set, `None` if the output was already on. The flight itself is unchanged (samples come
+/// from the dense output, not from extra steps).
+pub fn full_output(scenario: &mut Scenario) -> Option<f64> {
+    let run = &mut scenario.run;
+    if run.output_interval_s > 0.0 {
+        return None;
+    }
+    let default = samara::scenario::RunSettings::default().output_interval_s;
+    // at most max_output_samples: floor(duration / interval) + 2 (first and last state)
+    let finest = run.duration_s / (run.max_output_samples as f64 - 2.0).max(1.0);
+    run.output_interval_s = default.max(finest);
+    Some(run.output_interval_s)
+}
+
 /// [`fly_with`] with the default options: both trajectory files, each by its own thread.
 ///
 /// # Errors
@@ -463,8 +604,10 @@ pub fn fly(
 /// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
 /// goes, then `scenario.toml`, then `summary.json` (with the `stamp` entries added), each
 /// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
-/// Returns the scenario's setup error as the inner error (nothing is written then), and any
-/// I/O error as the outer one (temporary files are removed).
+/// An earlier run's `summary.json` in `dir` is removed just before the new files are renamed
+/// into place (until then a failure leaves the earlier run whole). Returns the scenario's
+/// setup error as the inner error (nothing is written then), and any I/O error as the outer
+/// one (temporary files are removed).
 pub fn fly_with(
     dir: &Path,
     scenario: &Scenario,
@@ -492,8 +635,13 @@ pub fn fly_with(
         meta.push(("samara.inputs", serde_json::to_string(inputs)?));
     }
     meta.extend(metadata.iter().cloned());
-    let mut writer =
-        TrajectoryWriter::new(dir, &meta, opts.writer_threads, expected_samples(scenario));
+    let mut writer = TrajectoryWriter::new(
+        dir,
+        &meta,
+        opts.writer_threads,
+        expected_samples(scenario),
+        scenario_toml.into_bytes(),
+    );
     let mut none = ();
     let observer: &mut dyn Observer = if opts.trajectory {
         &mut writer
@@ -508,16 +656,20 @@ pub fn fly_with(
         Ok(run) => run,
         Err(e) => {
             drop(writer);
-            remove_temps_of(dir, &["trajectory.csv", "trajectory.parquet"]);
+            remove_temps_of(
+                dir,
+                &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
+            );
             return Ok(Err(e));
         }
     };
     let names = run.trajectory.names.clone();
     let result = (|| -> Result<Flown> {
-        // scenario.toml and summary.json are written and synced while the trajectory
-        // writers finish; then the three others are renamed into place and their folder
-        // synced, and only then does summary.json appear (its presence marks the run as
-        // finished, so it must not outrun the files it vouches for)
+        // scenario.toml (during the flight, with writer threads) and summary.json are
+        // written and synced while the trajectory writers finish; then the three others are
+        // renamed into place and their folder synced, and only then does summary.json appear
+        // (its presence marks the run as finished, so it must not outrun the files it vouches
+        // for)
         let mut value = samara::summary_record::summary_value(
             &run.flight,
             &run.termination,
@@ -532,10 +684,18 @@ pub fn fly_with(
         let scenario_path = dir.join("scenario.toml");
         let summary_path = dir.join("summary.json");
         fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        let samples = writer.finish(|| {
-            write_synced_temp(&scenario_path, scenario_toml.as_bytes())?;
-            write_synced_temp(&summary_path, summary_text.as_bytes())
-        })?;
+        let samples =
+            writer.finish(|| write_synced_temp(&summary_path, summary_text.as_bytes()))?;
+        // an earlier run's summary.json (run --force, rerun) goes before its files are
+        // replaced: from here until the new one is in place the folder holds no finished run
+        // (a failure before here left the earlier run whole)
+        match fs::remove_file(&summary_path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => {
+                return Err(e).with_context(|| format!("removing {}", summary_path.display()))
+            }
+        }
         writer.rename()?;
         let place = |path: &Path| {
             fs::rename(temp_path(path), path)

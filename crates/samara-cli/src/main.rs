@@ -202,6 +202,9 @@ Examples:
         summaries_only: bool,
     },
     /// Run one case of a study again with full output (trajectory and all run files).
+    ///
+    /// A case whose study had its output off (run.output_interval_s = 0) is written at the
+    /// default interval, 1 ms (coarser only if run.max_output_samples requires).
     #[command(after_help = "Example:\n  samara rerun out/mc 17 --out out/mc-case-17")]
     Rerun {
         /// The study's output folder (it holds study.json).
@@ -352,10 +355,18 @@ fn run(cli: Cli) -> Result<ExitCode> {
             case,
             out,
         } => {
-            let (spec, scenario) = study::case_of(&study_dir, case)?;
+            let (spec, mut scenario) = study::case_of(&study_dir, case)?;
             let out =
                 out.unwrap_or_else(|| study_dir.join("rerun").join(format!("case-{case:06}")));
             run_folder::prepare(&out, true)?;
+            // full output even for a study that wrote none (its scenario.toml says so)
+            if let Some(dt) = flight::full_output(&mut scenario) {
+                if say > Verbosity::Quiet {
+                    eprintln!(
+                        "the study's output was off (run.output_interval_s = 0): the rerun writes a sample every {dt} s"
+                    );
+                }
+            }
             let flown = flight::fly(&out, &scenario, &[], &[], &[])?
                 .map_err(|e| InputError(e.to_string()))?;
             if say > Verbosity::Quiet {

@@ -91,6 +91,27 @@ pub fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
     buf.format(v)
 }
 
+/// Appends `v` to `out` exactly as [`shortest`] writes it, formatted by `zmij` (three times
+/// faster than `ryu`: the trajectory CSV's millions of floats). Both give the shortest
+/// round-trip digits, nearest the exact value, in the same notation (plain from 1e-5 to below
+/// 1e16); they differ only in the sign of a positive exponent (`1e+16`, `ryu`: `1e16`), which is
+/// dropped here.
+pub fn push_shortest(v: f64, buf: &mut zmij::Buffer, out: &mut Vec<u8>) {
+    let s = buf.format(v).as_bytes();
+    if v.abs() < 9.0e15 {
+        // a whole number below 2^53 ends in `.0` (only such a number does: the digits are the
+        // shortest that round-trip); NaN fails the test and goes below
+        match s {
+            [head @ .., b'.', b'0'] => out.extend_from_slice(head),
+            _ => out.extend_from_slice(s),
+        }
+    } else {
+        // 9e15 to 1e16 is written `9000000000000000.0` by both, kept as it is; from 1e16 on the
+        // exponent's `+` goes (NaN and inf are `NaN`, `inf`, `-inf` in both)
+        out.extend(s.iter().copied().filter(|&c| c != b'+'));
+    }
+}
+
 /// A table as CSV text with a header row; floats in shortest round-trip form.
 pub fn csv_bytes(names: &[&str], columns: &[Vec<f64>]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -185,5 +206,86 @@ mod tests {
                 v.to_bits()
             );
         }
+    }
+
+    /// Values of every kind a trajectory or a test can hold, and random bit patterns.
+    fn awkward_values() -> Vec<f64> {
+        let mut v = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            f64::EPSILON,
+            5e-324,
+            -5e-324,
+            2.2250738585072009e-308,
+            9.0e15,
+            -9.0e15,
+            9007199254740992.0,
+            9007199254740993.0,
+            9999999999999998.0,
+            1e16,
+            0.001,
+            20.0,
+            0.1 + 0.2,
+        ];
+        // powers of ten and their neighbours: where the notations change
+        for e in -330..=310 {
+            let p = 10f64.powi(e);
+            v.extend([
+                p,
+                -p,
+                f64::from_bits(p.to_bits() + 1),
+                f64::from_bits(p.to_bits().saturating_sub(1)),
+            ]);
+        }
+        // whole numbers, halves and integer-like values near 2^53
+        for i in 0..20_000u64 {
+            v.push(i as f64);
+            v.push(-(i as f64) * 0.5);
+            v.push((9.0e15 - 10_000.0) + i as f64);
+            v.push((1u64 << 53) as f64 + (i * 2) as f64);
+        }
+        // a xorshift stream: log-uniform magnitudes 1e-12..1e20 with both signs, decimal
+        // fractions (times like 18.432000000000002), and raw bit patterns
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for _ in 0..350_000 {
+            let u = (next() >> 11) as f64 / (1u64 << 53) as f64;
+            let m = 10f64.powf(-12.0 + 32.0 * u);
+            v.push(if next() & 1 == 0 { m } else { -m });
+            v.push((next() % 100_000) as f64 * 0.001);
+            v.push(f64::from_bits(next()));
+        }
+        v
+    }
+
+    #[test]
+    fn push_shortest_writes_the_bytes_of_shortest() {
+        let (mut r, mut z) = (ryu::Buffer::new(), zmij::Buffer::new());
+        let mut out = Vec::new();
+        let mut checked = 0;
+        for v in awkward_values() {
+            out.clear();
+            push_shortest(v, &mut z, &mut out);
+            assert_eq!(
+                std::str::from_utf8(&out).unwrap(),
+                shortest(v, &mut r),
+                "{v:e} (bits {:#x})",
+                v.to_bits()
+            );
+            checked += 1;
+        }
+        assert!(checked > 1_000_000, "{checked}");
     }
 }
