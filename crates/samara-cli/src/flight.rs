@@ -124,10 +124,15 @@ impl Write for WriteBehind {
     }
 }
 
-/// A trajectory file being written from batches of samples.
+/// A block of samples, row by row (each row all the columns), shared by both writers: the
+/// flight's thread only appends each sample's row to it, and each writer reads it its own
+/// way (the CSV row by row, the Parquet file column by column).
+type Rows = Arc<Vec<f64>>;
+
+/// A trajectory file being written from blocks of samples.
 trait Encode: Send {
-    /// Writes one batch.
-    fn batch(&mut self, b: &RecordBatch) -> Result<()>;
+    /// Writes one block.
+    fn batch(&mut self, rows: &[f64]) -> Result<()>;
     /// Finishes the file and syncs it (unless `SAMARA_NO_FSYNC`).
     fn finish(self: Box<Self>) -> Result<()>;
 }
@@ -137,11 +142,12 @@ struct CsvFile {
     file: WriteBehind,
     text: Vec<u8>,
     path: PathBuf,
+    columns: usize,
 }
 
 impl Encode for CsvFile {
-    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
-        csv_rows(b, &mut self.text);
+    fn batch(&mut self, rows: &[f64]) -> Result<()> {
+        csv_rows(rows, self.columns, &mut self.text);
         self.file
             .write_all(&self.text)
             .with_context(|| format!("writing {}", self.path.display()))?;
@@ -160,11 +166,21 @@ impl Encode for CsvFile {
 struct ParquetFile {
     writer: ArrowWriter<BufWriter<WriteBehind>>,
     path: PathBuf,
+    schema: Arc<Schema>,
 }
 
 impl Encode for ParquetFile {
-    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
-        Ok(self.writer.write(b)?)
+    fn batch(&mut self, rows: &[f64]) -> Result<()> {
+        // the rows' columns, one Arrow array each
+        let n = self.schema.fields().len();
+        let arrays: Vec<ArrayRef> = (0..n)
+            .map(|j| {
+                let column: Vec<f64> = rows.iter().skip(j).step_by(n).copied().collect();
+                Arc::new(Float64Array::from(column)) as ArrayRef
+            })
+            .collect();
+        let b = RecordBatch::try_new(self.schema.clone(), arrays)?;
+        Ok(self.writer.write(&b)?)
     }
     fn finish(self: Box<Self>) -> Result<()> {
         let mut w = self.writer.into_inner()?;
@@ -181,7 +197,7 @@ impl Encode for ParquetFile {
 /// the study already runs in parallel on every core).
 enum Sink {
     Thread {
-        tx: Option<std::sync::mpsc::SyncSender<RecordBatch>>,
+        tx: Option<std::sync::mpsc::SyncSender<Rows>>,
         done: Option<std::thread::JoinHandle<Result<()>>>,
     },
     Inline(Option<Box<dyn Encode>>),
@@ -192,7 +208,7 @@ impl Sink {
         if !threaded {
             return Ok(Self::Inline(Some(file)));
         }
-        let (tx, rx) = std::sync::mpsc::sync_channel::<RecordBatch>(QUEUE);
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Rows>(QUEUE);
         let done = std::thread::Builder::new()
             .name(format!("samara-{name}"))
             .spawn(move || {
@@ -210,7 +226,7 @@ impl Sink {
 
     /// Writes or queues a batch; false if the writer has stopped (its error comes with
     /// `close`).
-    fn send(&mut self, b: &RecordBatch) -> Result<bool> {
+    fn send(&mut self, b: &Rows) -> Result<bool> {
         match self {
             Self::Thread { tx, .. } => Ok(tx.as_ref().is_some_and(|tx| tx.send(b.clone()).is_ok())),
             Self::Inline(Some(f)) => f.batch(b).map(|()| true),
@@ -277,24 +293,18 @@ impl ScenarioFile {
     }
 }
 
-/// The CSV text of a batch's rows, appended to `out`: floats in shortest round-trip form,
-/// comma-separated (a float never needs quoting), one row a line.
-fn csv_rows(b: &RecordBatch, out: &mut Vec<u8>) {
-    let cols: Vec<&[f64]> = b
-        .columns()
-        .iter()
-        .filter_map(|c| c.as_any().downcast_ref::<Float64Array>())
-        .map(|c| c.values().as_ref())
-        .collect();
+/// The CSV text of a block of rows (`columns` values each), appended to `out`: floats in
+/// shortest round-trip form, comma-separated (a float never needs quoting), one row a line.
+fn csv_rows(rows: &[f64], columns: usize, out: &mut Vec<u8>) {
     let mut fmt = zmij::Buffer::new();
-    // a float is at most 24 bytes, 25 with its separator: one allocation for the batch
-    out.reserve(b.num_rows() * (25 * cols.len() + 1));
-    for i in 0..b.num_rows() {
-        for (j, c) in cols.iter().enumerate() {
+    // a float is at most 24 bytes, 25 with its separator: one allocation for the block
+    out.reserve(rows.len() * 25);
+    for row in rows.chunks_exact(columns.max(1)) {
+        for (j, x) in row.iter().enumerate() {
             if j > 0 {
                 out.push(b',');
             }
-            crate::output::push_shortest(c[i], &mut fmt, out);
+            crate::output::push_shortest(*x, &mut fmt, out);
         }
         out.push(b'\n');
     }
@@ -307,7 +317,8 @@ struct TrajectoryWriter<'a> {
     dir: &'a Path,
     metadata: &'a [(&'a str, String)],
     names: Vec<Column>,
-    buffer: Vec<Vec<f64>>,
+    /// Samples not yet handed to the writers, row by row.
+    buffer: Vec<f64>,
     csv: Option<Sink>,
     parquet: Option<Sink>,
     schema: Option<Arc<Schema>>,
@@ -356,7 +367,7 @@ impl<'a> TrajectoryWriter<'a> {
 
     fn open(&mut self, columns: &[Column]) -> Result<()> {
         self.names = columns.to_vec();
-        self.buffer = vec![Vec::with_capacity(BATCH_ROWS); columns.len()];
+        self.buffer = Vec::with_capacity(BATCH_ROWS * columns.len());
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
         let mut header: Vec<u8> = columns
             .iter()
@@ -372,6 +383,7 @@ impl<'a> TrajectoryWriter<'a> {
             file: WriteBehind::new(file),
             text: header,
             path: csv_path,
+            columns: columns.len(),
         };
         self.csv = Some(Sink::new("csv", Box::new(csv), self.threads)?);
         let schema = Arc::new(
@@ -419,13 +431,14 @@ impl<'a> TrajectoryWriter<'a> {
             .with_context(|| format!("creating {}", pq_path.display()))?;
         let writer = ArrowWriter::try_new(
             // a page (about 50 kB) and its header in one write, not two
-            BufWriter::with_capacity(WRITE_BEHIND_BYTES as usize, WriteBehind::new(file)),
+            BufWriter::with_capacity(256 * 1024, WriteBehind::new(file)),
             schema.clone(),
             Some(props),
         )?;
         let pq = ParquetFile {
             writer,
             path: pq_path,
+            schema: schema.clone(),
         };
         self.parquet = Some(Sink::new("parquet", Box::new(pq), self.threads)?);
         self.schema = Some(schema);
@@ -435,24 +448,13 @@ impl<'a> TrajectoryWriter<'a> {
         Ok(())
     }
 
-    /// Hands the buffered rows to both writers (as one Arrow batch, shared without a copy).
+    /// Hands the buffered rows to both writers (one block, shared without a copy).
     fn flush(&mut self) -> Result<()> {
-        let n = self.buffer.first().map_or(0, Vec::len);
-        let Some(schema) = &self.schema else {
-            return Ok(());
-        };
-        if n == 0 {
+        if self.schema.is_none() || self.buffer.is_empty() {
             return Ok(());
         }
-        let arrays: Vec<ArrayRef> = self
-            .buffer
-            .iter_mut()
-            .map(|c| {
-                let full = std::mem::replace(c, Vec::with_capacity(BATCH_ROWS));
-                Arc::new(Float64Array::from(full)) as ArrayRef
-            })
-            .collect();
-        let b = RecordBatch::try_new(schema.clone(), arrays)?;
+        let next = Vec::with_capacity(BATCH_ROWS * self.names.len());
+        let b: Rows = Arc::new(std::mem::replace(&mut self.buffer, next));
         let mut sent = true;
         for sink in [&mut self.csv, &mut self.parquet].into_iter().flatten() {
             sent &= sink.send(&b)?;
@@ -519,11 +521,17 @@ impl Observer for TrajectoryWriter<'_> {
         if self.error.is_some() {
             return;
         }
-        for (c, x) in self.buffer.iter_mut().zip(row) {
-            c.push(*x);
+        if row.len() != self.names.len() {
+            self.error = Some(anyhow::anyhow!(
+                "a sample of {} values for the {} trajectory columns",
+                row.len(),
+                self.names.len()
+            ));
+            return;
         }
+        self.buffer.extend_from_slice(row);
         self.samples += 1;
-        if self.buffer[0].len() >= BATCH_ROWS {
+        if self.buffer.len() >= BATCH_ROWS * self.names.len() {
             if let Err(e) = self.flush() {
                 self.error = Some(e);
             }
