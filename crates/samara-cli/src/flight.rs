@@ -175,7 +175,7 @@ impl Encode for ParquetFile {
         let n = self.schema.fields().len();
         let arrays: Vec<ArrayRef> = (0..n)
             .map(|j| {
-                let column: Vec<f64> = rows.iter().skip(j).step_by(n).copied().collect();
+                let column: Vec<f64> = rows.chunks_exact(n).map(|row| row[j]).collect();
                 Arc::new(Float64Array::from(column)) as ArrayRef
             })
             .collect();
@@ -574,11 +574,12 @@ fn expected_samples(scenario: &Scenario) -> usize {
 /// Turns the output of `scenario` on if it is off (`run.output_interval_s = 0`: the first and
 /// the last state only), for a rerun "with full output": the default interval (1 ms), or the
 /// finest that `run.max_output_samples` allows over `run.duration_s`. Returns the interval
-/// set, `None` if the output was already on. The flight itself is unchanged (samples come
-/// from the dense output, not from extra steps).
+/// set, `None` if the output was already on (or `run.max_output_samples` = 2 allows no
+/// more). The flight itself is unchanged (samples come from the dense output, not from extra
+/// steps).
 pub fn full_output(scenario: &mut Scenario) -> Option<f64> {
     let run = &mut scenario.run;
-    if run.output_interval_s > 0.0 {
+    if run.output_interval_s > 0.0 || run.max_output_samples < 3 {
         return None;
     }
     let default = samara::scenario::RunSettings::default().output_interval_s;
@@ -743,6 +744,36 @@ pub fn fly_with(
 mod tests {
     use super::*;
     use arrow_array::Array;
+
+    #[test]
+    fn full_output_is_the_default_interval_within_the_sample_limit() {
+        let off = |sets: &[&str]| {
+            Scenario::preset("baseline")
+                .unwrap()
+                .with_overrides(&[&["run.output_interval_s=0"], sets].concat())
+                .unwrap()
+        };
+        let mut s = off(&[]);
+        assert_eq!(full_output(&mut s), Some(0.001));
+        assert_eq!(s.run.output_interval_s, 0.001);
+        // a long flight under a small limit: the finest interval the limit allows
+        let mut s = off(&["run.duration_s=100", "run.max_output_samples=1002"]);
+        assert_eq!(full_output(&mut s), Some(0.1));
+        s.validate().unwrap();
+        let mut s = off(&["run.duration_s=1", "run.max_output_samples=3"]);
+        assert_eq!(full_output(&mut s), Some(1.0));
+        s.validate().unwrap();
+        // no room for more than the first and last state, or the output already on
+        let mut s = off(&["run.max_output_samples=2"]);
+        assert_eq!(full_output(&mut s), None);
+        assert_eq!(s.run.output_interval_s, 0.0);
+        let mut s = Scenario::preset("baseline")
+            .unwrap()
+            .with_overrides(&["run.output_interval_s=0.01"])
+            .unwrap();
+        assert_eq!(full_output(&mut s), None);
+        assert_eq!(s.run.output_interval_s, 0.01);
+    }
 
     #[test]
     fn both_files_hold_every_sample_bit_for_bit_and_the_summary_is_the_flights() {
