@@ -19,7 +19,7 @@ use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
 use samara::termination::Termination;
 
-use crate::output::{remove_temps_of, sync_dir, temp_path, write_synced_temp};
+use crate::output::{remove_temps_of, replaced_path, sync_dir, temp_path, write_synced_temp};
 use crate::scenario_file::InputFile;
 
 /// The files of one run, in the order [`fly`] finishes them (summary.json last).
@@ -490,6 +490,15 @@ impl<'a> TrajectoryWriter<'a> {
         Ok(self.samples)
     }
 
+    /// The names of the files it wrote (none if the flight asked for no samples).
+    fn names(&self) -> &'static [&'static str] {
+        if self.schema.is_none() {
+            &[]
+        } else {
+            &["trajectory.csv", "trajectory.parquet"]
+        }
+    }
+
     /// Renames the finished files into place.
     fn rename(&self) -> Result<()> {
         if self.schema.is_none() {
@@ -705,12 +714,42 @@ pub fn fly_with(
                 return Err(e).with_context(|| format!("removing {}", summary_path.display()))
             }
         }
+        // the earlier files are moved aside and removed while the folder is synced: renamed
+        // over, each would be freed inside the rename, and freeing a synced 5 MB file waits
+        // for the file system (3 to 6 ms on a busy ext4)
+        let mut aside = Vec::new();
+        for name in writer.names().iter().chain(&["scenario.toml"]) {
+            let (path, old) = (dir.join(name), replaced_path(&dir.join(name)));
+            match fs::rename(&path, &old) {
+                Ok(()) => aside.push(old),
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => {
+                    return Err(e).with_context(|| format!("moving aside {}", path.display()))
+                }
+            }
+        }
         writer.rename()?;
         let place = |path: &Path| {
             fs::rename(temp_path(path), path)
                 .with_context(|| format!("renaming into {}", path.display()))
         };
         place(&scenario_path)?;
+        let remove = move || {
+            for p in aside {
+                let _ = fs::remove_file(p);
+            }
+        };
+        let removing = if opts.writer_threads {
+            Some(
+                std::thread::Builder::new()
+                    .name("samara-remove".into())
+                    .spawn(remove)
+                    .context("starting the remover of the earlier files")?,
+            )
+        } else {
+            remove();
+            None
+        };
         let durable = crate::output::durable();
         if durable {
             sync_dir(dir)?;
@@ -718,6 +757,10 @@ pub fn fly_with(
         place(&summary_path)?;
         if durable {
             sync_dir(dir)?;
+        }
+        // a file it failed to remove is a stale temporary file, which a study's resume removes
+        if let Some(r) = removing {
+            let _ = r.join();
         }
         Ok(Flown {
             termination: run.termination.clone(),
@@ -727,15 +770,16 @@ pub fn fly_with(
     })();
     if result.is_err() {
         drop(writer);
-        remove_temps_of(
-            dir,
-            &[
-                "trajectory.csv",
-                "trajectory.parquet",
-                "scenario.toml",
-                "summary.json",
-            ],
-        );
+        let names = [
+            "trajectory.csv",
+            "trajectory.parquet",
+            "scenario.toml",
+            "summary.json",
+        ];
+        remove_temps_of(dir, &names);
+        for n in names {
+            let _ = fs::remove_file(replaced_path(&dir.join(n)));
+        }
     }
     result.map(Ok)
 }

@@ -54,7 +54,16 @@ pub fn temp_path(path: &Path) -> PathBuf {
     dir.join(format!(".{name}.{}.tmp", std::process::id()))
 }
 
-/// True for the name of a temporary file of [`temp_path`] (of any process).
+/// Where an earlier file at `path` is moved just before a new one replaces it, to be removed
+/// after: `.NAME.PID.replaced.tmp` (a temporary name to [`is_temp`]).
+pub fn replaced_path(path: &Path) -> PathBuf {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    dir.join(format!(".{name}.{}.replaced.tmp", std::process::id()))
+}
+
+/// True for the name of a temporary file of [`temp_path`] or [`replaced_path`] (of any
+/// process).
 pub fn is_temp(name: &str) -> bool {
     name.starts_with('.') && name.ends_with(".tmp")
 }

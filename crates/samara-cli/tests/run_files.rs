@@ -102,6 +102,42 @@ fn a_disk_error_in_the_writer_threads_fails_cleanly_and_keeps_an_earlier_run() {
         "the earlier run was changed: {:?}",
         names(&out)
     );
+
+    // a --force run that succeeds replaces every file and leaves nothing else behind (the
+    // earlier files are moved aside and removed)
+    let (code, err) = samara(&[
+        "run",
+        "--preset",
+        "baseline",
+        "--set",
+        "run.duration_s=1",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        names(&out),
+        [
+            "scenario.toml",
+            "summary.json",
+            "trajectory.csv",
+            "trajectory.parquet"
+        ]
+    );
+    for (n, bytes) in &before {
+        assert_ne!(
+            &std::fs::read(out.join(n)).unwrap(),
+            bytes,
+            "{n} was not replaced"
+        );
+    }
+    let rows = std::fs::read_to_string(out.join("trajectory.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, 1 + 1001, "1 s at 1 ms and the header");
     let _ = std::fs::remove_dir_all(&d);
 }
 
