@@ -232,7 +232,7 @@ mod tests {
             f64::EPSILON,
             5e-324,
             -5e-324,
-            2.2250738585072009e-308,
+            f64::from_bits(0x000f_ffff_ffff_ffff), // the largest subnormal
             9.0e15,
             -9.0e15,
             9007199254740992.0,
