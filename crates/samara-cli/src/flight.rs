@@ -491,7 +491,7 @@ impl<'a> TrajectoryWriter<'a> {
     }
 
     /// The names of the files it wrote (none if the flight asked for no samples).
-    fn names(&self) -> &'static [&'static str] {
+    fn file_names(&self) -> &'static [&'static str] {
         if self.schema.is_none() {
             &[]
         } else {
@@ -718,7 +718,7 @@ pub fn fly_with(
         // over, each would be freed inside the rename, and freeing a synced 5 MB file waits
         // for the file system (3 to 6 ms on a busy ext4)
         let mut aside = Vec::new();
-        for name in writer.names().iter().chain(&["scenario.toml"]) {
+        for name in writer.file_names().iter().chain(&["scenario.toml"]) {
             let (path, old) = (dir.join(name), replaced_path(&dir.join(name)));
             match fs::rename(&path, &old) {
                 Ok(()) => aside.push(old),
