@@ -100,8 +100,8 @@ pub fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
     buf.format(v)
 }
 
-/// Appends `v` to `out` exactly as [`shortest`] writes it, formatted by `zmij` (three times
-/// faster than `ryu`: the trajectory CSV's millions of floats). Both give the shortest
+/// Appends `v` to `out` exactly as [`shortest`] writes it, formatted by `zmij` (130
+/// instructions a float where `ryu` takes 290: the trajectory CSV's millions of floats). Both give the shortest
 /// round-trip digits, nearest the exact value, in the same notation (plain from 1e-5 to below
 /// 1e16); they differ only in the sign of a positive exponent (`1e+16`, `ryu`: `1e16`), which is
 /// dropped here.
