@@ -259,6 +259,53 @@ impl Drop for Sink {
     }
 }
 
+/// Takes an earlier run out of `dir` (run --force, rerun): its `summary.json` is removed
+/// first, so the folder no longer holds a finished run, then those of its files among
+/// `names` that are there are moved aside (renames to temporary names, quick). Returns the
+/// moved paths, for [`remove_files`]: freeing a synced 5 MB file waits for the file system
+/// (3 to 13 ms measured on a busy ext4), better done off the critical path than inside a
+/// rename over it.
+fn move_earlier_aside(dir: &Path, names: &[&str]) -> Result<Vec<PathBuf>> {
+    let summary = dir.join("summary.json");
+    match fs::remove_file(&summary) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(e).with_context(|| format!("removing {}", summary.display())),
+    }
+    let mut aside = Vec::new();
+    for name in names {
+        let (path, old) = (dir.join(name), replaced_path(&dir.join(name)));
+        match fs::rename(&path, &old) {
+            Ok(()) => aside.push(old),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(e).with_context(|| format!("moving aside {}", path.display())),
+        }
+    }
+    Ok(aside)
+}
+
+/// Removes `files`, in a thread of their own if `threaded` (then join it). A file it fails
+/// to remove is a stale temporary file, which a study's resume removes.
+fn remove_files(
+    files: Vec<PathBuf>,
+    threaded: bool,
+) -> Result<Option<std::thread::JoinHandle<()>>> {
+    let remove = move || {
+        for p in files {
+            let _ = fs::remove_file(p);
+        }
+    };
+    if !threaded {
+        remove();
+        return Ok(None);
+    }
+    let job = std::thread::Builder::new()
+        .name("samara-remove".into())
+        .spawn(remove)
+        .context("starting the remover of the earlier run's files")?;
+    Ok(Some(job))
+}
+
 /// `scenario.toml`'s temporary file: known before the flight, so with writer threads it is
 /// written and synced by a thread of its own while the flight goes on (its fsync off the
 /// end of the run), else in the flight's thread when the trajectory files are finished.
@@ -331,6 +378,8 @@ struct TrajectoryWriter<'a> {
     error: Option<anyhow::Error>,
     /// `scenario.toml`, written by the time the trajectory files are finished.
     scenario: ScenarioFile,
+    /// The thread removing the files of an earlier run in the folder.
+    remover: Option<std::thread::JoinHandle<()>>,
 }
 
 impl<'a> TrajectoryWriter<'a> {
@@ -347,6 +396,7 @@ impl<'a> TrajectoryWriter<'a> {
             threads,
             expected,
             scenario: ScenarioFile::Pending(dir.join("scenario.toml"), scenario_toml),
+            remover: None,
             names: Vec::new(),
             buffer: Vec::new(),
             csv: None,
@@ -369,6 +419,15 @@ impl<'a> TrajectoryWriter<'a> {
         self.names = columns.to_vec();
         self.buffer = Vec::with_capacity(BATCH_ROWS * columns.len());
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
+        if self.threads {
+            // the flight has started: an earlier run in the folder is taken out now and its
+            // files removed while the flight goes on
+            let aside = move_earlier_aside(
+                self.dir,
+                &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
+            )?;
+            self.remover = remove_files(aside, true)?;
+        }
         let mut header: Vec<u8> = columns
             .iter()
             .map(|c| c.name())
@@ -485,6 +544,9 @@ impl<'a> TrajectoryWriter<'a> {
         let other = also();
         let scenario = self.scenario.finish();
         self.close()?;
+        if let Some(r) = self.remover.take() {
+            let _ = r.join();
+        }
         scenario?;
         other?;
         Ok(self.samples)
@@ -515,6 +577,9 @@ impl Drop for TrajectoryWriter<'_> {
         // never leave a thread writing a file that is about to be removed
         if let ScenarioFile::Thread(_) = self.scenario {
             let _ = self.scenario.finish();
+        }
+        if let Some(r) = self.remover.take() {
+            let _ = r.join();
         }
     }
 }
@@ -622,8 +687,9 @@ pub fn fly(
 /// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
 /// goes, then `scenario.toml`, then `summary.json` (with the `stamp` entries added), each
 /// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
-/// An earlier run's `summary.json` in `dir` is removed just before the new files are renamed
-/// into place (until then a failure leaves the earlier run whole). Returns the scenario's
+/// An earlier run in `dir` is taken out (its `summary.json` removed, its files moved aside and
+/// removed) when the flight starts, with writer threads (else just before the new files are
+/// renamed into place): a failure after that leaves no finished run. Returns the scenario's
 /// setup error as the inner error (nothing is written then), and any I/O error as the outer
 /// one (temporary files are removed).
 pub fn fly_with(
@@ -704,52 +770,18 @@ pub fn fly_with(
         fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let samples =
             writer.finish(|| write_synced_temp(&summary_path, summary_text.as_bytes()))?;
-        // an earlier run's summary.json (run --force, rerun) goes before its files are
-        // replaced: from here until the new one is in place the folder holds no finished run
-        // (a failure before here left the earlier run whole)
-        match fs::remove_file(&summary_path) {
-            Ok(()) => {}
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => {
-                return Err(e).with_context(|| format!("removing {}", summary_path.display()))
-            }
-        }
-        // the earlier files are moved aside and removed while the folder is synced: renamed
-        // over, each would be freed inside the rename, and freeing a synced 5 MB file waits
-        // for the file system (3 to 6 ms on a busy ext4)
-        let mut aside = Vec::new();
-        for name in writer.file_names().iter().chain(&["scenario.toml"]) {
-            let (path, old) = (dir.join(name), replaced_path(&dir.join(name)));
-            match fs::rename(&path, &old) {
-                Ok(()) => aside.push(old),
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => {
-                    return Err(e).with_context(|| format!("moving aside {}", path.display()))
-                }
-            }
-        }
+        // an earlier run in the folder (run --force, rerun) was taken out when the flight
+        // started, with writer threads; else it is now (its summary.json first: from here
+        // until the new one is in place the folder holds no finished run)
+        let names = [writer.file_names(), &["scenario.toml"][..]].concat();
+        let aside = move_earlier_aside(dir, &names)?;
         writer.rename()?;
         let place = |path: &Path| {
             fs::rename(temp_path(path), path)
                 .with_context(|| format!("renaming into {}", path.display()))
         };
         place(&scenario_path)?;
-        let remove = move || {
-            for p in aside {
-                let _ = fs::remove_file(p);
-            }
-        };
-        let removing = if opts.writer_threads {
-            Some(
-                std::thread::Builder::new()
-                    .name("samara-remove".into())
-                    .spawn(remove)
-                    .context("starting the remover of the earlier files")?,
-            )
-        } else {
-            remove();
-            None
-        };
+        let removing = remove_files(aside, opts.writer_threads)?;
         let durable = crate::output::durable();
         if durable {
             sync_dir(dir)?;
@@ -758,7 +790,6 @@ pub fn fly_with(
         if durable {
             sync_dir(dir)?;
         }
-        // a file it failed to remove is a stale temporary file, which a study's resume removes
         if let Some(r) = removing {
             let _ = r.join();
         }

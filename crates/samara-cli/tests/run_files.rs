@@ -1,6 +1,7 @@
 //! `samara run` and `samara rerun` through the binary: a disk error inside the trajectory
-//! writer threads fails cleanly (exit 1, the file named, no file left as finished, an earlier
-//! run kept whole), and a case of a study with its output off reruns with full output.
+//! writer threads fails cleanly (exit 1, the file named, no file left as finished, nor a
+//! temporary one), `--force` replaces an earlier run's files, and a case of a study with its
+//! output off reruns with full output.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -46,7 +47,7 @@ fn names(dir: &Path) -> Vec<String> {
 }
 
 #[test]
-fn a_disk_error_in_the_writer_threads_fails_cleanly_and_keeps_an_earlier_run() {
+fn a_disk_error_in_the_writer_threads_fails_cleanly_and_force_replaces_a_run() {
     let d = temp("full");
     // 4000 blocks: 2 MB (4 MB in a shell counting kB), below the CSV and above the Parquet
     // file, so the CSV writer fails part-way while the Parquet writer finishes; 100 blocks:
@@ -66,67 +67,35 @@ fn a_disk_error_in_the_writer_threads_fails_cleanly_and_keeps_an_earlier_run() {
         assert_eq!(names(&out), Vec::<String>::new(), "{blocks}");
     }
 
-    // a finished run, then a --force run into its folder that fails: the earlier run stays
-    // whole (its summary.json still vouches for its own files)
+    // a finished run, then a --force run into its folder that succeeds: it replaces every
+    // file and leaves nothing else behind (the earlier files are moved aside and removed)
     let out = d.join("earlier");
-    let (code, err) = samara(&[
-        "run",
-        "--preset",
-        "baseline",
-        "--set",
-        "run.duration_s=2",
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    let run = |secs: &str, force: bool| {
+        let set = format!("run.duration_s={secs}");
+        let mut args = vec!["run", "--preset", "baseline", "--set", &set, "-q", "--out"];
+        args.push(out.to_str().unwrap());
+        if force {
+            args.push("--force");
+        }
+        samara(&args)
+    };
+    let (code, err) = run("2", false);
     assert_eq!(code, 0, "{err}");
-    let before: Vec<(String, Vec<u8>)> = names(&out)
-        .into_iter()
-        .map(|n| {
-            let bytes = std::fs::read(out.join(&n)).unwrap();
-            (n, bytes)
-        })
+    let files = [
+        "scenario.toml",
+        "summary.json",
+        "trajectory.csv",
+        "trajectory.parquet",
+    ];
+    assert_eq!(names(&out), files);
+    let before: Vec<Vec<u8>> = files
+        .iter()
+        .map(|n| std::fs::read(out.join(n)).unwrap())
         .collect();
-    assert_eq!(before.len(), 4);
-    let (code, err) = run_with_file_limit(&out, 4000);
-    assert_eq!(code, 1, "{err}");
-    let after: Vec<(String, Vec<u8>)> = names(&out)
-        .into_iter()
-        .map(|n| {
-            let bytes = std::fs::read(out.join(&n)).unwrap();
-            (n, bytes)
-        })
-        .collect();
-    assert!(
-        after == before,
-        "the earlier run was changed: {:?}",
-        names(&out)
-    );
-
-    // a --force run that succeeds replaces every file and leaves nothing else behind (the
-    // earlier files are moved aside and removed)
-    let (code, err) = samara(&[
-        "run",
-        "--preset",
-        "baseline",
-        "--set",
-        "run.duration_s=1",
-        "--out",
-        out.to_str().unwrap(),
-        "--force",
-        "-q",
-    ]);
+    let (code, err) = run("1", true);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(
-        names(&out),
-        [
-            "scenario.toml",
-            "summary.json",
-            "trajectory.csv",
-            "trajectory.parquet"
-        ]
-    );
-    for (n, bytes) in &before {
+    assert_eq!(names(&out), files);
+    for (n, bytes) in files.iter().zip(&before) {
         assert_ne!(
             &std::fs::read(out.join(n)).unwrap(),
             bytes,
@@ -138,6 +107,12 @@ fn a_disk_error_in_the_writer_threads_fails_cleanly_and_keeps_an_earlier_run() {
         .lines()
         .count();
     assert_eq!(rows, 1 + 1001, "1 s at 1 ms and the header");
+
+    // then a --force run that fails: the earlier run was taken out when the flight started
+    // (summary.json first), and nothing is left that looks finished, nor a temporary file
+    let (code, err) = run_with_file_limit(&out, 4000);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(names(&out), Vec::<String>::new());
     let _ = std::fs::remove_dir_all(&d);
 }
 
