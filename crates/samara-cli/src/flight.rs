@@ -290,12 +290,13 @@ fn remove_files(
     files: Vec<PathBuf>,
     threaded: bool,
 ) -> Result<Option<std::thread::JoinHandle<()>>> {
+    let none = files.is_empty();
     let remove = move || {
         for p in files {
             let _ = fs::remove_file(p);
         }
     };
-    if !threaded {
+    if !threaded || none {
         remove();
         return Ok(None);
     }
