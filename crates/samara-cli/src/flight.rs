@@ -19,7 +19,7 @@ use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
 use samara::termination::Termination;
 
-use crate::output::{remove_temps_of, sync_dir, temp_path, write_synced_temp};
+use crate::output::{remove_temps_of, replaced_path, sync_dir, temp_path, write_synced_temp};
 use crate::scenario_file::InputFile;
 
 /// The files of one run, in the order [`fly`] finishes them (summary.json last).
@@ -50,24 +50,104 @@ pub struct Flown {
     pub summary: serde_json::Value,
 }
 
-/// A trajectory file being written from batches of samples.
+/// Bytes written to a trajectory file between two hand-overs to the disk ([`WriteBehind`]).
+const WRITE_BEHIND_BYTES: u64 = 256 * 1024;
+
+/// A trajectory file whose bytes are handed to the disk as they are written (Linux:
+/// `sync_file_range(SYNC_FILE_RANGE_WRITE)` starts their writeback and does not wait), so the
+/// fsync that finishes the file has little left to write: the 5 MB of a 20-s run at 1 ms are
+/// mostly on the disk by the end of the flight. The fsync is still what makes the file
+/// durable; only when it runs at all (not under `SAMARA_NO_FSYNC`) is the writeback started.
+struct WriteBehind {
+    file: fs::File,
+    /// Bytes written.
+    written: u64,
+    /// Bytes whose writeback was started.
+    handed: u64,
+}
+
+impl WriteBehind {
+    fn new(file: fs::File) -> Self {
+        Self {
+            file,
+            written: 0,
+            handed: 0,
+        }
+    }
+
+    /// Starts the writeback of what was written since the last call.
+    fn hand_over(&mut self) {
+        #[cfg(target_os = "linux")]
+        if crate::output::durable() && self.written > self.handed {
+            use std::os::fd::AsRawFd;
+            let (from, len) = (self.handed, self.written - self.handed);
+            if let (Ok(from), Ok(len)) = (i64::try_from(from), i64::try_from(len)) {
+                // SAFETY: a system call on the file's open descriptor, touching no memory of
+                // this process. Its result is ignored: it only starts the writeback early,
+                // and a failed write of these bytes comes back from the fsync
+                let _ = unsafe {
+                    libc::sync_file_range(
+                        self.file.as_raw_fd(),
+                        from,
+                        len,
+                        libc::SYNC_FILE_RANGE_WRITE,
+                    )
+                };
+            }
+        }
+        self.handed = self.written;
+    }
+
+    /// Syncs the file (unless `SAMARA_NO_FSYNC`).
+    fn sync(&self, path: &Path) -> Result<()> {
+        if crate::output::durable() {
+            self.file
+                .sync_all()
+                .with_context(|| format!("syncing {}", path.display()))?;
+        }
+        Ok(())
+    }
+}
+
+impl Write for WriteBehind {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.written += n as u64;
+        if self.written - self.handed >= WRITE_BEHIND_BYTES {
+            self.hand_over();
+        }
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+/// A block of samples, row by row (each row all the columns), shared by both writers: the
+/// flight's thread only appends each sample's row to it, and each writer reads it its own
+/// way (the CSV row by row, the Parquet file column by column).
+type Rows = Arc<Vec<f64>>;
+
+/// A trajectory file being written from blocks of samples.
 trait Encode: Send {
-    /// Writes one batch.
-    fn batch(&mut self, b: &RecordBatch) -> Result<()>;
+    /// Writes one block.
+    fn batch(&mut self, rows: &[f64]) -> Result<()>;
     /// Finishes the file and syncs it (unless `SAMARA_NO_FSYNC`).
     fn finish(self: Box<Self>) -> Result<()>;
 }
 
 /// The CSV file: the header, then each batch's rows formatted and written.
 struct CsvFile {
-    file: fs::File,
+    file: WriteBehind,
     text: Vec<u8>,
     path: PathBuf,
+    columns: usize,
 }
 
 impl Encode for CsvFile {
-    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
-        csv_rows(b, &mut self.text);
+    fn batch(&mut self, rows: &[f64]) -> Result<()> {
+        csv_rows(rows, self.columns, &mut self.text);
         self.file
             .write_all(&self.text)
             .with_context(|| format!("writing {}", self.path.display()))?;
@@ -78,24 +158,29 @@ impl Encode for CsvFile {
         self.file
             .write_all(&self.text)
             .with_context(|| format!("writing {}", self.path.display()))?;
-        if crate::output::durable() {
-            self.file
-                .sync_all()
-                .with_context(|| format!("syncing {}", self.path.display()))?;
-        }
-        Ok(())
+        self.file.sync(&self.path)
     }
 }
 
 /// The Parquet file.
 struct ParquetFile {
-    writer: ArrowWriter<BufWriter<fs::File>>,
+    writer: ArrowWriter<BufWriter<WriteBehind>>,
     path: PathBuf,
+    schema: Arc<Schema>,
 }
 
 impl Encode for ParquetFile {
-    fn batch(&mut self, b: &RecordBatch) -> Result<()> {
-        Ok(self.writer.write(b)?)
+    fn batch(&mut self, rows: &[f64]) -> Result<()> {
+        // the rows' columns, one Arrow array each
+        let n = self.schema.fields().len();
+        let arrays: Vec<ArrayRef> = (0..n)
+            .map(|j| {
+                let column: Vec<f64> = rows.chunks_exact(n).map(|row| row[j]).collect();
+                Arc::new(Float64Array::from(column)) as ArrayRef
+            })
+            .collect();
+        let b = RecordBatch::try_new(self.schema.clone(), arrays)?;
+        Ok(self.writer.write(&b)?)
     }
     fn finish(self: Box<Self>) -> Result<()> {
         let mut w = self.writer.into_inner()?;
@@ -103,11 +188,7 @@ impl Encode for ParquetFile {
         let file = w
             .into_inner()
             .map_err(|e| anyhow::anyhow!("writing trajectory.parquet: {e}"))?;
-        if crate::output::durable() {
-            file.sync_all()
-                .with_context(|| format!("syncing {}", self.path.display()))?;
-        }
-        Ok(())
+        file.sync(&self.path)
     }
 }
 
@@ -116,7 +197,7 @@ impl Encode for ParquetFile {
 /// the study already runs in parallel on every core).
 enum Sink {
     Thread {
-        tx: Option<std::sync::mpsc::SyncSender<RecordBatch>>,
+        tx: Option<std::sync::mpsc::SyncSender<Rows>>,
         done: Option<std::thread::JoinHandle<Result<()>>>,
     },
     Inline(Option<Box<dyn Encode>>),
@@ -127,7 +208,7 @@ impl Sink {
         if !threaded {
             return Ok(Self::Inline(Some(file)));
         }
-        let (tx, rx) = std::sync::mpsc::sync_channel::<RecordBatch>(QUEUE);
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Rows>(QUEUE);
         let done = std::thread::Builder::new()
             .name(format!("samara-{name}"))
             .spawn(move || {
@@ -145,7 +226,7 @@ impl Sink {
 
     /// Writes or queues a batch; false if the writer has stopped (its error comes with
     /// `close`).
-    fn send(&mut self, b: &RecordBatch) -> Result<bool> {
+    fn send(&mut self, b: &Rows) -> Result<bool> {
         match self {
             Self::Thread { tx, .. } => Ok(tx.as_ref().is_some_and(|tx| tx.send(b.clone()).is_ok())),
             Self::Inline(Some(f)) => f.batch(b).map(|()| true),
@@ -178,22 +259,100 @@ impl Drop for Sink {
     }
 }
 
-/// The CSV text of a batch's rows, appended to `out`: floats in shortest round-trip form,
-/// comma-separated (a float never needs quoting), one row a line.
-fn csv_rows(b: &RecordBatch, out: &mut Vec<u8>) {
-    let cols: Vec<&[f64]> = b
-        .columns()
-        .iter()
-        .filter_map(|c| c.as_any().downcast_ref::<Float64Array>())
-        .map(|c| c.values().as_ref())
-        .collect();
-    let mut fmt = ryu::Buffer::new();
-    for i in 0..b.num_rows() {
-        for (j, c) in cols.iter().enumerate() {
+/// Takes an earlier run out of `dir` (run --force, rerun): its `summary.json` is removed
+/// first, so the folder no longer holds a finished run, then those of its files among
+/// `names` that are there are moved aside (renames to temporary names, quick). Returns the
+/// moved paths, for [`remove_files`]: freeing a synced 5 MB file waits for the file system
+/// (3 to 13 ms measured on a busy ext4), better done off the critical path than inside a
+/// rename over it.
+fn move_earlier_aside(dir: &Path, names: &[&str]) -> Result<Vec<PathBuf>> {
+    let summary = dir.join("summary.json");
+    match fs::remove_file(&summary) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(e).with_context(|| format!("removing {}", summary.display())),
+    }
+    let mut aside = Vec::new();
+    for name in names {
+        let (path, old) = (dir.join(name), replaced_path(&dir.join(name)));
+        match fs::rename(&path, &old) {
+            Ok(()) => aside.push(old),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(e).with_context(|| format!("moving aside {}", path.display())),
+        }
+    }
+    Ok(aside)
+}
+
+/// Removes `files`, in a thread of their own if `threaded` (then join it). A file it fails
+/// to remove is a stale temporary file, which a study's resume removes.
+fn remove_files(
+    files: Vec<PathBuf>,
+    threaded: bool,
+) -> Result<Option<std::thread::JoinHandle<()>>> {
+    let none = files.is_empty();
+    let remove = move || {
+        for p in files {
+            let _ = fs::remove_file(p);
+        }
+    };
+    if !threaded || none {
+        remove();
+        return Ok(None);
+    }
+    let job = std::thread::Builder::new()
+        .name("samara-remove".into())
+        .spawn(remove)
+        .context("starting the remover of the earlier run's files")?;
+    Ok(Some(job))
+}
+
+/// `scenario.toml`'s temporary file: known before the flight, so with writer threads it is
+/// written and synced by a thread of its own while the flight goes on (its fsync off the
+/// end of the run), else in the flight's thread when the trajectory files are finished.
+enum ScenarioFile {
+    Pending(PathBuf, Vec<u8>),
+    Thread(std::thread::JoinHandle<Result<()>>),
+    Done,
+}
+
+impl ScenarioFile {
+    /// Starts writing it in its own thread (if still pending).
+    fn start(&mut self) -> Result<()> {
+        if let Self::Pending(path, bytes) = std::mem::replace(self, Self::Done) {
+            let job = std::thread::Builder::new()
+                .name("samara-scenario".into())
+                .spawn(move || write_synced_temp(&path, &bytes))
+                .context("starting the scenario.toml writer")?;
+            *self = Self::Thread(job);
+        }
+        Ok(())
+    }
+
+    /// Writes it now, or waits for its thread.
+    fn finish(&mut self) -> Result<()> {
+        match std::mem::replace(self, Self::Done) {
+            Self::Pending(path, bytes) => write_synced_temp(&path, &bytes),
+            Self::Thread(job) => job
+                .join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("the scenario.toml writer panicked"))),
+            Self::Done => Ok(()),
+        }
+    }
+}
+
+/// The CSV text of a block of rows (`columns` values each), appended to `out`: floats in
+/// shortest round-trip form, comma-separated (a float never needs quoting), one row a line.
+fn csv_rows(rows: &[f64], columns: usize, out: &mut Vec<u8>) {
+    let mut fmt = zmij::Buffer::new();
+    // a float is at most 24 bytes, 25 with its separator: one allocation for the block
+    out.reserve(rows.len() * 25);
+    for row in rows.chunks_exact(columns.max(1)) {
+        for (j, x) in row.iter().enumerate() {
             if j > 0 {
                 out.push(b',');
             }
-            out.extend_from_slice(crate::output::shortest(c[i], &mut fmt).as_bytes());
+            crate::output::push_shortest(*x, &mut fmt, out);
         }
         out.push(b'\n');
     }
@@ -206,7 +365,8 @@ struct TrajectoryWriter<'a> {
     dir: &'a Path,
     metadata: &'a [(&'a str, String)],
     names: Vec<Column>,
-    buffer: Vec<Vec<f64>>,
+    /// Samples not yet handed to the writers, row by row.
+    buffer: Vec<f64>,
     csv: Option<Sink>,
     parquet: Option<Sink>,
     schema: Option<Arc<Schema>>,
@@ -217,6 +377,10 @@ struct TrajectoryWriter<'a> {
     expected: usize,
     /// The first error; writing stops there and the run's files are not finished.
     error: Option<anyhow::Error>,
+    /// `scenario.toml`, written by the time the trajectory files are finished.
+    scenario: ScenarioFile,
+    /// The thread removing the files of an earlier run in the folder.
+    remover: Option<std::thread::JoinHandle<()>>,
 }
 
 impl<'a> TrajectoryWriter<'a> {
@@ -225,12 +389,15 @@ impl<'a> TrajectoryWriter<'a> {
         metadata: &'a [(&'a str, String)],
         threads: bool,
         expected: usize,
+        scenario_toml: Vec<u8>,
     ) -> Self {
         Self {
             dir,
             metadata,
             threads,
             expected,
+            scenario: ScenarioFile::Pending(dir.join("scenario.toml"), scenario_toml),
+            remover: None,
             names: Vec::new(),
             buffer: Vec::new(),
             csv: None,
@@ -251,8 +418,17 @@ impl<'a> TrajectoryWriter<'a> {
 
     fn open(&mut self, columns: &[Column]) -> Result<()> {
         self.names = columns.to_vec();
-        self.buffer = vec![Vec::with_capacity(BATCH_ROWS); columns.len()];
+        self.buffer = Vec::with_capacity(BATCH_ROWS * columns.len());
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
+        if self.threads {
+            // the flight has started: an earlier run in the folder is taken out now and its
+            // files removed while the flight goes on
+            let aside = move_earlier_aside(
+                self.dir,
+                &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
+            )?;
+            self.remover = remove_files(aside, true)?;
+        }
         let mut header: Vec<u8> = columns
             .iter()
             .map(|c| c.name())
@@ -264,9 +440,10 @@ impl<'a> TrajectoryWriter<'a> {
         let file = fs::File::create(&csv_path)
             .with_context(|| format!("creating {}", csv_path.display()))?;
         let csv = CsvFile {
-            file,
+            file: WriteBehind::new(file),
             text: header,
             path: csv_path,
+            columns: columns.len(),
         };
         self.csv = Some(Sink::new("csv", Box::new(csv), self.threads)?);
         let schema = Arc::new(
@@ -312,34 +489,32 @@ impl<'a> TrajectoryWriter<'a> {
         let pq_path = self.parquet_path();
         let file = fs::File::create(&pq_path)
             .with_context(|| format!("creating {}", pq_path.display()))?;
-        let writer = ArrowWriter::try_new(BufWriter::new(file), schema.clone(), Some(props))?;
+        let writer = ArrowWriter::try_new(
+            // a page (about 50 kB) and its header in one write, not two
+            BufWriter::with_capacity(256 * 1024, WriteBehind::new(file)),
+            schema.clone(),
+            Some(props),
+        )?;
         let pq = ParquetFile {
             writer,
             path: pq_path,
+            schema: schema.clone(),
         };
         self.parquet = Some(Sink::new("parquet", Box::new(pq), self.threads)?);
         self.schema = Some(schema);
+        if self.threads {
+            self.scenario.start()?;
+        }
         Ok(())
     }
 
-    /// Hands the buffered rows to both writers (as one Arrow batch, shared without a copy).
+    /// Hands the buffered rows to both writers (one block, shared without a copy).
     fn flush(&mut self) -> Result<()> {
-        let n = self.buffer.first().map_or(0, Vec::len);
-        let Some(schema) = &self.schema else {
-            return Ok(());
-        };
-        if n == 0 {
+        if self.schema.is_none() || self.buffer.is_empty() {
             return Ok(());
         }
-        let arrays: Vec<ArrayRef> = self
-            .buffer
-            .iter_mut()
-            .map(|c| {
-                let full = std::mem::replace(c, Vec::with_capacity(BATCH_ROWS));
-                Arc::new(Float64Array::from(full)) as ArrayRef
-            })
-            .collect();
-        let b = RecordBatch::try_new(schema.clone(), arrays)?;
+        let next = Vec::with_capacity(BATCH_ROWS * self.names.len());
+        let b: Rows = Arc::new(std::mem::replace(&mut self.buffer, next));
         let mut sent = true;
         for sink in [&mut self.csv, &mut self.parquet].into_iter().flatten() {
             sent &= sink.send(&b)?;
@@ -360,17 +535,31 @@ impl<'a> TrajectoryWriter<'a> {
         pq.context("writing trajectory.parquet")
     }
 
-    /// Flushes and closes both files (synced by their threads); `also` runs meanwhile. The
-    /// caller renames them into place ([`TrajectoryWriter::rename`]).
+    /// Flushes and closes both files (synced by their threads) and `scenario.toml`; `also`
+    /// runs meanwhile. The caller renames them into place ([`TrajectoryWriter::rename`]).
     fn finish(&mut self, also: impl FnOnce() -> Result<()>) -> Result<usize> {
         if let Some(e) = self.error.take() {
             return Err(e);
         }
         self.flush()?;
         let other = also();
+        let scenario = self.scenario.finish();
         self.close()?;
+        if let Some(r) = self.remover.take() {
+            let _ = r.join();
+        }
+        scenario?;
         other?;
         Ok(self.samples)
+    }
+
+    /// The names of the files it wrote (none if the flight asked for no samples).
+    fn file_names(&self) -> &'static [&'static str] {
+        if self.schema.is_none() {
+            &[]
+        } else {
+            &["trajectory.csv", "trajectory.parquet"]
+        }
     }
 
     /// Renames the finished files into place.
@@ -381,6 +570,18 @@ impl<'a> TrajectoryWriter<'a> {
         fs::rename(self.csv_path(), self.dir.join("trajectory.csv"))?;
         fs::rename(self.parquet_path(), self.dir.join("trajectory.parquet"))?;
         Ok(())
+    }
+}
+
+impl Drop for TrajectoryWriter<'_> {
+    fn drop(&mut self) {
+        // never leave a thread writing a file that is about to be removed
+        if let ScenarioFile::Thread(_) = self.scenario {
+            let _ = self.scenario.finish();
+        }
+        if let Some(r) = self.remover.take() {
+            let _ = r.join();
+        }
     }
 }
 
@@ -395,11 +596,17 @@ impl Observer for TrajectoryWriter<'_> {
         if self.error.is_some() {
             return;
         }
-        for (c, x) in self.buffer.iter_mut().zip(row) {
-            c.push(*x);
+        if row.len() != self.names.len() {
+            self.error = Some(anyhow::anyhow!(
+                "a sample of {} values for the {} trajectory columns",
+                row.len(),
+                self.names.len()
+            ));
+            return;
         }
+        self.buffer.extend_from_slice(row);
         self.samples += 1;
-        if self.buffer[0].len() >= BATCH_ROWS {
+        if self.buffer.len() >= BATCH_ROWS * self.names.len() {
             if let Err(e) = self.flush() {
                 self.error = Some(e);
             }
@@ -439,6 +646,24 @@ fn expected_samples(scenario: &Scenario) -> usize {
     }
 }
 
+/// Turns the output of `scenario` on if it is off (`run.output_interval_s = 0`: the first and
+/// the last state only), for a rerun "with full output": the default interval (1 ms), or the
+/// finest that `run.max_output_samples` allows over `run.duration_s`. Returns the interval
+/// set, `None` if the output was already on (or `run.max_output_samples` = 2 allows no
+/// more). The flight itself is unchanged (samples come from the dense output, not from extra
+/// steps).
+pub fn full_output(scenario: &mut Scenario) -> Option<f64> {
+    let run = &mut scenario.run;
+    if run.output_interval_s > 0.0 || run.max_output_samples < 3 {
+        return None;
+    }
+    let default = samara::scenario::RunSettings::default().output_interval_s;
+    // at most max_output_samples: floor(duration / interval) + 2 (first and last state)
+    let finest = run.duration_s / (run.max_output_samples as f64 - 2.0).max(1.0);
+    run.output_interval_s = default.max(finest);
+    Some(run.output_interval_s)
+}
+
 /// [`fly_with`] with the default options: both trajectory files, each by its own thread.
 ///
 /// # Errors
@@ -463,8 +688,11 @@ pub fn fly(
 /// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
 /// goes, then `scenario.toml`, then `summary.json` (with the `stamp` entries added), each
 /// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
-/// Returns the scenario's setup error as the inner error (nothing is written then), and any
-/// I/O error as the outer one (temporary files are removed).
+/// An earlier run in `dir` is taken out (its `summary.json` removed, its files moved aside and
+/// removed) when the flight starts, with writer threads (else just before the new files are
+/// renamed into place): a failure after that leaves no finished run. Returns the scenario's
+/// setup error as the inner error (nothing is written then), and any I/O error as the outer
+/// one (temporary files are removed).
 pub fn fly_with(
     dir: &Path,
     scenario: &Scenario,
@@ -492,8 +720,13 @@ pub fn fly_with(
         meta.push(("samara.inputs", serde_json::to_string(inputs)?));
     }
     meta.extend(metadata.iter().cloned());
-    let mut writer =
-        TrajectoryWriter::new(dir, &meta, opts.writer_threads, expected_samples(scenario));
+    let mut writer = TrajectoryWriter::new(
+        dir,
+        &meta,
+        opts.writer_threads,
+        expected_samples(scenario),
+        scenario_toml.into_bytes(),
+    );
     let mut none = ();
     let observer: &mut dyn Observer = if opts.trajectory {
         &mut writer
@@ -508,16 +741,20 @@ pub fn fly_with(
         Ok(run) => run,
         Err(e) => {
             drop(writer);
-            remove_temps_of(dir, &["trajectory.csv", "trajectory.parquet"]);
+            remove_temps_of(
+                dir,
+                &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
+            );
             return Ok(Err(e));
         }
     };
     let names = run.trajectory.names.clone();
     let result = (|| -> Result<Flown> {
-        // scenario.toml and summary.json are written and synced while the trajectory
-        // writers finish; then the three others are renamed into place and their folder
-        // synced, and only then does summary.json appear (its presence marks the run as
-        // finished, so it must not outrun the files it vouches for)
+        // scenario.toml (during the flight, with writer threads) and summary.json are
+        // written and synced while the trajectory writers finish; then the three others are
+        // renamed into place and their folder synced, and only then does summary.json appear
+        // (its presence marks the run as finished, so it must not outrun the files it vouches
+        // for)
         let mut value = samara::summary_record::summary_value(
             &run.flight,
             &run.termination,
@@ -532,16 +769,20 @@ pub fn fly_with(
         let scenario_path = dir.join("scenario.toml");
         let summary_path = dir.join("summary.json");
         fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        let samples = writer.finish(|| {
-            write_synced_temp(&scenario_path, scenario_toml.as_bytes())?;
-            write_synced_temp(&summary_path, summary_text.as_bytes())
-        })?;
+        let samples =
+            writer.finish(|| write_synced_temp(&summary_path, summary_text.as_bytes()))?;
+        // an earlier run in the folder (run --force, rerun) was taken out when the flight
+        // started, with writer threads; else it is now (its summary.json first: from here
+        // until the new one is in place the folder holds no finished run)
+        let names = [writer.file_names(), &["scenario.toml"][..]].concat();
+        let aside = move_earlier_aside(dir, &names)?;
         writer.rename()?;
         let place = |path: &Path| {
             fs::rename(temp_path(path), path)
                 .with_context(|| format!("renaming into {}", path.display()))
         };
         place(&scenario_path)?;
+        let removing = remove_files(aside, opts.writer_threads)?;
         let durable = crate::output::durable();
         if durable {
             sync_dir(dir)?;
@@ -549,6 +790,9 @@ pub fn fly_with(
         place(&summary_path)?;
         if durable {
             sync_dir(dir)?;
+        }
+        if let Some(r) = removing {
+            let _ = r.join();
         }
         Ok(Flown {
             termination: run.termination.clone(),
@@ -558,15 +802,16 @@ pub fn fly_with(
     })();
     if result.is_err() {
         drop(writer);
-        remove_temps_of(
-            dir,
-            &[
-                "trajectory.csv",
-                "trajectory.parquet",
-                "scenario.toml",
-                "summary.json",
-            ],
-        );
+        let names = [
+            "trajectory.csv",
+            "trajectory.parquet",
+            "scenario.toml",
+            "summary.json",
+        ];
+        remove_temps_of(dir, &names);
+        for n in names {
+            let _ = fs::remove_file(replaced_path(&dir.join(n)));
+        }
     }
     result.map(Ok)
 }
@@ -575,6 +820,36 @@ pub fn fly_with(
 mod tests {
     use super::*;
     use arrow_array::Array;
+
+    #[test]
+    fn full_output_is_the_default_interval_within_the_sample_limit() {
+        let off = |sets: &[&str]| {
+            Scenario::preset("baseline")
+                .unwrap()
+                .with_overrides(&[&["run.output_interval_s=0"], sets].concat())
+                .unwrap()
+        };
+        let mut s = off(&[]);
+        assert_eq!(full_output(&mut s), Some(0.001));
+        assert_eq!(s.run.output_interval_s, 0.001);
+        // a long flight under a small limit: the finest interval the limit allows
+        let mut s = off(&["run.duration_s=100", "run.max_output_samples=1002"]);
+        assert_eq!(full_output(&mut s), Some(0.1));
+        s.validate().unwrap();
+        let mut s = off(&["run.duration_s=1", "run.max_output_samples=3"]);
+        assert_eq!(full_output(&mut s), Some(1.0));
+        s.validate().unwrap();
+        // no room for more than the first and last state, or the output already on
+        let mut s = off(&["run.max_output_samples=2"]);
+        assert_eq!(full_output(&mut s), None);
+        assert_eq!(s.run.output_interval_s, 0.0);
+        let mut s = Scenario::preset("baseline")
+            .unwrap()
+            .with_overrides(&["run.output_interval_s=0.01"])
+            .unwrap();
+        assert_eq!(full_output(&mut s), None);
+        assert_eq!(s.run.output_interval_s, 0.01);
+    }
 
     #[test]
     fn both_files_hold_every_sample_bit_for_bit_and_the_summary_is_the_flights() {
