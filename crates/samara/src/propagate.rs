@@ -136,16 +136,10 @@ impl<'m, D: Output<N>, const N: usize> Sampler<'m, D, N> {
         let Some(dt) = self.dt else { return };
         loop {
             let tk = self.t0 + self.next_k as f64 * dt;
-            let slack = 1e-9 * dt;
-            let due = if strict {
-                tk < upto - slack
-            } else {
-                tk <= upto + slack
-            };
-            if !due {
+            let Some(at_upto) = sample_due(tk, upto, dt, strict) else {
                 break;
-            }
-            let y = if (tk - upto).abs() <= slack {
+            };
+            let y = if at_upto {
                 *y_at_upto
             } else {
                 stepper.interpolate(f, tk.clamp(stepper.t_prev(), upto))
@@ -239,6 +233,18 @@ pub(crate) fn step_failure(e: &StepError) -> Failure {
         StepError::StepSize { t } => Failure::StepSizeUnderflow { t },
         StepError::NotFinite { t } => Failure::NonFiniteDerivative { t },
     }
+}
+
+/// Whether the sample at `tk` is due before `upto` (strictly before it, or up to it), within
+/// round-off of the sample interval `dt`: None if not, else whether it is `upto` itself.
+pub(crate) fn sample_due(tk: f64, upto: f64, dt: f64, strict: bool) -> Option<bool> {
+    let slack = 1e-9 * dt;
+    let due = if strict {
+        tk < upto - slack
+    } else {
+        tk <= upto + slack
+    };
+    due.then(|| (tk - upto).abs() <= slack)
 }
 
 /// The first boundary after `t`: a breakpoint or a sample time of the actuator, or `t_end`.

@@ -183,16 +183,10 @@ impl Recording {
         let Some(dt) = self.dt else { return };
         loop {
             let tk = 0.0 + self.next_k as f64 * dt;
-            let slack = 1e-9 * dt;
-            let due = if strict {
-                tk < upto - slack
-            } else {
-                tk <= upto + slack
-            };
-            if !due {
+            let Some(at_upto) = crate::propagate::sample_due(tk, upto, dt, strict) else {
                 break;
-            }
-            let y = if (tk - upto).abs() <= slack {
+            };
+            let y = if at_upto {
                 *y_at_upto
             } else {
                 interp(tk.clamp(t_prev, upto))
