@@ -749,6 +749,23 @@ where
 mod tests {
     use super::*;
 
+    #[test]
+    fn fingerprints_hash_scenarios_in_field_order_in_any_build() {
+        // the fingerprints hash a scenario's JSON text: with serde_json's maps sorted (its
+        // default, which a build of the library alone had) the text, and so every study
+        // folder's fingerprints, differed from the CLI's and Python's builds
+        let text = Scenario::preset("baseline").unwrap().to_value().to_string();
+        let (vehicle, aero) = (
+            text.find("\"vehicle\"").unwrap(),
+            text.find("\"aero\"").unwrap(),
+        );
+        assert!(
+            vehicle < aero,
+            "keys sorted: {}",
+            &text[..80.min(text.len())]
+        );
+    }
+
     fn def(mode: Mode, sweep: Vec<Sweep>) -> StudyDefinition {
         StudyDefinition {
             name: "t".into(),
