@@ -36,8 +36,10 @@ const BATCH_ROWS: usize = 2048;
 /// Rows per Parquet row group (the most the Parquet writer holds).
 const ROW_GROUP_ROWS: usize = 32_768;
 /// Batches queued for each writer thread before the integration waits for them (bounds the
-/// memory when the disk is slower than the flight).
-const QUEUE: usize = 8;
+/// memory when the disk is slower than the flight; a 3600-s flight outruns the disk and
+/// fills the queues, a 60-s one does not: 8 put it 10 % over a 60-s flight's peak under CI's
+/// load, and 2 are as fast for a default run, 22-25 ms either way, measured side by side).
+const QUEUE: usize = 2;
 
 /// What a flight written to its folder did.
 #[derive(Debug)]
