@@ -1,14 +1,37 @@
 #!/usr/bin/env bash
-# Every test: the Rust workspace, then the Python package in a virtual environment this script
-# creates (or reuses) at target/py-venv with the pinned dependencies of
+# Every test: formatting, lints and docs of both Cargo workspaces, the Rust workspace's tests,
+# the library's examples, then the Python package in a virtual environment this script creates
+# (or reuses) at target/py-venv with the pinned dependencies of
 # crates/samara-py/requirements-test.txt, its pytest suite, and the Python examples.
-# `--python-only` skips the Rust tests; SAMARA_PY_VENV names another virtual environment.
+# `--python-only` skips everything before the Python package; SAMARA_PY_VENV names another
+# virtual environment.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
 if [ "${1:-}" != "--python-only" ]; then
+    # rustup's minimal profile has no rustfmt or clippy: add whichever is missing (no prompt)
+    if command -v rustup >/dev/null; then
+        installed=$(rustup component list --installed)
+        for component in rustfmt clippy; do
+            grep -q "^${component}-" <<<"$installed" || rustup component add "$component"
+        done
+    fi
+    cargo fmt --all --check
+    cargo clippy --workspace --all-targets -- -D warnings
+    RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --workspace
+    # the Python package is its own workspace
+    (cd crates/samara-py && cargo fmt --check && cargo clippy --release --all-targets -- -D warnings)
     cargo test --release --workspace
+    # the library's examples (a scenario in code, a study, a user controller, a user event) and
+    # the guidance study's smaller version (about 12 s)
+    for example in scenario_in_code study_from_code custom_controller custom_event; do
+        cargo run --release -q -p samara --example "$example"
+    done
+    cargo run --release -q -p samara --example guidance_study -- quick
+    # one flight through the command line
+    cargo run --release -q -p samara-cli -- run --preset case2 --set run.duration_s=2 --out target/ci-smoke --force
+    test -s target/ci-smoke/trajectory.parquet
 fi
 # the Python tests compare against the command line's own output
 cargo build --release -p samara-cli
