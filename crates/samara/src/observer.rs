@@ -77,11 +77,23 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
 pub struct Recorder {
     /// The samples so far.
     pub trajectory: Trajectory,
+    /// Rows to reserve when the run starts (0: grow as needed).
+    pub expected_samples: usize,
+}
+
+impl Recorder {
+    /// A recorder that reserves room for `samples` rows when the run starts.
+    pub fn with_capacity(samples: usize) -> Self {
+        Self {
+            trajectory: Trajectory::default(),
+            expected_samples: samples,
+        }
+    }
 }
 
 impl Observer for Recorder {
     fn start(&mut self, columns: &[Column]) {
-        self.trajectory = Trajectory::new(columns);
+        self.trajectory = Trajectory::with_capacity(columns, self.expected_samples);
     }
     fn sample(&mut self, row: &[f64]) {
         self.trajectory.push_row(row);

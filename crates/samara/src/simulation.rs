@@ -201,7 +201,10 @@ impl<'a> Simulation<'a> {
             output_interval: (sc.run.output_interval_s > 0.0).then_some(sc.run.output_interval_s),
             integrator: sc.integrator,
         };
-        let mut recorder = Recorder::default();
+        let mut recorder = Recorder::with_capacity(Trajectory::planned_samples(
+            sc.run.duration_s,
+            sc.run.output_interval_s,
+        ));
         let mut summary = SummaryObserver::for_scenario(sc);
         let mut none = ();
         let user: &mut dyn Observer = match self.observer {

@@ -20,6 +20,34 @@ impl Trajectory {
         }
     }
 
+    /// An empty trajectory with room for `samples` rows (at most [`Trajectory::MAX_RESERVED`]
+    /// are reserved; more still fit, by growing), so a flight of known length records without
+    /// copying its columns as they grow.
+    pub fn with_capacity(names: &[Column], samples: usize) -> Self {
+        let n = samples.min(Self::MAX_RESERVED);
+        Self {
+            names: names.to_vec(),
+            columns: (0..names.len()).map(|_| Vec::with_capacity(n)).collect(),
+        }
+    }
+
+    /// The most rows [`Trajectory::with_capacity`] reserves up front (8 MiB per column).
+    pub const MAX_RESERVED: usize = 1 << 20;
+
+    /// Room for the samples of a run of `duration_s` at `output_interval_s` that runs to the
+    /// end: k dt for k = 0, 1, ... up to the end and the final state, which is one more than it
+    /// records when a sample falls on the end (2 with output off).
+    pub fn planned_samples(duration_s: f64, output_interval_s: f64) -> usize {
+        if output_interval_s > 0.0 && duration_s.is_finite() && duration_s >= 0.0 {
+            let k = (duration_s / output_interval_s).floor();
+            if k < Self::MAX_RESERVED as f64 {
+                return k as usize + 2;
+            }
+            return Self::MAX_RESERVED;
+        }
+        2
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)

@@ -70,10 +70,11 @@ fn a_dispersed_case_is_bit_identical_alone_sharded_and_on_many_threads() {
 }
 
 /// The footprint's tolerance is converged for what the report prints (millimetres): the first
-/// cases of both vehicles land within 1e-5 m of where tolerances 100 times tighter put them
-/// (8.3e-6 m at most over all 300 cases of Case 2; 7e-5 m at 1e-6, which this would catch).
+/// cases of both vehicles land within 1e-4 m of where tolerances 100 times tighter put them
+/// (7.0e-5 m at most over all 300 cases of Case 2; 6.8e-4 m over these at 1e-5, which this
+/// would catch).
 #[test]
-fn regress_the_footprint_tolerance_moves_no_landing_by_10_micrometres() {
+fn regress_the_footprint_tolerance_moves_no_landing_by_a_tenth_of_a_millimetre() {
     use samara::thesis::footprint::FOOTPRINT_TOLERANCE;
     for v in ["baseline", "case2"] {
         let st = study(v, 300);
@@ -106,6 +107,6 @@ fn regress_the_footprint_tolerance_moves_no_landing_by_10_micrometres() {
             })
             .fold(0.0, f64::max);
         eprintln!("{v}: largest landing shift {worst:e} m");
-        assert!(worst < 1e-5, "{v}: {worst:e} m");
+        assert!(worst < 1e-4, "{v}: {worst:e} m");
     }
 }

@@ -112,3 +112,38 @@ fn dopri5_and_dop853_agree_on_the_baseline() {
         assert!(worst < 1e-6, "{col}: methods differ by {worst}");
     }
 }
+
+/// A run that flies to its end records into columns reserved for it up front (no regrowth,
+/// so no copies), on the scalar path and in the lanes alike; the reservation is the sample
+/// count or one more (a sample on the end is also the final state).
+#[test]
+fn recorded_runs_fill_columns_reserved_for_their_planned_samples() {
+    use samara::trajectory::Trajectory;
+    let mut s = Scenario::preset("baseline").unwrap();
+    s.run.duration_s = 0.5;
+    for dt in [0.001, 0.003, 0.0007] {
+        s.run.output_interval_s = dt;
+        let planned = Trajectory::planned_samples(s.run.duration_s, dt);
+        let scalar = simulate(&s).unwrap().trajectory;
+        let lane = samara::lanes::stepper::fly_recorded(&[&s])
+            .pop()
+            .unwrap()
+            .unwrap()
+            .trajectory;
+        for t in [&scalar, &lane] {
+            let n = t.len();
+            assert!(
+                n == planned || n + 1 == planned,
+                "dt {dt}: {n} of {planned}"
+            );
+            for c in &t.columns {
+                assert_eq!(c.capacity(), planned, "dt {dt}: a column grew");
+            }
+        }
+    }
+    assert_eq!(Trajectory::planned_samples(10.0, 0.0), 2);
+    assert_eq!(
+        Trajectory::planned_samples(1e9, 1e-3),
+        Trajectory::MAX_RESERVED
+    );
+}

@@ -147,7 +147,10 @@ impl Recording {
             next_k: 0,
             row: vec![0.0; model.columns().len()],
             last_emitted: None,
-            trajectory: Trajectory::new(model.columns()),
+            trajectory: Trajectory::with_capacity(
+                model.columns(),
+                Trajectory::planned_samples(scenario.run.duration_s, dt),
+            ),
             events: Vec::new(),
         }
     }
@@ -219,7 +222,7 @@ enum Attempt {
 struct Batch {
     tab: Tableau,
     model: LaneModel,
-    flights: [Option<Flight>; LANES],
+    flights: [Option<Box<Flight>>; LANES],
     laws: [MassLaw; LANES],
     t: Lane,
     y: LaneState,
@@ -352,7 +355,7 @@ impl Batch {
             return Some(conclude(flight, Termination::EndTime, 0.0, &y0));
         }
         self.init_lane(l, &mut flight, 0.0, &y0);
-        self.flights[l] = Some(flight);
+        self.flights[l] = Some(Box::new(flight));
         None
     }
 
@@ -816,7 +819,7 @@ impl Batch {
         done: &mut Vec<Finished>,
     ) {
         if let Some(fl) = self.flights[l].take() {
-            done.push(conclude(fl, termination, at.0, &at.1));
+            done.push(conclude(*fl, termination, at.0, &at.1));
         }
     }
 

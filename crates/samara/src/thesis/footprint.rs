@@ -20,7 +20,7 @@ pub const RELEASE_HEIGHT_M: f64 = 30.0;
 pub const SAMPLES: usize = 300;
 
 /// Relative and absolute integrator tolerance of the drops.
-pub const FOOTPRINT_TOLERANCE: f64 = 1e-7;
+pub const FOOTPRINT_TOLERANCE: f64 = 1e-6;
 
 /// The dispersions of the drop.
 pub fn dispersions() -> Vec<DisperseSpec> {
@@ -61,10 +61,11 @@ pub fn dispersions() -> Vec<DisperseSpec> {
 }
 
 /// The base scenario of `vehicle`: released at 30 m into a light breeze along +x, drifting with
-/// it, landing on the ground at z = 0; tolerances 1e-7 and no samples (summaries only).
-/// 1e-7 is converged for the footprint: over the report's 300 cases per vehicle the landing
-/// points move by at most 8.3e-6 m against tolerances of 1e-9 (6.1e-7 m for the baseline),
-/// while the table prints millimetres (`tests/footprint_study.rs` checks a subset).
+/// it, landing on the ground at z = 0; tolerances 1e-6 (as the guidance drops) and no
+/// samples (summaries only). 1e-6 is converged for the footprint: over the report's 300 cases
+/// per vehicle the landing points move by at most 7.0e-5 m against tolerances of 1e-8
+/// (5.8e-6 m for the baseline), while the table prints millimetres
+/// (`tests/footprint_study.rs` checks a subset).
 pub fn base(vehicle: &str) -> Scenario {
     let mut s = Scenario::preset(vehicle).expect("built-in preset");
     s.initial.z_m = RELEASE_HEIGHT_M;
