@@ -4,8 +4,10 @@ use std::path::Path;
 
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
+use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
+use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 
 /// One curve: a label and its (x, y) points.
 pub struct Curve {
@@ -191,6 +193,145 @@ fn panel_y(p: &Panel, y: f64) -> Option<f64> {
     }
 }
 
+/// A pixel of the drawing backend (plotters rounds every point to one before drawing).
+type Pixel = (i32, i32);
+
+/// The points of a 1-pixel-wide polyline that draw the same pixels: of each run of consecutive
+/// points in one pixel column, its first, lowest, highest and last point, in their order. The
+/// segments inside a column are vertical and opaque, so together they cover the column from the
+/// run's lowest to its highest point whatever the order; the segments between columns (the
+/// anti-aliased ones) are the same as before. A column drawn as 6000 samples thinned over a
+/// 400-pixel panel keeps at most 4 points, 2 where the curve is smooth.
+pub fn column_extremes(points: impl IntoIterator<Item = Pixel>) -> Vec<Pixel> {
+    let mut out = Vec::new();
+    let mut run: Option<[(usize, Pixel); 4]> = None;
+    for (i, p) in points.into_iter().enumerate() {
+        match &mut run {
+            Some([first, lo, hi, last]) if first.1 .0 == p.0 => {
+                if p.1 < lo.1 .1 {
+                    *lo = (i, p);
+                }
+                if p.1 > hi.1 .1 {
+                    *hi = (i, p);
+                }
+                *last = (i, p);
+            }
+            _ => {
+                if let Some(r) = run {
+                    push_run(r, &mut out);
+                }
+                run = Some([(i, p); 4]);
+            }
+        }
+    }
+    if let Some(r) = run {
+        push_run(r, &mut out);
+    }
+    out
+}
+
+/// Appends the points of a column run (index and pixel) in their order, each once.
+fn push_run(mut run: [(usize, Pixel); 4], out: &mut Vec<Pixel>) {
+    run.sort_unstable_by_key(|q| q.0);
+    let mut prev = None;
+    for (i, p) in run {
+        if prev != Some(i) {
+            out.push(p);
+        }
+        prev = Some(i);
+    }
+}
+
+/// The vertices of a filled polygon that fill the same pixels, for plotters' scan-line fill:
+/// when it sweeps column by column (the polygon wider than tall in pixels) it skips vertical
+/// edges, so of each run of consecutive vertices in one pixel column only the first and the
+/// last (the ends of the edges to the neighbouring columns) count. A taller polygon is kept
+/// whole (that sweep goes row by row).
+pub fn column_ends(points: Vec<Pixel>) -> Vec<Pixel> {
+    let span = |k: fn(&Pixel) -> i32, v: &[Pixel]| {
+        let (lo, hi) = v
+            .iter()
+            .map(k)
+            .fold((i32::MAX, i32::MIN), |(a, b), c| (a.min(c), b.max(c)));
+        hi.saturating_sub(lo)
+    };
+    if points.len() < 3 || span(|p| p.0, &points) <= span(|p| p.1, &points) {
+        return points;
+    }
+    let mut out: Vec<Pixel> = Vec::with_capacity(points.len());
+    for (i, &p) in points.iter().enumerate() {
+        let run_starts = i == 0 || points[i - 1].0 != p.0;
+        let run_ends = i + 1 == points.len() || points[i + 1].0 != p.0;
+        if run_starts || run_ends {
+            out.push(p);
+        }
+    }
+    // all the non-vertical edges at one height: plotters would draw a line, not a fill
+    if span(|p| p.1, &out) == 0 {
+        return points;
+    }
+    out
+}
+
+/// A polyline (as plotters' `LineSeries`) that hands the backend only the points that change
+/// the drawing: [`column_extremes`] at 1 pixel wide; wider lines are filled outlines that skip
+/// a repeated point anyway, so only repeats go.
+struct Polyline<C> {
+    points: Vec<C>,
+    style: ShapeStyle,
+}
+
+impl<'a, C: 'a> PointCollection<'a, C> for &'a Polyline<C> {
+    type Point = &'a C;
+    type IntoIter = &'a [C];
+    fn point_iter(self) -> &'a [C] {
+        &self.points
+    }
+}
+
+impl<C, DB: DrawingBackend> Drawable<DB> for Polyline<C> {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        points: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        let pixels = if self.style.stroke_width == 1 {
+            column_extremes(points)
+        } else {
+            let mut v: Vec<Pixel> = points.collect();
+            v.dedup();
+            v
+        };
+        backend.draw_path(pixels, &self.style)
+    }
+}
+
+/// A filled polygon (as plotters' `Polygon`) with the vertices of [`column_ends`].
+struct Band {
+    points: Vec<(f64, f64)>,
+    colour: BackendColor,
+}
+
+impl<'a> PointCollection<'a, (f64, f64)> for &'a Band {
+    type Point = &'a (f64, f64);
+    type IntoIter = &'a [(f64, f64)];
+    fn point_iter(self) -> &'a [(f64, f64)] {
+        &self.points
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for Band {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        points: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        backend.fill_polygon(column_ends(points.collect()), &self.colour)
+    }
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), AnyErr>
 where
     DB::ErrorType: 'static,
@@ -302,10 +443,10 @@ where
             .map(|&(x, _, hi)| (x, hi))
             .chain(e.iter().rev().map(|&(x, lo, _)| (x, lo)))
             .collect();
-        chart.draw_series(std::iter::once(Polygon::new(
-            band,
-            colour(i).mix(band_alpha).filled(),
-        )))?;
+        chart.draw_series(std::iter::once(Band {
+            points: band,
+            colour: colour(i).mix(band_alpha).to_backend_color(),
+        }))?;
     }
     for (i, c) in p.scatter.iter().enumerate() {
         let col = colour(i * p.scatter_stride.max(1));
@@ -323,7 +464,10 @@ where
                 .filter_map(|&(x, y)| panel_y(p, y).map(|y| (x, y)))
         };
         let width = if p.envelopes.is_empty() { 1 } else { 2 };
-        chart.draw_series(LineSeries::new(pts(), col.stroke_width(width)))?;
+        chart.draw_series(std::iter::once(Polyline {
+            points: pts().collect(),
+            style: col.stroke_width(width),
+        }))?;
         if p.markers {
             chart.draw_series(pts().map(|q| Circle::new(q, 3, col.filled())))?;
         }
@@ -456,10 +600,10 @@ where
         .z_formatter(&tick)
         .draw()?;
     for (i, p) in paths.iter().enumerate() {
-        chart.draw_series(LineSeries::new(
-            p.points.iter().map(|&(x, y, z)| (x, z, y)),
-            colour(i).stroke_width(1),
-        ))?;
+        chart.draw_series(std::iter::once(Polyline {
+            points: p.points.iter().map(|&(x, y, z)| (x, z, y)).collect(),
+            style: colour(i).stroke_width(1),
+        }))?;
     }
     // axis titles beside the tick labels of each axis (plotters' 3-D axes carry none):
     // x along the front-left bottom edge, y along the front-right one, z up the left side
@@ -534,6 +678,35 @@ where
     Ok(())
 }
 
+/// The figure drawn into an RGB buffer (8 bits a channel, row by row), as the PNG holds it.
+fn rgb(fig: &Figure) -> Result<Vec<u8>> {
+    let (w, h) = fig.size;
+    let mut buf = vec![0u8; w as usize * h as usize * 3];
+    draw_figure(
+        BitMapBackend::with_buffer(&mut buf, fig.size).into_drawing_area(),
+        fig,
+    )
+    .map_err(|e| anyhow!("{e}"))?;
+    Ok(buf)
+}
+
+/// An RGB buffer as PNG: fast deflate, the filter chosen row by row (the `image` crate's
+/// default, which plotters used). Measured on the reproduction's 58 figures: one filter for
+/// every row ("up") costs 0.6 times as much for files 2.6 times larger (36 MB, not 14);
+/// no filter and zlib level 1 cost the same for 8.8 MB.
+fn png_bytes(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(rgb)?;
+    writer.finish()?;
+    Ok(out)
+}
+
 /// Writes `stem.png` and `stem.svg` in `dir`.
 pub fn save(dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
     register_fonts();
@@ -542,11 +715,10 @@ pub fn save(dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
     let svg = dir.join(format!("{stem}.svg"));
     let tmp_png = dir.join(format!(".{stem}.tmp.png"));
     let tmp_svg = dir.join(format!(".{stem}.tmp.svg"));
-    draw_figure(
-        BitMapBackend::new(&tmp_png, fig.size).into_drawing_area(),
-        fig,
-    )
-    .map_err(|e| anyhow!("drawing {stem}.png: {e}"))?;
+    let image = rgb(fig)
+        .and_then(|buf| png_bytes(&buf, fig.size))
+        .map_err(|e| anyhow!("drawing {stem}.png: {e}"))?;
+    std::fs::write(&tmp_png, image)?;
     draw_figure(SVGBackend::new(&tmp_svg, fig.size).into_drawing_area(), fig)
         .map_err(|e| anyhow!("drawing {stem}.svg: {e}"))?;
     std::fs::rename(&tmp_png, &png)?;
@@ -578,6 +750,170 @@ mod tests {
         assert_eq!(decade_tick(&-1.5), "");
         assert_eq!(whole_decades(-2.3, 0.4), 3.0);
         assert_eq!(whole_decades(-0.9, -0.2), 0.0);
+    }
+
+    /// A xorshift stream of `n` values in `0..m`.
+    fn stream(n: usize, m: u64, seed: u64) -> Vec<i32> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x % m) as i32
+            })
+            .collect()
+    }
+
+    /// The maximal runs of consecutive points in one pixel column.
+    fn runs(v: &[Pixel]) -> Vec<&[Pixel]> {
+        v.chunk_by(|a, b| a.0 == b.0).collect()
+    }
+
+    #[test]
+    fn column_extremes_keep_each_columns_ends_and_extremes_in_order() {
+        // a noisy curve of 5000 points over 300 columns, some of them revisited
+        let ys = stream(5000, 400, 2);
+        let pts: Vec<Pixel> = (0..5000_i32)
+            .map(|i| {
+                let x = i * 300 / 5000 - i32::from(i % 97 < 3);
+                (x, ys[i as usize] - 100)
+            })
+            .collect();
+        let kept = column_extremes(pts.iter().copied());
+        assert!(
+            kept.len() < pts.len() / 2,
+            "{} of {}",
+            kept.len(),
+            pts.len()
+        );
+        let (before, after) = (runs(&pts), runs(&kept));
+        assert_eq!(before.len(), after.len());
+        for (a, b) in before.iter().zip(&after) {
+            let ys = |r: &[Pixel]| r.iter().map(|p| p.1).collect::<Vec<_>>();
+            assert_eq!((a[0], a[a.len() - 1]), (b[0], b[b.len() - 1]));
+            assert_eq!(ys(a).iter().min(), ys(b).iter().min());
+            assert_eq!(ys(a).iter().max(), ys(b).iter().max());
+            assert!(b.len() <= 4 && b.len() <= a.len());
+            // a run of several points keeps at least two: the segment that draws its column
+            assert!(a.len() == 1 || b.len() >= 2);
+            // in their order: b is a subsequence of a
+            let mut it = a.iter();
+            assert!(b.iter().all(|q| it.any(|p| p == q)), "{a:?} -> {b:?}");
+        }
+        assert!(column_extremes(std::iter::empty()).is_empty());
+        assert_eq!(column_extremes([(3, 4)]), [(3, 4)]);
+        assert_eq!(column_extremes([(3, 4), (3, 4)]), [(3, 4), (3, 4)]);
+    }
+
+    #[test]
+    fn column_ends_keep_every_edge_between_columns() {
+        let edges_across = |v: &[Pixel]| -> Vec<(Pixel, Pixel)> {
+            let closing = [(v[v.len() - 1], v[0])];
+            v.windows(2)
+                .map(|w| (w[0], w[1]))
+                .chain(closing)
+                .filter(|(a, b)| a.0 != b.0)
+                .collect()
+        };
+        // a band 400 pixels wide and 60 high: upper edge forward, lower edge back
+        let n = 1500;
+        let hi = stream(n, 30, 3);
+        let lo = stream(n, 30, 4);
+        let band: Vec<Pixel> = (0..n)
+            .map(|i| (i as i32 * 400 / n as i32, 10 + hi[i]))
+            .chain(
+                (0..n)
+                    .rev()
+                    .map(|i| (i as i32 * 400 / n as i32, 40 + lo[i])),
+            )
+            .collect();
+        let kept = column_ends(band.clone());
+        assert!(kept.len() < band.len() * 2 / 3, "{}", kept.len());
+        assert_eq!(edges_across(&kept), edges_across(&band));
+        // a polygon taller than wide is kept whole
+        let tall: Vec<Pixel> = band.iter().map(|&(x, y)| (y, x)).collect();
+        assert_eq!(column_ends(tall.clone()), tall);
+    }
+
+    /// Draws `points` as plotters' own line and polygon elements, or as this module's, into
+    /// an RGB buffer.
+    fn drawn(points: &[(f64, f64)], band: &[(f64, f64)], ours: bool) -> Vec<u8> {
+        let (w, h) = (420u32, 300u32);
+        let mut buf = vec![0u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            root.fill(&WHITE).unwrap();
+            // a y-range narrower than the data: points beyond it are clamped to the edge
+            let mut chart = ChartBuilder::on(&root)
+                .margin(8)
+                .x_label_area_size(20)
+                .y_label_area_size(30)
+                .build_cartesian_2d(0.0..10.0, -1.2..1.2)
+                .unwrap();
+            let fill = colour(1).mix(0.16).filled();
+            for (k, width) in [(0, 1), (2, 2)] {
+                let pts: Vec<(f64, f64)> = points
+                    .iter()
+                    .map(|&(x, y)| (x, y + k as f64 * 0.3))
+                    .collect();
+                let style = colour(k).stroke_width(width);
+                if ours {
+                    chart
+                        .draw_series(std::iter::once(Polyline { points: pts, style }))
+                        .unwrap();
+                } else {
+                    chart.draw_series(LineSeries::new(pts, style)).unwrap();
+                }
+            }
+            if ours {
+                let colour = fill.color.to_backend_color();
+                chart
+                    .draw_series(std::iter::once(Band {
+                        points: band.to_vec(),
+                        colour,
+                    }))
+                    .unwrap();
+            } else {
+                chart
+                    .draw_series(std::iter::once(Polygon::new(band.to_vec(), fill)))
+                    .unwrap();
+            }
+            root.present().unwrap();
+        }
+        buf
+    }
+
+    /// The pixel diff: a noisy signal of 6000 points over 380 pixel columns, beyond the
+    /// y-range at its start, as a 1- and a 2-pixel line and a band, draws the same pixels with
+    /// the points this module hands plotters as with all of them.
+    #[test]
+    fn fewer_points_draw_the_same_pixels() {
+        let noise = stream(6000, 1000, 5);
+        let pts: Vec<(f64, f64)> = (0..6000)
+            .map(|i| {
+                let x = i as f64 * 10.0 / 6000.0;
+                let burst = if x < 0.5 { 3.0 } else { 0.2 };
+                (
+                    x,
+                    (3.0 * x).sin() * 0.6 + burst * (noise[i] as f64 / 1000.0 - 0.5),
+                )
+            })
+            .collect();
+        let band: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|&(x, y)| (x, y + 0.3))
+            .chain(pts.iter().rev().map(|&(x, y)| (x, y - 0.3)))
+            .collect();
+        let (theirs, ours) = (drawn(&pts, &band, false), drawn(&pts, &band, true));
+        let coloured = theirs.chunks(3).filter(|p| p != &[255, 255, 255]).count();
+        assert!(coloured > 20_000, "{coloured}");
+        let differ = theirs
+            .chunks(3)
+            .zip(ours.chunks(3))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(differ, 0, "{differ} of {} pixels differ", theirs.len() / 3);
     }
 
     #[test]

@@ -90,7 +90,9 @@ pub fn sync_dir(dir: &Path) -> Result<()> {
 }
 
 /// `v` in its shortest round-trip form (`ryu`: `1.8608695025355e-11`, not 28 digits of
-/// zeros); whole numbers below 2^53 without a fraction (`3`, not `3.0`).
+/// zeros); whole numbers below 2^53 without a fraction (`3`, not `3.0`). The reference that
+/// [`push_shortest`] (which every CSV writer uses) is tested against.
+#[cfg(test)]
 pub fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
     if v.fract() == 0.0 && v.abs() < 9.0e15 {
         // exact: |v| < 2^53, so the integer is the same number
@@ -123,17 +125,37 @@ pub fn push_shortest(v: f64, buf: &mut zmij::Buffer, out: &mut Vec<u8>) {
 
 /// A table as CSV text with a header row; floats in shortest round-trip form.
 pub fn csv_bytes(names: &[&str], columns: &[Vec<f64>]) -> Result<Vec<u8>> {
+    let n = columns.first().map_or(0, Vec::len);
+    let mut out = csv_header(names)?;
+    out.reserve(n * columns.len() * 12);
+    let mut buf = zmij::Buffer::new();
+    for i in 0..n {
+        push_csv_row(&mut out, columns.iter().map(|c| c[i]), &mut buf);
+    }
+    Ok(out)
+}
+
+/// The header row of a CSV table (names quoted where CSV needs it).
+pub fn csv_header(names: &[&str]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(names)?;
-    let n = columns.first().map_or(0, Vec::len);
-    let mut buf = ryu::Buffer::new();
-    for i in 0..n {
-        for c in columns {
-            w.write_field(shortest(c[i], &mut buf))?;
-        }
-        w.write_record(None::<&[u8]>)?;
-    }
     Ok(w.into_inner()?)
+}
+
+/// Appends one CSV row of floats to `out`: [`push_shortest`] for each, comma-separated, and a
+/// newline (the bytes the `csv` crate writes for the same fields: a number needs no quotes).
+pub fn push_csv_row(
+    out: &mut Vec<u8>,
+    values: impl IntoIterator<Item = f64>,
+    buf: &mut zmij::Buffer,
+) {
+    for (k, v) in values.into_iter().enumerate() {
+        if k > 0 {
+            out.push(b',');
+        }
+        push_shortest(v, buf, out);
+    }
+    out.push(b'\n');
 }
 
 /// Tables of fewer rows than this are written uncompressed: creating a zstd compressor for
@@ -277,6 +299,39 @@ mod tests {
             v.push(f64::from_bits(next()));
         }
         v
+    }
+
+    /// The bytes of a table as the `csv` crate writes it, each float by [`shortest`].
+    fn csv_reference(names: &[&str], columns: &[Vec<f64>]) -> Vec<u8> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(names).unwrap();
+        let mut buf = ryu::Buffer::new();
+        for i in 0..columns.first().map_or(0, Vec::len) {
+            for c in columns {
+                w.write_field(shortest(c[i], &mut buf)).unwrap();
+            }
+            w.write_record(None::<&[u8]>).unwrap();
+        }
+        w.into_inner().unwrap()
+    }
+
+    #[test]
+    fn csv_bytes_writes_what_the_csv_crate_writes() {
+        let v = awkward_values();
+        let third = v.len() / 3;
+        let columns: Vec<Vec<f64>> = v.chunks(third).take(3).map(<[f64]>::to_vec).collect();
+        let names = ["t", "a name, with a comma", "say \"hi\""];
+        let ours = csv_bytes(&names, &columns).unwrap();
+        assert_eq!(ours, csv_reference(&names, &columns));
+        assert!(ours.starts_with(b"t,\"a name, with a comma\",\"say \"\"hi\"\"\"\n"));
+        // one column, and no rows
+        let one = vec![v[..1000].to_vec()];
+        assert_eq!(
+            csv_bytes(&["x"], &one).unwrap(),
+            csv_reference(&["x"], &one)
+        );
+        let empty = vec![Vec::new(), Vec::new()];
+        assert_eq!(csv_bytes(&["x", "y"], &empty).unwrap(), b"x,y\n");
     }
 
     #[test]

@@ -21,7 +21,7 @@ fn col<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
 }
 
 use crate::figures::{self, thin, Curve, Figure, Panel, Path3};
-use crate::output::{csv_bytes, write_atomic};
+use crate::output::{csv_header, push_csv_row, write_atomic};
 
 const PLOT_POINTS: usize = 6000;
 
@@ -149,26 +149,32 @@ fn write_data(dir: &Path, stem: &str, runs: &[Run]) -> Result<()> {
     };
     let mut names = vec!["run"];
     names.extend(first.trajectory().column_names());
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut csv = csv_header(&names)?;
+    let mut buf = zmij::Buffer::new();
     for (k, d) in runs.iter().enumerate() {
         let t = d.trajectory();
         let tc = col(t, "t");
         let by_name: Vec<&[f64]> = names[1..].iter().map(|n| col(t, n)).collect();
+        // about 100 rows a second of about 12 bytes a value
+        csv.reserve(
+            (tc.last().copied().unwrap_or(0.0).max(0.0) * 100.0) as usize * names.len() * 12,
+        );
         let mut next = 0.0;
         for (i, &ti) in tc.iter().enumerate() {
             if ti + 1e-9 >= next || i + 1 == tc.len() {
-                columns[0].push(k as f64 + 1.0);
-                for (j, c) in by_name.iter().enumerate() {
-                    columns[j + 1].push(c.get(i).copied().unwrap_or(f64::NAN));
-                }
+                let row = by_name
+                    .iter()
+                    .map(|c| c.get(i).copied().unwrap_or(f64::NAN));
+                push_csv_row(
+                    &mut csv,
+                    std::iter::once(k as f64 + 1.0).chain(row),
+                    &mut buf,
+                );
                 next = ti + 0.01;
             }
         }
     }
-    write_atomic(
-        &dir.join(format!("{stem}.csv")),
-        &csv_bytes(&names, &columns)?,
-    )?;
+    write_atomic(&dir.join(format!("{stem}.csv")), &csv)?;
     let legend: String = runs
         .iter()
         .enumerate()
@@ -214,34 +220,44 @@ const START_TRANSIENT_S: f64 = 1.0;
 /// maximum over the samples in the window.
 pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64, f64, f64, f64)> {
     let len = t.len().min(phi.len()).min(y.len());
-    let mut front = Vec::with_capacity(len);
-    let mut m = f64::NEG_INFINITY;
-    for &p in &phi[..len] {
-        m = m.max(p);
-        front.push(m);
-    }
-    // running integral of y dphi, trapezoid rule
-    let mut cum = Vec::with_capacity(len);
-    let mut acc = 0.0;
-    for k in 0..len {
+    let (t, phi, y) = (&t[..len], &phi[..len], &y[..len]);
+    // the running maximum of phi, and the running integral of y dphi over it (trapezoid rule),
+    // in one pass with no reallocation (the loop-carried sums stay in registers)
+    let mut front = vec![0.0; len];
+    let mut cum = vec![0.0; len];
+    let (mut m, mut acc, mut prev_y) = (f64::NEG_INFINITY, 0.0, 0.0);
+    for (k, ((f, c), (&p, &yk))) in front
+        .iter_mut()
+        .zip(cum.iter_mut())
+        .zip(phi.iter().zip(y))
+        .enumerate()
+    {
+        let next = m.max(p);
         if k > 0 {
-            acc += 0.5 * (y[k] + y[k - 1]) * (front[k] - front[k - 1]);
+            acc += 0.5 * (yk + prev_y) * (next - m);
         }
-        cum.push(acc);
+        (m, prev_y) = (next, yk);
+        *f = next;
+        *c = acc;
     }
-    // the integral up to phi = x, linear between samples
-    let cum_at = |x: f64| {
-        let j = front.partition_point(|&f| f <= x).clamp(1, len.max(2) - 1) - 1;
-        let (f0, f1) = (front[j], front[(j + 1).min(len - 1)]);
+    // the integral up to phi = x, linear between samples; `j` is the first sample past x, found
+    // by walking forward (x only grows from one call to the next)
+    let last = len.saturating_sub(1);
+    let cum_at = |x: f64, j: &mut usize| {
+        while *j < len && front[*j] <= x {
+            *j += 1;
+        }
+        let j = (*j).clamp(1, len.max(2) - 1) - 1;
+        let (f0, f1) = (front[j], front[(j + 1).min(last)]);
         let u = if f1 > f0 {
             ((x - f0) / (f1 - f0)).clamp(0.0, 1.0)
         } else {
             0.0
         };
-        cum[j] + u * (cum[(j + 1).min(len - 1)] - cum[j])
+        cum[j] + u * (cum[(j + 1).min(last)] - cum[j])
     };
     let stride = len.div_ceil(n.max(1)).max(1);
-    let (mut lo, mut hi) = (0, 0);
+    let (mut lo, mut hi, mut past_a, mut past_b) = (0, 0, 0, 0);
     let mut out = Vec::with_capacity(len / stride + 2);
     for i in (0..len).step_by(stride) {
         while front[lo] < front[i] - PI {
@@ -258,7 +274,8 @@ pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64
         let w = &y[lo..=hi];
         let (a, b) = ((front[i] - PI).max(front[0]), front[i] + PI);
         let mean = if b - a > 1e-9 {
-            (cum_at(b) - cum_at(a)) / (b - a)
+            let to_b = cum_at(b, &mut past_b);
+            (to_b - cum_at(a, &mut past_a)) / (b - a)
         } else {
             w.iter().sum::<f64>() / w.len() as f64
         };
@@ -771,6 +788,90 @@ mod tests {
         assert!(legend.contains("second"), "{legend}");
         sink.pending.clear();
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// `revolution_stats` as first written: each window end found by a binary search.
+    fn stats_by_search(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64, f64, f64, f64)> {
+        let len = t.len().min(phi.len()).min(y.len());
+        let mut front = Vec::new();
+        let mut m = f64::NEG_INFINITY;
+        for &p in &phi[..len] {
+            m = m.max(p);
+            front.push(m);
+        }
+        let mut cum = vec![0.0];
+        for k in 1..len {
+            cum.push(cum[k - 1] + 0.5 * (y[k] + y[k - 1]) * (front[k] - front[k - 1]));
+        }
+        let cum_at = |x: f64| {
+            let j = front.partition_point(|&f| f <= x).clamp(1, len.max(2) - 1) - 1;
+            let (f0, f1) = (front[j], front[(j + 1).min(len - 1)]);
+            let u = if f1 > f0 {
+                ((x - f0) / (f1 - f0)).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            cum[j] + u * (cum[(j + 1).min(len - 1)] - cum[j])
+        };
+        let stride = len.div_ceil(n.max(1)).max(1);
+        let (mut lo, mut hi) = (0, 0);
+        let mut out = Vec::new();
+        for i in (0..len).step_by(stride) {
+            while front[lo] < front[i] - PI {
+                lo += 1;
+            }
+            hi = hi.max(i);
+            while hi + 1 < len && front[hi + 1] <= front[i] + PI {
+                hi += 1;
+            }
+            if hi + 1 == len && front[hi] < front[i] + PI {
+                break;
+            }
+            let w = &y[lo..=hi];
+            let (a, b) = ((front[i] - PI).max(front[0]), front[i] + PI);
+            let mean = if b - a > 1e-9 {
+                (cum_at(b) - cum_at(a)) / (b - a)
+            } else {
+                w.iter().sum::<f64>() / w.len() as f64
+            };
+            let mn = w.iter().fold(f64::INFINITY, |a, &v| a.min(v));
+            let mx = w.iter().fold(f64::NEG_INFINITY, |a, &v| a.max(v));
+            out.push((t[i], mean, mn, mx));
+        }
+        out
+    }
+
+    /// The forward walk to each window's ends finds what a binary search finds, to the bit: at
+    /// a rotation that speeds up with a wobble (phi runs back for a moment), at one that stops
+    /// (windows of zero width), on short series and on empty ones.
+    #[test]
+    fn revolution_stats_are_the_same_as_by_binary_search() {
+        let wobble = |t: f64| TAU * (10.0 * t + 5.0 * t * t) + 0.3 * (40.0 * t).sin();
+        let stops = |t: f64| TAU * 12.0 * t.min(1.0);
+        let [t, p, v] = sampled(wobble, |t, p| t + 2.0 * p.cos());
+        let [ts, ps, vs] = sampled(stops, |_, p| p.sin());
+        let mut checked = 0;
+        for (t, p, v) in [(&t, &p, &v), (&ts, &ps, &vs)] {
+            for (len, n) in [
+                (5000, 1500),
+                (5000, 300),
+                (5000, 7),
+                (120, 1500),
+                (2, 10),
+                (1, 10),
+                (0, 5),
+            ] {
+                let ours = revolution_stats(&t[..len], &p[..len], &v[..len], n);
+                let reference = stats_by_search(&t[..len], &p[..len], &v[..len], n);
+                assert_eq!(ours.len(), reference.len(), "len {len}, n {n}");
+                for (a, b) in ours.iter().zip(&reference) {
+                    let bits = |s: &(f64, f64, f64, f64)| [s.0, s.1, s.2, s.3].map(f64::to_bits);
+                    assert_eq!(bits(a), bits(b), "len {len}, n {n}: {a:?} against {b:?}");
+                }
+                checked += ours.len();
+            }
+        }
+        assert!(checked > 1500, "{checked}");
     }
 
     #[test]
