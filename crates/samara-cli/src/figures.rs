@@ -1,10 +1,11 @@
 //! Figures with plotters, as PNG and SVG, with an embedded font (no system fonts needed).
 
+use std::cell::RefCell;
 use std::path::Path;
 
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
-use plotters::element::{Drawable, PointCollection};
+use plotters::element::{BackendCoordOnly, Drawable, PointCollection};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
@@ -196,89 +197,103 @@ fn panel_y(p: &Panel, y: f64) -> Option<f64> {
 /// A pixel of the drawing backend (plotters rounds every point to one before drawing).
 type Pixel = (i32, i32);
 
-/// The points of a 1-pixel-wide polyline that draw the same pixels: of each run of consecutive
-/// points in one pixel column, its first, lowest, highest and last point, in their order. The
-/// segments inside a column are vertical and opaque, so together they cover the column from the
-/// run's lowest to its highest point whatever the order; the segments between columns (the
+/// Which points of a 1-pixel-wide polyline draw its pixels (their indices, in order): of each
+/// run of consecutive points in one pixel column, its first, lowest, highest and last point.
+/// The segments inside a column are vertical and opaque, so together they cover the column from
+/// the run's lowest to its highest point whatever the order; the segments between columns (the
 /// anti-aliased ones) are the same as before. A column drawn as 6000 samples thinned over a
 /// 400-pixel panel keeps at most 4 points, 2 where the curve is smooth.
-pub fn column_extremes(points: impl IntoIterator<Item = Pixel>) -> Vec<Pixel> {
+pub fn column_extremes(points: &[Pixel]) -> Vec<usize> {
     let mut out = Vec::new();
-    let mut run: Option<[(usize, Pixel); 4]> = None;
-    for (i, p) in points.into_iter().enumerate() {
-        match &mut run {
-            Some([first, lo, hi, last]) if first.1 .0 == p.0 => {
-                if p.1 < lo.1 .1 {
-                    *lo = (i, p);
-                }
-                if p.1 > hi.1 .1 {
-                    *hi = (i, p);
-                }
-                *last = (i, p);
+    let mut run = [0usize; 4]; // first, lowest, highest, last
+    for (i, p) in points.iter().enumerate() {
+        if i > 0 && points[run[0]].0 == p.0 {
+            if p.1 < points[run[1]].1 {
+                run[1] = i;
             }
-            _ => {
-                if let Some(r) = run {
-                    push_run(r, &mut out);
-                }
-                run = Some([(i, p); 4]);
+            if p.1 > points[run[2]].1 {
+                run[2] = i;
             }
+            run[3] = i;
+        } else {
+            if i > 0 {
+                push_run(run, &mut out);
+            }
+            run = [i; 4];
         }
     }
-    if let Some(r) = run {
-        push_run(r, &mut out);
+    if !points.is_empty() {
+        push_run(run, &mut out);
     }
     out
 }
 
-/// Appends the points of a column run (index and pixel) in their order, each once.
-fn push_run(mut run: [(usize, Pixel); 4], out: &mut Vec<Pixel>) {
-    run.sort_unstable_by_key(|q| q.0);
-    let mut prev = None;
-    for (i, p) in run {
-        if prev != Some(i) {
-            out.push(p);
+/// Appends the indices of a column run in their order, each once.
+fn push_run(mut run: [usize; 4], out: &mut Vec<usize>) {
+    run.sort_unstable();
+    for (k, &i) in run.iter().enumerate() {
+        if k == 0 || run[k - 1] != i {
+            out.push(i);
         }
-        prev = Some(i);
     }
 }
 
-/// The vertices of a filled polygon that fill the same pixels, for plotters' scan-line fill:
-/// when it sweeps column by column (the polygon wider than tall in pixels) it skips vertical
-/// edges, so of each run of consecutive vertices in one pixel column only the first and the
-/// last (the ends of the edges to the neighbouring columns) count. A taller polygon is kept
-/// whole (that sweep goes row by row).
-pub fn column_ends(points: Vec<Pixel>) -> Vec<Pixel> {
-    let span = |k: fn(&Pixel) -> i32, v: &[Pixel]| {
+/// Which vertices of a filled polygon fill its pixels (their indices, in order), for plotters'
+/// scan-line fill: when it sweeps column by column (the polygon wider than tall in pixels) it
+/// skips vertical edges, so of each run of consecutive vertices in one pixel column only the
+/// first and the last (the ends of the edges to the neighbouring columns) count. A taller
+/// polygon is kept whole (that sweep goes row by row).
+pub fn column_ends(points: &[Pixel]) -> Vec<usize> {
+    let span = |k: fn(&Pixel) -> i32, v: &mut dyn Iterator<Item = &Pixel>| {
         let (lo, hi) = v
-            .iter()
             .map(k)
             .fold((i32::MAX, i32::MIN), |(a, b), c| (a.min(c), b.max(c)));
         hi.saturating_sub(lo)
     };
-    if points.len() < 3 || span(|p| p.0, &points) <= span(|p| p.1, &points) {
-        return points;
+    let all: Vec<usize> = (0..points.len()).collect();
+    if points.len() < 3 || span(|p| p.0, &mut points.iter()) <= span(|p| p.1, &mut points.iter()) {
+        return all;
     }
-    let mut out: Vec<Pixel> = Vec::with_capacity(points.len());
-    for (i, &p) in points.iter().enumerate() {
-        let run_starts = i == 0 || points[i - 1].0 != p.0;
-        let run_ends = i + 1 == points.len() || points[i + 1].0 != p.0;
-        if run_starts || run_ends {
-            out.push(p);
-        }
-    }
+    let kept: Vec<usize> = all
+        .into_iter()
+        .filter(|&i| {
+            let starts = i == 0 || points[i - 1].0 != points[i].0;
+            let ends = i + 1 == points.len() || points[i + 1].0 != points[i].0;
+            starts || ends
+        })
+        .collect();
     // all the non-vertical edges at one height: plotters would draw a line, not a fill
-    if span(|p| p.1, &out) == 0 {
-        return points;
+    if span(|p| p.1, &mut kept.iter().map(|&i| &points[i])) == 0 {
+        return (0..points.len()).collect();
     }
-    out
+    kept
 }
 
 /// A polyline (as plotters' `LineSeries`) that hands the backend only the points that change
 /// the drawing: [`column_extremes`] at 1 pixel wide; wider lines are filled outlines that skip
-/// a repeated point anyway, so only repeats go.
+/// a repeated point anyway, so only repeats go. The indices of the points drawn are left in
+/// `kept`.
 struct Polyline<C> {
     points: Vec<C>,
     style: ShapeStyle,
+    kept: RefCell<Vec<usize>>,
+}
+
+impl<C: Copy> Polyline<C> {
+    fn new(points: Vec<C>, style: ShapeStyle) -> Self {
+        let kept = RefCell::new(Vec::new());
+        Self {
+            points,
+            style,
+            kept,
+        }
+    }
+
+    /// The points drawn (all of them before it is drawn).
+    fn drawn(self) -> Vec<C> {
+        let kept = self.kept.into_inner();
+        kept.iter().map(|&i| self.points[i]).collect()
+    }
 }
 
 impl<'a, C: 'a> PointCollection<'a, C> for &'a Polyline<C> {
@@ -296,21 +311,26 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Polyline<C> {
         backend: &mut DB,
         _: (u32, u32),
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
-        let pixels = if self.style.stroke_width == 1 {
-            column_extremes(points)
+        let pixels: Vec<Pixel> = points.collect();
+        let kept = if self.style.stroke_width == 1 {
+            column_extremes(&pixels)
         } else {
-            let mut v: Vec<Pixel> = points.collect();
-            v.dedup();
-            v
+            (0..pixels.len())
+                .filter(|&i| i == 0 || pixels[i - 1] != pixels[i])
+                .collect()
         };
-        backend.draw_path(pixels, &self.style)
+        let path: Vec<Pixel> = kept.iter().map(|&i| pixels[i]).collect();
+        *self.kept.borrow_mut() = kept;
+        backend.draw_path(path, &self.style)
     }
 }
 
-/// A filled polygon (as plotters' `Polygon`) with the vertices of [`column_ends`].
+/// A filled polygon (as plotters' `Polygon`) with the vertices of [`column_ends`], their
+/// indices left in `kept`.
 struct Band {
     points: Vec<(f64, f64)>,
     colour: BackendColor,
+    kept: RefCell<Vec<usize>>,
 }
 
 impl<'a> PointCollection<'a, (f64, f64)> for &'a Band {
@@ -328,14 +348,43 @@ impl<DB: DrawingBackend> Drawable<DB> for Band {
         backend: &mut DB,
         _: (u32, u32),
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
-        backend.fill_polygon(column_ends(points.collect()), &self.colour)
+        let pixels: Vec<Pixel> = points.collect();
+        let kept = column_ends(&pixels);
+        let outline: Vec<Pixel> = kept.iter().map(|&i| pixels[i]).collect();
+        *self.kept.borrow_mut() = kept;
+        backend.fill_polygon(outline, &self.colour)
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), AnyErr>
-where
-    DB::ErrorType: 'static,
-{
+/// What the first drawing of a figure (the PNG) leaves for the second (the SVG, of the same
+/// size and layout): each panel's axis ranges and the points of its lines and bands that were
+/// drawn, so the second drawing neither scans nor maps the points the first one dropped.
+#[derive(Default)]
+struct Memo {
+    panels: Vec<PanelMemo>,
+    paths3d: Vec<Vec<(f64, f64, f64)>>,
+}
+
+/// A panel's part of a [`Memo`].
+#[derive(Default, Clone)]
+struct PanelMemo {
+    range: (f64, f64, f64, f64),
+    curves: Vec<Vec<(f64, f64)>>,
+    bands: Vec<Vec<(f64, f64)>>,
+}
+
+/// A drawing of a figure: the first, which fills the memo, or one after it, which reads it.
+enum Pass<'a, T> {
+    First(&'a mut T),
+    Again(&'a T),
+}
+
+/// The axis ranges of a panel drawn in `area`: over its data, its heat map and circles, and
+/// equal scales if asked.
+fn panel_range<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+) -> (f64, f64, f64, f64) {
     let all = || {
         p.curves
             .iter()
@@ -381,6 +430,24 @@ where
             x1 = m + half;
         }
     }
+    (x0, x1, y0, y1)
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    mut memo: Pass<PanelMemo>,
+) -> Result<(), AnyErr>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1, y0, y1) = match &mut memo {
+        Pass::First(m) => {
+            m.range = panel_range(area, p);
+            m.range
+        }
+        Pass::Again(m) => m.range,
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(&p.title, ("sans-serif", 17))
         .margin(8)
@@ -435,18 +502,30 @@ where
     let band_alpha = 0.16 / (p.envelopes.len() as f64 / 2.0).max(1.0);
     for (i, e) in p.envelopes.iter().enumerate() {
         if e.len() < 2 {
+            if let Pass::First(m) = &mut memo {
+                m.bands.push(Vec::new());
+            }
             continue;
         }
         // the band between the running minimum and maximum, as one polygon
-        let band: Vec<(f64, f64)> = e
-            .iter()
-            .map(|&(x, _, hi)| (x, hi))
-            .chain(e.iter().rev().map(|&(x, lo, _)| (x, lo)))
-            .collect();
-        chart.draw_series(std::iter::once(Band {
-            points: band,
+        let points: Vec<(f64, f64)> = match &memo {
+            Pass::First(_) => e
+                .iter()
+                .map(|&(x, _, hi)| (x, hi))
+                .chain(e.iter().rev().map(|&(x, lo, _)| (x, lo)))
+                .collect(),
+            Pass::Again(m) => m.bands[i].clone(),
+        };
+        let band = Band {
+            points,
             colour: colour(i).mix(band_alpha).to_backend_color(),
-        }))?;
+            kept: RefCell::new(Vec::new()),
+        };
+        chart.draw_series::<BackendCoordOnly, Band, _, _>(std::iter::once(&band))?;
+        if let Pass::First(m) = &mut memo {
+            let kept = band.kept.into_inner();
+            m.bands.push(kept.iter().map(|&k| band.points[k]).collect());
+        }
     }
     for (i, c) in p.scatter.iter().enumerate() {
         let col = colour(i * p.scatter_stride.max(1));
@@ -464,10 +543,15 @@ where
                 .filter_map(|&(x, y)| panel_y(p, y).map(|y| (x, y)))
         };
         let width = if p.envelopes.is_empty() { 1 } else { 2 };
-        chart.draw_series(std::iter::once(Polyline {
-            points: pts().collect(),
-            style: col.stroke_width(width),
-        }))?;
+        let points = match &memo {
+            Pass::First(_) => pts().collect(),
+            Pass::Again(m) => m.curves[i].clone(),
+        };
+        let line = Polyline::new(points, col.stroke_width(width));
+        chart.draw_series::<BackendCoordOnly, Polyline<_>, _, _>(std::iter::once(&line))?;
+        if let Pass::First(m) = &mut memo {
+            m.curves.push(line.drawn());
+        }
         if p.markers {
             chart.draw_series(pts().map(|q| Circle::new(q, 3, col.filled())))?;
         }
@@ -570,6 +654,7 @@ fn draw_3d<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     paths: &[Path3],
+    mut memo: Pass<Vec<Vec<(f64, f64, f64)>>>,
 ) -> Result<(), AnyErr>
 where
     DB::ErrorType: 'static,
@@ -600,10 +685,15 @@ where
         .z_formatter(&tick)
         .draw()?;
     for (i, p) in paths.iter().enumerate() {
-        chart.draw_series(std::iter::once(Polyline {
-            points: p.points.iter().map(|&(x, y, z)| (x, z, y)).collect(),
-            style: colour(i).stroke_width(1),
-        }))?;
+        let points = match &memo {
+            Pass::First(_) => p.points.iter().map(|&(x, y, z)| (x, z, y)).collect(),
+            Pass::Again(m) => m[i].clone(),
+        };
+        let line = Polyline::new(points, colour(i).stroke_width(1));
+        chart.draw_series::<BackendCoordOnly, Polyline<_>, _, _>(std::iter::once(&line))?;
+        if let Pass::First(m) = &mut memo {
+            m.push(line.drawn());
+        }
     }
     // axis titles beside the tick labels of each axis (plotters' 3-D axes carry none):
     // x along the front-left bottom edge, y along the front-right one, z up the left side
@@ -649,7 +739,11 @@ impl Figure {
     }
 }
 
-fn draw_figure<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Result<(), AnyErr>
+fn draw_figure<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    fig: &Figure,
+    mut memo: Pass<Memo>,
+) -> Result<(), AnyErr>
 where
     DB::ErrorType: 'static,
 {
@@ -668,26 +762,39 @@ where
     let areas = body.split_evenly((rows, cols));
     let mut k = 0;
     if let Some(paths) = &fig.view3d {
-        draw_3d(&areas[0], "(a) 3-D view", paths)?;
+        let pass = match &mut memo {
+            Pass::First(m) => Pass::First(&mut m.paths3d),
+            Pass::Again(m) => Pass::Again(&m.paths3d),
+        };
+        draw_3d(&areas[0], "(a) 3-D view", paths, pass)?;
         k = 1;
     }
     for (j, p) in fig.panels.iter().enumerate() {
-        draw_panel(&areas[k + j], p)?;
+        match &mut memo {
+            Pass::First(m) => {
+                m.panels.push(PanelMemo::default());
+                draw_panel(&areas[k + j], p, Pass::First(&mut m.panels[j]))?;
+            }
+            Pass::Again(m) => draw_panel(&areas[k + j], p, Pass::Again(&m.panels[j]))?,
+        }
     }
     root.present()?;
     Ok(())
 }
 
-/// The figure drawn into an RGB buffer (8 bits a channel, row by row), as the PNG holds it.
-fn rgb(fig: &Figure) -> Result<Vec<u8>> {
+/// The figure drawn into an RGB buffer (8 bits a channel, row by row), as the PNG holds it,
+/// and what that drawing leaves for the SVG's.
+fn rgb(fig: &Figure) -> Result<(Vec<u8>, Memo)> {
     let (w, h) = fig.size;
     let mut buf = vec![0u8; w as usize * h as usize * 3];
+    let mut memo = Memo::default();
     draw_figure(
         BitMapBackend::with_buffer(&mut buf, fig.size).into_drawing_area(),
         fig,
+        Pass::First(&mut memo),
     )
     .map_err(|e| anyhow!("{e}"))?;
-    Ok(buf)
+    Ok((buf, memo))
 }
 
 /// An RGB buffer as PNG: fast deflate, the filter chosen row by row (the `image` crate's
@@ -715,11 +822,12 @@ pub fn save(dir: &Path, stem: &str, fig: &Figure) -> Result<()> {
     let svg = dir.join(format!("{stem}.svg"));
     let tmp_png = dir.join(format!(".{stem}.tmp.png"));
     let tmp_svg = dir.join(format!(".{stem}.tmp.svg"));
-    let image = rgb(fig)
-        .and_then(|buf| png_bytes(&buf, fig.size))
+    let (image, memo) = rgb(fig)
+        .and_then(|(buf, memo)| Ok((png_bytes(&buf, fig.size)?, memo)))
         .map_err(|e| anyhow!("drawing {stem}.png: {e}"))?;
     std::fs::write(&tmp_png, image)?;
-    draw_figure(SVGBackend::new(&tmp_svg, fig.size).into_drawing_area(), fig)
+    let svg_area = SVGBackend::new(&tmp_svg, fig.size).into_drawing_area();
+    draw_figure(svg_area, fig, Pass::Again(&memo))
         .map_err(|e| anyhow!("drawing {stem}.svg: {e}"))?;
     std::fs::rename(&tmp_png, &png)?;
     std::fs::rename(&tmp_svg, &svg)?;
@@ -780,7 +888,7 @@ mod tests {
                 (x, ys[i as usize] - 100)
             })
             .collect();
-        let kept = column_extremes(pts.iter().copied());
+        let kept: Vec<Pixel> = column_extremes(&pts).iter().map(|&i| pts[i]).collect();
         assert!(
             kept.len() < pts.len() / 2,
             "{} of {}",
@@ -801,9 +909,12 @@ mod tests {
             let mut it = a.iter();
             assert!(b.iter().all(|q| it.any(|p| p == q)), "{a:?} -> {b:?}");
         }
-        assert!(column_extremes(std::iter::empty()).is_empty());
-        assert_eq!(column_extremes([(3, 4)]), [(3, 4)]);
-        assert_eq!(column_extremes([(3, 4), (3, 4)]), [(3, 4), (3, 4)]);
+        assert!(column_extremes(&[]).is_empty());
+        assert_eq!(column_extremes(&[(3, 4)]), [0]);
+        assert_eq!(column_extremes(&[(3, 4), (3, 4)]), [0, 1]);
+        // kept again, the points kept are all kept: the SVG, drawn from the PNG's points, draws
+        // what the PNG drew
+        assert_eq!(column_extremes(&kept), (0..kept.len()).collect::<Vec<_>>());
     }
 
     #[test]
@@ -828,12 +939,13 @@ mod tests {
                     .map(|i| (i as i32 * 400 / n as i32, 40 + lo[i])),
             )
             .collect();
-        let kept = column_ends(band.clone());
+        let kept: Vec<Pixel> = column_ends(&band).iter().map(|&i| band[i]).collect();
         assert!(kept.len() < band.len() * 2 / 3, "{}", kept.len());
         assert_eq!(edges_across(&kept), edges_across(&band));
         // a polygon taller than wide is kept whole
         let tall: Vec<Pixel> = band.iter().map(|&(x, y)| (y, x)).collect();
-        assert_eq!(column_ends(tall.clone()), tall);
+        assert_eq!(column_ends(&tall), (0..tall.len()).collect::<Vec<_>>());
+        assert_eq!(column_ends(&kept), (0..kept.len()).collect::<Vec<_>>());
     }
 
     /// Draws `points` as plotters' own line and polygon elements, or as this module's, into
@@ -860,7 +972,7 @@ mod tests {
                 let style = colour(k).stroke_width(width);
                 if ours {
                     chart
-                        .draw_series(std::iter::once(Polyline { points: pts, style }))
+                        .draw_series(std::iter::once(Polyline::new(pts, style)))
                         .unwrap();
                 } else {
                     chart.draw_series(LineSeries::new(pts, style)).unwrap();
@@ -872,6 +984,7 @@ mod tests {
                     .draw_series(std::iter::once(Band {
                         points: band.to_vec(),
                         colour,
+                        kept: RefCell::new(Vec::new()),
                     }))
                     .unwrap();
             } else {
@@ -914,6 +1027,78 @@ mod tests {
             .filter(|(a, b)| a != b)
             .count();
         assert_eq!(differ, 0, "{differ} of {} pixels differ", theirs.len() / 3);
+    }
+
+    /// The SVG is drawn from what the PNG's drawing kept (axis ranges, the points of lines and
+    /// bands): drawn that way into a bitmap, it is the PNG to the pixel, from fewer points.
+    #[test]
+    fn the_second_drawing_from_the_memo_is_the_first() {
+        let noise = stream(8000, 1000, 7);
+        let wobbly = |k: usize| -> Vec<(f64, f64)> {
+            (0..8000)
+                .map(|i| {
+                    (
+                        i as f64 * 1e-3,
+                        (i as f64 * 3e-3).sin() + (noise[i] - 500 + k as i32) as f64 * 1e-3,
+                    )
+                })
+                .collect()
+        };
+        let curve = |k: usize| Curve {
+            label: format!("run {k}"),
+            points: wobbly(k),
+        };
+        let mut banded = Panel::new("(c) banded", "t (s)", "y", vec![curve(0), curve(1)]);
+        banded.envelopes = (0..2)
+            .map(|k| {
+                wobbly(k)
+                    .iter()
+                    .map(|&(x, y)| (x, y - 0.2, y + 0.3))
+                    .collect()
+            })
+            .collect();
+        banded.y_from_x = Some(1.0);
+        let mut dots = Panel::new("(d) dots", "t (s)", "y", vec![curve(2)]);
+        dots.markers = true;
+        dots.log_y = true;
+        let fig = Figure {
+            title: "Figure T-2. Memo".into(),
+            view3d: Some(vec![Path3 {
+                label: "helix".into(),
+                points: (0..6000)
+                    .map(|i| {
+                        let a = i as f64 * 0.01;
+                        (a.cos(), a.sin(), -0.05 * a)
+                    })
+                    .collect(),
+            }]),
+            panels: vec![
+                Panel::new("(b) lines", "t (s)", "y", vec![curve(0), curve(1)]),
+                banded,
+                dots,
+            ],
+            columns: 2,
+            size: (900, 700),
+        };
+        register_fonts();
+        let (first, memo) = rgb(&fig).unwrap();
+        let mut again = vec![0u8; first.len()];
+        let area = BitMapBackend::with_buffer(&mut again, fig.size).into_drawing_area();
+        draw_figure(area, &fig, Pass::Again(&memo)).unwrap();
+        let differ = first
+            .chunks(3)
+            .zip(again.chunks(3))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(differ, 0, "{differ} pixels differ");
+        let kept: usize = memo
+            .panels
+            .iter()
+            .flat_map(|p| p.curves.iter().chain(&p.bands))
+            .map(Vec::len)
+            .sum();
+        assert!(kept > 1000 && kept < 5 * 8000, "{kept}");
+        assert!(memo.paths3d[0].len() < 6000, "{}", memo.paths3d[0].len());
     }
 
     #[test]
