@@ -241,7 +241,8 @@ pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64
         *c = acc;
     }
     // the integral up to phi = x, linear between samples; `j` is the first sample past x, found
-    // by walking forward (x only grows from one call to the next)
+    // by walking forward from a sample known not to be past it (x only grows from one call to
+    // the next)
     let last = len.saturating_sub(1);
     let cum_at = |x: f64, j: &mut usize| {
         while *j < len && front[*j] <= x {
@@ -274,6 +275,9 @@ pub fn revolution_stats(t: &[f64], phi: &[f64], y: &[f64], n: usize) -> Vec<(f64
         let w = &y[lo..=hi];
         let (a, b) = ((front[i] - PI).max(front[0]), front[i] + PI);
         let mean = if b - a > 1e-9 {
+            // no sample before `lo` is past a (each is below front[i] - PI <= a), none up to
+            // `hi` past b (front[hi] <= b)
+            (past_a, past_b) = (past_a.max(lo), past_b.max(hi + 1));
             let to_b = cum_at(b, &mut past_b);
             (to_b - cum_at(a, &mut past_a)) / (b - a)
         } else {
