@@ -8,16 +8,17 @@
 use std::time::Instant;
 
 use anyhow::{anyhow, Result};
-use rayon::prelude::*;
 use samara::actuator::MovingMassProfile;
 use samara::column::Column;
 use samara::footprint::footprint;
 use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec};
+use samara::lanes::{simulate_batch, summarize_batch};
 use samara::optimise::{Objective, Outcome, Problem, Solver, SolverKind, Variable};
-use samara::reachable::{reachable_set, Reach, ReachGrid};
+use samara::reachable::{reachable_sets, Reach, ReachGrid};
 use samara::scenario::{Scenario, THESIS_TRIGGER_S};
 use samara::sensors::{SensorKind, SensorsSpec};
-use samara::simulation::{simulate, summarize};
+use samara::simulation::SetupError;
+use samara::summary::FlightSummary;
 use samara::thesis::published::PRECESSION_PERIOD_S;
 use serde_json::json;
 
@@ -46,9 +47,20 @@ fn base(fraction: f64) -> Result<Scenario> {
     Ok(drop_30m(fraction)?)
 }
 
-fn landing(s: &Scenario) -> Option<([f64; 2], f64)> {
-    let f = summarize(s).ok()?;
+/// The landing point and time of a flown summary (None: not landed, or not flown).
+fn landing(f: &Result<FlightSummary, SetupError>) -> Option<([f64; 2], f64)> {
+    let f = f.as_ref().ok()?;
     Some(([f.impact_x_m?, f.impact_y_m?], f.impact_t_s?))
+}
+
+/// The landing points of `scenarios`, flown together in SIMD lanes where they allow
+/// (`lanes::summarize_batch`, chunks in parallel); each a pure function of its scenario.
+fn landings(scenarios: &[Scenario]) -> Vec<Option<[f64; 2]>> {
+    let refs: Vec<&Scenario> = scenarios.iter().collect();
+    summarize_batch(&refs)
+        .iter()
+        .map(|f| landing(f).map(|l| l.0))
+        .collect()
 }
 
 /// A uniform number in [0, 1) from (seed, stream): the belief's error, the same on every
@@ -62,17 +74,27 @@ fn uniform(seed: u64, stream: u64) -> f64 {
     (z ^ (z >> 31)) as f64 / 2f64.powi(64)
 }
 
-/// The reachable set of one pulse at `fraction` (8 trigger phases over one precession period).
-fn reach(fraction: f64, sizes_m: Vec<f64>) -> Result<Reach> {
-    let grid = ReachGrid {
-        first_trigger_s: THESIS_TRIGGER_S,
-        cycle_s: PRECESSION_PERIOD_S,
-        phases: 8,
-        sizes_m,
-        ramp_s: 2.0,
-        hold_s: 3.0,
-    };
-    Ok(reachable_set(&base(fraction)?, &grid)?)
+/// The reachable sets of one pulse at each (fraction, sizes) (8 trigger phases over one
+/// precession period), every flight in one batch.
+fn reach(sets: &[(f64, Vec<f64>)]) -> Result<Vec<(f64, Reach)>> {
+    let grids: Vec<ReachGrid> = sets
+        .iter()
+        .map(|(_, sizes_m)| ReachGrid {
+            first_trigger_s: THESIS_TRIGGER_S,
+            cycle_s: PRECESSION_PERIOD_S,
+            phases: 8,
+            sizes_m: sizes_m.clone(),
+            ramp_s: 2.0,
+            hold_s: 3.0,
+        })
+        .collect();
+    let bases: Vec<Scenario> = sets.iter().map(|(f, _)| base(*f)).collect::<Result<_>>()?;
+    let jobs: Vec<(&Scenario, &ReachGrid)> = bases.iter().zip(&grids).collect();
+    reachable_sets(&jobs)
+        .into_iter()
+        .zip(sets)
+        .map(|(r, (f, _))| Ok((*f, r?)))
+        .collect()
 }
 
 /// Farthest landing of a full-rail (36 mm) pulse from the passive point, per metre of fall.
@@ -201,18 +223,58 @@ fn cells(row: &[String]) -> Vec<Inline> {
 pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     let start = Instant::now();
     let b = base(FRACTION)?;
+    // the flights that do not need the passive drop's fall time, each stage's in one batch:
+    // the reachable sets, the closed-loop grid of targets (section 2), and the passive drop
+    // with the still-air seeded runs (section 4)
+    let targets: Vec<[f64; 2]> = [0.5, 1.0]
+        .iter()
+        .flat_map(|&r| {
+            (0..8).map(move |k| {
+                let a = (k as f64 + 0.37) * std::f64::consts::TAU / 8.0;
+                [r * a.cos(), r * a.sin()]
+            })
+        })
+        .collect();
+    let grid_scenarios: Vec<Scenario> = targets
+        .iter()
+        .map(|t| {
+            let mut s = b.clone();
+            s.controller = Some(ControllerSpec::new(ControllerKind::PhasePulse, t[0], t[1]));
+            s
+        })
+        .collect();
+    let mut still_scenarios = vec![b.clone()];
+    still_scenarios.extend((0..STILL_SEEDS).map(|seed| steered(&b, [0.0; 2], seed, None)));
+    let (sets, (grid_runs, still_flown)) = rayon::join(
+        || {
+            reach(&[
+                (0.2, vec![0.036]),
+                (FRACTION, vec![0.018, 0.036]),
+                (0.6, vec![0.036]),
+            ])
+        },
+        || {
+            rayon::join(
+                || {
+                    let refs: Vec<&Scenario> = grid_scenarios.iter().collect();
+                    simulate_batch(&refs, &|| {})
+                },
+                || {
+                    let refs: Vec<&Scenario> = still_scenarios.iter().collect();
+                    summarize_batch(&refs)
+                },
+            )
+        },
+    );
+    let sets = sets?;
     let (passive, t_fall) =
-        landing(&b).ok_or_else(|| anyhow!("the passive 30-m drop did not land"))?;
+        landing(&still_flown[0]).ok_or_else(|| anyhow!("the passive 30-m drop did not land"))?;
+    let still: Vec<Option<[f64; 2]>> = still_flown[1..]
+        .iter()
+        .map(|f| landing(f).map(|l| l.0))
+        .collect();
 
     // 1. reachable set and authority
-    let sets: Vec<(f64, Reach)> = [
-        (0.2, vec![0.036]),
-        (FRACTION, vec![0.018, 0.036]),
-        (0.6, vec![0.036]),
-    ]
-    .into_par_iter()
-    .map(|(f, sizes)| reach(f, sizes).map(|r| (f, r)))
-    .collect::<Result<_>>()?;
     let r04 = &sets[1].1;
     let mut plan_reach = plan_view(&format!(
         "(a) landing points of one pulse, fraction {FRACTION} (trigger phase round each loop)"
@@ -286,22 +348,13 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     )?;
 
     // 2. closed loop, perfect sensing, still air: a grid of targets
-    let targets: Vec<[f64; 2]> = [0.5, 1.0]
-        .iter()
-        .flat_map(|&r| {
-            (0..8).map(move |k| {
-                let a = (k as f64 + 0.37) * std::f64::consts::TAU / 8.0;
-                [r * a.cos(), r * a.sin()]
-            })
-        })
-        .collect();
     let grid: Vec<([f64; 2], [f64; 2], f64)> = targets
-        .par_iter()
-        .map(|&t| {
-            let mut s = b.clone();
-            s.controller = Some(ControllerSpec::new(ControllerKind::PhasePulse, t[0], t[1]));
-            let run = simulate(&s)?;
-            let miss = miss_distance(&s, &run).ok_or_else(|| anyhow!("no miss distance"))?;
+        .iter()
+        .zip(&grid_scenarios)
+        .zip(grid_runs)
+        .map(|((&t, s), run)| {
+            let run = run?;
+            let miss = miss_distance(s, &run).ok_or_else(|| anyhow!("no miss distance"))?;
             let at = |c: Column| {
                 run.trajectory
                     .names
@@ -365,16 +418,18 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
         .0
         .with("initial.x_m", TARGET[0] - WIND_M_S * t_fall)?
         .with("initial.y_m", TARGET[1])?;
-    // the plan (sequential flights) beside the still-air seeded runs
-    let (planned_out, still) = rayon::join(
-        || plan(&planned),
-        || -> Vec<Option<[f64; 2]>> {
-            (0..STILL_SEEDS)
-                .into_par_iter()
-                .map(|seed| landing(&steered(&b, [0.0; 2], seed, None)).map(|l| l.0))
-                .collect()
-        },
-    );
+    // the seeded runs in wind (passive and both closed loops; section 4), flown in one batch
+    // beside the plan (sequential flights)
+    let mut wind_scenarios = Vec::new();
+    for turbulence in [false, true] {
+        for seed in 0..WIND_SEEDS {
+            let (s, known) = in_wind(&b, seed, turbulence, t_fall)?;
+            wind_scenarios.push(steered(&s, known, seed, None));
+            wind_scenarios.push(steered(&s, known, seed, Some(WIND_TAU_S)));
+            wind_scenarios.push(s);
+        }
+    }
+    let (planned_out, wind_flown) = rayon::join(|| plan(&planned), || landings(&wind_scenarios));
     let (problem, nm, pso) = planned_out?;
     let best = if pso.best_cost < nm.best_cost {
         &pso
@@ -427,24 +482,32 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     )?;
     let open_loop = problem.scenario(&best.best)?;
 
-    // 4. seeded runs
-    let still_passive = vec![landing(&b).map(|l| l.0); STILL_SEEDS as usize];
+    // 4. seeded runs: the open-loop plan flown in the true winds (one batch), beside the rest
+    let open_loop_scenarios: Vec<Scenario> = wind_scenarios
+        .iter()
+        .skip(2)
+        .step_by(3)
+        .map(|s| {
+            let mut ol = s.clone();
+            ol.actuator = open_loop.actuator.clone();
+            ol
+        })
+        .collect();
+    let open_loop_flown = landings(&open_loop_scenarios);
+    let still_passive = vec![Some(passive); STILL_SEEDS as usize];
     let mut wind_rows = Vec::new();
-    for turbulence in [false, true] {
-        let runs: Vec<[Option<[f64; 2]>; 4]> = (0..WIND_SEEDS)
-            .into_par_iter()
+    for (k, turbulence) in [false, true].into_iter().enumerate() {
+        let runs: Vec<[Option<[f64; 2]>; 4]> = (0..WIND_SEEDS as usize)
             .map(|seed| {
-                let (s, known) = in_wind(&b, seed, turbulence, t_fall)?;
-                let mut ol = s.clone();
-                ol.actuator = open_loop.actuator.clone();
-                Ok([
-                    landing(&s).map(|l| l.0),
-                    landing(&ol).map(|l| l.0),
-                    landing(&steered(&s, known, seed, None)).map(|l| l.0),
-                    landing(&steered(&s, known, seed, Some(WIND_TAU_S))).map(|l| l.0),
-                ])
+                let i = k * WIND_SEEDS as usize + seed;
+                [
+                    wind_flown[3 * i + 2],
+                    open_loop_flown[i],
+                    wind_flown[3 * i],
+                    wind_flown[3 * i + 1],
+                ]
             })
-            .collect::<Result<_>>()?;
+            .collect();
         let col = |k: usize| cep(&runs.iter().map(|r| r[k]).collect::<Vec<_>>());
         wind_rows.push(vec![
             if turbulence {

@@ -5,11 +5,9 @@
 //! `size_m` over `ramp_s` starting at `first_trigger_s + phase * cycle_s`, holds for
 //! `hold_s`, and comes back over 0.1 s (the Case 2 shape of Eq 4-2, with free timing).
 
-use rayon::prelude::*;
-
 use crate::actuator::{Move, MovingMassProfile};
 use crate::scenario::Scenario;
-use crate::simulation::{summarize, SetupError};
+use crate::simulation::SetupError;
 
 /// The grid of pulses.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,8 +122,11 @@ pub enum ReachError {
     },
 }
 
-fn landing(s: &Scenario) -> Result<([f64; 2], f64), ReachError> {
-    let f = summarize(s)?;
+/// The landing of a flight from its summary, or why it did not land.
+fn landing(
+    f: Result<crate::summary::FlightSummary, SetupError>,
+) -> Result<([f64; 2], f64), ReachError> {
+    let f = f?;
     match (f.impact_x_m, f.impact_y_m, f.impact_t_s) {
         (Some(x), Some(y), Some(t)) => Ok(([x, y], t)),
         _ => Err(ReachError::NoLanding {
@@ -162,13 +163,78 @@ pub fn with_pulse(base: &Scenario, at_s: f64, size_m: f64, ramp_s: f64, hold_s: 
     s
 }
 
-/// Flies the passive drop and every pulse of the grid (in parallel, each flight
-/// deterministic, so the set is the same bit for bit on any thread count).
+/// Flies the passive drop and every pulse of the grid (in SIMD lanes where the scenario
+/// allows, [`crate::lanes::summarize_batch`], chunks in parallel; each flight deterministic, so
+/// the set is the same bit for bit on any thread count).
 ///
 /// # Errors
 /// A bad grid value (named), a base without a ground, a flight that cannot start or does not
 /// land.
 pub fn reachable_set(base: &Scenario, grid: &ReachGrid) -> Result<Reach, ReachError> {
+    reachable_sets(&[(base, grid)])
+        .pop()
+        .expect("one set per base")
+}
+
+/// [`reachable_set`] of several bases and grids, every flight of every set flown in one batch
+/// (so the lanes stay full); the sets in the order given, each exactly as [`reachable_set`]
+/// gives it alone.
+pub fn reachable_sets(jobs: &[(&Scenario, &ReachGrid)]) -> Vec<Result<Reach, ReachError>> {
+    // per job: its flights (the passive drop first, then the grid), or its error
+    let planned: Vec<Result<(f64, Vec<(f64, f64)>, Vec<Scenario>), ReachError>> =
+        jobs.iter().map(|(base, grid)| plan(base, grid)).collect();
+    let flights: Vec<&Scenario> = planned
+        .iter()
+        .flatten()
+        .flat_map(|(_, _, s)| s.iter())
+        .collect();
+    let mut flown = crate::lanes::summarize_batch(&flights).into_iter();
+    planned
+        .into_iter()
+        .map(|p| {
+            let (drop_m, grid_jobs, scenarios) = p?;
+            let mut results: Vec<_> = flown.by_ref().take(scenarios.len()).collect();
+            let rest = results.split_off(1);
+            let passive = results.pop().expect("the passive drop");
+            // NoLanding with NaN: the passive drop
+            let (passive_m, passive_flight_s) = landing(passive)?;
+            let points = grid_jobs
+                .iter()
+                .zip(rest)
+                .map(|(&(phase, size_m), f)| {
+                    let (landing_m, flight_s) = landing(f).map_err(|e| match e {
+                        ReachError::NoLanding { reason, .. } => ReachError::NoLanding {
+                            phase,
+                            size_m,
+                            reason,
+                        },
+                        other => other,
+                    })?;
+                    Ok(ReachPoint {
+                        phase,
+                        size_m,
+                        landing_m,
+                        flight_s,
+                    })
+                })
+                .collect::<Result<Vec<_>, ReachError>>()?;
+            Ok(Reach {
+                drop_m,
+                passive_m,
+                passive_flight_s,
+                points,
+            })
+        })
+        .collect()
+}
+
+/// Checks a job and lists its flights: the height fallen, the (phase, size) of each pulse,
+/// and the scenarios (the passive drop, then one per pulse, phases fastest).
+#[allow(clippy::type_complexity)]
+fn plan(
+    base: &Scenario,
+    grid: &ReachGrid,
+) -> Result<(f64, Vec<(f64, f64)>, Vec<Scenario>), ReachError> {
     let bad = |key, value, allowed| {
         Err(ReachError::Invalid {
             key,
@@ -202,37 +268,15 @@ pub fn reachable_set(base: &Scenario, grid: &ReachGrid) -> Result<Reach, ReachEr
         start_m: 0.0,
         moves: vec![],
     };
-    let (passive_m, passive_flight_s) = landing(&passive)?; // NoLanding with NaN: the passive drop
     let jobs: Vec<(f64, f64)> = grid
         .sizes_m
         .iter()
         .flat_map(|&size| (0..grid.phases).map(move |k| (k as f64 / grid.phases as f64, size)))
         .collect();
-    let points = jobs
-        .par_iter()
-        .map(|&(phase, size_m)| {
-            let at = grid.first_trigger_s + phase * grid.cycle_s;
-            let s = with_pulse(base, at, size_m, grid.ramp_s, grid.hold_s);
-            let (landing_m, flight_s) = landing(&s).map_err(|e| match e {
-                ReachError::NoLanding { reason, .. } => ReachError::NoLanding {
-                    phase,
-                    size_m,
-                    reason,
-                },
-                other => other,
-            })?;
-            Ok(ReachPoint {
-                phase,
-                size_m,
-                landing_m,
-                flight_s,
-            })
-        })
-        .collect::<Result<Vec<_>, ReachError>>()?;
-    Ok(Reach {
-        drop_m: base.initial.z_m - ground,
-        passive_m,
-        passive_flight_s,
-        points,
-    })
+    let mut scenarios = vec![passive];
+    scenarios.extend(jobs.iter().map(|&(phase, size_m)| {
+        let at = grid.first_trigger_s + phase * grid.cycle_s;
+        with_pulse(base, at, size_m, grid.ramp_s, grid.hold_s)
+    }));
+    Ok((base.initial.z_m - ground, jobs, scenarios))
 }

@@ -580,3 +580,133 @@ fn recorded_flights_agree_with_the_scalar_simulate() {
         }
     }
 }
+
+/// A study of `n` closed-loop drops from 12 m (phase-pulse law at 50 Hz, moving-mass
+/// fractions 0.3 to 0.5, targets round a 0.5-m circle): every second with realistic sensors
+/// (seeded per case), every third in a steady wind of 1 m/s released drifting with the air
+/// (the controller told the wind), every fourth estimating the wind in flight.
+fn controlled_sweep(n: usize) -> Study {
+    use samara::guidance::{ControllerKind, ControllerSpec};
+    use samara::sensors::{SensorKind, SensorsSpec};
+    let runs = (0..n).map(|i| {
+        let frac = 0.3 + 0.1 * (i % 3) as f64;
+        let mut s = Scenario::preset("baseline")
+            .unwrap()
+            .with_overrides(&[
+                &format!("vehicle.moving_mass_fraction={frac}"),
+                "integrator.rtol=1e-6",
+                "integrator.atol=1e-6",
+                "initial.z_m=12",
+                "run.ground_altitude_m=0",
+                "run.duration_s=60",
+                "run.output_interval_s=0",
+            ])
+            .unwrap();
+        let a = 0.9 * i as f64;
+        let mut c = ControllerSpec::new(ControllerKind::PhasePulse, 0.5 * a.cos(), 0.5 * a.sin());
+        if i % 3 == 1 {
+            let w = [1.0 * (0.3 * i as f64).cos(), 1.0 * (0.3 * i as f64).sin()];
+            s = s
+                .with_overrides(&[
+                    &steady_wind(&[[w[0], w[1], 0.0]]),
+                    "initial.moving_with_air=true",
+                ])
+                .unwrap();
+            c.known_wind_m_s = w;
+        }
+        if i % 4 == 2 {
+            c.wind_estimate_tau_s = Some(5.0);
+        }
+        s.controller = Some(c);
+        if i % 2 == 1 {
+            s.sensors = Some(SensorsSpec {
+                kind: SensorKind::Realistic,
+                seed: i as u64,
+                ..SensorsSpec::default()
+            });
+        }
+        (format!("c{i}"), s)
+    });
+    Study::of_scenarios("controlled", runs)
+}
+
+/// Closed-loop flights (a controller reading its sensors at 50 Hz) fly in lanes, and their rows
+/// are the same bits whatever the lane, companions, threads and shard.
+#[test]
+fn a_controlled_case_row_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
+    let study = controlled_sweep(13);
+    for i in 0..study.len() {
+        assert!(lanes::batchable(
+            study.spec(i).unwrap().scenario.as_ref().unwrap()
+        ));
+    }
+    rows_do_not_depend_on_placement(&study);
+}
+
+/// Landing points of closed-loop 30-m drops (the guidance section's drop,
+/// `guidance::drop_30m`), lanes against the scalar `summarize`: still air and steady wind,
+/// perfect and realistic sensors, the wind known or estimated in flight. Measured: within
+/// the tolerance asserted here (docs/lanes.md).
+#[test]
+fn closed_loop_landings_agree_with_the_scalar_path() {
+    use samara::guidance::{drop_30m, ControllerKind, ControllerSpec};
+    use samara::sensors::{SensorKind, SensorsSpec};
+    let mut all = Vec::new();
+    for i in 0..8 {
+        let mut s = drop_30m(0.4).unwrap();
+        let a = 0.8 * i as f64 + 0.37;
+        let r = if i % 2 == 0 { 0.5 } else { 1.0 };
+        let mut c = ControllerSpec::new(ControllerKind::PhasePulse, r * a.cos(), r * a.sin());
+        if i >= 4 {
+            let w = [3.0, 0.4 * (i as f64 - 5.5)];
+            s = s
+                .with_overrides(&[
+                    &steady_wind(&[[3.0, 0.0, 0.0]]),
+                    "initial.moving_with_air=true",
+                ])
+                .unwrap();
+            c.known_wind_m_s = w;
+            if i >= 6 {
+                c.wind_estimate_tau_s = Some(5.0);
+            }
+        }
+        s.controller = Some(c);
+        if i % 4 >= 2 {
+            s.sensors = Some(SensorsSpec {
+                kind: SensorKind::Realistic,
+                seed: i as u64,
+                ..SensorsSpec::default()
+            });
+        }
+        assert!(lanes::batchable(&s));
+        all.push(s);
+    }
+    let refs: Vec<&Scenario> = all.iter().collect();
+    let batched = lanes::summarize_batch(&refs);
+    let mut worst = 0.0f64;
+    let mut worst_t = 0.0f64;
+    for (i, (s, lane)) in all.iter().zip(&batched).enumerate() {
+        let lane = lane.as_ref().unwrap();
+        let scalar = samara::simulation::summarize(s).unwrap();
+        assert_eq!(lane.termination, scalar.termination, "case {i}");
+        assert_eq!(lane.event, scalar.event, "case {i}");
+        let d = (lane.impact_x_m.unwrap() - scalar.impact_x_m.unwrap())
+            .hypot(lane.impact_y_m.unwrap() - scalar.impact_y_m.unwrap());
+        let dt = (lane.impact_t_s.unwrap() - scalar.impact_t_s.unwrap()).abs();
+        println!("case {i}: landing {d:.3e} m apart, impact time {dt:.3e} s");
+        worst = worst.max(d);
+        worst_t = worst_t.max(dt);
+    }
+    println!("worst: {worst:.3e} m, {worst_t:.3e} s");
+    // the controller acted in the lanes: the still-air closed loops land away from the
+    // passive drop
+    let passive = samara::simulation::summarize(&drop_30m(0.4).unwrap()).unwrap();
+    for lane in &batched[..4] {
+        let lane = lane.as_ref().unwrap();
+        let d = (lane.impact_x_m.unwrap() - passive.impact_x_m.unwrap())
+            .hypot(lane.impact_y_m.unwrap() - passive.impact_y_m.unwrap());
+        assert!(d > 0.05, "{d} m from the passive landing");
+    }
+    assert!(worst < 1e-6, "{worst:e} m");
+    assert!(worst_t < 1e-6, "{worst_t:e} s");
+}

@@ -24,14 +24,14 @@ use crate::scenario::{FormulationKind, Scenario};
 use crate::wind::WindSpec;
 
 /// True if `scenario` can fly in a lane: the thesis formulation with DOP853, still air or a
-/// wind of `steady` components only (uniform and constant), constant gravity and density, the wing enabled, the scenario's own moving-mass profile (no
-/// controller or sensors) and no events besides the ground and the coning limit.
+/// wind of `steady` components only (uniform and constant), constant gravity and density,
+/// the wing enabled, and no events besides the ground and the coning limit. The mass follows
+/// the scenario's moving-mass profile or, with a `[controller]`, the controller reading its
+/// `[sensors]` ([`crate::guidance::GuidedActuator`], as the scalar path drives it).
 pub fn batchable(scenario: &Scenario) -> bool {
     let env = &scenario.environment;
     scenario.formulation == FormulationKind::Thesis
         && scenario.integrator.method == Method::Dop853
-        && scenario.controller.is_none()
-        && scenario.sensors.is_none()
         && scenario.events.is_empty()
         && env
             .wind

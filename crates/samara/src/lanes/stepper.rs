@@ -4,7 +4,8 @@
 //! error norm and step-size controller, as [`crate::integrator`]), checks its state, locates
 //! the ground and coning-limit events on its own dense output (Illinois, as
 //! [`crate::propagate`]), shows the step to its [`SummaryObserver`], and restarts at its
-//! moving-mass profile's breakpoints. A lane whose flight ends takes the next one.
+//! actuator's segment ends (a profile's breakpoints, a controller's samples, as
+//! [`crate::propagate::segment_end`]), taking the actuator's next input there. A lane whose flight ends takes the next one.
 //!
 //! Every decision reads only the lane's own values, so a flight's summary is the same bits
 //! whichever lane it flies in and whatever flies beside it.
@@ -23,7 +24,9 @@ use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
+use crate::guidance::GuidedActuator;
 use crate::integrator::{initial_step, tiny_step, StepError};
+use crate::observation::Observation;
 use crate::observer::Observer;
 use crate::propagate::{locate_on, segment_end, step_failure};
 use crate::scenario::Scenario;
@@ -97,12 +100,50 @@ impl BuiltIn {
     }
 }
 
+/// A lane's moving-mass actuator, as `Simulation::run` chooses it: the scenario's
+/// `[controller]` ([`GuidedActuator`], reading its `[sensors]` at each sample) if it has one,
+/// else its moving-mass profile.
+enum LaneActuator {
+    Profile(ProfileActuator),
+    Guided(Box<GuidedActuator>),
+}
+
+impl LaneActuator {
+    fn of(scenario: &Scenario) -> Self {
+        match GuidedActuator::of(scenario) {
+            Some(c) => Self::Guided(Box::new(c)),
+            None => Self::Profile(scenario.actuator.actuator()),
+        }
+    }
+}
+
+impl Actuator<MassLaw> for LaneActuator {
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        match self {
+            Self::Profile(a) => a.next_breakpoint(t),
+            Self::Guided(a) => a.next_breakpoint(t),
+        }
+    }
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        match self {
+            Self::Profile(a) => a.next_sample(t),
+            Self::Guided(a) => a.next_sample(t),
+        }
+    }
+    fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
+        match self {
+            Self::Profile(a) => a.input(t_start, t_end, obs),
+            Self::Guided(a) => a.input(t_start, t_end, obs),
+        }
+    }
+}
+
 /// One flight in a lane: its model, actuator, events, observer and integrator scalars.
 struct Flight {
     /// Position of the scenario in the caller's list.
     index: usize,
     model: Thesis,
-    actuator: ProfileActuator,
+    actuator: LaneActuator,
     law: MassLaw,
     events: Vec<BuiltIn>,
     g_prev: Vec<f64>,
@@ -290,7 +331,9 @@ impl Batch {
             Ok(m) => m,
             Err(e) => return Some((index, Err(e))),
         };
-        let mut actuator = scenario.actuator.actuator();
+        // the controller's first input is chosen from the initial conditions as given, once
+        // (as `Simulation::run`'s `Primed` actuator hands it out), then at every segment start
+        let mut actuator = LaneActuator::of(scenario);
         let t_end = scenario.run.duration_s;
         let q0 = initial_q_state(scenario, model.air());
         let obs_q = initial_observation(&q0);
