@@ -401,9 +401,10 @@ fn batched_summaries_agree_with_the_scalar_path_in_steady_wind() {
     }
 }
 
-/// Any wind that varies in time or space keeps a scenario on the scalar path.
+/// Every kind of wind flies in lanes (alone or beside a steady component); ISA air, gravity
+/// that varies with height, another formulation or DOPRI5 keep a scenario on the scalar path.
 #[test]
-fn only_steady_winds_are_batchable() {
+fn every_wind_is_batchable_but_not_varying_air_or_gravity() {
     let base = Scenario::preset("baseline").unwrap();
     let with = |w: &str| base.with_overrides(&[&format!("environment.wind=[{w}]")]);
     let steady = "{kind=\"steady\", velocity_m_s=[1.0, 0.0, 0.0]}";
@@ -411,15 +412,203 @@ fn only_steady_winds_are_batchable() {
     assert!(lanes::batchable(
         &with(&format!("{steady}, {steady}")).unwrap()
     ));
-    for other in [
-        "{kind=\"power-law\", velocity_ref_m_s=[1.0, 0.0]}",
-        "{kind=\"log-law\", velocity_ref_m_s=[1.0, 0.0]}",
-        "{kind=\"gust\", start_s=1.0, amplitude_m_s=[1.0, 0.0, 0.0]}",
-        "{kind=\"table\", axis=\"time\", at=[0.0, 1.0], velocity_m_s=[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]}",
-        "{kind=\"turbulence\", severity=\"light\", seed=1}",
+    for other in VARYING_WINDS {
+        assert!(lanes::batchable(&with(other).unwrap()), "{other}");
+        assert!(
+            lanes::batchable(&with(&format!("{steady}, {other}")).unwrap()),
+            "{other}"
+        );
+    }
+    for o in [
+        "environment.atmosphere=\"isa\"",
+        "environment.gravity_model=\"inverse-square\"",
+        "formulation=\"rigid-body\"",
+        "integrator.method=\"dopri5\"",
     ] {
-        assert!(!lanes::batchable(&with(other).unwrap()), "{other}");
-        assert!(!lanes::batchable(&with(&format!("{steady}, {other}")).unwrap()), "{other}");
+        assert!(
+            !lanes::batchable(&base.with_overrides(&[o]).unwrap()),
+            "{o}"
+        );
+    }
+}
+
+/// A wind component of each kind that varies in time or space: shear (power and log laws),
+/// a gust, a height table and turbulence.
+const VARYING_WINDS: [&str; 6] = [
+    "{kind=\"power-law\", velocity_ref_m_s=[1.5, -0.5]}",
+    "{kind=\"log-law\", velocity_ref_m_s=[1.0, 0.7]}",
+    "{kind=\"gust\", start_s=1.0, amplitude_m_s=[1.0, -0.6, 0.3]}",
+    "{kind=\"table\", axis=\"height\", at=[0.0, 6.0, 14.0], velocity_m_s=[[0.0, 0.0, 0.0], [1.5, 0.5, 0.0], [2.5, -0.5, 0.1]]}",
+    "{kind=\"table\", axis=\"time\", at=[0.0, 2.0], velocity_m_s=[[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]}",
+    "{kind=\"turbulence\", severity=\"moderate\", seed=3}",
+];
+
+/// The vehicle of [`vehicle`] in the wind of `wind` (steady components) plus
+/// `VARYING_WINDS[kind]`.
+fn vehicle_varying(frac: f64, mass: f64, nodes: usize, wind: &[[f64; 3]], kind: usize) -> Thesis {
+    let steady = steady_wind(wind);
+    let steady = steady
+        .trim_start_matches("environment.wind=[")
+        .trim_end_matches(']');
+    let sep = if steady.is_empty() { "" } else { ", " };
+    let s = Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(&[
+            &format!("vehicle.moving_mass_fraction={frac}"),
+            &format!("vehicle.mass_kg={mass}"),
+            &format!("aero.nodes_per_panel={nodes}"),
+            &format!("environment.wind=[{steady}{sep}{}]", VARYING_WINDS[kind]),
+        ])
+        .unwrap();
+    assert!(lanes::batchable(&s));
+    Thesis::build(&s).unwrap()
+}
+
+/// One lane's case with a varying wind (the kind of `VARYING_WINDS`, or none).
+fn varying_case() -> impl Strategy<Value = (LaneCase, Option<usize>)> {
+    (
+        lane_case(),
+        proptest::option::of(0usize..VARYING_WINDS.len()),
+    )
+}
+
+/// Fills lanes with `cases` (Q raised 10 m, so the shear and height tables blow) and returns
+/// the lanes' derivative and each lane's scalar one.
+fn fill_varying(cases: &[(LaneCase, Option<usize>)]) -> (LaneState, Vec<[f64; 12]>) {
+    let mut models = Vec::new();
+    let mut t = [0.0; LANES];
+    let mut y: LaneState = [[0.0; LANES]; 12];
+    let mut laws = [MassLaw::hold(0.0); LANES];
+    let mut scalar = Vec::new();
+    for (l, (((frac, mass, nodes), (kind, a, b), tl, yl, w), varying)) in cases.iter().enumerate() {
+        let th = match varying {
+            Some(k) => vehicle_varying(*frac, *mass, *nodes, w, *k),
+            None => vehicle(*frac, *mass, *nodes, w),
+        };
+        let mut yl = *yl;
+        yl[2] += 10.0;
+        t[l] = *tl;
+        laws[l] = law(*kind, *a, *b);
+        for n in 0..12 {
+            y[n][l] = yl[n];
+        }
+        let mut d = [0.0; 12];
+        th.derivative(*tl, &yl, &laws[l], &mut d);
+        scalar.push(d);
+        models.push(th);
+    }
+    let mut model = LaneModel::default();
+    for (l, th) in models.iter().enumerate() {
+        model.set_lane(l, th);
+    }
+    let winds: [Option<&samara::wind::WindField>; LANES] =
+        std::array::from_fn(|l| model.varies(l).then_some(&models[l].air.wind));
+    let mut dy = [[0.0; LANES]; 12];
+    model.derivative_in(&t, &y, &laws, &winds, &mut dy);
+    (dy, scalar)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// Each lane's derivative in a wind that varies (shear, gust, tables, turbulence, beside
+    /// 0 to 3 steady components) is the scalar one to 1e-12 relative, as in steady air.
+    #[test]
+    fn each_lane_agrees_with_the_scalar_right_hand_side_in_varying_wind(
+        cases in proptest::array::uniform4(varying_case())
+    ) {
+        let (dy, scalar) = fill_varying(&cases);
+        for (l, d) in scalar.iter().enumerate() {
+            let trans = d[3..6].iter().fold(0.0f64, |m, v| m.max(v.abs())) + 1e-300;
+            let yl = &(cases[l].0).3;
+            let rates = yl[9..12].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let rot = d[9..12].iter().fold(rates * rates, |m, v| m.max(v.abs())) + 1e-300;
+            for n in 0..12 {
+                let scale = if n < 6 { trans.max(d[n].abs()) } else { rot.max(d[n].abs()) };
+                prop_assert!(close(dy[n][l], d[n], scale),
+                    "lane {l} component {n}: {} vs scalar {} (scale {scale:e})", dy[n][l], d[n]);
+            }
+        }
+    }
+
+    /// A lane in a varying wind (or beside lanes in one) is the same bits whatever its
+    /// neighbours and whichever lane it sits in.
+    #[test]
+    fn a_lane_in_varying_wind_is_bit_identical_whatever_its_neighbours(
+        me in varying_case(), others in proptest::array::uniform3(varying_case()),
+        slot in 0usize..LANES
+    ) {
+        let mut mixed = others.to_vec();
+        mixed.insert(slot, me.clone());
+        let (alone, _) = fill_varying(&[me.clone(), me.clone(), me.clone(), me]);
+        let (with_others, _) = fill_varying(&mixed);
+        for n in 0..12 {
+            prop_assert_eq!(with_others[n][slot].to_bits(), alone[n][0].to_bits());
+        }
+    }
+}
+
+/// [`fraction_sweep`] in winds that vary, different for every case: every fifth case in
+/// still air, every fifth in a steady wind, the others in one of `VARYING_WINDS` (turbulence
+/// light and seeded per case), beside a steady 1-m/s component in every second one; every
+/// windy case released drifting with the air (released at rest, the sudden wind sets some
+/// tumbling, and such flights move as far when the wind changes by 1e-15: see the
+/// steady-wind sweep in docs/lanes.md).
+fn varying_sweep(n: usize) -> Study {
+    sweep(n, |i| {
+        let mut o = vec!["initial.moving_with_air=true".to_string()];
+        match i % 5 {
+            0 => return Vec::new(),
+            1 => o.push(steady_wind(&[[0.8, -0.3, 0.0]])),
+            _ => {
+                let k = i % VARYING_WINDS.len();
+                let v = VARYING_WINDS[k]
+                    .replace("seed=3", &format!("seed={i}"))
+                    .replace("moderate", "light");
+                let steady = if i % 2 == 1 {
+                    "{kind=\"steady\", velocity_m_s=[1.0, 0.0, 0.0]}, "
+                } else {
+                    ""
+                };
+                o.push(format!("environment.wind=[{steady}{v}]"));
+            }
+        }
+        o
+    })
+}
+
+/// Rows in varying winds are the same bits whatever the lane, companions, threads and shard.
+#[test]
+fn a_case_row_in_varying_wind_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
+    rows_do_not_depend_on_placement(&varying_sweep(13));
+}
+
+/// Summaries in varying winds agree with the scalar `summarize` (40 flights): the same
+/// terminations and events, step counts within 3 %, every metric within 1e-7 relative for the
+/// flights that land in a deterministic wind (shear, gust, tables); within 5e-3 for the
+/// flights in turbulence or that tumble past the coning limit, which the scalar path moves by
+/// as much when the wind changes by 1e-15 relative (measured in docs/lanes.md).
+#[test]
+fn batched_summaries_agree_with_the_scalar_path_in_varying_wind() {
+    let study = varying_sweep(40);
+    let (_, per_case) = worst_difference_of(&study);
+    for (i, d) in per_case.iter().enumerate() {
+        let scenario = study.spec(i).unwrap().scenario.unwrap();
+        let turbulent = scenario
+            .environment
+            .wind
+            .iter()
+            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let scalar = samara::summary_record::case_row(&study, i)
+            .unwrap()
+            .summary
+            .unwrap();
+        let tumbled = scalar.termination.is_failure();
+        let bound = if turbulent || tumbled { 5e-3 } else { 1e-7 };
+        assert!(
+            *d < bound,
+            "case {i} (turbulent {turbulent}, tumbled {tumbled}): {d:e}"
+        );
     }
 }
 
@@ -458,6 +647,42 @@ fn measure_agreement_over_200_flights() {
             scenario.environment.wind, scenario.initial.moving_with_air
         );
     }
+    println!("in varying wind:");
+    let study = varying_sweep(200);
+    let (_, per_case) = worst_difference_of(&study);
+    let (mut det, mut rough) = (0.0f64, 0.0f64);
+    for (i, d) in per_case.iter().enumerate() {
+        let scenario = study.spec(i).unwrap().scenario.unwrap();
+        let turbulent = scenario
+            .environment
+            .wind
+            .iter()
+            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let base = samara::simulation::summarize(&scenario).unwrap();
+        let tumbled = base.termination.is_failure();
+        if turbulent || tumbled {
+            rough = rough.max(*d);
+        } else {
+            det = det.max(*d);
+        }
+        if *d > 1e-7 {
+            // the scalar path against itself with the vehicle's mass changed by 1e-15
+            let mut nudged = scenario.clone();
+            nudged.vehicle.mass_kg *= 1.0 + 1e-15;
+            let other = samara::simulation::summarize(&nudged).unwrap();
+            let mut own = 0.0f64;
+            for c in FLOAT_COLUMNS.iter().filter(|c| c.0 != "wall_time_s") {
+                if let (Some(a), Some(b)) = (c.2(&other), c.2(&base)) {
+                    own = own.max((a - b).abs() / b.abs().max(1e-3));
+                }
+            }
+            println!(
+                "case {i} (turbulent {turbulent}, tumbled {tumbled}): lanes against scalar \
+                 {d:.3e}, scalar against scalar with m (1 + 1e-15) {own:.3e}"
+            );
+        }
+    }
+    println!("deterministic winds, landed: {det:.3e}; turbulent or tumbled: {rough:.3e}");
 }
 
 /// Scenarios with trajectories for the recorded-flight tests: short Case 1 to 4 flights and

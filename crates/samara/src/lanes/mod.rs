@@ -21,11 +21,10 @@ pub use thesis::{Lane, LaneModel, LaneState, LANES};
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::integrator::Method;
 use crate::scenario::{FormulationKind, Scenario};
-use crate::wind::WindSpec;
 
-/// True if `scenario` can fly in a lane: the thesis formulation with DOP853, still air or a
-/// wind of `steady` components only (uniform and constant), constant gravity and density,
-/// the wing enabled, and no events besides the ground and the coning limit. The mass follows
+/// True if `scenario` can fly in a lane: the thesis formulation with DOP853, any wind (still
+/// air, steady, shear, gusts, tables, turbulence), constant gravity and density, the wing
+/// enabled, and no events besides the ground and the coning limit. The mass follows
 /// the scenario's moving-mass profile or, with a `[controller]`, the controller reading its
 /// `[sensors]` ([`crate::guidance::GuidedActuator`], as the scalar path drives it).
 pub fn batchable(scenario: &Scenario) -> bool {
@@ -33,10 +32,6 @@ pub fn batchable(scenario: &Scenario) -> bool {
     scenario.formulation == FormulationKind::Thesis
         && scenario.integrator.method == Method::Dop853
         && scenario.events.is_empty()
-        && env
-            .wind
-            .iter()
-            .all(|w| matches!(w, WindSpec::Steady { .. }))
         && env.atmosphere == AtmosphereModel::Constant
         && env.gravity_model == GravityModel::Constant
         && scenario.aero.enabled

@@ -35,6 +35,7 @@ use crate::summary::{FlightSummary, RunStats, SummaryObserver};
 use crate::termination::{Failure, Termination};
 use crate::trajectory::Trajectory;
 use crate::validate::SetupError;
+use crate::wind::WindField;
 
 /// Stages of a DOP853 step; three more build the dense output.
 const STAGES: usize = 12;
@@ -143,6 +144,8 @@ struct Flight {
     /// Position of the scenario in the caller's list.
     index: usize,
     model: Thesis,
+    /// Whether the wind varies in time or space (evaluated per lane from `model`'s field).
+    varying: bool,
     actuator: LaneActuator,
     law: MassLaw,
     events: Vec<BuiltIn>,
@@ -165,6 +168,19 @@ struct Flight {
     dense: Option<[[f64; 12]; 8]>,
     /// The samples, events and final row, for a flight that keeps its trajectory.
     rec: Option<Recording>,
+}
+
+impl Flight {
+    /// The flight's wind field if it varies in time or space (None: still air or a uniform
+    /// steady wind, which the lane model holds).
+    fn varying_wind(&self) -> Option<&WindField> {
+        self.varying.then_some(&self.model.air.wind)
+    }
+}
+
+/// The varying wind field of each lane's flight (None for an idle lane or a uniform wind).
+fn winds(flights: &[Option<Flight>; LANES]) -> [Option<&WindField>; LANES] {
+    std::array::from_fn(|l| flights[l].as_ref().and_then(Flight::varying_wind))
 }
 
 /// What a recorded flight keeps besides its summary, as `propagate`'s sampler and
@@ -302,7 +318,7 @@ impl Batch {
 
     /// The derivative of lane `l` alone at (t, y): the other lanes are evaluated at their
     /// current points and ignored (lanes do not mix).
-    fn eval_one(&self, l: usize, t: f64, y: &[f64; 12]) -> [f64; 12] {
+    fn eval_one(&self, l: usize, t: f64, y: &[f64; 12], wind: Option<&WindField>) -> [f64; 12] {
         let mut ts = self.t;
         let mut ys = self.y;
         ts[l] = t;
@@ -310,7 +326,10 @@ impl Batch {
             ys[n][l] = y[n];
         }
         let mut dy = [[0.0; LANES]; 12];
-        self.model.derivative(&ts, &ys, &self.laws, &mut dy);
+        let mut winds = [None; LANES];
+        winds[l] = wind;
+        self.model
+            .derivative_in(&ts, &ys, &self.laws, &winds, &mut dy);
         std::array::from_fn(|n| dy[n][l])
     }
 
@@ -360,6 +379,7 @@ impl Batch {
         self.atol[l] = ig.atol;
         let mut flight = Flight {
             index,
+            varying: model.air.wind.uniform().is_none(),
             model,
             actuator,
             law,
@@ -414,7 +434,8 @@ impl Batch {
         fl.last_rejected = false;
         fl.dense = None;
         fl.tiny_h = tiny_step(t0, t_end);
-        let f0 = self.eval_one(l, t0, y0);
+        let wind = fl.varying.then_some(&fl.model.air.wind);
+        let f0 = self.eval_one(l, t0, y0, wind);
         fl.evaluations += 1;
         fl.h = initial_step(
             self.atol[l],
@@ -424,7 +445,7 @@ impl Batch {
             y0,
             &f0,
             t_end,
-            |t, y| self.eval_one(l, t, y),
+            |t, y| self.eval_one(l, t, y, wind),
         );
         fl.evaluations += 1;
         for n in 0..12 {
@@ -492,8 +513,13 @@ impl Batch {
         }
         let mut f_new = [[0.0; LANES]; 12];
         if accepted.iter().any(|&a| a) {
-            self.model
-                .derivative(&fsal_t, &fsal_y, &self.laws, &mut f_new);
+            self.model.derivative_in(
+                &fsal_t,
+                &fsal_y,
+                &self.laws,
+                &winds(&self.flights),
+                &mut f_new,
+            );
         }
         let mut stepped = [false; LANES];
         for l in 0..LANES {
@@ -583,6 +609,7 @@ impl Batch {
     #[inline(always)]
     fn stages_body(&mut self, h: &Lane) -> (LaneState, Lane) {
         self.k[0] = self.f_now;
+        let winds = winds(&self.flights);
         let mut ystage = [[0.0; LANES]; 12];
         let mut ts = [0.0; LANES];
         for i in 1..STAGES {
@@ -604,7 +631,7 @@ impl Batch {
                 ts[l] = self.t[l] + self.tab.c[i] * h[l];
             }
             self.model
-                .derivative(&ts, &ystage, &self.laws, &mut self.k[i]);
+                .derivative_in(&ts, &ystage, &self.laws, &winds, &mut self.k[i]);
         }
         let mut y_new = [[0.0; LANES]; 12];
         let mut err = [0.0; LANES];
@@ -780,7 +807,8 @@ impl Batch {
                 ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
             }
             let mut out = [[0.0; LANES]; 12];
-            self.model.derivative(&ts, &ys, &self.laws, &mut out);
+            self.model
+                .derivative_in(&ts, &ys, &self.laws, &winds(&self.flights), &mut out);
             extra[i - STAGES - 1] = out;
         }
         std::array::from_fn(|l| {
@@ -819,7 +847,12 @@ impl Batch {
                 }
             }
             let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
-            k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys);
+            k[i] = self.eval_one(
+                l,
+                self.t_prev[l] + self.tab.c[i] * h,
+                &ys,
+                fl.varying_wind(),
+            );
         }
         self.contd8(l, h, &k)
     }

@@ -14,6 +14,7 @@
 use crate::actuator::MassLaw;
 use crate::formulation::thesis::Thesis;
 use crate::trig::sin_cos_lanes;
+use crate::wind::WindField;
 
 /// Vehicles evaluated together.
 pub const LANES: usize = 4;
@@ -25,8 +26,9 @@ pub type Lane = [f64; LANES];
 /// of [`crate::formulation::thesis`]'s state).
 pub type LaneState = [Lane; 12];
 
-/// Constants of the vehicles in the lanes (a uniform steady wind each, constant gravity and
-/// density).
+/// Constants of the vehicles in the lanes (constant gravity and density; a uniform steady
+/// wind, or a wind that varies in time or space, evaluated per lane from the lane's own
+/// [`WindField`] which the caller passes to [`LaneModel::derivative_in`]).
 #[derive(Debug, Clone)]
 pub struct LaneModel {
     mass: Lane,
@@ -44,8 +46,11 @@ pub struct LaneModel {
     density: Lane,
     cd0: Lane,
     /// The uniform steady wind W (m/s, inertial axes) of each lane, component-major; +0 in
-    /// still air, where subtracting it changes no bit.
+    /// still air, where subtracting it changes no bit (and +0 in a lane whose wind varies).
     wind: [Lane; 3],
+    /// Whether the lane's wind varies in time or space (then evaluated at each call from the
+    /// field passed in).
+    varying: [bool; LANES],
     /// Node positions and half weights 0.5 w dr per lane, node-major.
     r: Vec<Lane>,
     half_weight: Vec<Lane>,
@@ -66,6 +71,7 @@ impl Default for LaneModel {
             density: [0.0; LANES],
             cd0: [0.0; LANES],
             wind: [[0.0; LANES]; 3],
+            varying: [false; LANES],
             r: Vec::new(),
             half_weight: Vec::new(),
         }
@@ -74,9 +80,10 @@ impl Default for LaneModel {
 
 impl LaneModel {
     /// Puts `model`'s vehicle in lane `lane`. The caller has checked the model is batchable
-    /// (a wind of `steady` components only, constant gravity and density, the wing enabled):
-    /// the lane takes the wind's sum ([`crate::wind::WindField::uniform`]), gravity and
-    /// density at the origin.
+    /// (constant gravity and density, the wing enabled): the lane takes gravity and density at
+    /// the origin, and a wind of `steady` components only as their sum
+    /// ([`crate::wind::WindField::uniform`]); any other wind is evaluated at each call of
+    /// [`LaneModel::derivative_in`] from the model's field, which the caller passes.
     pub fn set_lane(&mut self, lane: usize, model: &Thesis) {
         let v = &model.vehicle;
         let m = v.mass_kg;
@@ -100,10 +107,7 @@ impl LaneModel {
         self.density[lane] = model.air.density(&[0.0; 3]);
         self.cd0[lane] = model.aero.law.cd0;
         let wind = model.air.wind.uniform();
-        debug_assert!(
-            wind.is_some(),
-            "a batchable model's wind is uniform and steady"
-        );
+        self.varying[lane] = wind.is_none();
         let wind = wind.unwrap_or_default();
         for i in 0..3 {
             self.wind[i][lane] = wind[i];
@@ -126,9 +130,32 @@ impl LaneModel {
         }
     }
 
-    /// dy/dt of every lane at its own time `t`, state `y` and moving-mass law `laws`.
+    /// Whether lane `lane`'s wind varies in time or space (its field must then be passed to
+    /// [`LaneModel::derivative_in`]).
+    pub fn varies(&self, lane: usize) -> bool {
+        self.varying[lane]
+    }
+
+    /// dy/dt of every lane at its own time `t`, state `y` and moving-mass law `laws`, every
+    /// lane in still air or its uniform steady wind (a lane whose wind varies flies in still
+    /// air here: use [`LaneModel::derivative_in`]).
     /// The law is evaluated per lane (it is a pure function of t, phi and phi_dot).
     pub fn derivative(&self, t: &Lane, y: &LaneState, laws: &[MassLaw; LANES], dy: &mut LaneState) {
+        self.derivative_in(t, y, laws, &[None; LANES], dy);
+    }
+
+    /// [`LaneModel::derivative`] with `winds[l]` the field of lane l where its wind varies
+    /// (None: its uniform steady wind or still air): the wind and its gradient along the span
+    /// are evaluated for that lane alone at its own time and position, as
+    /// `BodyFrame::in_air` evaluates them.
+    pub fn derivative_in(
+        &self,
+        t: &Lane,
+        y: &LaneState,
+        laws: &[MassLaw; LANES],
+        winds: &[Option<&WindField>; LANES],
+        dy: &mut LaneState,
+    ) {
         let mut s = [0.0; LANES];
         let mut s_dot = [0.0; LANES];
         for l in 0..LANES {
@@ -138,11 +165,11 @@ impl LaneModel {
         {
             if avx2_available() {
                 // SAFETY: the CPU has AVX2 and FMA (checked at run time just above).
-                unsafe { kernel_avx2(self, y, &s, &s_dot, dy) };
+                unsafe { kernel_avx2(self, t, y, winds, &s, &s_dot, dy) };
                 return;
             }
         }
-        kernel_portable(self, y, &s, &s_dot, dy);
+        kernel_portable(self, t, y, winds, &s, &s_dot, dy);
     }
 }
 
@@ -157,20 +184,44 @@ pub fn avx2_available() -> bool {
 /// written, and Rust does not contract `a * b + c`, so the bits equal the portable build's).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn kernel_avx2(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneState) {
-    kernel(m, y, s, s_dot, dy)
+unsafe fn kernel_avx2(
+    m: &LaneModel,
+    t: &Lane,
+    y: &LaneState,
+    winds: &[Option<&WindField>; LANES],
+    s: &Lane,
+    s_dot: &Lane,
+    dy: &mut LaneState,
+) {
+    kernel(m, t, y, winds, s, s_dot, dy)
 }
 
 /// The kernel for the baseline target (SSE2 on x86-64).
-fn kernel_portable(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneState) {
-    kernel(m, y, s, s_dot, dy)
+fn kernel_portable(
+    m: &LaneModel,
+    t: &Lane,
+    y: &LaneState,
+    winds: &[Option<&WindField>; LANES],
+    s: &Lane,
+    s_dot: &Lane,
+    dy: &mut LaneState,
+) {
+    kernel(m, t, y, winds, s, s_dot, dy)
 }
 
 /// The right-hand side of every lane: the same equations as
-/// [`crate::formulation::thesis::Thesis`]'s `derivative` in a uniform steady wind (still air
-/// included).
+/// [`crate::formulation::thesis::Thesis`]'s `derivative`, in still air, a uniform steady wind,
+/// or (lanes with a field in `winds`) a wind evaluated at the lane's time and position.
 #[inline(always)]
-fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneState) {
+fn kernel(
+    m: &LaneModel,
+    t: &Lane,
+    y: &LaneState,
+    winds: &[Option<&WindField>; LANES],
+    s: &Lane,
+    s_dot: &Lane,
+    dy: &mut LaneState,
+) {
     let (st, ct) = sin_cos_lanes(y[6]);
     let (sp, cp) = sin_cos_lanes(y[7]);
     let (ss, cs) = sin_cos_lanes(y[8]);
@@ -211,7 +262,12 @@ fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneSta
             rot[i][2][l] = r[i][2];
         }
     }
-    let [fy, fz, my, mz] = blade_loads(m, &v_body, &omega);
+    let varying = winds.iter().any(Option::is_some);
+    let mut omega_aero = omega;
+    if varying {
+        air_in_lanes(t, y, winds, &rot, &omega, &mut v_body, &mut omega_aero);
+    }
+    let [fy, fz, my, mz] = blade_loads(m, &v_body, &omega_aero);
     for l in 0..LANES {
         // eqs 3-3, 3-4, C-1 (the thesis's mass properties, erratum 1 kept)
         let (mass, mm, sl, sdl) = (m.mass[l], m.moving_mass[l], s[l], s_dot[l]);
@@ -264,6 +320,37 @@ fn kernel(m: &LaneModel, y: &LaneState, s: &Lane, s_dot: &Lane, dy: &mut LaneSta
         dy[9][l] = theta_dd;
         dy[10][l] = phi_dd;
         dy[11][l] = psi_dd;
+    }
+}
+
+/// The lanes whose wind varies (a field in `winds`): the wind W and its derivative dW/ds along
+/// the span at the lane's time and position of Q (the span is the body x axis, `rot`'s first
+/// row), as `BodyFrame::in_air`: Q's air-relative velocity in the body frame R (v - W) (eq 3-6)
+/// replaces `v_body`, and the rates the blade elements see become omega_y + (R dW/ds)_z and
+/// omega_z - (R dW/ds)_y (the element at lever arm l moves by -l dW/ds relative to the air it
+/// is in; eq 3-11). Other lanes are left alone. Kept out of line: it calls the wind field.
+#[inline(never)]
+fn air_in_lanes(
+    t: &Lane,
+    y: &LaneState,
+    winds: &[Option<&WindField>; LANES],
+    rot: &[[Lane; 3]; 3],
+    omega: &[Lane; 3],
+    v_body: &mut [Lane; 3],
+    omega_aero: &mut [Lane; 3],
+) {
+    for l in 0..LANES {
+        let Some(field) = winds[l] else { continue };
+        let r: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| rot[i][j][l]));
+        let (w, along) = field.at(t[l], &[y[0][l], y[1][l], y[2][l]], &r[0]);
+        let v_air = [y[3][l] - w[0], y[4][l] - w[1], y[5][l] - w[2]];
+        let mut d = [0.0; 3];
+        for i in 0..3 {
+            v_body[i][l] = r[i][0] * v_air[0] + r[i][1] * v_air[1] + r[i][2] * v_air[2];
+            d[i] = r[i][0] * along[0] + r[i][1] * along[1] + r[i][2] * along[2];
+        }
+        omega_aero[1][l] = omega[1][l] + d[2];
+        omega_aero[2][l] = omega[2][l] - d[1];
     }
 }
 
@@ -390,8 +477,10 @@ mod tests {
                 let s_dot: Lane = std::array::from_fn(|_| next(0.2));
                 let (mut a, mut b) = ([[0.0; LANES]; 12], [[0.0; LANES]; 12]);
                 // SAFETY: AVX2 and FMA are present (checked above).
-                unsafe { kernel_avx2(&model, &y, &s, &s_dot, &mut a) };
-                kernel_portable(&model, &y, &s, &s_dot, &mut b);
+                let t = [0.0; LANES];
+                let none = [None; LANES];
+                unsafe { kernel_avx2(&model, &t, &y, &none, &s, &s_dot, &mut a) };
+                kernel_portable(&model, &t, &y, &none, &s, &s_dot, &mut b);
                 for n in 0..12 {
                     for l in 0..LANES {
                         assert_eq!(
