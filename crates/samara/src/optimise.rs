@@ -17,7 +17,7 @@ use serde_json::Value;
 
 use crate::column::Column;
 use crate::scenario::{Scenario, ScenarioError};
-use crate::simulation::simulate;
+use crate::simulation::{simulate, RunOutput, SetupError};
 
 /// The cost given to a flight that fails (a finite number, so the simplex stays ordered).
 pub const FAILED_COST: f64 = 1.0e6;
@@ -208,6 +208,30 @@ impl Problem {
     /// Flies the scenario of `x` and scores it. Outside the bounds the flight is that of the
     /// clamped vector plus a penalty on the scaled excursion, so the cost stays continuous.
     pub fn evaluate(&self, x: &[f64]) -> Evaluation {
+        let run = self.scenario(x).ok().map(|s| simulate(&s));
+        self.score(x, run)
+    }
+
+    /// [`Problem::evaluate`] of every vector of `xs`, in order, the flights flown together in
+    /// SIMD lanes where their scenarios allow ([`crate::lanes::simulate_batch`]); each
+    /// evaluation is a pure function of its vector.
+    pub fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
+        let scenarios: Vec<Option<Scenario>> = xs.iter().map(|x| self.scenario(x).ok()).collect();
+        let refs: Vec<&Scenario> = scenarios.iter().flatten().collect();
+        let mut runs = crate::lanes::simulate_batch(&refs, &|| {}).into_iter();
+        xs.iter()
+            .zip(&scenarios)
+            .map(|(x, s)| {
+                let run = s
+                    .as_ref()
+                    .map(|_| runs.next().expect("one run per scenario"));
+                self.score(x, run)
+            })
+            .collect()
+    }
+
+    /// The evaluation of `x` from its flight (None: its scenario could not be built).
+    fn score(&self, x: &[f64], run: Option<Result<RunOutput, SetupError>>) -> Evaluation {
         let excursion: f64 = self
             .variables
             .iter()
@@ -221,10 +245,7 @@ impl Problem {
             clearance_m: vec![f64::NAN; self.obstacles.len()],
             violation,
         };
-        let Ok(scenario) = self.scenario(x) else {
-            return failed(excursion);
-        };
-        let Ok(run) = simulate(&scenario) else {
+        let Some(Ok(run)) = run else {
             return failed(excursion);
         };
         if run.termination.kind().is_failure() {
@@ -410,8 +431,13 @@ pub struct Outcome {
     pub history: Vec<Step>,
 }
 
+/// The costs of many vectors at once, in order (a generation of the swarm).
+type BulkCost<'a> = &'a dyn Fn(&[Vec<f64>]) -> Vec<f64>;
+
 struct Scaled<'a, F> {
     cost: &'a F,
+    /// Costs of a generation in one call (None: one by one through `cost`).
+    bulk: Option<BulkCost<'a>>,
     low: &'a [f64],
     span: Vec<f64>,
     history: &'a Mutex<Vec<Step>>,
@@ -426,12 +452,9 @@ impl<F: Fn(&[f64]) -> f64> Scaled<'_, F> {
     }
 }
 
-impl<F: Fn(&[f64]) -> f64> CostFunction for Scaled<'_, F> {
-    type Param = Vec<f64>;
-    type Output = f64;
-    fn cost(&self, u: &Vec<f64>) -> Result<f64, ArgminError> {
-        let x = self.unscale(u);
-        let c = (self.cost)(&x);
+impl<F: Fn(&[f64]) -> f64> Scaled<'_, F> {
+    /// Records the evaluation of `x` at cost `c` (NaN: a failed flight) in the history.
+    fn record(&self, x: Vec<f64>, c: f64) -> f64 {
         let c = if c.is_nan() { FAILED_COST } else { c };
         let mut h = self.history.lock().unwrap_or_else(|e| e.into_inner());
         let best_cost = h.last().map_or(c, |s: &Step| s.best_cost.min(c));
@@ -440,7 +463,37 @@ impl<F: Fn(&[f64]) -> f64> CostFunction for Scaled<'_, F> {
             cost: c,
             best_cost,
         });
-        Ok(c)
+        c
+    }
+}
+
+impl<F: Fn(&[f64]) -> f64> CostFunction for Scaled<'_, F> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, u: &Vec<f64>) -> Result<f64, ArgminError> {
+        let x = self.unscale(u);
+        let c = (self.cost)(&x);
+        Ok(self.record(x, c))
+    }
+
+    /// A generation at once: every vector's flight in one batch (when a bulk cost is given),
+    /// recorded in the order given, as one-by-one calls would record them.
+    fn bulk_cost<P>(&self, params: &[P]) -> Result<Vec<f64>, ArgminError>
+    where
+        P: std::borrow::Borrow<Vec<f64>> + argmin::core::SyncAlias,
+        f64: argmin::core::SendAlias,
+        Self: argmin::core::SyncAlias,
+    {
+        let xs: Vec<Vec<f64>> = params.iter().map(|u| self.unscale(u.borrow())).collect();
+        let costs: Vec<f64> = match self.bulk {
+            Some(bulk) => bulk(&xs),
+            None => xs.iter().map(|x| (self.cost)(x)).collect(),
+        };
+        Ok(xs
+            .into_iter()
+            .zip(costs)
+            .map(|(x, c)| self.record(x, c))
+            .collect())
     }
 }
 
@@ -453,6 +506,19 @@ impl<F: Fn(&[f64]) -> f64> CostFunction for Scaled<'_, F> {
 /// Bad solver settings, or bounds that are not `low < high`, naming the key.
 pub fn minimise(
     cost: &impl Fn(&[f64]) -> f64,
+    low: &[f64],
+    high: &[f64],
+    start: &[f64],
+    solver: &Solver,
+) -> Result<Outcome, ProblemError> {
+    minimise_with(cost, None, low, high, start, solver)
+}
+
+/// [`minimise`] with `bulk`, if given, costing each generation of the particle swarm in one
+/// call (the same costs as `cost` one by one, in order).
+fn minimise_with(
+    cost: &impl Fn(&[f64]) -> f64,
+    bulk: Option<BulkCost<'_>>,
     low: &[f64],
     high: &[f64],
     start: &[f64],
@@ -479,6 +545,7 @@ pub fn minimise(
     let record = Mutex::new(Vec::new());
     let problem = Scaled {
         cost,
+        bulk,
         low,
         span: low.iter().zip(high).map(|(l, h)| h - l).collect(),
         history: &record,
@@ -554,8 +621,13 @@ impl Problem {
         self.validate()?;
         let low: Vec<f64> = self.variables.iter().map(|v| v.low).collect();
         let high: Vec<f64> = self.variables.iter().map(|v| v.high).collect();
-        minimise(
+        // a swarm's generation flies in one batch (SIMD lanes), the simplex one flight at a time
+        let bulk = |xs: &[Vec<f64>]| -> Vec<f64> {
+            self.evaluate_batch(xs).iter().map(|e| e.cost).collect()
+        };
+        minimise_with(
             &|x: &[f64]| self.evaluate(x).cost,
+            Some(&bulk),
             &low,
             &high,
             &self.start(),

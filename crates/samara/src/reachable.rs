@@ -181,7 +181,7 @@ pub fn reachable_set(base: &Scenario, grid: &ReachGrid) -> Result<Reach, ReachEr
 /// gives it alone.
 pub fn reachable_sets(jobs: &[(&Scenario, &ReachGrid)]) -> Vec<Result<Reach, ReachError>> {
     // per job: its flights (the passive drop first, then the grid), or its error
-    let planned: Vec<Result<(f64, Vec<(f64, f64)>, Vec<Scenario>), ReachError>> =
+    let planned: Vec<Result<Planned, ReachError>> =
         jobs.iter().map(|(base, grid)| plan(base, grid)).collect();
     let flights: Vec<&Scenario> = planned
         .iter()
@@ -228,13 +228,13 @@ pub fn reachable_sets(jobs: &[(&Scenario, &ReachGrid)]) -> Vec<Result<Reach, Rea
         .collect()
 }
 
+/// A set's flights: the height fallen, the (phase, size) of each pulse, and the scenarios
+/// (the passive drop, then one per pulse).
+type Planned = (f64, Vec<(f64, f64)>, Vec<Scenario>);
+
 /// Checks a job and lists its flights: the height fallen, the (phase, size) of each pulse,
 /// and the scenarios (the passive drop, then one per pulse, phases fastest).
-#[allow(clippy::type_complexity)]
-fn plan(
-    base: &Scenario,
-    grid: &ReachGrid,
-) -> Result<(f64, Vec<(f64, f64)>, Vec<Scenario>), ReachError> {
+fn plan(base: &Scenario, grid: &ReachGrid) -> Result<Planned, ReachError> {
     let bad = |key, value, allowed| {
         Err(ReachError::Invalid {
             key,

@@ -935,3 +935,65 @@ fn closed_loop_landings_agree_with_the_scalar_path() {
     assert!(worst < 1e-6, "{worst:e} m");
     assert!(worst_t < 1e-6, "{worst_t:e} s");
 }
+
+/// The optimiser's batched evaluation (a particle swarm's generation in lanes) agrees with
+/// evaluating one vector at a time through the scalar `simulate` (cost and landing point to
+/// 1e-7), inside and outside the bounds, and each evaluation is the same bits whatever the
+/// rest of its batch.
+#[test]
+fn batched_optimiser_evaluations_agree_with_one_at_a_time() {
+    use samara::optimise::{Objective, Obstacle, Problem, Variable};
+    let base = Scenario::preset("case2")
+        .unwrap()
+        .with_overrides(&[
+            "run.duration_s=9",
+            "run.output_interval_s=0.05",
+            "integrator.rtol=1e-6",
+            "integrator.atol=1e-6",
+        ])
+        .unwrap();
+    let p = Problem {
+        base,
+        variables: vec![Variable {
+            key: "actuator.t1_s".into(),
+            low: 2.0,
+            high: 5.0,
+            initial: None,
+        }],
+        objective: Objective::Miss {
+            target_x_m: 0.3,
+            target_y_m: -0.2,
+        },
+        obstacles: vec![Obstacle {
+            x_m: 0.1,
+            y_m: 0.1,
+            radius_m: 0.05,
+        }],
+        clearance_m: 0.02,
+        penalty: 10.0,
+    };
+    let xs: Vec<Vec<f64>> = [2.0, 2.7, 3.4263, 4.1, 5.0, 6.5, 1.0]
+        .iter()
+        .map(|&t| vec![t])
+        .collect();
+    let batch = p.evaluate_batch(&xs);
+    for (x, b) in xs.iter().zip(&batch) {
+        let one = p.evaluate(x);
+        assert!(
+            (b.cost - one.cost).abs() <= 1e-7 * one.cost.abs().max(1.0),
+            "{x:?}"
+        );
+        assert!((b.objective_m - one.objective_m).abs() <= 1e-7, "{x:?}");
+        for k in 0..2 {
+            assert!((b.landing_m[k] - one.landing_m[k]).abs() <= 1e-7, "{x:?}");
+        }
+        assert!((b.violation - one.violation).abs() <= 1e-7, "{x:?}");
+    }
+    let rev: Vec<Vec<f64>> = xs.iter().rev().cloned().collect();
+    let mut back = p.evaluate_batch(&rev);
+    back.reverse();
+    for (a, b) in batch.iter().zip(&back) {
+        assert_eq!(a.cost.to_bits(), b.cost.to_bits());
+        assert_eq!(a.landing_m.map(f64::to_bits), b.landing_m.map(f64::to_bits));
+    }
+}
