@@ -1,11 +1,12 @@
 //! DOP853 over [`LANES`] flights in lock-step: every round each lane attempts one step of its
 //! own size from its own time, all twelve stages of the four lanes evaluated together by
-//! [`LaneModel::derivative`]; then each lane alone accepts or rejects its step (Hairer's RMS
+//! [`LaneModel::derivative_in`] (a lane whose wind varies given its own field); then each lane alone accepts or rejects its step (Hairer's RMS
 //! error norm and step-size controller, as [`crate::integrator`]), checks its state, locates
 //! the ground and coning-limit events on its own dense output (Illinois, as
 //! [`crate::propagate`]), shows the step to its [`SummaryObserver`], and restarts at its
 //! actuator's segment ends (a profile's breakpoints, a controller's samples, as
-//! [`crate::propagate::segment_end`]), taking the actuator's next input there. A lane whose flight ends takes the next one.
+//! `propagate::segment_end`), taking the actuator's next input there. A lane whose flight
+//! ends takes the next one.
 //!
 //! Every decision reads only the lane's own values, so a flight's summary is the same bits
 //! whichever lane it flies in and whatever flies beside it.
