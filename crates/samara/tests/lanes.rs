@@ -688,7 +688,8 @@ fn measure_agreement_over_200_flights() {
 /// Scenarios with trajectories for the recorded-flight tests: short Case 1 to 4 flights and
 /// baseline drops onto the ground (a terminal event, so the last samples come before it and
 /// the record closes at the located impact), at a few output intervals (one of them not a
-/// divisor of the duration, one zero: first and last states only).
+/// divisor of the duration, one zero: first and last states only), a closed-loop drop and a
+/// flight in shear and turbulence.
 fn recorded_scenarios() -> Vec<Scenario> {
     let mut out = Vec::new();
     for (k, preset) in ["case1", "case2", "case3", "case4", "baseline"]
@@ -709,6 +710,46 @@ fn recorded_scenarios() -> Vec<Scenario> {
         s.run.output_interval_s = 0.005;
         out.push(s);
     }
+    // a closed loop (realistic sensors, 50-Hz samples) dropped from 6 m in a steady wind, and
+    // 4 s in shear with light turbulence
+    let mut s = Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(&[
+            "initial.z_m=6",
+            "run.ground_altitude_m=0",
+            "run.duration_s=30",
+            "run.output_interval_s=0.01",
+            &steady_wind(&[[1.0, 0.5, 0.0]]),
+            "initial.moving_with_air=true",
+        ])
+        .unwrap();
+    let mut c = samara::guidance::ControllerSpec::new(
+        samara::guidance::ControllerKind::PhasePulse,
+        0.4,
+        -0.3,
+    );
+    c.known_wind_m_s = [1.0, 0.5];
+    s.controller = Some(c);
+    s.sensors = Some(samara::sensors::SensorsSpec {
+        kind: samara::sensors::SensorKind::Realistic,
+        seed: 7,
+        ..Default::default()
+    });
+    out.push(s);
+    let s = Scenario::preset("case2")
+        .unwrap()
+        .with_overrides(&[
+            "run.duration_s=4",
+            "run.output_interval_s=0.002",
+            "initial.moving_with_air=true",
+            &format!(
+                "environment.wind=[{}, {}]",
+                VARYING_WINDS[0],
+                VARYING_WINDS[5].replace("moderate", "light")
+            ),
+        ])
+        .unwrap();
+    out.push(s);
     for s in &out {
         assert!(lanes::batchable(s));
     }
@@ -765,6 +806,15 @@ fn a_recorded_flight_is_the_same_bits_whatever_its_lane_and_companions() {
 #[test]
 fn recorded_flights_agree_with_the_scalar_simulate() {
     for (i, s) in recorded_scenarios().iter().enumerate() {
+        // in turbulence the scalar path moves as far against itself when the vehicle's mass
+        // changes by 1e-15 relative (up to 8.6e-7 of a column's largest value, measured on
+        // the turbulent flight here: lanes 9.4e-7)
+        let turbulent = s
+            .environment
+            .wind
+            .iter()
+            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let tol = if turbulent { 1e-5 } else { 1e-7 };
         let lane = lanes::stepper::fly_recorded(&[s]).pop().unwrap().unwrap();
         let scalar = samara::simulation::simulate(s).unwrap();
         let (tl, ts) = (&lane.trajectory, &scalar.trajectory);
@@ -792,14 +842,14 @@ fn recorded_flights_agree_with_the_scalar_simulate() {
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             assert!(
-                worst <= 1e-7 * scale,
+                worst <= tol * scale,
                 "case {i}, column {:?}: {worst:e} of {scale:e}",
                 tl.names[j]
             );
         }
         for (a, b) in lane.final_row.iter().zip(&scalar.final_row) {
             assert!(
-                (a - b).abs() <= 1e-7 * b.abs().max(1.0),
+                (a - b).abs() <= tol * b.abs().max(1.0),
                 "case {i}: final row"
             );
         }
