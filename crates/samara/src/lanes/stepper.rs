@@ -147,6 +147,8 @@ struct Flight {
     model: Thesis,
     /// Whether the wind varies in time or space (evaluated per lane from `model`'s field).
     varying: bool,
+    /// Started or restarted, its first derivative and step not yet taken ([`Batch::prime`]).
+    pending: bool,
     actuator: LaneActuator,
     law: MassLaw,
     events: Vec<BuiltIn>,
@@ -381,6 +383,7 @@ impl Batch {
         let mut flight = Flight {
             index,
             varying: model.air.wind.uniform().is_none(),
+            pending: false,
             model,
             actuator,
             law,
@@ -420,8 +423,10 @@ impl Batch {
         None
     }
 
-    /// Starts (or restarts) lane `l` at (t0, y0) heading for the flight's segment end:
-    /// `integrator::Stepper::init` (Hairer's initial step).
+    /// Starts (or restarts) lane `l` at (t0, y0) heading for the flight's segment end, as
+    /// `integrator::Stepper::init`; the derivative at the start and Hairer's initial step are
+    /// left to [`Batch::prime`] at the next round, which takes them for every lane that
+    /// (re)started since together (a controller restarts its lane at every sample).
     fn init_lane(&mut self, l: usize, fl: &mut Flight, t0: f64, y0: &[f64; 12]) {
         let t_end = fl.seg_end;
         self.t[l] = t0;
@@ -435,31 +440,83 @@ impl Batch {
         fl.last_rejected = false;
         fl.dense = None;
         fl.tiny_h = tiny_step(t0, t_end);
-        let wind = fl.varying.then_some(&fl.model.air.wind);
-        let f0 = self.eval_one(l, t0, y0, wind);
-        fl.evaluations += 1;
-        fl.h = initial_step(
-            self.atol[l],
-            self.rtol[l],
-            ORDER,
-            t0,
-            y0,
-            &f0,
-            t_end,
-            |t, y| self.eval_one(l, t, y, wind),
-        );
-        fl.evaluations += 1;
-        for n in 0..12 {
-            self.f_now[n][l] = f0[n];
-        }
+        fl.pending = true;
         if let Some(rec) = fl.rec.as_mut() {
             // a sample that falls on the segment start (the state itself)
             rec.emit_samples(&fl.model, &fl.law, t0, t0, false, y0, |_| *y0);
         }
     }
 
+    /// The derivative at the start of every lane that (re)started since the last round, and
+    /// its first step by Hairer's heuristic (`integrator::initial_step`), the lanes' two
+    /// evaluations taken together: each lane's values are those it would get alone (lanes do
+    /// not mix; the heuristic asks for its one evaluation at a point that does not depend on
+    /// the answer, so it is run once to learn the point and once with the answer).
+    fn prime(&mut self) {
+        let pending: [bool; LANES] =
+            std::array::from_fn(|l| self.flights[l].as_ref().is_some_and(|f| f.pending));
+        if !pending.contains(&true) {
+            return;
+        }
+        let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
+            self.flights[l]
+                .as_ref()
+                .filter(|f| f.pending)
+                .and_then(Flight::varying_wind)
+        });
+        // f0 at every pending lane's start (t, y hold it)
+        let mut f0 = [[0.0; LANES]; 12];
+        self.model
+            .derivative_in(&self.t, &self.y, &self.laws, &winds, &mut f0);
+        // the heuristic's trial points
+        let mut ts = self.t;
+        let mut ys = self.y;
+        for l in (0..LANES).filter(|&l| pending[l]) {
+            let fl = self.flights[l]
+                .as_ref()
+                .expect("a pending lane has a flight");
+            let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
+            let mut trial = (0.0, [0.0; 12]);
+            initial_step(
+                self.atol[l],
+                self.rtol[l],
+                ORDER,
+                self.t[l],
+                &y0,
+                &f0l,
+                fl.seg_end,
+                |t, y| {
+                    trial = (t, *y);
+                    f0l
+                },
+            );
+            ts[l] = trial.0;
+            for n in 0..12 {
+                ys[n][l] = trial.1[n];
+            }
+        }
+        let mut f1 = [[0.0; LANES]; 12];
+        self.model
+            .derivative_in(&ts, &ys, &self.laws, &winds, &mut f1);
+        for l in (0..LANES).filter(|&l| pending[l]) {
+            let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
+            let f1l = Self::lane_state(&f1, l);
+            let (t0, atol, rtol) = (self.t[l], self.atol[l], self.rtol[l]);
+            let fl = self.flights[l]
+                .as_mut()
+                .expect("a pending lane has a flight");
+            fl.h = initial_step(atol, rtol, ORDER, t0, &y0, &f0l, fl.seg_end, |_, _| f1l);
+            fl.evaluations += 2;
+            fl.pending = false;
+            for n in 0..12 {
+                self.f_now[n][l] = f0l[n];
+            }
+        }
+    }
+
     /// One lock-step round: each busy lane attempts a step; returns the flights that ended.
     fn round(&mut self, done: &mut Vec<Finished>) {
+        self.prime();
         let mut h = [0.0; LANES];
         let mut attempt = [Attempt::Idle; LANES];
         for l in 0..LANES {
