@@ -401,9 +401,10 @@ fn batched_summaries_agree_with_the_scalar_path_in_steady_wind() {
     }
 }
 
-/// Any wind that varies in time or space keeps a scenario on the scalar path.
+/// Every kind of wind flies in lanes (alone or beside a steady component); ISA air, gravity
+/// that varies with height, another formulation or DOPRI5 keep a scenario on the scalar path.
 #[test]
-fn only_steady_winds_are_batchable() {
+fn every_wind_is_batchable_but_not_varying_air_or_gravity() {
     let base = Scenario::preset("baseline").unwrap();
     let with = |w: &str| base.with_overrides(&[&format!("environment.wind=[{w}]")]);
     let steady = "{kind=\"steady\", velocity_m_s=[1.0, 0.0, 0.0]}";
@@ -411,15 +412,203 @@ fn only_steady_winds_are_batchable() {
     assert!(lanes::batchable(
         &with(&format!("{steady}, {steady}")).unwrap()
     ));
-    for other in [
-        "{kind=\"power-law\", velocity_ref_m_s=[1.0, 0.0]}",
-        "{kind=\"log-law\", velocity_ref_m_s=[1.0, 0.0]}",
-        "{kind=\"gust\", start_s=1.0, amplitude_m_s=[1.0, 0.0, 0.0]}",
-        "{kind=\"table\", axis=\"time\", at=[0.0, 1.0], velocity_m_s=[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]}",
-        "{kind=\"turbulence\", severity=\"light\", seed=1}",
+    for other in VARYING_WINDS {
+        assert!(lanes::batchable(&with(other).unwrap()), "{other}");
+        assert!(
+            lanes::batchable(&with(&format!("{steady}, {other}")).unwrap()),
+            "{other}"
+        );
+    }
+    for o in [
+        "environment.atmosphere=\"isa\"",
+        "environment.gravity_model=\"inverse-square\"",
+        "formulation=\"rigid-body\"",
+        "integrator.method=\"dopri5\"",
     ] {
-        assert!(!lanes::batchable(&with(other).unwrap()), "{other}");
-        assert!(!lanes::batchable(&with(&format!("{steady}, {other}")).unwrap()), "{other}");
+        assert!(
+            !lanes::batchable(&base.with_overrides(&[o]).unwrap()),
+            "{o}"
+        );
+    }
+}
+
+/// A wind component of each kind that varies in time or space: shear (power and log laws),
+/// a gust, a height table and turbulence.
+const VARYING_WINDS: [&str; 6] = [
+    "{kind=\"power-law\", velocity_ref_m_s=[1.5, -0.5]}",
+    "{kind=\"log-law\", velocity_ref_m_s=[1.0, 0.7]}",
+    "{kind=\"gust\", start_s=1.0, amplitude_m_s=[1.0, -0.6, 0.3]}",
+    "{kind=\"table\", axis=\"height\", at=[0.0, 6.0, 14.0], velocity_m_s=[[0.0, 0.0, 0.0], [1.5, 0.5, 0.0], [2.5, -0.5, 0.1]]}",
+    "{kind=\"table\", axis=\"time\", at=[0.0, 2.0], velocity_m_s=[[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]]}",
+    "{kind=\"turbulence\", severity=\"moderate\", seed=3}",
+];
+
+/// The vehicle of [`vehicle`] in the wind of `wind` (steady components) plus
+/// `VARYING_WINDS[kind]`.
+fn vehicle_varying(frac: f64, mass: f64, nodes: usize, wind: &[[f64; 3]], kind: usize) -> Thesis {
+    let steady = steady_wind(wind);
+    let steady = steady
+        .trim_start_matches("environment.wind=[")
+        .trim_end_matches(']');
+    let sep = if steady.is_empty() { "" } else { ", " };
+    let s = Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(&[
+            &format!("vehicle.moving_mass_fraction={frac}"),
+            &format!("vehicle.mass_kg={mass}"),
+            &format!("aero.nodes_per_panel={nodes}"),
+            &format!("environment.wind=[{steady}{sep}{}]", VARYING_WINDS[kind]),
+        ])
+        .unwrap();
+    assert!(lanes::batchable(&s));
+    Thesis::build(&s).unwrap()
+}
+
+/// One lane's case with a varying wind (the kind of `VARYING_WINDS`, or none).
+fn varying_case() -> impl Strategy<Value = (LaneCase, Option<usize>)> {
+    (
+        lane_case(),
+        proptest::option::of(0usize..VARYING_WINDS.len()),
+    )
+}
+
+/// Fills lanes with `cases` (Q raised 10 m, so the shear and height tables blow) and returns
+/// the lanes' derivative and each lane's scalar one.
+fn fill_varying(cases: &[(LaneCase, Option<usize>)]) -> (LaneState, Vec<[f64; 12]>) {
+    let mut models = Vec::new();
+    let mut t = [0.0; LANES];
+    let mut y: LaneState = [[0.0; LANES]; 12];
+    let mut laws = [MassLaw::hold(0.0); LANES];
+    let mut scalar = Vec::new();
+    for (l, (((frac, mass, nodes), (kind, a, b), tl, yl, w), varying)) in cases.iter().enumerate() {
+        let th = match varying {
+            Some(k) => vehicle_varying(*frac, *mass, *nodes, w, *k),
+            None => vehicle(*frac, *mass, *nodes, w),
+        };
+        let mut yl = *yl;
+        yl[2] += 10.0;
+        t[l] = *tl;
+        laws[l] = law(*kind, *a, *b);
+        for n in 0..12 {
+            y[n][l] = yl[n];
+        }
+        let mut d = [0.0; 12];
+        th.derivative(*tl, &yl, &laws[l], &mut d);
+        scalar.push(d);
+        models.push(th);
+    }
+    let mut model = LaneModel::default();
+    for (l, th) in models.iter().enumerate() {
+        model.set_lane(l, th);
+    }
+    let winds: [Option<&samara::wind::WindField>; LANES] =
+        std::array::from_fn(|l| model.varies(l).then_some(&models[l].air.wind));
+    let mut dy = [[0.0; LANES]; 12];
+    model.derivative_in(&t, &y, &laws, &winds, &mut dy);
+    (dy, scalar)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// Each lane's derivative in a wind that varies (shear, gust, tables, turbulence, beside
+    /// 0 to 3 steady components) is the scalar one to 1e-12 relative, as in steady air.
+    #[test]
+    fn each_lane_agrees_with_the_scalar_right_hand_side_in_varying_wind(
+        cases in proptest::array::uniform4(varying_case())
+    ) {
+        let (dy, scalar) = fill_varying(&cases);
+        for (l, d) in scalar.iter().enumerate() {
+            let trans = d[3..6].iter().fold(0.0f64, |m, v| m.max(v.abs())) + 1e-300;
+            let yl = &(cases[l].0).3;
+            let rates = yl[9..12].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let rot = d[9..12].iter().fold(rates * rates, |m, v| m.max(v.abs())) + 1e-300;
+            for n in 0..12 {
+                let scale = if n < 6 { trans.max(d[n].abs()) } else { rot.max(d[n].abs()) };
+                prop_assert!(close(dy[n][l], d[n], scale),
+                    "lane {l} component {n}: {} vs scalar {} (scale {scale:e})", dy[n][l], d[n]);
+            }
+        }
+    }
+
+    /// A lane in a varying wind (or beside lanes in one) is the same bits whatever its
+    /// neighbours and whichever lane it sits in.
+    #[test]
+    fn a_lane_in_varying_wind_is_bit_identical_whatever_its_neighbours(
+        me in varying_case(), others in proptest::array::uniform3(varying_case()),
+        slot in 0usize..LANES
+    ) {
+        let mut mixed = others.to_vec();
+        mixed.insert(slot, me.clone());
+        let (alone, _) = fill_varying(&[me.clone(), me.clone(), me.clone(), me]);
+        let (with_others, _) = fill_varying(&mixed);
+        for n in 0..12 {
+            prop_assert_eq!(with_others[n][slot].to_bits(), alone[n][0].to_bits());
+        }
+    }
+}
+
+/// [`fraction_sweep`] in winds that vary, different for every case: every fifth case in
+/// still air, every fifth in a steady wind, the others in one of `VARYING_WINDS` (turbulence
+/// light and seeded per case), beside a steady 1-m/s component in every second one; every
+/// windy case released drifting with the air (released at rest, the sudden wind sets some
+/// tumbling, and such flights move as far when the wind changes by 1e-15: see the
+/// steady-wind sweep in docs/lanes.md).
+fn varying_sweep(n: usize) -> Study {
+    sweep(n, |i| {
+        let mut o = vec!["initial.moving_with_air=true".to_string()];
+        match i % 5 {
+            0 => return Vec::new(),
+            1 => o.push(steady_wind(&[[0.8, -0.3, 0.0]])),
+            _ => {
+                let k = i % VARYING_WINDS.len();
+                let v = VARYING_WINDS[k]
+                    .replace("seed=3", &format!("seed={i}"))
+                    .replace("moderate", "light");
+                let steady = if i % 2 == 1 {
+                    "{kind=\"steady\", velocity_m_s=[1.0, 0.0, 0.0]}, "
+                } else {
+                    ""
+                };
+                o.push(format!("environment.wind=[{steady}{v}]"));
+            }
+        }
+        o
+    })
+}
+
+/// Rows in varying winds are the same bits whatever the lane, companions, threads and shard.
+#[test]
+fn a_case_row_in_varying_wind_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
+    rows_do_not_depend_on_placement(&varying_sweep(13));
+}
+
+/// Summaries in varying winds agree with the scalar `summarize` (40 flights): the same
+/// terminations and events, step counts within 3 %, every metric within 1e-7 relative for the
+/// flights that land in a deterministic wind (shear, gust, tables); within 5e-3 for the
+/// flights in turbulence or that tumble past the coning limit, which the scalar path moves by
+/// as much when the wind changes by 1e-15 relative (measured in docs/lanes.md).
+#[test]
+fn batched_summaries_agree_with_the_scalar_path_in_varying_wind() {
+    let study = varying_sweep(40);
+    let (_, per_case) = worst_difference_of(&study);
+    for (i, d) in per_case.iter().enumerate() {
+        let scenario = study.spec(i).unwrap().scenario.unwrap();
+        let turbulent = scenario
+            .environment
+            .wind
+            .iter()
+            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let scalar = samara::summary_record::case_row(&study, i)
+            .unwrap()
+            .summary
+            .unwrap();
+        let tumbled = scalar.termination.is_failure();
+        let bound = if turbulent || tumbled { 5e-3 } else { 1e-7 };
+        assert!(
+            *d < bound,
+            "case {i} (turbulent {turbulent}, tumbled {tumbled}): {d:e}"
+        );
     }
 }
 
@@ -458,12 +647,49 @@ fn measure_agreement_over_200_flights() {
             scenario.environment.wind, scenario.initial.moving_with_air
         );
     }
+    println!("in varying wind:");
+    let study = varying_sweep(200);
+    let (_, per_case) = worst_difference_of(&study);
+    let (mut det, mut rough) = (0.0f64, 0.0f64);
+    for (i, d) in per_case.iter().enumerate() {
+        let scenario = study.spec(i).unwrap().scenario.unwrap();
+        let turbulent = scenario
+            .environment
+            .wind
+            .iter()
+            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let base = samara::simulation::summarize(&scenario).unwrap();
+        let tumbled = base.termination.is_failure();
+        if turbulent || tumbled {
+            rough = rough.max(*d);
+        } else {
+            det = det.max(*d);
+        }
+        if *d > 1e-7 {
+            // the scalar path against itself with the vehicle's mass changed by 1e-15
+            let mut nudged = scenario.clone();
+            nudged.vehicle.mass_kg *= 1.0 + 1e-15;
+            let other = samara::simulation::summarize(&nudged).unwrap();
+            let mut own = 0.0f64;
+            for c in FLOAT_COLUMNS.iter().filter(|c| c.0 != "wall_time_s") {
+                if let (Some(a), Some(b)) = (c.2(&other), c.2(&base)) {
+                    own = own.max((a - b).abs() / b.abs().max(1e-3));
+                }
+            }
+            println!(
+                "case {i} (turbulent {turbulent}, tumbled {tumbled}): lanes against scalar \
+                 {d:.3e}, scalar against scalar with m (1 + 1e-15) {own:.3e}"
+            );
+        }
+    }
+    println!("deterministic winds, landed: {det:.3e}; turbulent or tumbled: {rough:.3e}");
 }
 
 /// Scenarios with trajectories for the recorded-flight tests: short Case 1 to 4 flights and
 /// baseline drops onto the ground (a terminal event, so the last samples come before it and
 /// the record closes at the located impact), at a few output intervals (one of them not a
-/// divisor of the duration, one zero: first and last states only).
+/// divisor of the duration, one zero: first and last states only), a closed-loop drop and a
+/// flight in shear and turbulence.
 fn recorded_scenarios() -> Vec<Scenario> {
     let mut out = Vec::new();
     for (k, preset) in ["case1", "case2", "case3", "case4", "baseline"]
@@ -484,6 +710,46 @@ fn recorded_scenarios() -> Vec<Scenario> {
         s.run.output_interval_s = 0.005;
         out.push(s);
     }
+    // a closed loop (realistic sensors, 50-Hz samples) dropped from 6 m in a steady wind, and
+    // 4 s in shear with light turbulence
+    let mut s = Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(&[
+            "initial.z_m=6",
+            "run.ground_altitude_m=0",
+            "run.duration_s=30",
+            "run.output_interval_s=0.01",
+            &steady_wind(&[[1.0, 0.5, 0.0]]),
+            "initial.moving_with_air=true",
+        ])
+        .unwrap();
+    let mut c = samara::guidance::ControllerSpec::new(
+        samara::guidance::ControllerKind::PhasePulse,
+        0.4,
+        -0.3,
+    );
+    c.known_wind_m_s = [1.0, 0.5];
+    s.controller = Some(c);
+    s.sensors = Some(samara::sensors::SensorsSpec {
+        kind: samara::sensors::SensorKind::Realistic,
+        seed: 7,
+        ..Default::default()
+    });
+    out.push(s);
+    let s = Scenario::preset("case2")
+        .unwrap()
+        .with_overrides(&[
+            "run.duration_s=4",
+            "run.output_interval_s=0.002",
+            "initial.moving_with_air=true",
+            &format!(
+                "environment.wind=[{}, {}]",
+                VARYING_WINDS[0],
+                VARYING_WINDS[5].replace("moderate", "light")
+            ),
+        ])
+        .unwrap();
+    out.push(s);
     for s in &out {
         assert!(lanes::batchable(s));
     }
@@ -540,6 +806,15 @@ fn a_recorded_flight_is_the_same_bits_whatever_its_lane_and_companions() {
 #[test]
 fn recorded_flights_agree_with_the_scalar_simulate() {
     for (i, s) in recorded_scenarios().iter().enumerate() {
+        // in turbulence the scalar path moves as far against itself when the vehicle's mass
+        // changes by 1e-15 relative (up to 8.6e-7 of a column's largest value, measured on
+        // the turbulent flight here: lanes 9.4e-7)
+        let turbulent = s
+            .environment
+            .wind
+            .iter()
+            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let tol = if turbulent { 1e-5 } else { 1e-7 };
         let lane = lanes::stepper::fly_recorded(&[s]).pop().unwrap().unwrap();
         let scalar = samara::simulation::simulate(s).unwrap();
         let (tl, ts) = (&lane.trajectory, &scalar.trajectory);
@@ -567,16 +842,208 @@ fn recorded_flights_agree_with_the_scalar_simulate() {
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
             assert!(
-                worst <= 1e-7 * scale,
+                worst <= tol * scale,
                 "case {i}, column {:?}: {worst:e} of {scale:e}",
                 tl.names[j]
             );
         }
         for (a, b) in lane.final_row.iter().zip(&scalar.final_row) {
             assert!(
-                (a - b).abs() <= 1e-7 * b.abs().max(1.0),
+                (a - b).abs() <= tol * b.abs().max(1.0),
                 "case {i}: final row"
             );
         }
+    }
+}
+
+/// A study of `n` closed-loop drops from 12 m (phase-pulse law at 50 Hz, moving-mass
+/// fractions 0.3 to 0.5, targets round a 0.5-m circle): every second with realistic sensors
+/// (seeded per case), every third in a steady wind of 1 m/s released drifting with the air
+/// (the controller told the wind), every fourth estimating the wind in flight.
+fn controlled_sweep(n: usize) -> Study {
+    use samara::guidance::{ControllerKind, ControllerSpec};
+    use samara::sensors::{SensorKind, SensorsSpec};
+    let runs = (0..n).map(|i| {
+        let frac = 0.3 + 0.1 * (i % 3) as f64;
+        let mut s = Scenario::preset("baseline")
+            .unwrap()
+            .with_overrides(&[
+                &format!("vehicle.moving_mass_fraction={frac}"),
+                "integrator.rtol=1e-6",
+                "integrator.atol=1e-6",
+                "initial.z_m=12",
+                "run.ground_altitude_m=0",
+                "run.duration_s=60",
+                "run.output_interval_s=0",
+            ])
+            .unwrap();
+        let a = 0.9 * i as f64;
+        let mut c = ControllerSpec::new(ControllerKind::PhasePulse, 0.5 * a.cos(), 0.5 * a.sin());
+        if i % 3 == 1 {
+            let w = [1.0 * (0.3 * i as f64).cos(), 1.0 * (0.3 * i as f64).sin()];
+            s = s
+                .with_overrides(&[
+                    &steady_wind(&[[w[0], w[1], 0.0]]),
+                    "initial.moving_with_air=true",
+                ])
+                .unwrap();
+            c.known_wind_m_s = w;
+        }
+        if i % 4 == 2 {
+            c.wind_estimate_tau_s = Some(5.0);
+        }
+        s.controller = Some(c);
+        if i % 2 == 1 {
+            s.sensors = Some(SensorsSpec {
+                kind: SensorKind::Realistic,
+                seed: i as u64,
+                ..SensorsSpec::default()
+            });
+        }
+        (format!("c{i}"), s)
+    });
+    Study::of_scenarios("controlled", runs)
+}
+
+/// Closed-loop flights (a controller reading its sensors at 50 Hz) fly in lanes, and their rows
+/// are the same bits whatever the lane, companions, threads and shard.
+#[test]
+fn a_controlled_case_row_is_the_same_bits_whatever_its_lane_batch_threads_and_shard() {
+    let study = controlled_sweep(13);
+    for i in 0..study.len() {
+        assert!(lanes::batchable(
+            study.spec(i).unwrap().scenario.as_ref().unwrap()
+        ));
+    }
+    rows_do_not_depend_on_placement(&study);
+}
+
+/// Landing points of closed-loop 30-m drops (the guidance section's drop,
+/// `guidance::drop_30m`), lanes against the scalar `summarize`: still air and steady wind,
+/// perfect and realistic sensors, the wind known or estimated in flight. Measured: within
+/// the tolerance asserted here (docs/lanes.md).
+#[test]
+fn closed_loop_landings_agree_with_the_scalar_path() {
+    use samara::guidance::{drop_30m, ControllerKind, ControllerSpec};
+    use samara::sensors::{SensorKind, SensorsSpec};
+    let mut all = Vec::new();
+    for i in 0..8 {
+        let mut s = drop_30m(0.4).unwrap();
+        let a = 0.8 * i as f64 + 0.37;
+        let r = if i % 2 == 0 { 0.5 } else { 1.0 };
+        let mut c = ControllerSpec::new(ControllerKind::PhasePulse, r * a.cos(), r * a.sin());
+        if i >= 4 {
+            let w = [3.0, 0.4 * (i as f64 - 5.5)];
+            s = s
+                .with_overrides(&[
+                    &steady_wind(&[[3.0, 0.0, 0.0]]),
+                    "initial.moving_with_air=true",
+                ])
+                .unwrap();
+            c.known_wind_m_s = w;
+            if i >= 6 {
+                c.wind_estimate_tau_s = Some(5.0);
+            }
+        }
+        s.controller = Some(c);
+        if i % 4 >= 2 {
+            s.sensors = Some(SensorsSpec {
+                kind: SensorKind::Realistic,
+                seed: i as u64,
+                ..SensorsSpec::default()
+            });
+        }
+        assert!(lanes::batchable(&s));
+        all.push(s);
+    }
+    let refs: Vec<&Scenario> = all.iter().collect();
+    let batched = lanes::summarize_batch(&refs);
+    let mut worst = 0.0f64;
+    let mut worst_t = 0.0f64;
+    for (i, (s, lane)) in all.iter().zip(&batched).enumerate() {
+        let lane = lane.as_ref().unwrap();
+        let scalar = samara::simulation::summarize(s).unwrap();
+        assert_eq!(lane.termination, scalar.termination, "case {i}");
+        assert_eq!(lane.event, scalar.event, "case {i}");
+        let d = (lane.impact_x_m.unwrap() - scalar.impact_x_m.unwrap())
+            .hypot(lane.impact_y_m.unwrap() - scalar.impact_y_m.unwrap());
+        let dt = (lane.impact_t_s.unwrap() - scalar.impact_t_s.unwrap()).abs();
+        println!("case {i}: landing {d:.3e} m apart, impact time {dt:.3e} s");
+        worst = worst.max(d);
+        worst_t = worst_t.max(dt);
+    }
+    println!("worst: {worst:.3e} m, {worst_t:.3e} s");
+    // the controller acted in the lanes: the still-air closed loops land away from the
+    // passive drop
+    let passive = samara::simulation::summarize(&drop_30m(0.4).unwrap()).unwrap();
+    for lane in &batched[..4] {
+        let lane = lane.as_ref().unwrap();
+        let d = (lane.impact_x_m.unwrap() - passive.impact_x_m.unwrap())
+            .hypot(lane.impact_y_m.unwrap() - passive.impact_y_m.unwrap());
+        assert!(d > 0.05, "{d} m from the passive landing");
+    }
+    assert!(worst < 1e-6, "{worst:e} m");
+    assert!(worst_t < 1e-6, "{worst_t:e} s");
+}
+
+/// The optimiser's batched evaluation (a particle swarm's generation in lanes) agrees with
+/// evaluating one vector at a time through the scalar `simulate` (cost and landing point to
+/// 1e-7), inside and outside the bounds, and each evaluation is the same bits whatever the
+/// rest of its batch.
+#[test]
+fn batched_optimiser_evaluations_agree_with_one_at_a_time() {
+    use samara::optimise::{Objective, Obstacle, Problem, Variable};
+    let base = Scenario::preset("case2")
+        .unwrap()
+        .with_overrides(&[
+            "run.duration_s=9",
+            "run.output_interval_s=0.05",
+            "integrator.rtol=1e-6",
+            "integrator.atol=1e-6",
+        ])
+        .unwrap();
+    let p = Problem {
+        base,
+        variables: vec![Variable {
+            key: "actuator.t1_s".into(),
+            low: 2.0,
+            high: 5.0,
+            initial: None,
+        }],
+        objective: Objective::Miss {
+            target_x_m: 0.3,
+            target_y_m: -0.2,
+        },
+        obstacles: vec![Obstacle {
+            x_m: 0.1,
+            y_m: 0.1,
+            radius_m: 0.05,
+        }],
+        clearance_m: 0.02,
+        penalty: 10.0,
+    };
+    let xs: Vec<Vec<f64>> = [2.0, 2.7, 3.4263, 4.1, 5.0, 6.5, 1.0]
+        .iter()
+        .map(|&t| vec![t])
+        .collect();
+    let batch = p.evaluate_batch(&xs);
+    for (x, b) in xs.iter().zip(&batch) {
+        let one = p.evaluate(x);
+        assert!(
+            (b.cost - one.cost).abs() <= 1e-7 * one.cost.abs().max(1.0),
+            "{x:?}"
+        );
+        assert!((b.objective_m - one.objective_m).abs() <= 1e-7, "{x:?}");
+        for k in 0..2 {
+            assert!((b.landing_m[k] - one.landing_m[k]).abs() <= 1e-7, "{x:?}");
+        }
+        assert!((b.violation - one.violation).abs() <= 1e-7, "{x:?}");
+    }
+    let rev: Vec<Vec<f64>> = xs.iter().rev().cloned().collect();
+    let mut back = p.evaluate_batch(&rev);
+    back.reverse();
+    for (a, b) in batch.iter().zip(&back) {
+        assert_eq!(a.cost.to_bits(), b.cost.to_bits());
+        assert_eq!(a.landing_m.map(f64::to_bits), b.landing_m.map(f64::to_bits));
     }
 }

@@ -1,10 +1,12 @@
 //! DOP853 over [`LANES`] flights in lock-step: every round each lane attempts one step of its
 //! own size from its own time, all twelve stages of the four lanes evaluated together by
-//! [`LaneModel::derivative`]; then each lane alone accepts or rejects its step (Hairer's RMS
+//! [`LaneModel::derivative_in`] (a lane whose wind varies given its own field); then each lane alone accepts or rejects its step (Hairer's RMS
 //! error norm and step-size controller, as [`crate::integrator`]), checks its state, locates
 //! the ground and coning-limit events on its own dense output (Illinois, as
 //! [`crate::propagate`]), shows the step to its [`SummaryObserver`], and restarts at its
-//! moving-mass profile's breakpoints. A lane whose flight ends takes the next one.
+//! actuator's segment ends (a profile's breakpoints, a controller's samples, as
+//! `propagate::segment_end`), taking the actuator's next input there. A lane whose flight
+//! ends takes the next one.
 //!
 //! Every decision reads only the lane's own values, so a flight's summary is the same bits
 //! whichever lane it flies in and whatever flies beside it.
@@ -23,7 +25,9 @@ use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
+use crate::guidance::GuidedActuator;
 use crate::integrator::{initial_step, tiny_step, StepError};
+use crate::observation::Observation;
 use crate::observer::Observer;
 use crate::propagate::{locate_on, segment_end, step_failure};
 use crate::scenario::Scenario;
@@ -32,6 +36,7 @@ use crate::summary::{FlightSummary, RunStats, SummaryObserver};
 use crate::termination::{Failure, Termination};
 use crate::trajectory::Trajectory;
 use crate::validate::SetupError;
+use crate::wind::WindField;
 
 /// Stages of a DOP853 step; three more build the dense output.
 const STAGES: usize = 12;
@@ -97,12 +102,54 @@ impl BuiltIn {
     }
 }
 
+/// A lane's moving-mass actuator, as `Simulation::run` chooses it: the scenario's
+/// `[controller]` ([`GuidedActuator`], reading its `[sensors]` at each sample) if it has one,
+/// else its moving-mass profile.
+enum LaneActuator {
+    Profile(ProfileActuator),
+    Guided(Box<GuidedActuator>),
+}
+
+impl LaneActuator {
+    fn of(scenario: &Scenario) -> Self {
+        match GuidedActuator::of(scenario) {
+            Some(c) => Self::Guided(Box::new(c)),
+            None => Self::Profile(scenario.actuator.actuator()),
+        }
+    }
+}
+
+impl Actuator<MassLaw> for LaneActuator {
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        match self {
+            Self::Profile(a) => a.next_breakpoint(t),
+            Self::Guided(a) => a.next_breakpoint(t),
+        }
+    }
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        match self {
+            Self::Profile(a) => a.next_sample(t),
+            Self::Guided(a) => a.next_sample(t),
+        }
+    }
+    fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
+        match self {
+            Self::Profile(a) => a.input(t_start, t_end, obs),
+            Self::Guided(a) => a.input(t_start, t_end, obs),
+        }
+    }
+}
+
 /// One flight in a lane: its model, actuator, events, observer and integrator scalars.
 struct Flight {
     /// Position of the scenario in the caller's list.
     index: usize,
     model: Thesis,
-    actuator: ProfileActuator,
+    /// Whether the wind varies in time or space (evaluated per lane from `model`'s field).
+    varying: bool,
+    /// Started or restarted, its first derivative and step not yet taken ([`Batch::prime`]).
+    pending: bool,
+    actuator: LaneActuator,
     law: MassLaw,
     events: Vec<BuiltIn>,
     g_prev: Vec<f64>,
@@ -124,6 +171,19 @@ struct Flight {
     dense: Option<[[f64; 12]; 8]>,
     /// The samples, events and final row, for a flight that keeps its trajectory.
     rec: Option<Recording>,
+}
+
+impl Flight {
+    /// The flight's wind field if it varies in time or space (None: still air or a uniform
+    /// steady wind, which the lane model holds).
+    fn varying_wind(&self) -> Option<&WindField> {
+        self.varying.then_some(&self.model.air.wind)
+    }
+}
+
+/// The varying wind field of each lane's flight (None for an idle lane or a uniform wind).
+fn winds(flights: &[Option<Flight>; LANES]) -> [Option<&WindField>; LANES] {
+    std::array::from_fn(|l| flights[l].as_ref().and_then(Flight::varying_wind))
 }
 
 /// What a recorded flight keeps besides its summary, as `propagate`'s sampler and
@@ -264,7 +324,7 @@ impl Batch {
 
     /// The derivative of lane `l` alone at (t, y): the other lanes are evaluated at their
     /// current points and ignored (lanes do not mix).
-    fn eval_one(&self, l: usize, t: f64, y: &[f64; 12]) -> [f64; 12] {
+    fn eval_one(&self, l: usize, t: f64, y: &[f64; 12], wind: Option<&WindField>) -> [f64; 12] {
         let mut ts = self.t;
         let mut ys = self.y;
         ts[l] = t;
@@ -272,7 +332,10 @@ impl Batch {
             ys[n][l] = y[n];
         }
         let mut dy = [[0.0; LANES]; 12];
-        self.model.derivative(&ts, &ys, &self.laws, &mut dy);
+        let mut winds = [None; LANES];
+        winds[l] = wind;
+        self.model
+            .derivative_in(&ts, &ys, &self.laws, &winds, &mut dy);
         std::array::from_fn(|n| dy[n][l])
     }
 
@@ -293,7 +356,9 @@ impl Batch {
             Ok(m) => m,
             Err(e) => return Some((index, Err(e))),
         };
-        let mut actuator = scenario.actuator.actuator();
+        // the controller's first input is chosen from the initial conditions as given, once
+        // (as `Simulation::run`'s `Primed` actuator hands it out), then at every segment start
+        let mut actuator = LaneActuator::of(scenario);
         let t_end = scenario.run.duration_s;
         let q0 = initial_q_state(scenario, model.air());
         let obs_q = initial_observation(&q0);
@@ -320,6 +385,8 @@ impl Batch {
         self.atol[l] = ig.atol;
         let mut flight = Flight {
             index,
+            varying: model.air.wind.uniform().is_none(),
+            pending: false,
             model,
             actuator,
             law,
@@ -359,8 +426,10 @@ impl Batch {
         None
     }
 
-    /// Starts (or restarts) lane `l` at (t0, y0) heading for the flight's segment end:
-    /// `integrator::Stepper::init` (Hairer's initial step).
+    /// Starts (or restarts) lane `l` at (t0, y0) heading for the flight's segment end, as
+    /// `integrator::Stepper::init`; the derivative at the start and Hairer's initial step are
+    /// left to [`Batch::prime`] at the next round, which takes them for every lane that
+    /// (re)started since together (a controller restarts its lane at every sample).
     fn init_lane(&mut self, l: usize, fl: &mut Flight, t0: f64, y0: &[f64; 12]) {
         let t_end = fl.seg_end;
         self.t[l] = t0;
@@ -374,30 +443,83 @@ impl Batch {
         fl.last_rejected = false;
         fl.dense = None;
         fl.tiny_h = tiny_step(t0, t_end);
-        let f0 = self.eval_one(l, t0, y0);
-        fl.evaluations += 1;
-        fl.h = initial_step(
-            self.atol[l],
-            self.rtol[l],
-            ORDER,
-            t0,
-            y0,
-            &f0,
-            t_end,
-            |t, y| self.eval_one(l, t, y),
-        );
-        fl.evaluations += 1;
-        for n in 0..12 {
-            self.f_now[n][l] = f0[n];
-        }
+        fl.pending = true;
         if let Some(rec) = fl.rec.as_mut() {
             // a sample that falls on the segment start (the state itself)
             rec.emit_samples(&fl.model, &fl.law, t0, t0, false, y0, |_| *y0);
         }
     }
 
+    /// The derivative at the start of every lane that (re)started since the last round, and
+    /// its first step by Hairer's heuristic (`integrator::initial_step`), the lanes' two
+    /// evaluations taken together: each lane's values are those it would get alone (lanes do
+    /// not mix; the heuristic asks for its one evaluation at a point that does not depend on
+    /// the answer, so it is run once to learn the point and once with the answer).
+    fn prime(&mut self) {
+        let pending: [bool; LANES] =
+            std::array::from_fn(|l| self.flights[l].as_ref().is_some_and(|f| f.pending));
+        if !pending.contains(&true) {
+            return;
+        }
+        let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
+            self.flights[l]
+                .as_ref()
+                .filter(|f| f.pending)
+                .and_then(Flight::varying_wind)
+        });
+        // f0 at every pending lane's start (t, y hold it)
+        let mut f0 = [[0.0; LANES]; 12];
+        self.model
+            .derivative_in(&self.t, &self.y, &self.laws, &winds, &mut f0);
+        // the heuristic's trial points
+        let mut ts = self.t;
+        let mut ys = self.y;
+        for l in (0..LANES).filter(|&l| pending[l]) {
+            let fl = self.flights[l]
+                .as_ref()
+                .expect("a pending lane has a flight");
+            let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
+            let mut trial = (0.0, [0.0; 12]);
+            initial_step(
+                self.atol[l],
+                self.rtol[l],
+                ORDER,
+                self.t[l],
+                &y0,
+                &f0l,
+                fl.seg_end,
+                |t, y| {
+                    trial = (t, *y);
+                    f0l
+                },
+            );
+            ts[l] = trial.0;
+            for n in 0..12 {
+                ys[n][l] = trial.1[n];
+            }
+        }
+        let mut f1 = [[0.0; LANES]; 12];
+        self.model
+            .derivative_in(&ts, &ys, &self.laws, &winds, &mut f1);
+        for l in (0..LANES).filter(|&l| pending[l]) {
+            let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
+            let f1l = Self::lane_state(&f1, l);
+            let (t0, atol, rtol) = (self.t[l], self.atol[l], self.rtol[l]);
+            let fl = self.flights[l]
+                .as_mut()
+                .expect("a pending lane has a flight");
+            fl.h = initial_step(atol, rtol, ORDER, t0, &y0, &f0l, fl.seg_end, |_, _| f1l);
+            fl.evaluations += 2;
+            fl.pending = false;
+            for n in 0..12 {
+                self.f_now[n][l] = f0l[n];
+            }
+        }
+    }
+
     /// One lock-step round: each busy lane attempts a step; returns the flights that ended.
     fn round(&mut self, done: &mut Vec<Finished>) {
+        self.prime();
         let mut h = [0.0; LANES];
         let mut attempt = [Attempt::Idle; LANES];
         for l in 0..LANES {
@@ -452,8 +574,13 @@ impl Batch {
         }
         let mut f_new = [[0.0; LANES]; 12];
         if accepted.iter().any(|&a| a) {
-            self.model
-                .derivative(&fsal_t, &fsal_y, &self.laws, &mut f_new);
+            self.model.derivative_in(
+                &fsal_t,
+                &fsal_y,
+                &self.laws,
+                &winds(&self.flights),
+                &mut f_new,
+            );
         }
         let mut stepped = [false; LANES];
         for l in 0..LANES {
@@ -543,6 +670,7 @@ impl Batch {
     #[inline(always)]
     fn stages_body(&mut self, h: &Lane) -> (LaneState, Lane) {
         self.k[0] = self.f_now;
+        let winds = winds(&self.flights);
         let mut ystage = [[0.0; LANES]; 12];
         let mut ts = [0.0; LANES];
         for i in 1..STAGES {
@@ -564,7 +692,7 @@ impl Batch {
                 ts[l] = self.t[l] + self.tab.c[i] * h[l];
             }
             self.model
-                .derivative(&ts, &ystage, &self.laws, &mut self.k[i]);
+                .derivative_in(&ts, &ystage, &self.laws, &winds, &mut self.k[i]);
         }
         let mut y_new = [[0.0; LANES]; 12];
         let mut err = [0.0; LANES];
@@ -740,7 +868,8 @@ impl Batch {
                 ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
             }
             let mut out = [[0.0; LANES]; 12];
-            self.model.derivative(&ts, &ys, &self.laws, &mut out);
+            self.model
+                .derivative_in(&ts, &ys, &self.laws, &winds(&self.flights), &mut out);
             extra[i - STAGES - 1] = out;
         }
         std::array::from_fn(|l| {
@@ -779,7 +908,12 @@ impl Batch {
                 }
             }
             let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
-            k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys);
+            k[i] = self.eval_one(
+                l,
+                self.t_prev[l] + self.tab.c[i] * h,
+                &ys,
+                fl.varying_wind(),
+            );
         }
         self.contd8(l, h, &k)
     }
