@@ -182,8 +182,8 @@ impl Flight {
 }
 
 /// The varying wind field of each lane's flight (None for an idle lane or a uniform wind).
-fn winds(flights: &[Option<Flight>; LANES]) -> [Option<&WindField>; LANES] {
-    std::array::from_fn(|l| flights[l].as_ref().and_then(Flight::varying_wind))
+fn winds(flights: &[Option<Box<Flight>>; LANES]) -> [Option<&WindField>; LANES] {
+    std::array::from_fn(|l| flights[l].as_deref().and_then(Flight::varying_wind))
 }
 
 /// What a recorded flight keeps besides its summary, as `propagate`'s sampler and
@@ -463,7 +463,7 @@ impl Batch {
         }
         let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
             self.flights[l]
-                .as_ref()
+                .as_deref()
                 .filter(|f| f.pending)
                 .and_then(Flight::varying_wind)
         });
