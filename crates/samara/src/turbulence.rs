@@ -21,6 +21,7 @@
 //! ```
 
 use std::f64::consts::PI;
+use std::sync::{Arc, Mutex};
 
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -221,7 +222,68 @@ impl std::fmt::Debug for FrozenTurbulence {
     }
 }
 
+/// The fields [`FrozenTurbulence::shared`] keeps, newest last.
+static SHARED: Mutex<Vec<(FieldKey, Arc<FrozenTurbulence>)>> = Mutex::new(Vec::new());
+
+/// The most fields [`FrozenTurbulence::shared`] keeps.
+pub const SHARED_FIELDS: usize = 16;
+
+/// The largest field [`FrozenTurbulence::shared`] keeps (grid points: 24 MiB of `f64`
+/// triples); a larger one is built for its caller alone.
+pub const SHARED_MAX_POINTS: usize = 1 << 20;
+
+/// The inputs of [`FrozenTurbulence::new`], compared bit for bit.
+#[derive(Clone, Copy, PartialEq, Eq)]
+struct FieldKey {
+    form: SpectrumForm,
+    scales_m: [u64; 3],
+    length_m: u64,
+    dx_m: u64,
+    seed: u64,
+}
+
 impl FrozenTurbulence {
+    /// [`FrozenTurbulence::new`], shared: the field of the same inputs (bit for bit) built
+    /// earlier in this process if it is among the last [`SHARED_FIELDS`] asked for, else a new
+    /// one. The field is a pure function of its inputs, so sharing changes no value; it saves
+    /// the spectral synthesis (several ms) when several flights fly the same air (the vehicles
+    /// of a study in one seed's turbulence). Fields over [`SHARED_MAX_POINTS`] are not kept.
+    pub fn shared(
+        form: SpectrumForm,
+        scales_m: [f64; 3],
+        length_m: f64,
+        dx_m: f64,
+        seed: u64,
+    ) -> Arc<Self> {
+        let key = FieldKey {
+            form,
+            scales_m: scales_m.map(f64::to_bits),
+            length_m: length_m.to_bits(),
+            dx_m: dx_m.to_bits(),
+            seed,
+        };
+        let lock = || {
+            SHARED
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner())
+        };
+        if let Some((_, f)) = lock().iter().find(|(k, _)| *k == key) {
+            return Arc::clone(f);
+        }
+        // built outside the lock: two threads may build the same field once each
+        let field = Arc::new(Self::new(form, scales_m, length_m, dx_m, seed));
+        if field.nodes.len() <= SHARED_MAX_POINTS {
+            let mut kept = lock();
+            if !kept.iter().any(|(k, _)| *k == key) {
+                if kept.len() >= SHARED_FIELDS {
+                    kept.remove(0);
+                }
+                kept.push((key, Arc::clone(&field)));
+            }
+        }
+        field
+    }
+
     /// Unit-variance series of the three components over at least `length_m` of air (it is
     /// periodic beyond), spacing `dx_m`, scale lengths `scales_m`, generated from `seed`.
     ///
@@ -394,6 +456,27 @@ impl FrozenTurbulence {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_shared_field_is_the_field_of_its_inputs_built_once() {
+        let scales = [30.0, 15.0, 15.0];
+        let a = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
+        let b = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
+        assert!(Arc::ptr_eq(&a, &b));
+        let fresh = FrozenTurbulence::new(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
+        assert_eq!(a.nodes, fresh.nodes);
+        // any other input is another field
+        let c = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_243);
+        let d = FrozenTurbulence::shared(SpectrumForm::Dryden, scales, 300.0, 0.1, 424_242);
+        assert!(!Arc::ptr_eq(&a, &c) && !Arc::ptr_eq(&a, &d) && a.nodes != c.nodes);
+        // the cache stays bounded: after SHARED_FIELDS others, the first is built anew
+        for seed in 0..SHARED_FIELDS as u64 + 1 {
+            let _ = FrozenTurbulence::shared(SpectrumForm::Dryden, scales, 300.0, 0.1, seed);
+        }
+        assert!(SHARED.lock().unwrap().len() <= SHARED_FIELDS);
+        let again = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
+        assert!(!Arc::ptr_eq(&a, &again) && again.nodes == a.nodes);
+    }
+
     use super::*;
     use rustfft::FftPlannerScalar;
 

@@ -376,7 +376,8 @@ enum Term {
 /// A built turbulence component.
 #[derive(Debug, Clone)]
 struct Gusts {
-    field: FrozenTurbulence,
+    /// Shared with every other flight in the same air ([`FrozenTurbulence::shared`]).
+    field: std::sync::Arc<FrozenTurbulence>,
     w20: f64,
     along: Vec3,
     cross: Vec3,
@@ -442,7 +443,7 @@ impl Gusts {
         };
         let (s, c) = toward_deg.to_radians().sin_cos();
         Gusts {
-            field: FrozenTurbulence::new(form, scales, length, dx, *seed),
+            field: FrozenTurbulence::shared(form, scales, length, dx, *seed),
             w20,
             along: [c, s, 0.0],
             cross: [-s, c, 0.0],
