@@ -79,8 +79,9 @@ pub struct RunError {
 
 /// Runs `jobs` in parallel, in order, through [`crate::lanes::simulate_batch`]: the
 /// thesis-formulation flights four at a time in SIMD lanes (trajectories sampled on each
-/// lane's dense output), the others (reduced, rigid-body, turbulent air) through the scalar
-/// `simulate`; `on_done` is called after each job (for a progress bar). A scenario that several jobs
+/// lane's dense output, in any wind and with or without a controller), the others (reduced,
+/// rigid-body) through the scalar `simulate`; `on_done` is called after each job (for a
+/// progress bar). A scenario that several jobs
 /// share (a sweep's run that another sweep repeats, e.g. a case's T_phi and T_P sweeps both
 /// start at its mass sweep's run at the preset fraction) is flown once and its output copied:
 /// a flight is a pure function of its scenario, so the copy is the output flying it again
