@@ -107,8 +107,10 @@ fn allocations_do_not_grow_with_run_length_in_wind_shear_and_turbulence() {
             steps_long > 3 * steps_short,
             "{steps_short} vs {steps_long}"
         );
+        // fewer is fine: the 40-s flight may reuse the 10-s flight's turbulent field when
+        // their inputs agree (FrozenTurbulence::shared), and skip its synthesis
         assert!(
-            (short..=short + 2).contains(&long),
+            long <= short + 2,
             "{wind}: {short} allocations for 10 s, {long} for 40 s"
         );
     }
