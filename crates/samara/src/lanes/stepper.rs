@@ -233,6 +233,7 @@ impl Recording {
     /// `propagate`'s `Sampler::emit_samples` (t0 = 0): every sample time t_k <= `upto` (and
     /// < `upto` when `strict`) of the step from `t_prev`, interpolated by `interp`.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn emit_samples(
         &mut self,
         model: &Thesis,
@@ -818,23 +819,61 @@ impl Batch {
     }
 
     /// Shows the samples due up to `upto` in lane `l`'s last step to its recording, if it
-    /// keeps one (the dense output built if a sample needs it and not built yet).
+    /// keeps one (the dense output built if a sample needs it and not built yet). The
+    /// interpolation is compiled for AVX2 too (the same operations, so the same bits).
     fn record_samples(&self, l: usize, fl: &mut Flight, upto: f64, strict: bool, y_up: &[f64; 12]) {
+        if fl.rec.is_none() {
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::thesis::avx2_available() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { self.record_samples_avx2(l, fl, upto, strict, y_up) };
+            }
+        }
+        self.record_samples_body(l, fl, upto, strict, y_up)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn record_samples_avx2(
+        &self,
+        l: usize,
+        fl: &mut Flight,
+        upto: f64,
+        strict: bool,
+        y_up: &[f64; 12],
+    ) {
+        self.record_samples_body(l, fl, upto, strict, y_up)
+    }
+
+    #[inline(always)]
+    fn record_samples_body(
+        &self,
+        l: usize,
+        fl: &mut Flight,
+        upto: f64,
+        strict: bool,
+        y_up: &[f64; 12],
+    ) {
         let Some(mut rec) = fl.rec.take() else {
             return;
         };
         let (t_prev, t_curr) = (self.t_prev[l], self.t[l]);
         let y_curr = Self::lane_state(&self.y, l);
-        let mut cache = fl.dense;
+        let h_used = fl.h_used;
+        let wind = fl.varying.then_some(&fl.model.air.wind);
+        // the dense output stays in the flight (built here at most once)
+        let dense = &mut fl.dense;
         let mut built = false;
         rec.emit_samples(&fl.model, &fl.law, t_prev, upto, strict, y_up, |c| {
-            let d = cache.get_or_insert_with(|| {
+            let d = dense.get_or_insert_with(|| {
                 built = true;
-                self.dense(l, fl)
+                self.dense_of(l, h_used, wind)
             });
-            interpolate(d, (t_prev, t_curr), fl.h_used, &y_curr, c)
+            interpolate(d, (t_prev, t_curr), h_used, &y_curr, c)
         });
-        fl.dense = cache;
         if built {
             fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
         }
@@ -842,55 +881,108 @@ impl Batch {
     }
 
     /// [`Batch::dense`] of every lane in `which` at once: their three extra stages evaluated
-    /// together (lanes do not mix, so each is the same bits as alone).
+    /// together (lanes do not mix, so each is the same bits as alone). The stage sums and
+    /// contd8 run across the lanes (compiled for AVX2 too), each lane's arithmetic in
+    /// [`Batch::dense`]'s order.
     fn dense_lanes(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::thesis::avx2_available() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { self.dense_lanes_avx2(which) };
+            }
+        }
+        self.dense_lanes_body(which)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn dense_lanes_avx2(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
+        self.dense_lanes_body(which)
+    }
+
+    #[inline(always)]
+    fn dense_lanes_body(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
         let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
         let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
+        let winds = winds(&self.flights);
         for i in STAGES + 1..DENSE_STAGES {
             let mut ts = self.t;
             let mut ys = self.y;
-            for l in (0..LANES).filter(|&l| which[l]) {
-                for n in 0..12 {
-                    let mut acc = 0.0;
-                    for j in 0..i {
-                        let a = self.tab.a[i][j];
-                        if a != 0.0 {
-                            let k = match j {
-                                j if j < STAGES => self.k[j][n][l],
-                                STAGES => self.f_now[n][l],
-                                j => extra[j - STAGES - 1][n][l],
-                            };
-                            acc += a * k;
-                        }
+            // the non-zero a_ij in increasing j, as `dense` sums them
+            let terms = &self.tab.terms[i][..self.tab.count[i]];
+            for n in 0..12 {
+                let mut acc = [0.0; LANES];
+                for &(j, a) in terms {
+                    let k = match j {
+                        j if j < STAGES => &self.k[j][n],
+                        STAGES => &self.f_now[n],
+                        j => &extra[j - STAGES - 1][n],
+                    };
+                    for l in 0..LANES {
+                        acc[l] += a * k[l];
                     }
-                    ys[n][l] = self.y_prev[n][l] + h[l] * acc;
                 }
-                ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
+                for l in 0..LANES {
+                    if which[l] {
+                        ys[n][l] = self.y_prev[n][l] + h[l] * acc[l];
+                    }
+                }
             }
-            let mut out = [[0.0; LANES]; 12];
+            for l in 0..LANES {
+                if which[l] {
+                    ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
+                }
+            }
             self.model
-                .derivative_in(&ts, &ys, &self.laws, &winds(&self.flights), &mut out);
-            extra[i - STAGES - 1] = out;
+                .derivative_in(&ts, &ys, &self.laws, &winds, &mut extra[i - STAGES - 1]);
+        }
+        // contd8 (as `contd8`), lanes side by side
+        let krow = |j: usize| -> &LaneState {
+            match j {
+                j if j < STAGES => &self.k[j],
+                STAGES => &self.f_now,
+                j => &extra[j - STAGES - 1],
+            }
+        };
+        let mut cont = [[[0.0; LANES]; 12]; 8];
+        for n in 0..12 {
+            for l in 0..LANES {
+                let ydiff = self.y[n][l] - self.y_prev[n][l];
+                let bspl = h[l] * self.k[0][n][l] - ydiff;
+                cont[0][n][l] = self.y_prev[n][l];
+                cont[1][n][l] = ydiff;
+                cont[2][n][l] = bspl;
+                cont[3][n][l] = ydiff - h[l] * self.f_now[n][l] - bspl;
+            }
+        }
+        for i in 4..8 {
+            for n in 0..12 {
+                let mut acc = [0.0; LANES];
+                for j in 0..DENSE_STAGES {
+                    let (b, k) = (self.tab.bi[i][j], &krow(j)[n]);
+                    for l in 0..LANES {
+                        acc[l] += b * k[l];
+                    }
+                }
+                for l in 0..LANES {
+                    cont[i][n][l] = h[l] * acc[l];
+                }
+            }
         }
         std::array::from_fn(|l| {
-            which[l].then(|| {
-                let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
-                for j in 0..STAGES {
-                    k[j] = Self::lane_state(&self.k[j], l);
-                }
-                k[STAGES] = Self::lane_state(&self.f_now, l);
-                for i in STAGES + 1..DENSE_STAGES {
-                    k[i] = Self::lane_state(&extra[i - STAGES - 1], l);
-                }
-                self.contd8(l, h[l], &k)
-            })
+            which[l].then(|| std::array::from_fn(|i| std::array::from_fn(|n| cont[i][n][l])))
         })
     }
 
     /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
     /// stages, evaluated for this lane alone.
     fn dense(&self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
-        let h = fl.h_used;
+        self.dense_of(l, fl.h_used, fl.varying_wind())
+    }
+
+    /// [`Batch::dense`] for a step of size `h` in the varying wind `wind` (if any).
+    fn dense_of(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
         let y_prev = Self::lane_state(&self.y_prev, l);
         let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
         for j in 0..STAGES {
@@ -912,7 +1004,7 @@ impl Batch {
                 l,
                 self.t_prev[l] + self.tab.c[i] * h,
                 &ys,
-                fl.varying_wind(),
+                wind,
             );
         }
         self.contd8(l, h, &k)
@@ -969,6 +1061,7 @@ impl Batch {
 }
 
 /// The state at `t` in the step `span` from its dense output (dop853.f's contd8).
+#[inline(always)]
 fn interpolate(
     cont: &[[f64; 12]; 8],
     span: (f64, f64),
