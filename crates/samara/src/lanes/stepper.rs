@@ -633,13 +633,7 @@ impl Batch {
                 })
         });
         if need.contains(&true) {
-            let dense = self.dense_lanes(&need);
-            for l in 0..LANES {
-                if let (Some(d), Some(fl)) = (dense[l], self.flights[l].as_mut()) {
-                    fl.dense = Some(d);
-                    fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
-                }
-            }
+            self.dense_lanes(&need);
         }
         for l in 0..LANES {
             if stepped[l] {
@@ -880,11 +874,11 @@ impl Batch {
         fl.rec = Some(rec);
     }
 
-    /// [`Batch::dense`] of every lane in `which` at once: their three extra stages evaluated
-    /// together (lanes do not mix, so each is the same bits as alone). The stage sums and
-    /// contd8 run across the lanes (compiled for AVX2 too), each lane's arithmetic in
-    /// [`Batch::dense`]'s order.
-    fn dense_lanes(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
+    /// [`Batch::dense`] of every lane in `which` at once, kept as its flight's dense output
+    /// (and its three evaluations counted): the extra stages evaluated together (lanes do
+    /// not mix, so each is the same bits as alone). The stage sums and contd8 run across the
+    /// lanes (compiled for AVX2 too), each lane's arithmetic in [`Batch::dense`]'s order.
+    fn dense_lanes(&mut self, which: &[bool; LANES]) {
         #[cfg(target_arch = "x86_64")]
         {
             if super::thesis::avx2_available() {
@@ -897,12 +891,12 @@ impl Batch {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn dense_lanes_avx2(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
+    unsafe fn dense_lanes_avx2(&mut self, which: &[bool; LANES]) {
         self.dense_lanes_body(which)
     }
 
     #[inline(always)]
-    fn dense_lanes_body(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
+    fn dense_lanes_body(&mut self, which: &[bool; LANES]) {
         let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
         let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
         let winds = winds(&self.flights);
@@ -937,42 +931,66 @@ impl Batch {
             self.model
                 .derivative_in(&ts, &ys, &self.laws, &winds, &mut extra[i - STAGES - 1]);
         }
-        // contd8 (as `contd8`), lanes side by side
+        // contd8 (as `contd8`), lanes side by side, written into the flights' dense outputs
+        let Batch {
+            flights,
+            k,
+            f_now,
+            y,
+            y_prev,
+            tab,
+            ..
+        } = self;
+        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+        for (l, (slot, fl)) in dst.iter_mut().zip(flights.iter_mut()).enumerate() {
+            if let (true, Some(fl)) = (which[l], fl.as_deref_mut()) {
+                fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+                *slot = Some(fl.dense.insert([[0.0; 12]; 8]));
+            }
+        }
+        let mut put = |i: usize, n: usize, v: &Lane| {
+            for l in 0..LANES {
+                if let Some(d) = dst[l].as_deref_mut() {
+                    d[i][n] = v[l];
+                }
+            }
+        };
         let krow = |j: usize| -> &LaneState {
             match j {
-                j if j < STAGES => &self.k[j],
-                STAGES => &self.f_now,
+                j if j < STAGES => &k[j],
+                STAGES => f_now,
                 j => &extra[j - STAGES - 1],
             }
         };
-        let mut cont = [[[0.0; LANES]; 12]; 8];
         for n in 0..12 {
+            let mut c = [[0.0; LANES]; 4];
             for l in 0..LANES {
-                let ydiff = self.y[n][l] - self.y_prev[n][l];
-                let bspl = h[l] * self.k[0][n][l] - ydiff;
-                cont[0][n][l] = self.y_prev[n][l];
-                cont[1][n][l] = ydiff;
-                cont[2][n][l] = bspl;
-                cont[3][n][l] = ydiff - h[l] * self.f_now[n][l] - bspl;
+                let ydiff = y[n][l] - y_prev[n][l];
+                let bspl = h[l] * k[0][n][l] - ydiff;
+                c[0][l] = y_prev[n][l];
+                c[1][l] = ydiff;
+                c[2][l] = bspl;
+                c[3][l] = ydiff - h[l] * f_now[n][l] - bspl;
+            }
+            for (i, v) in c.iter().enumerate() {
+                put(i, n, v);
             }
         }
         for i in 4..8 {
             for n in 0..12 {
                 let mut acc = [0.0; LANES];
                 for j in 0..DENSE_STAGES {
-                    let (b, k) = (self.tab.bi[i][j], &krow(j)[n]);
+                    let (b, kj) = (tab.bi[i][j], &krow(j)[n]);
                     for l in 0..LANES {
-                        acc[l] += b * k[l];
+                        acc[l] += b * kj[l];
                     }
                 }
                 for l in 0..LANES {
-                    cont[i][n][l] = h[l] * acc[l];
+                    acc[l] = h[l] * acc[l];
                 }
+                put(i, n, &acc);
             }
         }
-        std::array::from_fn(|l| {
-            which[l].then(|| std::array::from_fn(|i| std::array::from_fn(|n| cont[i][n][l])))
-        })
     }
 
     /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
