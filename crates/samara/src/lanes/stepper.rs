@@ -851,17 +851,27 @@ impl Batch {
         strict: bool,
         y_up: &[f64; 12],
     ) {
-        let Some(mut rec) = fl.rec.take() else {
+        // the recording and the dense output stay in the flight (the latter built here at
+        // most once)
+        let Flight {
+            rec,
+            dense,
+            model,
+            law,
+            h_used,
+            varying,
+            evaluations,
+            ..
+        } = fl;
+        let Some(rec) = rec.as_mut() else {
             return;
         };
         let (t_prev, t_curr) = (self.t_prev[l], self.t[l]);
         let y_curr = Self::lane_state(&self.y, l);
-        let h_used = fl.h_used;
-        let wind = fl.varying.then_some(&fl.model.air.wind);
-        // the dense output stays in the flight (built here at most once)
-        let dense = &mut fl.dense;
+        let h_used = *h_used;
+        let wind = varying.then_some(&model.air.wind);
         let mut built = false;
-        rec.emit_samples(&fl.model, &fl.law, t_prev, upto, strict, y_up, |c| {
+        rec.emit_samples(model, law, t_prev, upto, strict, y_up, |c| {
             let d = dense.get_or_insert_with(|| {
                 built = true;
                 self.dense_of(l, h_used, wind)
@@ -869,9 +879,8 @@ impl Batch {
             interpolate(d, (t_prev, t_curr), h_used, &y_curr, c)
         });
         if built {
-            fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+            *evaluations += (DENSE_STAGES - STAGES - 1) as u64;
         }
-        fl.rec = Some(rec);
     }
 
     /// [`Batch::dense`] of every lane in `which` at once, kept as its flight's dense output
