@@ -48,13 +48,36 @@ const FAC1: f64 = 0.333;
 const FAC2: f64 = 6.0;
 const ORDER: f64 = 8.0;
 
+/// A step's non-zero weights (j, w_j) in increasing j, and how many there are.
+struct Weights([(usize, f64); STAGES], usize);
+
+impl Weights {
+    fn of(w: &[f64; STAGES]) -> Self {
+        let mut terms = [(0, 0.0); STAGES];
+        let mut count = 0;
+        for (j, &wj) in w.iter().enumerate() {
+            if wj != 0.0 {
+                terms[count] = (j, wj);
+                count += 1;
+            }
+        }
+        Self(terms, count)
+    }
+
+    fn terms(&self) -> &[(usize, f64)] {
+        &self.0[..self.1]
+    }
+}
+
 /// DOP853's coefficients (the same table [`crate::integrator`] uses).
 struct Tableau {
     c: [f64; DENSE_STAGES],
     a: [[f64; DENSE_STAGES]; DENSE_STAGES],
-    b: [f64; STAGES],
-    er: [f64; STAGES],
-    bh: [f64; STAGES],
+    /// The non-zero (j, weight) of the solution, error and third-order weights, in order,
+    /// and how many of each.
+    b: Weights,
+    er: Weights,
+    bh: Weights,
     bi: [[f64; DENSE_STAGES]; DENSE_STAGES],
     /// The non-zero (j, a_ij) of each stage row, in order, and how many.
     terms: [[(usize, f64); DENSE_STAGES]; DENSE_STAGES],
@@ -79,9 +102,9 @@ impl Tableau {
             count,
             c: t.c,
             a: t.a,
-            b: t.b,
-            er: t.er.expect("DOP853 error weights"),
-            bh: t.bh.expect("DOP853 third-order weights"),
+            b: Weights::of(&t.b),
+            er: Weights::of(&t.er.expect("DOP853 error weights")),
+            bh: Weights::of(&t.bh.expect("DOP853 third-order weights")),
             bi: t.bi.expect("DOP853 dense weights"),
         }
     }
@@ -696,19 +719,15 @@ impl Batch {
             let mut yseg = [0.0; LANES];
             let mut e1 = [0.0; LANES];
             let mut e2 = [0.0; LANES];
-            for j in 0..STAGES {
-                let (b, er, bh) = (self.tab.b[j], self.tab.er[j], self.tab.bh[j]);
-                for l in 0..LANES {
-                    let k = self.k[j][n][l];
-                    // each sum skips its zero weights, as integrator::axpy
-                    if b != 0.0 {
-                        yseg[l] += b * k;
-                    }
-                    if er != 0.0 {
-                        e1[l] += er * k;
-                    }
-                    if bh != 0.0 {
-                        e2[l] += bh * k;
+            // each sum skips its zero weights, as integrator::axpy (its terms in order)
+            for (sum, w) in [
+                (&mut yseg, &self.tab.b),
+                (&mut e1, &self.tab.er),
+                (&mut e2, &self.tab.bh),
+            ] {
+                for &(j, wj) in w.terms() {
+                    for l in 0..LANES {
+                        sum[l] += wj * self.k[j][n][l];
                     }
                 }
             }
