@@ -932,22 +932,26 @@ impl Batch {
             let mut ts = self.t;
             let mut ys = self.y;
             // the non-zero a_ij in increasing j, as `dense` sums them
+            // term by term, all twelve components' accumulators held at once (each
+            // component's sum still takes its terms in order)
             let terms = &self.tab.terms[i][..self.tab.count[i]];
-            for n in 0..12 {
-                let mut acc = [0.0; LANES];
-                for &(j, a) in terms {
-                    let k = match j {
-                        j if j < STAGES => &self.k[j][n],
-                        STAGES => &self.f_now[n],
-                        j => &extra[j - STAGES - 1][n],
-                    };
+            let mut acc = [[0.0; LANES]; 12];
+            for &(j, a) in terms {
+                let k = match j {
+                    j if j < STAGES => &self.k[j],
+                    STAGES => &self.f_now,
+                    j => &extra[j - STAGES - 1],
+                };
+                for n in 0..12 {
                     for l in 0..LANES {
-                        acc[l] += a * k[l];
+                        acc[n][l] += a * k[n][l];
                     }
                 }
+            }
+            for n in 0..12 {
                 for l in 0..LANES {
                     if which[l] {
-                        ys[n][l] = self.y_prev[n][l] + h[l] * acc[l];
+                        ys[n][l] = self.y_prev[n][l] + h[l] * acc[n][l];
                     }
                 }
             }
