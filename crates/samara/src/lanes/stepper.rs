@@ -692,18 +692,20 @@ impl Batch {
         let mut ystage = [[0.0; LANES]; 12];
         let mut ts = [0.0; LANES];
         for i in 1..STAGES {
-            // component by component, so one accumulator per lane set stays in a register;
+            // term by term, the twelve components' accumulators held together; each sum takes
             // the non-zero coefficients in the order of integrator::stage_state
             let terms = &self.tab.terms[i][..self.tab.count[i]];
-            for n in 0..12 {
-                let mut acc = [0.0; LANES];
-                for &(j, a) in terms {
+            let mut acc = [[0.0; LANES]; 12];
+            for &(j, a) in terms {
+                for n in 0..12 {
                     for l in 0..LANES {
-                        acc[l] += a * self.k[j][n][l];
+                        acc[n][l] += a * self.k[j][n][l];
                     }
                 }
+            }
+            for n in 0..12 {
                 for l in 0..LANES {
-                    ystage[n][l] = self.y[n][l] + h[l] * acc[l];
+                    ystage[n][l] = self.y[n][l] + h[l] * acc[n][l];
                 }
             }
             for l in 0..LANES {
@@ -715,27 +717,26 @@ impl Batch {
         let mut y_new = [[0.0; LANES]; 12];
         let mut err = [0.0; LANES];
         let mut err2 = [0.0; LANES];
-        for n in 0..12 {
-            let mut yseg = [0.0; LANES];
-            let mut e1 = [0.0; LANES];
-            let mut e2 = [0.0; LANES];
-            // each sum skips its zero weights, as integrator::axpy (its terms in order)
-            for (sum, w) in [
-                (&mut yseg, &self.tab.b),
-                (&mut e1, &self.tab.er),
-                (&mut e2, &self.tab.bh),
-            ] {
-                for &(j, wj) in w.terms() {
+        // each sum skips its zero weights, as integrator::axpy (its terms in order), term by
+        // term over the twelve components
+        let sum = |w: &Weights| {
+            let mut acc = [[0.0; LANES]; 12];
+            for &(j, wj) in w.terms() {
+                for n in 0..12 {
                     for l in 0..LANES {
-                        sum[l] += wj * self.k[j][n][l];
+                        acc[n][l] += wj * self.k[j][n][l];
                     }
                 }
             }
+            acc
+        };
+        let (yseg, e1, e2) = (sum(&self.tab.b), sum(&self.tab.er), sum(&self.tab.bh));
+        for n in 0..12 {
             for l in 0..LANES {
-                y_new[n][l] = self.y[n][l] + h[l] * yseg[l];
+                y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
                 let sk = self.atol[l] + self.rtol[l] * self.y[n][l].abs().max(y_new[n][l].abs());
-                err[l] += (e1[l] / sk).powi(2);
-                err2[l] += ((yseg[l] - e2[l]) / sk).powi(2);
+                err[l] += (e1[n][l] / sk).powi(2);
+                err2[l] += ((yseg[n][l] - e2[n][l]) / sk).powi(2);
             }
         }
         for l in 0..LANES {
