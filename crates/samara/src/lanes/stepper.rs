@@ -1018,10 +1018,11 @@ impl Batch {
                         acc[l] += b * kj[l];
                     }
                 }
+                let mut c = [0.0; LANES];
                 for l in 0..LANES {
-                    acc[l] = h[l] * acc[l];
+                    c[l] = h[l] * acc[l];
                 }
-                put(i, n, &acc);
+                put(i, n, &c);
             }
         }
     }
@@ -1051,12 +1052,7 @@ impl Batch {
                 }
             }
             let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
-            k[i] = self.eval_one(
-                l,
-                self.t_prev[l] + self.tab.c[i] * h,
-                &ys,
-                wind,
-            );
+            k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys, wind);
         }
         self.contd8(l, h, &k)
     }
