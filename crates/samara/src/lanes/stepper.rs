@@ -48,13 +48,36 @@ const FAC1: f64 = 0.333;
 const FAC2: f64 = 6.0;
 const ORDER: f64 = 8.0;
 
+/// A step's non-zero weights (j, w_j) in increasing j, and how many there are.
+struct Weights([(usize, f64); STAGES], usize);
+
+impl Weights {
+    fn of(w: &[f64; STAGES]) -> Self {
+        let mut terms = [(0, 0.0); STAGES];
+        let mut count = 0;
+        for (j, &wj) in w.iter().enumerate() {
+            if wj != 0.0 {
+                terms[count] = (j, wj);
+                count += 1;
+            }
+        }
+        Self(terms, count)
+    }
+
+    fn terms(&self) -> &[(usize, f64)] {
+        &self.0[..self.1]
+    }
+}
+
 /// DOP853's coefficients (the same table [`crate::integrator`] uses).
 struct Tableau {
     c: [f64; DENSE_STAGES],
     a: [[f64; DENSE_STAGES]; DENSE_STAGES],
-    b: [f64; STAGES],
-    er: [f64; STAGES],
-    bh: [f64; STAGES],
+    /// The non-zero (j, weight) of the solution, error and third-order weights, in order,
+    /// and how many of each.
+    b: Weights,
+    er: Weights,
+    bh: Weights,
     bi: [[f64; DENSE_STAGES]; DENSE_STAGES],
     /// The non-zero (j, a_ij) of each stage row, in order, and how many.
     terms: [[(usize, f64); DENSE_STAGES]; DENSE_STAGES],
@@ -79,9 +102,9 @@ impl Tableau {
             count,
             c: t.c,
             a: t.a,
-            b: t.b,
-            er: t.er.expect("DOP853 error weights"),
-            bh: t.bh.expect("DOP853 third-order weights"),
+            b: Weights::of(&t.b),
+            er: Weights::of(&t.er.expect("DOP853 error weights")),
+            bh: Weights::of(&t.bh.expect("DOP853 third-order weights")),
             bi: t.bi.expect("DOP853 dense weights"),
         }
     }
@@ -233,6 +256,7 @@ impl Recording {
     /// `propagate`'s `Sampler::emit_samples` (t0 = 0): every sample time t_k <= `upto` (and
     /// < `upto` when `strict`) of the step from `t_prev`, interpolated by `interp`.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn emit_samples(
         &mut self,
         model: &Thesis,
@@ -632,13 +656,7 @@ impl Batch {
                 })
         });
         if need.contains(&true) {
-            let dense = self.dense_lanes(&need);
-            for l in 0..LANES {
-                if let (Some(d), Some(fl)) = (dense[l], self.flights[l].as_mut()) {
-                    fl.dense = Some(d);
-                    fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
-                }
-            }
+            self.dense_lanes(&need);
         }
         for l in 0..LANES {
             if stepped[l] {
@@ -674,18 +692,20 @@ impl Batch {
         let mut ystage = [[0.0; LANES]; 12];
         let mut ts = [0.0; LANES];
         for i in 1..STAGES {
-            // component by component, so one accumulator per lane set stays in a register;
+            // term by term, the twelve components' accumulators held together; each sum takes
             // the non-zero coefficients in the order of integrator::stage_state
             let terms = &self.tab.terms[i][..self.tab.count[i]];
-            for n in 0..12 {
-                let mut acc = [0.0; LANES];
-                for &(j, a) in terms {
+            let mut acc = [[0.0; LANES]; 12];
+            for &(j, a) in terms {
+                for n in 0..12 {
                     for l in 0..LANES {
-                        acc[l] += a * self.k[j][n][l];
+                        acc[n][l] += a * self.k[j][n][l];
                     }
                 }
+            }
+            for n in 0..12 {
                 for l in 0..LANES {
-                    ystage[n][l] = self.y[n][l] + h[l] * acc[l];
+                    ystage[n][l] = self.y[n][l] + h[l] * acc[n][l];
                 }
             }
             for l in 0..LANES {
@@ -697,31 +717,26 @@ impl Batch {
         let mut y_new = [[0.0; LANES]; 12];
         let mut err = [0.0; LANES];
         let mut err2 = [0.0; LANES];
-        for n in 0..12 {
-            let mut yseg = [0.0; LANES];
-            let mut e1 = [0.0; LANES];
-            let mut e2 = [0.0; LANES];
-            for j in 0..STAGES {
-                let (b, er, bh) = (self.tab.b[j], self.tab.er[j], self.tab.bh[j]);
-                for l in 0..LANES {
-                    let k = self.k[j][n][l];
-                    // each sum skips its zero weights, as integrator::axpy
-                    if b != 0.0 {
-                        yseg[l] += b * k;
-                    }
-                    if er != 0.0 {
-                        e1[l] += er * k;
-                    }
-                    if bh != 0.0 {
-                        e2[l] += bh * k;
+        // each sum skips its zero weights, as integrator::axpy (its terms in order), term by
+        // term over the twelve components
+        let sum = |w: &Weights| {
+            let mut acc = [[0.0; LANES]; 12];
+            for &(j, wj) in w.terms() {
+                for n in 0..12 {
+                    for l in 0..LANES {
+                        acc[n][l] += wj * self.k[j][n][l];
                     }
                 }
             }
+            acc
+        };
+        let (yseg, e1, e2) = (sum(&self.tab.b), sum(&self.tab.er), sum(&self.tab.bh));
+        for n in 0..12 {
             for l in 0..LANES {
-                y_new[n][l] = self.y[n][l] + h[l] * yseg[l];
+                y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
                 let sk = self.atol[l] + self.rtol[l] * self.y[n][l].abs().max(y_new[n][l].abs());
-                err[l] += (e1[l] / sk).powi(2);
-                err2[l] += ((yseg[l] - e2[l]) / sk).powi(2);
+                err[l] += (e1[n][l] / sk).powi(2);
+                err2[l] += ((yseg[n][l] - e2[n][l]) / sk).powi(2);
             }
         }
         for l in 0..LANES {
@@ -818,79 +833,208 @@ impl Batch {
     }
 
     /// Shows the samples due up to `upto` in lane `l`'s last step to its recording, if it
-    /// keeps one (the dense output built if a sample needs it and not built yet).
+    /// keeps one (the dense output built if a sample needs it and not built yet). The
+    /// interpolation is compiled for AVX2 too (the same operations, so the same bits).
     fn record_samples(&self, l: usize, fl: &mut Flight, upto: f64, strict: bool, y_up: &[f64; 12]) {
-        let Some(mut rec) = fl.rec.take() else {
+        if fl.rec.is_none() {
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::thesis::avx2_available() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { self.record_samples_avx2(l, fl, upto, strict, y_up) };
+            }
+        }
+        self.record_samples_body(l, fl, upto, strict, y_up)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn record_samples_avx2(
+        &self,
+        l: usize,
+        fl: &mut Flight,
+        upto: f64,
+        strict: bool,
+        y_up: &[f64; 12],
+    ) {
+        self.record_samples_body(l, fl, upto, strict, y_up)
+    }
+
+    #[inline(always)]
+    fn record_samples_body(
+        &self,
+        l: usize,
+        fl: &mut Flight,
+        upto: f64,
+        strict: bool,
+        y_up: &[f64; 12],
+    ) {
+        // the recording and the dense output stay in the flight (the latter built here at
+        // most once)
+        let Flight {
+            rec,
+            dense,
+            model,
+            law,
+            h_used,
+            varying,
+            evaluations,
+            ..
+        } = fl;
+        let Some(rec) = rec.as_mut() else {
             return;
         };
         let (t_prev, t_curr) = (self.t_prev[l], self.t[l]);
         let y_curr = Self::lane_state(&self.y, l);
-        let mut cache = fl.dense;
+        let h_used = *h_used;
+        let wind = varying.then_some(&model.air.wind);
         let mut built = false;
-        rec.emit_samples(&fl.model, &fl.law, t_prev, upto, strict, y_up, |c| {
-            let d = cache.get_or_insert_with(|| {
+        rec.emit_samples(model, law, t_prev, upto, strict, y_up, |c| {
+            let d = dense.get_or_insert_with(|| {
                 built = true;
-                self.dense(l, fl)
+                self.dense_of(l, h_used, wind)
             });
-            interpolate(d, (t_prev, t_curr), fl.h_used, &y_curr, c)
+            interpolate(d, (t_prev, t_curr), h_used, &y_curr, c)
         });
-        fl.dense = cache;
         if built {
-            fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+            *evaluations += (DENSE_STAGES - STAGES - 1) as u64;
         }
-        fl.rec = Some(rec);
     }
 
-    /// [`Batch::dense`] of every lane in `which` at once: their three extra stages evaluated
-    /// together (lanes do not mix, so each is the same bits as alone).
-    fn dense_lanes(&self, which: &[bool; LANES]) -> [Option<[[f64; 12]; 8]>; LANES] {
+    /// [`Batch::dense`] of every lane in `which` at once, kept as its flight's dense output
+    /// (and its three evaluations counted): the extra stages evaluated together (lanes do
+    /// not mix, so each is the same bits as alone). The stage sums and contd8 run across the
+    /// lanes (compiled for AVX2 too), each lane's arithmetic in [`Batch::dense`]'s order.
+    fn dense_lanes(&mut self, which: &[bool; LANES]) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::thesis::avx2_available() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { self.dense_lanes_avx2(which) };
+            }
+        }
+        self.dense_lanes_body(which)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn dense_lanes_avx2(&mut self, which: &[bool; LANES]) {
+        self.dense_lanes_body(which)
+    }
+
+    #[inline(always)]
+    fn dense_lanes_body(&mut self, which: &[bool; LANES]) {
         let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
         let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
+        let winds = winds(&self.flights);
         for i in STAGES + 1..DENSE_STAGES {
             let mut ts = self.t;
             let mut ys = self.y;
-            for l in (0..LANES).filter(|&l| which[l]) {
+            // the non-zero a_ij in increasing j, as `dense` sums them
+            // term by term, all twelve components' accumulators held at once (each
+            // component's sum still takes its terms in order)
+            let terms = &self.tab.terms[i][..self.tab.count[i]];
+            let mut acc = [[0.0; LANES]; 12];
+            for &(j, a) in terms {
+                let k = match j {
+                    j if j < STAGES => &self.k[j],
+                    STAGES => &self.f_now,
+                    j => &extra[j - STAGES - 1],
+                };
                 for n in 0..12 {
-                    let mut acc = 0.0;
-                    for j in 0..i {
-                        let a = self.tab.a[i][j];
-                        if a != 0.0 {
-                            let k = match j {
-                                j if j < STAGES => self.k[j][n][l],
-                                STAGES => self.f_now[n][l],
-                                j => extra[j - STAGES - 1][n][l],
-                            };
-                            acc += a * k;
-                        }
+                    for l in 0..LANES {
+                        acc[n][l] += a * k[n][l];
                     }
-                    ys[n][l] = self.y_prev[n][l] + h[l] * acc;
                 }
-                ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
             }
-            let mut out = [[0.0; LANES]; 12];
+            for n in 0..12 {
+                for l in 0..LANES {
+                    if which[l] {
+                        ys[n][l] = self.y_prev[n][l] + h[l] * acc[n][l];
+                    }
+                }
+            }
+            for l in 0..LANES {
+                if which[l] {
+                    ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
+                }
+            }
             self.model
-                .derivative_in(&ts, &ys, &self.laws, &winds(&self.flights), &mut out);
-            extra[i - STAGES - 1] = out;
+                .derivative_in(&ts, &ys, &self.laws, &winds, &mut extra[i - STAGES - 1]);
         }
-        std::array::from_fn(|l| {
-            which[l].then(|| {
-                let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
-                for j in 0..STAGES {
-                    k[j] = Self::lane_state(&self.k[j], l);
+        // contd8 (as `contd8`), lanes side by side, written into the flights' dense outputs
+        let Batch {
+            flights,
+            k,
+            f_now,
+            y,
+            y_prev,
+            tab,
+            ..
+        } = self;
+        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+        for (l, (slot, fl)) in dst.iter_mut().zip(flights.iter_mut()).enumerate() {
+            if let (true, Some(fl)) = (which[l], fl.as_deref_mut()) {
+                fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+                *slot = Some(fl.dense.insert([[0.0; 12]; 8]));
+            }
+        }
+        let mut put = |i: usize, n: usize, v: &Lane| {
+            for l in 0..LANES {
+                if let Some(d) = dst[l].as_deref_mut() {
+                    d[i][n] = v[l];
                 }
-                k[STAGES] = Self::lane_state(&self.f_now, l);
-                for i in STAGES + 1..DENSE_STAGES {
-                    k[i] = Self::lane_state(&extra[i - STAGES - 1], l);
+            }
+        };
+        let krow = |j: usize| -> &LaneState {
+            match j {
+                j if j < STAGES => &k[j],
+                STAGES => f_now,
+                j => &extra[j - STAGES - 1],
+            }
+        };
+        for n in 0..12 {
+            let mut c = [[0.0; LANES]; 4];
+            for l in 0..LANES {
+                let ydiff = y[n][l] - y_prev[n][l];
+                let bspl = h[l] * k[0][n][l] - ydiff;
+                c[0][l] = y_prev[n][l];
+                c[1][l] = ydiff;
+                c[2][l] = bspl;
+                c[3][l] = ydiff - h[l] * f_now[n][l] - bspl;
+            }
+            for (i, v) in c.iter().enumerate() {
+                put(i, n, v);
+            }
+        }
+        for i in 4..8 {
+            for n in 0..12 {
+                let mut acc = [0.0; LANES];
+                for j in 0..DENSE_STAGES {
+                    let (b, kj) = (tab.bi[i][j], &krow(j)[n]);
+                    for l in 0..LANES {
+                        acc[l] += b * kj[l];
+                    }
                 }
-                self.contd8(l, h[l], &k)
-            })
-        })
+                let mut c = [0.0; LANES];
+                for l in 0..LANES {
+                    c[l] = h[l] * acc[l];
+                }
+                put(i, n, &c);
+            }
+        }
     }
 
     /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
     /// stages, evaluated for this lane alone.
     fn dense(&self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
-        let h = fl.h_used;
+        self.dense_of(l, fl.h_used, fl.varying_wind())
+    }
+
+    /// [`Batch::dense`] for a step of size `h` in the varying wind `wind` (if any).
+    fn dense_of(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
         let y_prev = Self::lane_state(&self.y_prev, l);
         let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
         for j in 0..STAGES {
@@ -908,12 +1052,7 @@ impl Batch {
                 }
             }
             let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
-            k[i] = self.eval_one(
-                l,
-                self.t_prev[l] + self.tab.c[i] * h,
-                &ys,
-                fl.varying_wind(),
-            );
+            k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys, wind);
         }
         self.contd8(l, h, &k)
     }
@@ -969,6 +1108,7 @@ impl Batch {
 }
 
 /// The state at `t` in the step `span` from its dense output (dop853.f's contd8).
+#[inline(always)]
 fn interpolate(
     cont: &[[f64; 12]; 8],
     span: (f64, f64),
