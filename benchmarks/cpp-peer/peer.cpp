@@ -290,7 +290,8 @@ int cmd_rhs() {
   std::printf("rhs: %d states; max |dy_peer - dy_samara|_inf / |dy_samara|_inf = %.3e; "
               "largest per-component relative difference %.3e (component %d)\n",
               n, worst_vec, worst_comp, worst_comp_index);
-  return n > 0 ? 0 : 1;
+  // the two right-hand sides are one model: they agree to round-off (measured 2.6e-15)
+  return (n > 0 && worst_vec < 1e-13) ? 0 : 1;
 }
 
 }  // namespace

@@ -45,7 +45,10 @@ echo "== same right-hand side (1000 random autorotation-like states)"
 
 echo "== truth: samara DOP853 at rtol = atol = 1e-13; the peer at its tightest tolerances"
 "$sam" endpoint dop853 1e-13 > "$out/truth.txt"
-"$peer" sweep "$out/truth.txt" 1 1e-13 1e-14 | awk '{print "peer-rkf78 tol", $3, "error vs truth", $8}'
+# the peer's tightest endpoint must agree with samara's truth (measured 2.6e-12 m)
+"$peer" sweep "$out/truth.txt" 1 1e-13 1e-14 |
+  awk '{print "peer-rkf78 tol", $3, "error vs truth", $8; if ($8 + 0 > 1e-10) bad = 1}
+       END {if (bad) {print "the peer does not reach samara'"'"'s endpoint" > "/dev/stderr"; exit 1}}'
 
 dop853=(1e-6 3e-7 1e-7 3e-8 1e-8 3e-9 1e-9 3e-10 1e-10 3e-11 1e-11 3e-12 1e-12 3e-13)
 dopri5=(1e-6 1e-7 1e-8 1e-9 1e-10 1e-11)
