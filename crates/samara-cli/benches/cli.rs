@@ -7,7 +7,7 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
 
 const SAMARA: &str = env!("CARGO_BIN_EXE_samara");
 
@@ -34,11 +34,15 @@ fn reproduce(c: &mut Criterion) {
     let dir = scratch("reproduce");
     let mut g = c.benchmark_group("cli");
     g.sample_size(10).measurement_time(Duration::from_secs(60));
+    // the previous output is removed before each timed run, outside the timing
     g.bench_function("reproduce", |b| {
-        b.iter(|| {
-            let _ = std::fs::remove_dir_all(&dir);
-            samara(&["reproduce", "--out", path(&dir)]);
-        })
+        b.iter_batched(
+            || {
+                let _ = std::fs::remove_dir_all(&dir);
+            },
+            |()| samara(&["reproduce", "--out", path(&dir)]),
+            BatchSize::PerIteration,
+        )
     });
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);

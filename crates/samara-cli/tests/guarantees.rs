@@ -110,7 +110,7 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
     let csv = d.join("long/trajectory.csv");
     let rows = {
         use std::io::Read;
-        let mut f = std::io::BufReader::with_capacity(1 << 20, std::fs::File::open(&csv).unwrap());
+        let mut f = std::fs::File::open(&csv).unwrap();
         let (mut buf, mut n) = (vec![0u8; 1 << 20], 0usize);
         loop {
             let k = f.read(&mut buf).unwrap();
@@ -128,7 +128,10 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
     // held in memory, 3.6 M samples would be 430 MB; streamed, and with the flight summary's
     // marks bounded (256 KiB whatever the steps), the peak stays that of 60 s
     let steps = summary["steps"].as_u64().unwrap();
-    assert!(steps > 100_000, "{steps} steps: the marks are thinned");
+    assert!(
+        steps > 100_000,
+        "{steps} steps: too few for the marks' bound to matter"
+    );
     assert!(
         (long as f64) < 1.10 * short as f64,
         "peak RSS {long} kB for 3600 s against {short} kB for 60 s ({steps} steps)"

@@ -101,16 +101,18 @@ fn allocations_do_not_grow_with_run_length_in_wind_shear_and_turbulence() {
             { "kind": "turbulence", "wind_20ft_m_s": 3.0, "seed": 4 }
         ]),
     ] {
+        // both flown once first, so both find their turbulent field already synthesised
+        // (FrozenTurbulence::shared) and neither pays for it in the count
+        let _ = allocations_in_air(10.0, wind.clone());
+        let _ = allocations_in_air(40.0, wind.clone());
         let (short, steps_short) = allocations_in_air(10.0, wind.clone());
         let (long, steps_long) = allocations_in_air(40.0, wind.clone());
         assert!(
             steps_long > 3 * steps_short,
             "{steps_short} vs {steps_long}"
         );
-        // fewer is fine: the 40-s flight may reuse the 10-s flight's turbulent field when
-        // their inputs agree (FrozenTurbulence::shared), and skip its synthesis
         assert!(
-            long <= short + 2,
+            (short..=short + 2).contains(&long),
             "{wind}: {short} allocations for 10 s, {long} for 40 s"
         );
     }

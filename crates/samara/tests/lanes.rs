@@ -501,8 +501,11 @@ fn fill_varying(cases: &[(LaneCase, Option<usize>)]) -> (LaneState, Vec<[f64; 12
     for (l, th) in models.iter().enumerate() {
         model.set_lane(l, th);
     }
-    let winds: [Option<&samara::wind::WindField>; LANES] =
-        std::array::from_fn(|l| model.varies(l).then_some(&models[l].air.wind));
+    let winds: [Option<&samara::wind::WindField>; LANES] = std::array::from_fn(|l| {
+        // a lane whose wind is not uniform and steady takes its field (as set_lane decides)
+        let w = &models[l].air.wind;
+        w.uniform().is_none().then_some(w)
+    });
     let mut dy = [[0.0; LANES]; 12];
     model.derivative_in(&t, &y, &laws, &winds, &mut dy);
     (dy, scalar)

@@ -48,9 +48,6 @@ pub struct LaneModel {
     /// The uniform steady wind W (m/s, inertial axes) of each lane, component-major; +0 in
     /// still air, where subtracting it changes no bit (and +0 in a lane whose wind varies).
     wind: [Lane; 3],
-    /// Whether the lane's wind varies in time or space (then evaluated at each call from the
-    /// field passed in).
-    varying: [bool; LANES],
     /// Node positions and half weights 0.5 w dr per lane, node-major.
     r: Vec<Lane>,
     half_weight: Vec<Lane>,
@@ -71,7 +68,6 @@ impl Default for LaneModel {
             density: [0.0; LANES],
             cd0: [0.0; LANES],
             wind: [[0.0; LANES]; 3],
-            varying: [false; LANES],
             r: Vec::new(),
             half_weight: Vec::new(),
         }
@@ -107,7 +103,6 @@ impl LaneModel {
         self.density[lane] = model.air.density(&[0.0; 3]);
         self.cd0[lane] = model.aero.law.cd0;
         let wind = model.air.wind.uniform();
-        self.varying[lane] = wind.is_none();
         let wind = wind.unwrap_or_default();
         for i in 0..3 {
             self.wind[i][lane] = wind[i];
@@ -128,12 +123,6 @@ impl LaneModel {
             self.r[j][lane] = r;
             self.half_weight[j][lane] = w;
         }
-    }
-
-    /// Whether lane `lane`'s wind varies in time or space (its field must then be passed to
-    /// [`LaneModel::derivative_in`]).
-    pub fn varies(&self, lane: usize) -> bool {
-        self.varying[lane]
     }
 
     /// dy/dt of every lane at its own time `t`, state `y` and moving-mass law `laws`, every
