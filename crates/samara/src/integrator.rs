@@ -654,6 +654,9 @@ mod tests {
         }
     }
 
+    /// Rust neither contracts `a * b + c` nor lets `target_feature` change an f64 operation, so
+    /// this holds by the language's rules; it stays as a guard against a compiler (or a future
+    /// edit writing `mul_add`) breaking the promise that both builds give the same bits.
     #[test]
     fn the_avx2_step_gives_the_bits_of_the_portable_step() {
         #[cfg(target_arch = "x86_64")]

@@ -247,6 +247,15 @@ pub(crate) fn sample_due(tk: f64, upto: f64, dt: f64, strict: bool) -> Option<bo
     due.then(|| (tk - upto).abs() <= slack)
 }
 
+/// Whether the final state at `t` closes the record: unless the last sample (at
+/// `last_emitted`) already sits on it, within round-off relative to the interval `dt` but
+/// never more than the flight from `t0` (an interval of 1e9 times the duration must not hide
+/// the final state behind the first sample).
+pub(crate) fn final_state_due(last_emitted: Option<f64>, t: f64, t0: f64, dt: Option<f64>) -> bool {
+    let tol = 1e-9 * dt.unwrap_or(1.0).min((t - t0).abs().max(1e-300));
+    last_emitted.is_none_or(|ts| (ts - t).abs() > tol)
+}
+
 /// The first boundary after `t`: a breakpoint or a sample time of the actuator, or `t_end`.
 /// The actuator is asked from just past `t`, so a boundary that round-off puts a hair before
 /// or on `t` (a sample time computed as k dt) is not taken twice.
@@ -384,15 +393,7 @@ where
         }
     }
 
-    // The final state closes the record unless a sample already sits on it.
-    // (relative to the interval, but never more than the flight: an interval of 1e9 times
-    // the duration must not hide the final state behind the first sample)
-    let tol = 1e-9
-        * settings
-            .output_interval
-            .unwrap_or(1.0)
-            .min((t - t0).abs().max(1e-300));
-    if sampler.last_emitted.is_none_or(|ts| (ts - t).abs() > tol) {
+    if final_state_due(sampler.last_emitted, t, t0, settings.output_interval) {
         sampler.emit(t, &y, &input, observer);
     } else {
         sampler.fill_row(t, &y, &input);

@@ -162,12 +162,7 @@ impl<'a> Simulation<'a> {
         let sc = self.scenario;
         let model = F::build(sc)?;
         let mut actuator = Primed {
-            inner: self
-                .actuator
-                .unwrap_or_else(|| match crate::guidance::GuidedActuator::of(sc) {
-                    Some(c) => Box::new(c),
-                    None => Box::new(sc.actuator.actuator()),
-                }),
+            inner: self.actuator.unwrap_or_else(|| actuator_of(sc)),
             first: None,
         };
         // The mass's initial position sets the initial state of formulations that track the
@@ -267,6 +262,16 @@ pub fn simulate(scenario: &Scenario) -> Result<RunOutput, SetupError> {
 struct Primed<'a> {
     inner: Box<dyn Actuator<MassLaw> + 'a>,
     first: Option<MassLaw>,
+}
+
+/// The actuator a scenario's mass follows when the caller gives none: its `[controller]`
+/// ([`crate::guidance::GuidedActuator`], reading its `[sensors]`) if it has one, else its
+/// moving-mass profile. The scalar path and the lanes both take it from here.
+pub(crate) fn actuator_of(sc: &Scenario) -> Box<dyn Actuator<MassLaw>> {
+    match crate::guidance::GuidedActuator::of(sc) {
+        Some(c) => Box::new(c),
+        None => Box::new(sc.actuator.actuator()),
+    }
 }
 
 impl Actuator<MassLaw> for Primed<'_> {

@@ -521,7 +521,7 @@ mod tests {
     use crate::analysis;
 
     #[test]
-    fn the_sampled_summary_is_the_window_analysis_of_the_trajectory_bit_for_bit() {
+    fn the_sampled_summary_is_the_window_analysis_of_the_trajectory_to_round_off() {
         let s = crate::scenario::Scenario::preset("case1")
             .unwrap()
             .with_overrides(&["run.duration_s=4.0", "run.output_interval_s=0.01"])

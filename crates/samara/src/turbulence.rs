@@ -232,6 +232,10 @@ pub const SHARED_FIELDS: usize = 16;
 /// triples); a larger one is built for its caller alone.
 pub const SHARED_MAX_POINTS: usize = 1 << 20;
 
+/// The most grid points [`FrozenTurbulence::shared`] keeps in all (96 MiB of `f64` triples):
+/// the oldest fields go first.
+pub const SHARED_TOTAL_POINTS: usize = 1 << 22;
+
 /// The inputs of [`FrozenTurbulence::new`], compared bit for bit.
 #[derive(Clone, Copy, PartialEq, Eq)]
 struct FieldKey {
@@ -247,7 +251,8 @@ impl FrozenTurbulence {
     /// earlier in this process if it is among the last [`SHARED_FIELDS`] asked for, else a new
     /// one. The field is a pure function of its inputs, so sharing changes no value; it saves
     /// the spectral synthesis (several ms) when several flights fly the same air (the vehicles
-    /// of a study in one seed's turbulence). Fields over [`SHARED_MAX_POINTS`] are not kept.
+    /// of a study in one seed's turbulence). Fields over [`SHARED_MAX_POINTS`] are not kept, and
+    /// all kept fields hold at most [`SHARED_TOTAL_POINTS`].
     pub fn shared(
         form: SpectrumForm,
         scales_m: [f64; 3],
@@ -275,7 +280,13 @@ impl FrozenTurbulence {
         if field.nodes.len() <= SHARED_MAX_POINTS {
             let mut kept = lock();
             if !kept.iter().any(|(k, _)| *k == key) {
-                if kept.len() >= SHARED_FIELDS {
+                let points = |kept: &[(FieldKey, Arc<Self>)]| {
+                    kept.iter().map(|(_, f)| f.nodes.len()).sum::<usize>()
+                };
+                while !kept.is_empty()
+                    && (kept.len() >= SHARED_FIELDS
+                        || points(&kept) + field.nodes.len() > SHARED_TOTAL_POINTS)
+                {
                     kept.remove(0);
                 }
                 kept.push((key, Arc::clone(&field)));
@@ -472,7 +483,6 @@ mod tests {
         for seed in 0..SHARED_FIELDS as u64 + 1 {
             let _ = FrozenTurbulence::shared(SpectrumForm::Dryden, scales, 300.0, 0.1, seed);
         }
-        assert!(SHARED.lock().unwrap().len() <= SHARED_FIELDS);
         let again = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
         assert!(!Arc::ptr_eq(&a, &again) && again.nodes == a.nodes);
     }

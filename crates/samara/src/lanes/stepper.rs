@@ -19,15 +19,13 @@ use std::time::Instant;
 use differential_equations::tableau::ButcherTableau;
 
 use super::thesis::{Lane, LaneModel, LaneState, LANES};
-use crate::actuator::{MassLaw, ProfileActuator};
+use crate::actuator::MassLaw;
 use crate::control::Actuator;
 use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
-use crate::guidance::GuidedActuator;
 use crate::integrator::{initial_step, tiny_step, StepError};
-use crate::observation::Observation;
 use crate::observer::Observer;
 use crate::propagate::{locate_on, segment_end, step_failure};
 use crate::scenario::Scenario;
@@ -125,44 +123,6 @@ impl BuiltIn {
     }
 }
 
-/// A lane's moving-mass actuator, as `Simulation::run` chooses it: the scenario's
-/// `[controller]` ([`GuidedActuator`], reading its `[sensors]` at each sample) if it has one,
-/// else its moving-mass profile.
-enum LaneActuator {
-    Profile(ProfileActuator),
-    Guided(Box<GuidedActuator>),
-}
-
-impl LaneActuator {
-    fn of(scenario: &Scenario) -> Self {
-        match GuidedActuator::of(scenario) {
-            Some(c) => Self::Guided(Box::new(c)),
-            None => Self::Profile(scenario.actuator.actuator()),
-        }
-    }
-}
-
-impl Actuator<MassLaw> for LaneActuator {
-    fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        match self {
-            Self::Profile(a) => a.next_breakpoint(t),
-            Self::Guided(a) => a.next_breakpoint(t),
-        }
-    }
-    fn next_sample(&self, t: f64) -> Option<f64> {
-        match self {
-            Self::Profile(a) => a.next_sample(t),
-            Self::Guided(a) => a.next_sample(t),
-        }
-    }
-    fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
-        match self {
-            Self::Profile(a) => a.input(t_start, t_end, obs),
-            Self::Guided(a) => a.input(t_start, t_end, obs),
-        }
-    }
-}
-
 /// One flight in a lane: its model, actuator, events, observer and integrator scalars.
 struct Flight {
     /// Position of the scenario in the caller's list.
@@ -172,7 +132,8 @@ struct Flight {
     varying: bool,
     /// Started or restarted, its first derivative and step not yet taken ([`Batch::prime`]).
     pending: bool,
-    actuator: LaneActuator,
+    /// As `Simulation::run` chooses it ([`crate::simulation::actuator_of`]).
+    actuator: Box<dyn Actuator<MassLaw>>,
     law: MassLaw,
     events: Vec<BuiltIn>,
     g_prev: Vec<f64>,
@@ -249,8 +210,8 @@ impl Recording {
     fn needs_dense(&self, t_prev: f64, upto: f64) -> bool {
         let Some(dt) = self.dt else { return false };
         let tk = self.next_k as f64 * dt;
-        let slack = 1e-9 * dt;
-        tk <= upto + slack && (tk - upto).abs() > slack && tk.clamp(t_prev, upto) != upto
+        crate::propagate::sample_due(tk, upto, dt, false) == Some(false)
+            && tk.clamp(t_prev, upto) != upto
     }
 
     /// `propagate`'s `Sampler::emit_samples` (t0 = 0): every sample time t_k <= `upto` (and
@@ -286,8 +247,7 @@ impl Recording {
     /// The final state closes the record unless a sample already sits on it (as
     /// `propagate`).
     fn close(&mut self, model: &Thesis, law: &MassLaw, t: f64, y: &[f64; 12]) {
-        let tol = 1e-9 * self.dt.unwrap_or(1.0).min(t.abs().max(1e-300));
-        if self.last_emitted.is_none_or(|ts| (ts - t).abs() > tol) {
+        if crate::propagate::final_state_due(self.last_emitted, t, 0.0, self.dt) {
             self.emit(model, law, t, y);
         } else {
             model.output_row(t, y, law, &mut self.row);
@@ -382,7 +342,7 @@ impl Batch {
         };
         // the controller's first input is chosen from the initial conditions as given, once
         // (as `Simulation::run`'s `Primed` actuator hands it out), then at every segment start
-        let mut actuator = LaneActuator::of(scenario);
+        let mut actuator = crate::simulation::actuator_of(scenario);
         let t_end = scenario.run.duration_s;
         let q0 = initial_q_state(scenario, model.air());
         let obs_q = initial_observation(&q0);
@@ -928,7 +888,13 @@ impl Batch {
     fn dense_lanes_body(&mut self, which: &[bool; LANES]) {
         let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
         let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
-        let winds = winds(&self.flights);
+        // only the wanted lanes evaluate their wind fields; the others' stages are discarded
+        let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
+            self.flights[l]
+                .as_deref()
+                .filter(|_| which[l])
+                .and_then(Flight::varying_wind)
+        });
         for i in STAGES + 1..DENSE_STAGES {
             let mut ts = self.t;
             let mut ys = self.y;

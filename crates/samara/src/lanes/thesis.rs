@@ -333,10 +333,11 @@ fn air_in_lanes(
         let r: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| rot[i][j][l]));
         let (w, along) = field.at(t[l], &[y[0][l], y[1][l], y[2][l]], &r[0]);
         let v_air = [y[3][l] - w[0], y[4][l] - w[1], y[5][l] - w[2]];
-        let mut d = [0.0; 3];
+        // as BodyFrame::in_air: R (v - W) and R dW/ds
+        let v = crate::kinematics::mat_vec(&r, &v_air);
+        let d = crate::kinematics::mat_vec(&r, &along);
         for i in 0..3 {
-            v_body[i][l] = r[i][0] * v_air[0] + r[i][1] * v_air[1] + r[i][2] * v_air[2];
-            d[i] = r[i][0] * along[0] + r[i][1] * along[1] + r[i][2] * along[2];
+            v_body[i][l] = v[i];
         }
         omega_aero[1][l] = omega[1][l] + d[2];
         omega_aero[2][l] = omega[2][l] - d[1];
