@@ -366,7 +366,7 @@ struct Memo {
 }
 
 /// A panel's part of a [`Memo`].
-#[derive(Default, Clone)]
+#[derive(Default)]
 struct PanelMemo {
     range: (f64, f64, f64, f64),
     curves: Vec<Vec<(f64, f64)>>,

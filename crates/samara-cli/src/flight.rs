@@ -350,13 +350,7 @@ fn csv_rows(rows: &[f64], columns: usize, out: &mut Vec<u8>) {
     // a float is at most 24 bytes, 25 with its separator: one allocation for the block
     out.reserve(rows.len() * 25);
     for row in rows.chunks_exact(columns.max(1)) {
-        for (j, x) in row.iter().enumerate() {
-            if j > 0 {
-                out.push(b',');
-            }
-            crate::output::push_shortest(*x, &mut fmt, out);
-        }
-        out.push(b'\n');
+        crate::output::push_csv_row(out, row.iter().copied(), &mut fmt);
     }
 }
 
@@ -431,13 +425,8 @@ impl<'a> TrajectoryWriter<'a> {
             )?;
             self.remover = remove_files(aside, true)?;
         }
-        let mut header: Vec<u8> = columns
-            .iter()
-            .map(|c| c.name())
-            .collect::<Vec<_>>()
-            .join(",")
-            .into_bytes();
-        header.push(b'\n');
+        let names: Vec<&str> = columns.iter().map(|c| c.name()).collect();
+        let header = crate::output::csv_header(&names)?;
         let csv_path = self.csv_path();
         let file = fs::File::create(&csv_path)
             .with_context(|| format!("creating {}", csv_path.display()))?;

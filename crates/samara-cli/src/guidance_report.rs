@@ -424,9 +424,10 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     for turbulence in [false, true] {
         for seed in 0..WIND_SEEDS {
             let (s, known) = in_wind(&b, seed, turbulence, t_fall)?;
-            wind_scenarios.push(steered(&s, known, seed, None));
-            wind_scenarios.push(steered(&s, known, seed, Some(WIND_TAU_S)));
-            wind_scenarios.push(s);
+            // in the table's order: passive, closed loop, closed loop estimating the wind
+            let closed = steered(&s, known, seed, None);
+            let estimating = steered(&s, known, seed, Some(WIND_TAU_S));
+            wind_scenarios.extend([s, closed, estimating]);
         }
     }
     let (planned_out, wind_flown) = rayon::join(|| plan(&planned), || landings(&wind_scenarios));
@@ -485,7 +486,6 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     // 4. seeded runs: the open-loop plan flown in the true winds (one batch), beside the rest
     let open_loop_scenarios: Vec<Scenario> = wind_scenarios
         .iter()
-        .skip(2)
         .step_by(3)
         .map(|s| {
             let mut ol = s.clone();
@@ -497,16 +497,11 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     let still_passive = vec![Some(passive); STILL_SEEDS as usize];
     let mut wind_rows = Vec::new();
     for (k, turbulence) in [false, true].into_iter().enumerate() {
-        let runs: Vec<[Option<[f64; 2]>; 4]> = (0..WIND_SEEDS as usize)
-            .map(|seed| {
-                let i = k * WIND_SEEDS as usize + seed;
-                [
-                    wind_flown[3 * i + 2],
-                    open_loop_flown[i],
-                    wind_flown[3 * i],
-                    wind_flown[3 * i + 1],
-                ]
-            })
+        let seeds = k * WIND_SEEDS as usize..(k + 1) * WIND_SEEDS as usize;
+        let runs: Vec<[Option<[f64; 2]>; 4]> = wind_flown[3 * seeds.start..3 * seeds.end]
+            .chunks_exact(3)
+            .zip(&open_loop_flown[seeds])
+            .map(|(w, ol)| [w[0], *ol, w[1], w[2]])
             .collect();
         let col = |k: usize| cep(&runs.iter().map(|r| r[k]).collect::<Vec<_>>());
         wind_rows.push(vec![

@@ -312,12 +312,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
                     bar.finish();
                     feet
                 },
-                || -> Result<(Sink, Vec<report::Block>)> {
-                    let mut gsink = Sink::new(out);
-                    let blocks = crate::guidance_report::section(&mut gsink, out)?;
-                    gsink.flush()?;
-                    Ok((gsink, blocks))
-                },
+                || drawn(out, |s| crate::guidance_report::section(s, out)),
             )
         },
     );

@@ -118,10 +118,9 @@ impl Sink {
         Ok(())
     }
 
-    /// Takes over the figures of `other` (a sink of the same directory, flushed), listed after
-    /// this one's.
+    /// Takes over the figures of `other` (a sink of the same directory), listed after this
+    /// one's; any it has not drawn yet are drawn by this sink's next flush.
     pub fn append(&mut self, other: Sink) {
-        debug_assert!(other.pending.is_empty(), "append a flushed sink");
         self.saved.extend(other.saved);
         self.pending.extend(other.pending);
     }

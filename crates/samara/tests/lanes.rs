@@ -597,11 +597,7 @@ fn batched_summaries_agree_with_the_scalar_path_in_varying_wind() {
     let (_, per_case) = worst_difference_of(&study);
     for (i, d) in per_case.iter().enumerate() {
         let scenario = study.spec(i).unwrap().scenario.unwrap();
-        let turbulent = scenario
-            .environment
-            .wind
-            .iter()
-            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let turbulent = turbulent(&scenario);
         let scalar = samara::summary_record::case_row(&study, i)
             .unwrap()
             .summary
@@ -656,11 +652,7 @@ fn measure_agreement_over_200_flights() {
     let (mut det, mut rough) = (0.0f64, 0.0f64);
     for (i, d) in per_case.iter().enumerate() {
         let scenario = study.spec(i).unwrap().scenario.unwrap();
-        let turbulent = scenario
-            .environment
-            .wind
-            .iter()
-            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let turbulent = turbulent(&scenario);
         let base = samara::simulation::summarize(&scenario).unwrap();
         let tumbled = base.termination.is_failure();
         if turbulent || tumbled {
@@ -812,11 +804,7 @@ fn recorded_flights_agree_with_the_scalar_simulate() {
         // in turbulence the scalar path moves as far against itself when the vehicle's mass
         // changes by 1e-15 relative (up to 8.6e-7 of a column's largest value, measured on
         // the turbulent flight here: lanes 9.4e-7)
-        let turbulent = s
-            .environment
-            .wind
-            .iter()
-            .any(|w| matches!(w, WindSpec::Turbulence { .. }));
+        let turbulent = turbulent(s);
         let tol = if turbulent { 1e-5 } else { 1e-7 };
         let lane = lanes::stepper::fly_recorded(&[s]).pop().unwrap().unwrap();
         let scalar = samara::simulation::simulate(s).unwrap();
@@ -825,8 +813,8 @@ fn recorded_flights_agree_with_the_scalar_simulate() {
         assert_eq!(tl.len(), ts.len(), "case {i}: sample count");
         assert!(tl.len() >= 2, "case {i}");
         assert_eq!(
-            format!("{:?}", lane.termination).split('{').next(),
-            format!("{:?}", scalar.termination).split('{').next(),
+            lane.termination.kind(),
+            scalar.termination.kind(),
             "case {i}"
         );
         assert_eq!(lane.events.len(), scalar.events.len(), "case {i}");
@@ -1049,4 +1037,12 @@ fn batched_optimiser_evaluations_agree_with_one_at_a_time() {
         assert_eq!(a.cost.to_bits(), b.cost.to_bits());
         assert_eq!(a.landing_m.map(f64::to_bits), b.landing_m.map(f64::to_bits));
     }
+}
+
+/// Whether `s` flies in turbulence (a flight whose step sequence round-off changes).
+fn turbulent(s: &Scenario) -> bool {
+    s.environment
+        .wind
+        .iter()
+        .any(|w| matches!(w, WindSpec::Turbulence { .. }))
 }
