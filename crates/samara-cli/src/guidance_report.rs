@@ -11,7 +11,7 @@ use anyhow::{anyhow, Result};
 use samara::actuator::MovingMassProfile;
 use samara::column::Column;
 use samara::footprint::footprint;
-use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec};
+use samara::guidance::{drop_30m, DROP_HEIGHT_M, miss_distance, ControllerKind, ControllerSpec};
 use samara::lanes::{simulate_batch, summarize_batch};
 use samara::optimise::{Objective, Outcome, Problem, Solver, SolverKind, Variable};
 use samara::reachable::{reachable_sets, Reach, ReachGrid};
@@ -27,8 +27,6 @@ use crate::output::{csv_bytes, write_atomic};
 use crate::report::{Block, Inline, Span};
 use crate::thesis_figures::Sink;
 
-/// Release height (m).
-const DROP_M: f64 = 30.0;
 /// The moving-mass fraction flown.
 const FRACTION: f64 = 0.4;
 /// Target of the seeded runs (m): 0.67 m from the release point.
@@ -561,7 +559,7 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
         .map(|(f, a)| {
             format!(
                 "{:.2} m ({a:.4} m per m of fall) at fraction {f}",
-                a * DROP_M
+                a * DROP_HEIGHT_M
             )
         })
         .collect();
@@ -571,7 +569,7 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
     Ok(vec![
         Block::Heading(2, "Beyond the thesis: steering to a target".into()),
         t(format!(
-            "The thesis names closed-loop control and trigger optimisation as future work; samara flies both (docs/guidance.md). From a {DROP_M:.0}-m drop in still air one pulse of the mass moves the landing point in any direction, a 36-mm pulse by up to {} (Figure guide-1; the passive drop lands after {t_fall:.1} s at ({:.2}, {:.2}) m). The phase-pulse law fires such pulses at the estimated precession phase that points them at the target (Figure guide-2). The open-loop plan chooses one Case 2 pulse (trigger time within one precession period after 3.4263 s, and its size) to land on the target in the planned wind: Nelder-Mead ({} flights) reached a miss of {:.3} m, the particle swarm ({} flights) {:.3} m, and the better, a trigger at {:.3} s to {:.1} mm, is flown in the true winds (Figure guide-3).",
+            "The thesis names closed-loop control and trigger optimisation as future work; samara flies both (docs/guidance.md). From a {DROP_HEIGHT_M:.0}-m drop in still air one pulse of the mass moves the landing point in any direction, a 36-mm pulse by up to {} (Figure guide-1; the passive drop lands after {t_fall:.1} s at ({:.2}, {:.2}) m). The phase-pulse law fires such pulses at the estimated precession phase that points them at the target (Figure guide-2). The open-loop plan chooses one Case 2 pulse (trigger time within one precession period after 3.4263 s, and its size) to land on the target in the planned wind: Nelder-Mead ({} flights) reached a miss of {:.3} m, the particle swarm ({} flights) {:.3} m, and the better, a trigger at {:.3} s to {:.1} mm, is flown in the true winds (Figure guide-3).",
             auth_text.join(", "),
             passive[0],
             passive[1],

@@ -9,13 +9,12 @@
 
 use rayon::prelude::*;
 use samara::footprint::footprint;
-use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec};
+use samara::guidance::{drop_30m, DROP_HEIGHT_M, miss_distance, ControllerKind, ControllerSpec};
 use samara::scenario::{FormulationKind, Scenario};
 use samara::sensors::{SensorKind, SensorsSpec};
 use samara::simulation::summarize;
 use serde_json::json;
 
-const DROP_M: f64 = 30.0;
 
 fn base(formulation: FormulationKind, fraction: f64) -> Scenario {
     let mut s = drop_30m(fraction).unwrap();
@@ -81,7 +80,7 @@ fn main() {
             let worst = rows.iter().map(|r| r.2).fold(0.0, f64::max);
             println!(
                 "| {formulation:?} | {kind:?} | {frac} | {reach:.2} | {:.3} | {:.3} | {worst:.0} |",
-                reach / DROP_M,
+                reach / DROP_HEIGHT_M,
                 reach / t
             );
         }

@@ -421,6 +421,9 @@ impl Actuator<MassLaw> for GuidedActuator {
     }
 }
 
+/// The release height of [`drop_30m`] (m above the ground at z = 0).
+pub const DROP_HEIGHT_M: f64 = 30.0;
+
 /// The guidance studies' drop: the `baseline` preset released at 30 m over ground at 0 m,
 /// 120 s long with only the final row kept, at rtol = atol = 1e-6, flying the moving-mass
 /// `fraction`. `samara reproduce`'s guidance section and the `guidance_study` and
@@ -432,8 +435,8 @@ impl Actuator<MassLaw> for GuidedActuator {
 pub fn drop_30m(fraction: f64) -> Result<Scenario, ScenarioError> {
     Scenario::preset("baseline")
         .expect("the baseline preset is built in")
+        .with("initial.z_m", DROP_HEIGHT_M)?
         .with_overrides(&[
-            "initial.z_m=30",
             "run.ground_altitude_m=0",
             "run.duration_s=120",
             "run.output_interval_s=0",
