@@ -11,7 +11,7 @@ use anyhow::{anyhow, Result};
 use samara::actuator::MovingMassProfile;
 use samara::column::Column;
 use samara::footprint::footprint;
-use samara::guidance::{drop_30m, DROP_HEIGHT_M, miss_distance, ControllerKind, ControllerSpec};
+use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec, DROP_HEIGHT_M};
 use samara::lanes::{simulate_batch, summarize_batch};
 use samara::optimise::{Objective, Outcome, Problem, Solver, SolverKind, Variable};
 use samara::reachable::{reachable_sets, Reach, ReachGrid};

@@ -9,12 +9,11 @@
 
 use rayon::prelude::*;
 use samara::footprint::footprint;
-use samara::guidance::{drop_30m, DROP_HEIGHT_M, miss_distance, ControllerKind, ControllerSpec};
+use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec, DROP_HEIGHT_M};
 use samara::scenario::{FormulationKind, Scenario};
 use samara::sensors::{SensorKind, SensorsSpec};
 use samara::simulation::summarize;
 use serde_json::json;
-
 
 fn base(formulation: FormulationKind, fraction: f64) -> Scenario {
     let mut s = drop_30m(fraction).unwrap();

@@ -616,6 +616,32 @@ fn assert_agrees(new: &[f64], old: &[f64], floor: &[f64], what: &str) {
 }
 
 /// A moving-mass law: still at s (slope 0) or moving at s_dot through s at t.
+/// Checks the right-hand side `rhs` (run with each kernel this CPU has) against `reference`
+/// at `y`: within 1e-12 of its norm and each component within its round-off floor
+/// ([`assert_agrees`]), and every kernel the same bits as the first (plain arithmetic in
+/// each). On a CPU without AVX2 only the portable kernel runs, and the bit check has nothing
+/// to compare; `the_kernels_give_identical_loads` says so.
+fn agrees_on_every_kernel<const N: usize>(
+    y: &[f64; N],
+    reference: impl Fn(&[f64; N], &mut [f64; N]),
+    mut rhs: impl FnMut(NodeKernel, &mut [f64; N]),
+    what: &str,
+) -> Result<(), TestCaseError> {
+    let mut old = [0.0; N];
+    reference(y, &mut old);
+    let floor = round_off_floor(y, reference);
+    let mut first: Option<[f64; N]> = None;
+    for kernel in kernels() {
+        let mut new = [0.0; N];
+        rhs(kernel, &mut new);
+        assert_agrees(&new, &old, &floor, &format!("{what} {kernel:?} at {y:?}"));
+        let bits = |v: &[f64; N]| v.map(f64::to_bits);
+        let first = *first.get_or_insert(new);
+        prop_assert_eq!(bits(&new), bits(&first), "{} {:?}", what, kernel);
+    }
+    Ok(())
+}
+
 fn law(t: f64, s: f64, s_dot: f64, phase: bool) -> MassLaw {
     if phase {
         MassLaw::PhaseSine {
@@ -660,20 +686,11 @@ proptest! {
             let reference = |y: &[f64; 12], out: &mut [f64; 12]| {
                 reference::thesis_derivative(&blade, &frozen.vehicle, &frozen.air, t, y, &law, out)
             };
-            let mut old = [0.0; 12];
-            reference(&y, &mut old);
-            let floor = round_off_floor(&y, reference);
-            let mut first: Option<[f64; 12]> = None;
-            for kernel in kernels() {
+            let rhs = |kernel: NodeKernel, out: &mut [f64; 12]| {
                 model.aero.set_kernel(kernel).unwrap();
-                let mut new = [0.0; 12];
-                model.derivative(t, &y, &law, &mut new);
-                assert_agrees(&new, &old, &floor, &format!("thesis {kernel:?} at {y:?}"));
-                // plain arithmetic in every kernel: the same bits
-                let bits = |v: &[f64; 12]| v.map(f64::to_bits);
-                let first = *first.get_or_insert(new);
-                prop_assert_eq!(bits(&new), bits(&first), "thesis {:?}", kernel);
-            }
+                model.derivative(t, &y, &law, out);
+            };
+            agrees_on_every_kernel(&y, reference, rhs, "thesis")?;
         }
     }
 
@@ -699,20 +716,11 @@ proptest! {
             let reference = |y: &[f64; 13], out: &mut [f64; 13]| {
                 reference::rigid_derivative(&blade, &frozen.vehicle, &frozen.air, t, y, &law, out)
             };
-            let mut old = [0.0; 13];
-            reference(&y13, &mut old);
-            let floor = round_off_floor(&y13, reference);
-            let mut first: Option<[f64; 13]> = None;
-            for kernel in kernels() {
+            let rhs = |kernel: NodeKernel, out: &mut [f64; 13]| {
                 model.aero.set_kernel(kernel).unwrap();
-                let mut new = [0.0; 13];
-                model.derivative(t, &y13, &law, &mut new);
-                assert_agrees(&new, &old, &floor, &format!("rigid-body {kernel:?} at {y13:?}"));
-                // plain arithmetic in every kernel: the same bits
-                let bits = |v: &[f64; 13]| v.map(f64::to_bits);
-                let first = *first.get_or_insert(new);
-                prop_assert_eq!(bits(&new), bits(&first), "rigid-body {:?}", kernel);
-            }
+                model.derivative(t, &y13, &law, out);
+            };
+            agrees_on_every_kernel(&y13, reference, rhs, "rigid-body")?;
         }
     }
 }
@@ -722,6 +730,12 @@ fn the_kernels_give_identical_loads() {
     // Plain arithmetic in both (no contraction into FMA), so AVX2 and portable are bit-equal.
     let scenario = Scenario::preset("case2").unwrap();
     let mut model = Thesis::build(&scenario).unwrap();
+    if kernels().len() < 2 {
+        eprintln!(
+            "only the portable node kernel runs on this CPU (no AVX2+FMA): the kernel bit checks \
+             here and in the right-hand-side agreement tests have nothing to compare"
+        );
+    }
     let mut results = Vec::new();
     for kernel in kernels() {
         model.aero.set_kernel(kernel).unwrap();
