@@ -75,21 +75,24 @@ pub struct Propagation<const N: usize> {
     pub steps: u64,
 }
 
-/// Builds output rows (unwrapping angles) and emits the samples of one run.
-struct Sampler<'m, D: Output<N>, const N: usize> {
-    model: &'m D,
+/// Builds output rows (unwrapping angles) and emits the samples of one run: the samples at
+/// exactly t0 + k dt, the first state when there is no interval, and the final state. The
+/// scalar propagator and the lanes' recorded flights (`lanes::stepper`) both sample through
+/// it, so they take the same samples and unwrap the same columns.
+pub(crate) struct Sampler {
     t0: f64,
     dt: Option<f64>,
     next_k: u64,
-    row: Vec<f64>,
+    /// The last row built (the final row once [`Sampler::close`] ran).
+    pub(crate) row: Vec<f64>,
     unwrap_last: Vec<f64>,
     last_emitted: Option<f64>,
 }
 
-impl<'m, D: Output<N>, const N: usize> Sampler<'m, D, N> {
-    fn new(model: &'m D, t0: f64, dt: Option<f64>) -> Self {
+impl Sampler {
+    /// A sampler of `model`'s rows every `dt` from `t0` (None: the first and last states).
+    pub(crate) fn new<D: Output<N>, const N: usize>(model: &D, t0: f64, dt: Option<f64>) -> Self {
         Self {
-            model,
             t0,
             dt,
             next_k: 0,
@@ -99,9 +102,15 @@ impl<'m, D: Output<N>, const N: usize> Sampler<'m, D, N> {
         }
     }
 
-    fn fill_row(&mut self, t: f64, y: &[f64; N], input: &D::Input) {
-        self.model.output_row(t, y, input, &mut self.row);
-        for (j, &c) in self.model.unwrapped_columns().iter().enumerate() {
+    fn fill_row<D: Output<N>, const N: usize>(
+        &mut self,
+        model: &D,
+        t: f64,
+        y: &[f64; N],
+        input: &D::Input,
+    ) {
+        model.output_row(t, y, input, &mut self.row);
+        for (j, &c) in model.unwrapped_columns().iter().enumerate() {
             let v = if self.unwrap_last[j].is_nan() {
                 self.row[c]
             } else {
@@ -112,26 +121,59 @@ impl<'m, D: Output<N>, const N: usize> Sampler<'m, D, N> {
         }
     }
 
-    fn emit<O: Observer + ?Sized>(&mut self, t: f64, y: &[f64; N], input: &D::Input, obs: &mut O) {
-        self.fill_row(t, y, input);
+    fn emit<D: Output<N>, O: Observer + ?Sized, const N: usize>(
+        &mut self,
+        model: &D,
+        t: f64,
+        y: &[f64; N],
+        input: &D::Input,
+        obs: &mut O,
+    ) {
+        self.fill_row(model, t, y, input);
         obs.sample(&self.row);
         self.last_emitted = Some(t);
     }
 
-    /// Emits every sample time t_k <= `upto` (and < `upto` when `strict`) inside the last
-    /// step, interpolating; `y_at_upto` is the state at `upto`.
-    #[allow(clippy::too_many_arguments)]
-    fn emit_samples<F, O: Observer + ?Sized>(
+    /// The run's first state (t0, y0) is a sample when there is no output interval.
+    pub(crate) fn start<D: Output<N>, O: Observer + ?Sized, const N: usize>(
         &mut self,
+        model: &D,
+        y0: &[f64; N],
+        input: &D::Input,
+        obs: &mut O,
+    ) {
+        if self.dt.is_none() {
+            self.emit(model, self.t0, y0, input, obs);
+        }
+    }
+
+    /// Whether the step from `t_prev` to `upto` holds a sample that must be interpolated (one
+    /// due not within round-off of `upto`), as [`Sampler::emit_samples`] decides it.
+    pub(crate) fn needs_interpolation(&self, t_prev: f64, upto: f64) -> bool {
+        let Some(dt) = self.dt else { return false };
+        let tk = self.t0 + self.next_k as f64 * dt;
+        sample_due(tk, upto, dt, false) == Some(false) && tk.clamp(t_prev, upto) != upto
+    }
+
+    /// Emits every sample time t_k <= `upto` (and < `upto` when `strict`) inside the last
+    /// step, from `t_prev`, interpolating by `interpolate`; `y_at_upto` is the state at
+    /// `upto`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(crate) fn emit_samples<D, O, I, const N: usize>(
+        &mut self,
+        model: &D,
+        t_prev: f64,
         upto: f64,
         strict: bool,
         y_at_upto: &[f64; N],
-        stepper: &mut Stepper<N>,
-        f: &F,
+        mut interpolate: I,
         input: &D::Input,
         obs: &mut O,
     ) where
-        F: Fn(f64, &[f64; N], &mut [f64; N]),
+        D: Output<N>,
+        O: Observer + ?Sized,
+        I: FnMut(f64) -> [f64; N],
     {
         let Some(dt) = self.dt else { return };
         loop {
@@ -142,10 +184,41 @@ impl<'m, D: Output<N>, const N: usize> Sampler<'m, D, N> {
             let y = if at_upto {
                 *y_at_upto
             } else {
-                stepper.interpolate(f, tk.clamp(stepper.t_prev(), upto))
+                interpolate(tk.clamp(t_prev, upto))
             };
-            self.emit(tk.min(upto), &y, input, obs);
+            self.emit(model, tk.min(upto), &y, input, obs);
             self.next_k += 1;
+        }
+    }
+
+    /// After an accepted step ending at (t, y): without an output interval the rows are still
+    /// built, so the unwrapping stays continuous up to the final state.
+    pub(crate) fn stepped<D: Output<N>, const N: usize>(
+        &mut self,
+        model: &D,
+        t: f64,
+        y: &[f64; N],
+        input: &D::Input,
+    ) {
+        if self.dt.is_none() && !model.unwrapped_columns().is_empty() {
+            self.fill_row(model, t, y, input);
+        }
+    }
+
+    /// The final state (t, y) closes the record unless the last sample already sits on it
+    /// ([`final_state_due`]); either way it is the final row.
+    pub(crate) fn close<D: Output<N>, O: Observer + ?Sized, const N: usize>(
+        &mut self,
+        model: &D,
+        t: f64,
+        y: &[f64; N],
+        input: &D::Input,
+        obs: &mut O,
+    ) {
+        if final_state_due(self.last_emitted, t, self.t0, self.dt) {
+            self.emit(model, t, y, input, obs);
+        } else {
+            self.fill_row(model, t, y, input);
         }
     }
 }
@@ -237,7 +310,7 @@ pub(crate) fn step_failure(e: &StepError) -> Failure {
 
 /// Whether the sample at `tk` is due before `upto` (strictly before it, or up to it), within
 /// round-off of the sample interval `dt`: None if not, else whether it is `upto` itself.
-pub(crate) fn sample_due(tk: f64, upto: f64, dt: f64, strict: bool) -> Option<bool> {
+fn sample_due(tk: f64, upto: f64, dt: f64, strict: bool) -> Option<bool> {
     let slack = 1e-9 * dt;
     let due = if strict {
         tk < upto - slack
@@ -251,7 +324,7 @@ pub(crate) fn sample_due(tk: f64, upto: f64, dt: f64, strict: bool) -> Option<bo
 /// `last_emitted`) already sits on it, within round-off relative to the interval `dt` but
 /// never more than the flight from `t0` (an interval of 1e9 times the duration must not hide
 /// the final state behind the first sample).
-pub(crate) fn final_state_due(last_emitted: Option<f64>, t: f64, t0: f64, dt: Option<f64>) -> bool {
+fn final_state_due(last_emitted: Option<f64>, t: f64, t0: f64, dt: Option<f64>) -> bool {
     let tol = 1e-9 * dt.unwrap_or(1.0).min((t - t0).abs().max(1e-300));
     last_emitted.is_none_or(|ts| (ts - t).abs() > tol)
 }
@@ -311,9 +384,7 @@ where
             cause: Box::new(cause),
         });
     } else {
-        if settings.output_interval.is_none() {
-            sampler.emit(t0, &y0, &input, observer);
-        }
+        sampler.start(model, &y0, &input, observer);
         'segments: while t < t_end {
             let seg_end = segment_end(actuator, t, t_end);
             if !first {
@@ -324,7 +395,9 @@ where
             let f = |tt: f64, yy: &[f64; N], dy: &mut [f64; N]| model.derivative(tt, yy, &law, dy);
             stepper.init(&f, t, &y, seg_end);
             // a sample that falls exactly on the segment start
-            sampler.emit_samples(t, false, &y, &mut stepper, &f, &law, observer);
+            let t_prev = stepper.t_prev();
+            let interpolate = |c| stepper.interpolate(&f, c);
+            sampler.emit_samples(model, t_prev, t, false, &y, interpolate, &law, observer);
             while stepper.t() < seg_end {
                 if let Err(e) = stepper.step(&f, seg_end) {
                     termination = Termination::Failed(step_failure(&e));
@@ -373,7 +446,9 @@ where
                                 // the step ends at the located event, not past it
                                 observer.step(&obs_e);
                             }
-                            sampler.emit_samples(te, true, &ye, &mut stepper, &f, &law, observer);
+                            let interpolate = |c| stepper.interpolate(&f, c);
+                            #[rustfmt::skip]
+                            sampler.emit_samples(model, t_prev, te, true, &ye, interpolate, &law, observer);
                             termination = stop;
                             (t, y) = (te, ye);
                             break 'segments;
@@ -383,21 +458,16 @@ where
                         observer.step(&obs);
                     }
                 }
-                sampler.emit_samples(t_curr, false, &y_curr, &mut stepper, &f, &law, observer);
-                if settings.output_interval.is_none() && !model.unwrapped_columns().is_empty() {
-                    // keep the unwrapping continuous even without samples
-                    sampler.fill_row(t_curr, &y_curr, &law);
-                }
+                let interpolate = |c| stepper.interpolate(&f, c);
+                #[rustfmt::skip]
+                sampler.emit_samples(model, t_prev, t_curr, false, &y_curr, interpolate, &law, observer);
+                sampler.stepped(model, t_curr, &y_curr, &law);
             }
             (t, y) = (stepper.t(), *stepper.y());
         }
     }
 
-    if final_state_due(sampler.last_emitted, t, t0, settings.output_interval) {
-        sampler.emit(t, &y, &input, observer);
-    } else {
-        sampler.fill_row(t, &y, &input);
-    }
+    sampler.close(model, t, &y, &input, observer);
     Propagation {
         t_final: t,
         y_final: y,
@@ -406,5 +476,74 @@ where
         events: fired,
         rhs_evaluations: stepper.evaluations(),
         steps,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::column::Column;
+    use crate::observer::Recorder;
+
+    /// An angle turning at 2 rad/s, written wrapped into (-pi, pi] (as the rigid body's Euler
+    /// angles are), which the sampler must unwrap.
+    struct Turning;
+
+    impl Dynamics<1> for Turning {
+        type Input = ();
+        fn derivative(&self, _: f64, _: &[f64; 1], _: &(), dy: &mut [f64; 1]) {
+            dy[0] = 2.0;
+        }
+    }
+
+    impl Output<1> for Turning {
+        fn columns(&self) -> &'static [Column] {
+            &[Column::T, Column::Phi]
+        }
+        fn output_row(&self, t: f64, y: &[f64; 1], _: &(), row: &mut [f64]) {
+            row[0] = t;
+            row[1] = y[0].sin().atan2(y[0].cos());
+        }
+        fn unwrapped_columns(&self) -> &'static [usize] {
+            &[1]
+        }
+    }
+
+    /// Drives a sampler as the propagator and the lanes do (first state, the samples of each
+    /// step of 0.3 s on the exact interpolant, every step, the final state at 10 s).
+    fn sampled(dt: Option<f64>) -> (Recorder, Vec<f64>) {
+        let (model, y) = (Turning, |t: f64| [2.0 * t]);
+        let mut rec = Recorder::default();
+        rec.start(model.columns());
+        let mut s = Sampler::new(&model, 0.0, dt);
+        s.start(&model, &y(0.0), &(), &mut rec);
+        let mut t = 0.0;
+        while t < 10.0 {
+            let t_next = (t + 0.3f64).min(10.0);
+            s.emit_samples(&model, t, t_next, false, &y(t_next), y, &(), &mut rec);
+            s.stepped(&model, t_next, &y(t_next), &());
+            t = t_next;
+        }
+        s.close(&model, t, &y(t), &(), &mut rec);
+        (rec, s.row)
+    }
+
+    #[test]
+    fn the_sampler_takes_every_k_dt_and_unwraps_the_wrapped_columns() {
+        let (rec, last) = sampled(Some(0.25));
+        let tr = &rec.trajectory;
+        assert_eq!(tr.len(), 41);
+        for (k, (&t, &phi)) in tr.columns[0].iter().zip(&tr.columns[1]).enumerate() {
+            // a sample within round-off of a step's end takes the end's time
+            assert!((t - k as f64 * 0.25).abs() < 1e-12, "sample {k} at {t}");
+            assert!((phi - 2.0 * t).abs() < 1e-12, "{phi} at {t}");
+        }
+        assert!((last[1] - 20.0).abs() < 1e-12);
+        // without an interval: the first and last states, the angle unwrapped across the
+        // steps between them
+        let (rec, last) = sampled(None);
+        assert_eq!(rec.trajectory.columns[0], [0.0, 10.0]);
+        assert!((rec.trajectory.columns[1][1] - 20.0).abs() < 1e-12);
+        assert_eq!(last[1], rec.trajectory.columns[1][1]);
     }
 }

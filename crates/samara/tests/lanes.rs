@@ -798,6 +798,42 @@ fn a_recorded_flight_is_the_same_bits_whatever_its_lane_and_companions() {
     }
 }
 
+/// The lanes take a recorded flight's samples where the scalar `simulate` takes them (both
+/// through `propagate`'s sampler): the same count and the same times to the bit, over output
+/// intervals that divide the flight, do not, exceed it or are off (the first and last states
+/// only), in Case 2 (the mass's profile restarts the integration at its breakpoints) and in
+/// drops the ground stops between two samples (the last time, the located impact, within
+/// 1e-9 s).
+#[test]
+fn recorded_flights_take_the_samples_of_the_scalar_simulate() {
+    for preset in ["case2", "baseline"] {
+        for dt in [0.0, 0.05, 0.0123, 0.5, 2.5, 40.0] {
+            let mut s = Scenario::preset(preset).unwrap();
+            s.run.output_interval_s = dt;
+            s.run.duration_s = 2.5;
+            if preset == "baseline" {
+                s.initial.z_m = 1.0;
+                s.run.ground_altitude_m = Some(0.0);
+                s.run.duration_s = 30.0;
+            }
+            let lane = lanes::stepper::fly_recorded(&[&s]).pop().unwrap().unwrap();
+            let scalar = samara::simulation::simulate(&s).unwrap();
+            let (tl, ts) = (&lane.trajectory.columns[0], &scalar.trajectory.columns[0]);
+            assert_eq!(tl.len(), ts.len(), "{preset}, dt {dt}: sample count");
+            let n = tl.len();
+            assert!(n >= 2, "{preset}, dt {dt}");
+            assert_eq!(tl[..n - 1], ts[..n - 1], "{preset}, dt {dt}: times");
+            let stopped = scalar.termination.is_event("ground");
+            assert_eq!(stopped, preset == "baseline", "{preset}, dt {dt}");
+            if stopped {
+                assert!((tl[n - 1] - ts[n - 1]).abs() < 1e-9, "{preset}, dt {dt}");
+            } else {
+                assert_eq!(tl[n - 1], ts[n - 1], "{preset}, dt {dt}: last time");
+            }
+        }
+    }
+}
+
 #[test]
 fn recorded_flights_agree_with_the_scalar_simulate() {
     for (i, s) in recorded_scenarios().iter().enumerate() {

@@ -26,8 +26,8 @@ use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
 use crate::integrator::{initial_step, tiny_step, StepError};
-use crate::observer::Observer;
-use crate::propagate::{locate_on, segment_end, step_failure};
+use crate::observer::{Observer, Recorder};
+use crate::propagate::{locate_on, segment_end, step_failure, Sampler};
 use crate::scenario::Scenario;
 use crate::simulation::{initial_observation, RunOutput};
 use crate::summary::{FlightSummary, RunStats, SummaryObserver};
@@ -170,16 +170,12 @@ fn winds(flights: &[Option<Box<Flight>>; LANES]) -> [Option<&WindField>; LANES] 
     std::array::from_fn(|l| flights[l].as_deref().and_then(Flight::varying_wind))
 }
 
-/// What a recorded flight keeps besides its summary, as `propagate`'s sampler and
-/// `Simulation::run` keep it: samples at t_k = k dt interpolated on the dense output, the
-/// events that fired, and the final row.
+/// What a recorded flight keeps besides its summary, as `Simulation::run` keeps it: the
+/// samples (taken by `propagate`'s own [`Sampler`], at t_k = k dt interpolated on the dense
+/// output), the events that fired, and the final row.
 struct Recording {
-    /// Output interval (None: the first and last states only).
-    dt: Option<f64>,
-    next_k: u64,
-    row: Vec<f64>,
-    last_emitted: Option<f64>,
-    trajectory: Trajectory,
+    sampler: Sampler,
+    recorder: Recorder,
     events: Vec<crate::event::EventRecord>,
 }
 
@@ -187,70 +183,15 @@ impl Recording {
     fn new(model: &Thesis, scenario: &Scenario) -> Self {
         let dt = scenario.run.output_interval_s;
         Self {
-            dt: (dt > 0.0).then_some(dt),
-            next_k: 0,
-            row: vec![0.0; model.columns().len()],
-            last_emitted: None,
-            trajectory: Trajectory::with_capacity(
-                model.columns(),
-                Trajectory::planned_samples(scenario.run.duration_s, dt),
-            ),
+            sampler: Sampler::new(model, 0.0, (dt > 0.0).then_some(dt)),
+            recorder: Recorder {
+                trajectory: Trajectory::with_capacity(
+                    model.columns(),
+                    Trajectory::planned_samples(scenario.run.duration_s, dt),
+                ),
+                expected_samples: 0,
+            },
             events: Vec::new(),
-        }
-    }
-
-    fn emit(&mut self, model: &Thesis, law: &MassLaw, t: f64, y: &[f64; 12]) {
-        model.output_row(t, y, law, &mut self.row);
-        self.trajectory.push_row(&self.row);
-        self.last_emitted = Some(t);
-    }
-
-    /// The first sample time still due at `upto` that needs the dense output of the step
-    /// ending at `upto` (one not within the slack of `upto`), as `propagate`'s sampler asks it.
-    fn needs_dense(&self, t_prev: f64, upto: f64) -> bool {
-        let Some(dt) = self.dt else { return false };
-        let tk = self.next_k as f64 * dt;
-        crate::propagate::sample_due(tk, upto, dt, false) == Some(false)
-            && tk.clamp(t_prev, upto) != upto
-    }
-
-    /// `propagate`'s `Sampler::emit_samples` (t0 = 0): every sample time t_k <= `upto` (and
-    /// < `upto` when `strict`) of the step from `t_prev`, interpolated by `interp`.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    fn emit_samples(
-        &mut self,
-        model: &Thesis,
-        law: &MassLaw,
-        t_prev: f64,
-        upto: f64,
-        strict: bool,
-        y_at_upto: &[f64; 12],
-        mut interp: impl FnMut(f64) -> [f64; 12],
-    ) {
-        let Some(dt) = self.dt else { return };
-        loop {
-            let tk = 0.0 + self.next_k as f64 * dt;
-            let Some(at_upto) = crate::propagate::sample_due(tk, upto, dt, strict) else {
-                break;
-            };
-            let y = if at_upto {
-                *y_at_upto
-            } else {
-                interp(tk.clamp(t_prev, upto))
-            };
-            self.emit(model, law, tk.min(upto), &y);
-            self.next_k += 1;
-        }
-    }
-
-    /// The final state closes the record unless a sample already sits on it (as
-    /// `propagate`).
-    fn close(&mut self, model: &Thesis, law: &MassLaw, t: f64, y: &[f64; 12]) {
-        if crate::propagate::final_state_due(self.last_emitted, t, 0.0, self.dt) {
-            self.emit(model, law, t, y);
-        } else {
-            model.output_row(t, y, law, &mut self.row);
         }
     }
 }
@@ -398,9 +339,10 @@ impl Batch {
             });
             return Some(conclude(flight, termination, 0.0, &y0));
         }
-        if let Some(rec) = flight.rec.as_mut().filter(|r| r.dt.is_none()) {
+        if let Some(rec) = flight.rec.as_mut() {
             // no output interval: the first state is a sample (as `propagate`)
-            rec.emit(&flight.model, &flight.law, 0.0, &y0);
+            let (model, law) = (&flight.model, &flight.law);
+            rec.sampler.start(model, &y0, law, &mut rec.recorder);
         }
         if t_end <= 0.0 {
             return Some(conclude(flight, Termination::EndTime, 0.0, &y0));
@@ -430,7 +372,8 @@ impl Batch {
         fl.pending = true;
         if let Some(rec) = fl.rec.as_mut() {
             // a sample that falls on the segment start (the state itself)
-            rec.emit_samples(&fl.model, &fl.law, t0, t0, false, y0, |_| *y0);
+            let (sampler, recorder) = (&mut rec.sampler, &mut rec.recorder);
+            sampler.emit_samples(&fl.model, t0, t0, false, y0, |_| *y0, &fl.law, recorder);
         }
     }
 
@@ -611,7 +554,7 @@ impl Batch {
                 && self.flights[l].as_ref().is_some_and(|fl| {
                     fl.rec
                         .as_ref()
-                        .is_some_and(|r| r.needs_dense(self.t_prev[l], self.t[l]))
+                        .is_some_and(|r| r.sampler.needs_interpolation(self.t_prev[l], self.t[l]))
                         && check_finite(self.t_prev[l], &Self::lane_state(&self.y, l)).is_ok()
                 })
         });
@@ -778,6 +721,10 @@ impl Batch {
         }
         fl.observer.step(&obs);
         self.record_samples(l, &mut fl, t_curr, false, &y_curr);
+        if let Some(rec) = fl.rec.as_mut() {
+            // without samples the unwrapped columns follow every step (as `propagate`)
+            rec.sampler.stepped(&fl.model, t_curr, &y_curr, &fl.law);
+        }
         if t_curr >= fl.seg_end {
             if t_curr >= fl.t_end {
                 self.flights[l] = Some(fl);
@@ -851,13 +798,15 @@ impl Batch {
         let h_used = *h_used;
         let wind = varying.then_some(&model.air.wind);
         let mut built = false;
-        rec.emit_samples(model, law, t_prev, upto, strict, y_up, |c| {
+        let interp = |c| {
             let d = dense.get_or_insert_with(|| {
                 built = true;
                 self.dense_of(l, h_used, wind)
             });
             interpolate(d, (t_prev, t_curr), h_used, &y_curr, c)
-        });
+        };
+        let (sampler, recorder) = (&mut rec.sampler, &mut rec.recorder);
+        sampler.emit_samples(model, t_prev, upto, strict, y_up, interp, law, recorder);
         if built {
             *evaluations += (DENSE_STAGES - STAGES - 1) as u64;
         }
@@ -1112,12 +1061,13 @@ fn finish(fl: &Flight, termination: &Termination) -> FlightSummary {
 fn conclude(mut fl: Flight, termination: Termination, t: f64, y: &[f64; 12]) -> Finished {
     let summary = finish(&fl, &termination);
     let out = fl.rec.take().map(|mut rec| {
-        rec.close(&fl.model, &fl.law, t, y);
+        rec.sampler
+            .close(&fl.model, t, y, &fl.law, &mut rec.recorder);
         RunOutput {
-            trajectory: rec.trajectory,
+            trajectory: rec.recorder.trajectory,
             termination,
             events: rec.events,
-            final_row: rec.row,
+            final_row: rec.sampler.row,
             flight: summary.clone(),
             rhs_evaluations: fl.evaluations,
             steps: fl.steps,
