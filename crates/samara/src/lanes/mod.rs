@@ -6,7 +6,8 @@
 //! - [`stepper`]: DOP853 in lock-step with per-lane t, h, accept/reject and FSAL, the ground
 //!   and coning-limit events located on each lane's dense output, and a
 //!   [`crate::summary::SummaryObserver`] per lane;
-//! - [`summarize_batch`] and [`case_rows`]: the batch entry points the study runners use.
+//! - [`summarize_batch`], [`simulate_batch`] and [`case_rows`]: the batch entry points the
+//!   study runners use.
 //!
 //! Only [`batchable`] scenarios go through the lanes; any other falls back to the scalar
 //! [`crate::simulation::summarize`], decided per scenario, so a case's result never depends on
@@ -53,32 +54,21 @@ pub const CHUNK: usize = 4 * LANES;
 /// pool; every other one through the scalar path. A scenario's result depends on nothing but
 /// the scenario (not its lane, its chunk, the thread count or the order).
 pub fn summarize_batch(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
-    let lanes: Vec<usize> = (0..scenarios.len())
-        .filter(|&i| batchable(scenarios[i]))
-        .collect();
-    let mut out: Vec<Option<Result<FlightSummary, SetupError>>> =
-        (0..scenarios.len()).map(|_| None).collect();
-    let batched: Vec<Vec<Result<FlightSummary, SetupError>>> = lanes
-        .par_chunks(CHUNK)
-        .map(|chunk| {
-            let group: Vec<&Scenario> = chunk.iter().map(|&i| scenarios[i]).collect();
-            stepper::fly(&group)
-        })
-        .collect();
-    for (i, r) in lanes.iter().zip(batched.into_iter().flatten()) {
-        out[*i] = Some(r);
-    }
-    let scalar: Vec<(usize, Result<FlightSummary, SetupError>)> = (0..scenarios.len())
-        .into_par_iter()
-        .filter(|&i| out[i].is_none())
-        .map(|i| (i, crate::simulation::summarize(scenarios[i])))
-        .collect();
-    for (i, r) in scalar {
-        out[i] = Some(r);
-    }
-    out.into_iter()
-        .map(|r| r.expect("every scenario was summarised"))
-        .collect()
+    summarize_batch_with(scenarios, &|| {})
+}
+
+/// [`summarize_batch`] calling `on_done` once per flight, after its chunk or its scalar run.
+pub fn summarize_batch_with(
+    scenarios: &[&Scenario],
+    on_done: &(dyn Fn() + Sync),
+) -> Vec<Result<FlightSummary, SetupError>> {
+    split(
+        scenarios,
+        CHUNK,
+        stepper::fly,
+        crate::simulation::summarize,
+        on_done,
+    )
 }
 
 /// Recorded flights flown by one task of [`simulate_batch`]: two per lane, so a study of a
@@ -94,41 +84,56 @@ pub fn simulate_batch(
     scenarios: &[&Scenario],
     on_done: &(dyn Fn() + Sync),
 ) -> Vec<Result<crate::simulation::RunOutput, SetupError>> {
-    let lanes: Vec<usize> = (0..scenarios.len())
-        .filter(|&i| batchable(scenarios[i]))
-        .collect();
-    let scalar: Vec<usize> = (0..scenarios.len())
-        .filter(|&i| !batchable(scenarios[i]))
-        .collect();
-    let (batched, alone) = rayon::join(
+    split(
+        scenarios,
+        RECORDED_CHUNK,
+        stepper::fly_recorded,
+        crate::simulation::simulate,
+        on_done,
+    )
+}
+
+/// The results of `scenarios`, in order: the [`batchable`] ones flown by `in_lanes`, chunks of
+/// `chunk` in parallel on the current rayon pool, beside every other one flown alone by
+/// `alone`; `on_done` once per scenario, after its chunk or its own run.
+fn split<T: Send>(
+    scenarios: &[&Scenario],
+    chunk: usize,
+    in_lanes: impl Fn(&[&Scenario]) -> Vec<T> + Sync,
+    alone: impl Fn(&Scenario) -> T + Sync,
+    on_done: &(dyn Fn() + Sync),
+) -> Vec<T> {
+    let (lanes, scalar): (Vec<usize>, Vec<usize>) =
+        (0..scenarios.len()).partition(|&i| batchable(scenarios[i]));
+    let (batched, flown_alone) = rayon::join(
         || {
             lanes
-                .par_chunks(RECORDED_CHUNK)
-                .map(|chunk| {
+                .par_chunks(chunk)
+                .flat_map_iter(|chunk| {
                     let group: Vec<&Scenario> = chunk.iter().map(|&i| scenarios[i]).collect();
-                    let out = stepper::fly_recorded(&group);
+                    let out = in_lanes(&group);
                     chunk.iter().for_each(|_| on_done());
                     out
                 })
-                .collect::<Vec<_>>()
+                .collect::<Vec<T>>()
         },
         || {
             scalar
                 .par_iter()
                 .map(|&i| {
-                    let out = crate::simulation::simulate(scenarios[i]);
+                    let out = alone(scenarios[i]);
                     on_done();
                     out
                 })
-                .collect::<Vec<_>>()
+                .collect::<Vec<T>>()
         },
     );
-    let mut out: Vec<Option<Result<crate::simulation::RunOutput, SetupError>>> =
-        (0..scenarios.len()).map(|_| None).collect();
-    for (i, r) in lanes.iter().zip(batched.into_iter().flatten()) {
-        out[*i] = Some(r);
-    }
-    for (i, r) in scalar.iter().zip(alone) {
+    let mut out: Vec<Option<T>> = (0..scenarios.len()).map(|_| None).collect();
+    for (i, r) in lanes
+        .iter()
+        .chain(&scalar)
+        .zip(batched.into_iter().chain(flown_alone))
+    {
         out[*i] = Some(r);
     }
     out.into_iter()
