@@ -114,42 +114,20 @@ pub struct VehicleFootprint {
 }
 
 /// Flies every case of both vehicles and computes their footprints (`done` after each flight:
-/// the cases and each vehicle's undispersed drop, `VEHICLES.len() * (samples + 1)` in all).
-/// The cases and the undispersed drop fly in SIMD lanes ([`crate::lanes::summarize_batch`],
-/// chunks of [`crate::lanes::CHUNK`] in parallel): each summary is a pure function of its
-/// scenario, and agrees with the scalar `summarize` to the lanes' round-off (impact points
-/// within about 2e-7 m, docs/lanes.md).
+/// the cases, a refused one included, and each vehicle's undispersed drop,
+/// `VEHICLES.len() * (samples + 1)` in all). The cases and the undispersed drop fly in SIMD
+/// lanes ([`crate::lanes::summarize_batch_with`], chunks of [`crate::lanes::CHUNK`] in
+/// parallel): each summary is a pure function of its scenario, and agrees with the scalar
+/// `summarize` to the lanes' round-off (impact points within about 2e-7 m, docs/lanes.md).
 pub fn footprints(samples: usize, done: &(dyn Fn() + Sync)) -> Vec<VehicleFootprint> {
-    use rayon::prelude::*;
-    // per vehicle: its cases' scenarios, then the undispersed drop; both vehicles in one batch
-    let per_vehicle: Vec<Vec<Scenario>> = VEHICLES
+    let studies: Vec<(Study, Scenario)> = VEHICLES
         .iter()
-        .map(|v| {
-            let st = study(v, samples);
-            (0..st.len())
-                .filter_map(|i| st.spec(i)?.scenario.ok())
-                .chain(std::iter::once(base(v)))
-                .collect()
-        })
+        .map(|v| (study(v, samples), base(v)))
         .collect();
-    let all: Vec<&Scenario> = per_vehicle.iter().flatten().collect();
-    let mut flown = all
-        .par_chunks(crate::lanes::CHUNK)
-        .flat_map_iter(|chunk| {
-            let out = crate::lanes::summarize_batch(chunk);
-            for _ in chunk {
-                done();
-            }
-            out.into_iter().map(Result::ok)
-        })
-        .collect::<Vec<Option<FlightSummary>>>()
-        .into_iter();
     VEHICLES
         .iter()
-        .zip(&per_vehicle)
-        .map(|(v, scenarios)| {
-            let mut mine: Vec<Option<FlightSummary>> =
-                flown.by_ref().take(scenarios.len()).collect();
+        .zip(fly(&studies, done))
+        .map(|(v, mut mine)| {
             let nominal = mine
                 .pop()
                 .flatten()
@@ -170,6 +148,41 @@ pub fn footprints(samples: usize, done: &(dyn Fn() + Sync)) -> Vec<VehicleFootpr
                 impacts,
                 cases,
             }
+        })
+        .collect()
+}
+
+/// Per (study, base): the summaries of the study's cases (None for a case whose spec fails or
+/// whose flight is refused), then the base's, every flight of every study in one batch
+/// ([`crate::lanes::summarize_batch_with`]); `done` once per case and base, for a case whose
+/// spec fails at once.
+fn fly(studies: &[(Study, Scenario)], done: &(dyn Fn() + Sync)) -> Vec<Vec<Option<FlightSummary>>> {
+    let per_study: Vec<Vec<Option<Scenario>>> = studies
+        .iter()
+        .map(|(st, base)| {
+            (0..st.len())
+                .map(|i| st.spec(i).and_then(|s| s.scenario.ok()))
+                .chain(std::iter::once(Some(base.clone())))
+                .collect()
+        })
+        .collect();
+    per_study
+        .iter()
+        .flatten()
+        .filter(|s| s.is_none())
+        .for_each(|_| done());
+    let all: Vec<&Scenario> = per_study.iter().flatten().flatten().collect();
+    let mut flown = crate::lanes::summarize_batch_with(&all, done).into_iter();
+    per_study
+        .iter()
+        .map(|scenarios| {
+            scenarios
+                .iter()
+                .map(|s| {
+                    s.as_ref()
+                        .and_then(|_| flown.next().expect("one summary per scenario").ok())
+                })
+                .collect()
         })
         .collect()
 }
@@ -214,4 +227,44 @@ pub fn table(v: &[VehicleFootprint]) -> (Vec<String>, Vec<Vec<String>>) {
         })
         .collect();
     (head, rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::Sweep;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// `done` ticks once per flight: per vehicle its cases and its undispersed drop, and a
+    /// case whose spec fails (a mass that is not a number) as well, which flies not but
+    /// leaves its place empty.
+    #[test]
+    fn every_flight_and_every_refused_case_ticks_once() {
+        let ticks = AtomicUsize::new(0);
+        let tick = || {
+            ticks.fetch_add(1, Ordering::Relaxed);
+        };
+        let v = footprints(2, &tick);
+        assert_eq!(ticks.load(Ordering::Relaxed), VEHICLES.len() * (2 + 1));
+        assert!(v.iter().all(|f| f.cases.len() == 2));
+
+        let masses = [serde_json::json!("heavy"), serde_json::json!(1.3e-4)];
+        let refusing = Study::new(&StudyDefinition {
+            name: "refusing".into(),
+            base: base("baseline"),
+            overrides: vec![],
+            mode: Default::default(),
+            sweep: vec![Sweep::new("vehicle.mass_kg", masses)],
+            dispersion: None,
+        })
+        .unwrap();
+        assert!(refusing.spec(0).unwrap().scenario.is_err());
+        ticks.store(0, Ordering::Relaxed);
+        let flown = fly(&[(refusing, base("baseline"))], &tick);
+        assert_eq!(ticks.load(Ordering::Relaxed), 3);
+        assert!(flown[0][0].is_none());
+        assert!(flown[0][1..].iter().all(|f| f
+            .as_ref()
+            .is_some_and(|f| f.termination == TerminationKind::Event)));
+    }
 }
