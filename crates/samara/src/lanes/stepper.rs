@@ -70,7 +70,6 @@ impl Weights {
 /// DOP853's coefficients (the same table [`crate::integrator`] uses).
 struct Tableau {
     c: [f64; DENSE_STAGES],
-    a: [[f64; DENSE_STAGES]; DENSE_STAGES],
     /// The non-zero (j, weight) of the solution, error and third-order weights, in order,
     /// and how many of each.
     b: Weights,
@@ -99,7 +98,6 @@ impl Tableau {
             terms,
             count,
             c: t.c,
-            a: t.a,
             b: Weights::of(&t.b),
             er: Weights::of(&t.er.expect("DOP853 error weights")),
             bh: Weights::of(&t.bh.expect("DOP853 third-order weights")),
@@ -245,23 +243,6 @@ impl Batch {
 
     fn lane_state(s: &LaneState, l: usize) -> [f64; 12] {
         std::array::from_fn(|n| s[n][l])
-    }
-
-    /// The derivative of lane `l` alone at (t, y): the other lanes are evaluated at their
-    /// current points and ignored (lanes do not mix).
-    fn eval_one(&self, l: usize, t: f64, y: &[f64; 12], wind: Option<&WindField>) -> [f64; 12] {
-        let mut ts = self.t;
-        let mut ys = self.y;
-        ts[l] = t;
-        for n in 0..12 {
-            ys[n][l] = y[n];
-        }
-        let mut dy = [[0.0; LANES]; 12];
-        let mut winds = [None; LANES];
-        winds[l] = wind;
-        self.model
-            .derivative_in(&ts, &ys, &self.laws, &winds, &mut dy);
-        std::array::from_fn(|n| dy[n][l])
     }
 
     /// Starts flight `index` of `scenario` in lane `l`, as `Simulation::run` and `propagate`
@@ -677,7 +658,7 @@ impl Batch {
                 let interp = |c: f64| {
                     let d = cache.get_or_insert_with(|| {
                         built = true;
-                        self.dense(l, &fl)
+                        self.dense(l, fl.h_used, fl.varying_wind())
                     });
                     interpolate(d, (t_prev, t_curr), fl.h_used, &y_curr, c)
                 };
@@ -801,7 +782,7 @@ impl Batch {
         let interp = |c| {
             let d = dense.get_or_insert_with(|| {
                 built = true;
-                self.dense_of(l, h_used, wind)
+                self.dense(l, h_used, wind)
             });
             interpolate(d, (t_prev, t_curr), h_used, &y_curr, c)
         };
@@ -812,30 +793,9 @@ impl Batch {
         }
     }
 
-    /// [`Batch::dense`] of every lane in `which` at once, kept as its flight's dense output
-    /// (and its three evaluations counted): the extra stages evaluated together (lanes do
-    /// not mix, so each is the same bits as alone). The stage sums and contd8 run across the
-    /// lanes (compiled for AVX2 too), each lane's arithmetic in [`Batch::dense`]'s order.
+    /// The dense output of every lane in `which` at once, kept as its flight's dense output
+    /// (and its three evaluations counted), by [`Batch::dense_in`].
     fn dense_lanes(&mut self, which: &[bool; LANES]) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::thesis::avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { self.dense_lanes_avx2(which) };
-            }
-        }
-        self.dense_lanes_body(which)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn dense_lanes_avx2(&mut self, which: &[bool; LANES]) {
-        self.dense_lanes_body(which)
-    }
-
-    #[inline(always)]
-    fn dense_lanes_body(&mut self, which: &[bool; LANES]) {
-        let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
         let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
         // only the wanted lanes evaluate their wind fields; the others' stages are discarded
         let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
@@ -844,12 +804,69 @@ impl Batch {
                 .filter(|_| which[l])
                 .and_then(Flight::varying_wind)
         });
+        let dense = self.dense_in(which, &h, &winds);
+        for (l, fl) in self.flights.iter_mut().enumerate() {
+            if let (true, Some(fl)) = (which[l], fl.as_deref_mut()) {
+                fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+                fl.dense = Some(dense[l]);
+            }
+        }
+    }
+
+    /// Dense output of lane `l`'s last step, of size `h` in the varying wind `wind` (if any),
+    /// for this lane alone: [`Batch::dense_in`] of the one lane (the same bits as beside
+    /// others, lanes do not mix).
+    fn dense(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
+        let mut which = [false; LANES];
+        let (mut hs, mut winds) = ([0.0; LANES], [None; LANES]);
+        (which[l], hs[l], winds[l]) = (true, h, wind);
+        self.dense_in(&which, &hs, &winds)[l]
+    }
+
+    /// The dense output (dop853.f's contd8 coefficients) of the last step of every lane in
+    /// `which`, of size `h[l]` in the varying wind `winds[l]` (if any): three more stages,
+    /// evaluated together (the other lanes at their current points, their values discarded),
+    /// then contd8, lanes side by side. Compiled for AVX2 too.
+    fn dense_in(
+        &self,
+        which: &[bool; LANES],
+        h: &Lane,
+        winds: &[Option<&WindField>; LANES],
+    ) -> [[[f64; 12]; 8]; LANES] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if super::thesis::avx2_available() {
+                // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                return unsafe { self.dense_in_avx2(which, h, winds) };
+            }
+        }
+        self.dense_in_body(which, h, winds)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn dense_in_avx2(
+        &self,
+        which: &[bool; LANES],
+        h: &Lane,
+        winds: &[Option<&WindField>; LANES],
+    ) -> [[[f64; 12]; 8]; LANES] {
+        self.dense_in_body(which, h, winds)
+    }
+
+    #[inline(always)]
+    fn dense_in_body(
+        &self,
+        which: &[bool; LANES],
+        h: &Lane,
+        winds: &[Option<&WindField>; LANES],
+    ) -> [[[f64; 12]; 8]; LANES] {
+        let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
         for i in STAGES + 1..DENSE_STAGES {
             let mut ts = self.t;
             let mut ys = self.y;
-            // the non-zero a_ij in increasing j, as `dense` sums them
-            // term by term, all twelve components' accumulators held at once (each
-            // component's sum still takes its terms in order)
+            // the non-zero a_ij in increasing j, term by term, all twelve components'
+            // accumulators held at once (each component's sum still takes its terms in order)
             let terms = &self.tab.terms[i][..self.tab.count[i]];
             let mut acc = [[0.0; LANES]; 12];
             for &(j, a) in terms {
@@ -877,11 +894,10 @@ impl Batch {
                 }
             }
             self.model
-                .derivative_in(&ts, &ys, &self.laws, &winds, &mut extra[i - STAGES - 1]);
+                .derivative_in(&ts, &ys, &self.laws, winds, &mut extra[i - STAGES - 1]);
         }
-        // contd8 (as `contd8`), lanes side by side, written into the flights' dense outputs
+        // contd8, lanes side by side
         let Batch {
-            flights,
             k,
             f_now,
             y,
@@ -889,18 +905,10 @@ impl Batch {
             tab,
             ..
         } = self;
-        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
-        for (l, (slot, fl)) in dst.iter_mut().zip(flights.iter_mut()).enumerate() {
-            if let (true, Some(fl)) = (which[l], fl.as_deref_mut()) {
-                fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
-                *slot = Some(fl.dense.insert([[0.0; 12]; 8]));
-            }
-        }
+        let mut dense = [[[0.0; 12]; 8]; LANES];
         let mut put = |i: usize, n: usize, v: &Lane| {
             for l in 0..LANES {
-                if let Some(d) = dst[l].as_deref_mut() {
-                    d[i][n] = v[l];
-                }
+                dense[l][i][n] = v[l];
             }
         };
         let krow = |j: usize| -> &LaneState {
@@ -940,61 +948,7 @@ impl Batch {
                 put(i, n, &c);
             }
         }
-    }
-
-    /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
-    /// stages, evaluated for this lane alone.
-    fn dense(&self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
-        self.dense_of(l, fl.h_used, fl.varying_wind())
-    }
-
-    /// [`Batch::dense`] for a step of size `h` in the varying wind `wind` (if any).
-    fn dense_of(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
-        let y_prev = Self::lane_state(&self.y_prev, l);
-        let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
-        for j in 0..STAGES {
-            k[j] = Self::lane_state(&self.k[j], l);
-        }
-        k[STAGES] = Self::lane_state(&self.f_now, l);
-        for i in STAGES + 1..DENSE_STAGES {
-            let mut acc = [0.0; 12];
-            for j in 0..i {
-                let a = self.tab.a[i][j];
-                if a != 0.0 {
-                    for n in 0..12 {
-                        acc[n] += a * k[j][n];
-                    }
-                }
-            }
-            let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
-            k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys, wind);
-        }
-        self.contd8(l, h, &k)
-    }
-
-    /// The contd8 coefficients of lane `l`'s last step of size `h` from its sixteen stages.
-    fn contd8(&self, l: usize, h: f64, k: &[[f64; 12]; DENSE_STAGES]) -> [[f64; 12]; 8] {
-        let y_prev = Self::lane_state(&self.y_prev, l);
-        let y = Self::lane_state(&self.y, l);
-        let mut cont = [[0.0; 12]; 8];
-        for n in 0..12 {
-            let ydiff = y[n] - y_prev[n];
-            let bspl = h * k[0][n] - ydiff;
-            cont[0][n] = y_prev[n];
-            cont[1][n] = ydiff;
-            cont[2][n] = bspl;
-            cont[3][n] = ydiff - h * k[STAGES][n] - bspl;
-        }
-        for i in 4..8 {
-            for n in 0..12 {
-                let mut acc = 0.0;
-                for j in 0..DENSE_STAGES {
-                    acc += self.tab.bi[i][j] * k[j][n];
-                }
-                cont[i][n] = h * acc;
-            }
-        }
-        cont
+        dense
     }
 
     /// Ends lane `l`'s flight with `termination` at (t, y) (its final state) and frees the
