@@ -14,6 +14,55 @@
 //! its companions. See `docs/lanes.md` for what is batched and how well it agrees with the
 //! scalar path.
 
+/// A function of the lanes built twice, for the baseline target and for AVX2 with FMA, and
+/// the build chosen at run time: `fn name / name_avx2(args) -> ret => body;` defines `name`,
+/// which runs `body(args)` (a method with `self: ...`, `self.body(args)`) in the AVX2 build
+/// `name_avx2` when the CPU has it. `body` must be `#[inline(always)]`, so it is compiled
+/// into each build; no fused operation is written and Rust does not contract `a * b + c`, so
+/// both builds give the same bits.
+macro_rules! avx2_dispatch {
+    ($(#[$attr:meta])* fn $name:ident / $avx2:ident (self: $recv:ty $(, $arg:ident: $ty:ty)* $(,)?)
+        $(-> $ret:ty)? => $body:ident;) => {
+        $(#[$attr])*
+        fn $name(self: $recv $(, $arg: $ty)*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if $crate::lanes::thesis::avx2_available() {
+                    // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                    return unsafe { self.$avx2($($arg),*) };
+                }
+            }
+            self.$body($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn $avx2(self: $recv $(, $arg: $ty)*) $(-> $ret)? {
+            self.$body($($arg),*)
+        }
+    };
+    ($(#[$attr:meta])* fn $name:ident / $avx2:ident ($($arg:ident: $ty:ty),* $(,)?)
+        $(-> $ret:ty)? => $body:ident;) => {
+        $(#[$attr])*
+        fn $name($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if $crate::lanes::thesis::avx2_available() {
+                    // SAFETY: the CPU has AVX2 and FMA (checked just above).
+                    return unsafe { $avx2($($arg),*) };
+                }
+            }
+            $body($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn $avx2($($arg: $ty),*) $(-> $ret)? {
+            $body($($arg),*)
+        }
+    };
+}
+
 pub mod stepper;
 pub mod thesis;
 

@@ -549,24 +549,11 @@ impl Batch {
         }
     }
 
-    /// The twelve stages of every lane's attempt with step `h` (stages kept in `self.k`);
-    /// returns the new states and each lane's error (Hairer's RMS norm, as
-    /// `integrator::Stepper::step`). The stage sums and the norm are compiled for AVX2 too.
-    fn stages(&mut self, h: &Lane) -> (LaneState, Lane) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::thesis::avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { self.stages_avx2(h) };
-            }
-        }
-        self.stages_body(h)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn stages_avx2(&mut self, h: &Lane) -> (LaneState, Lane) {
-        self.stages_body(h)
+    avx2_dispatch! {
+        /// The twelve stages of every lane's attempt with step `h` (stages kept in `self.k`);
+        /// returns the new states and each lane's error (Hairer's RMS norm, as
+        /// `integrator::Stepper::step`). The stage sums and the norm are compiled for AVX2 too.
+        fn stages / stages_avx2(self: &mut Self, h: &Lane) -> (LaneState, Lane) => stages_body;
     }
 
     #[inline(always)]
@@ -724,30 +711,20 @@ impl Batch {
     /// keeps one (the dense output built if a sample needs it and not built yet). The
     /// interpolation is compiled for AVX2 too (the same operations, so the same bits).
     fn record_samples(&self, l: usize, fl: &mut Flight, upto: f64, strict: bool, y_up: &[f64; 12]) {
-        if fl.rec.is_none() {
-            return;
+        if fl.rec.is_some() {
+            self.record_samples_in(l, fl, upto, strict, y_up);
         }
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::thesis::avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { self.record_samples_avx2(l, fl, upto, strict, y_up) };
-            }
-        }
-        self.record_samples_body(l, fl, upto, strict, y_up)
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn record_samples_avx2(
-        &self,
-        l: usize,
-        fl: &mut Flight,
-        upto: f64,
-        strict: bool,
-        y_up: &[f64; 12],
-    ) {
-        self.record_samples_body(l, fl, upto, strict, y_up)
+    avx2_dispatch! {
+        fn record_samples_in / record_samples_avx2(
+            self: &Self,
+            l: usize,
+            fl: &mut Flight,
+            upto: f64,
+            strict: bool,
+            y_up: &[f64; 12],
+        ) => record_samples_body;
     }
 
     #[inline(always)]
@@ -823,35 +800,17 @@ impl Batch {
         self.dense_in(&which, &hs, &winds)[l]
     }
 
-    /// The dense output (dop853.f's contd8 coefficients) of the last step of every lane in
-    /// `which`, of size `h[l]` in the varying wind `winds[l]` (if any): three more stages,
-    /// evaluated together (the other lanes at their current points, their values discarded),
-    /// then contd8, lanes side by side. Compiled for AVX2 too.
-    fn dense_in(
-        &self,
-        which: &[bool; LANES],
-        h: &Lane,
-        winds: &[Option<&WindField>; LANES],
-    ) -> [[[f64; 12]; 8]; LANES] {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::thesis::avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { self.dense_in_avx2(which, h, winds) };
-            }
-        }
-        self.dense_in_body(which, h, winds)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn dense_in_avx2(
-        &self,
-        which: &[bool; LANES],
-        h: &Lane,
-        winds: &[Option<&WindField>; LANES],
-    ) -> [[[f64; 12]; 8]; LANES] {
-        self.dense_in_body(which, h, winds)
+    avx2_dispatch! {
+        /// The dense output (dop853.f's contd8 coefficients) of the last step of every lane in
+        /// `which`, of size `h[l]` in the varying wind `winds[l]` (if any): three more stages,
+        /// evaluated together (the other lanes at their current points, their values discarded),
+        /// then contd8, lanes side by side. Compiled for AVX2 too.
+        fn dense_in / dense_in_avx2(
+            self: &Self,
+            which: &[bool; LANES],
+            h: &Lane,
+            winds: &[Option<&WindField>; LANES],
+        ) -> [[[f64; 12]; 8]; LANES] => dense_in_body;
     }
 
     #[inline(always)]

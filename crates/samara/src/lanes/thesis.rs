@@ -150,15 +150,7 @@ impl LaneModel {
         for l in 0..LANES {
             (s[l], s_dot[l]) = laws[l].eval(t[l], y[7][l], y[10][l]);
         }
-        #[cfg(target_arch = "x86_64")]
-        {
-            if avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked at run time just above).
-                unsafe { kernel_avx2(self, t, y, winds, &s, &s_dot, dy) };
-                return;
-            }
-        }
-        kernel_portable(self, t, y, winds, &s, &s_dot, dy);
+        kernel_built(self, t, y, winds, &s, &s_dot, dy);
     }
 }
 
@@ -169,33 +161,19 @@ pub fn avx2_available() -> bool {
     is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
 }
 
-/// The kernel compiled for AVX2 (FMA enabled for the target, but no fused operation is
-/// written, and Rust does not contract `a * b + c`, so the bits equal the portable build's).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn kernel_avx2(
-    m: &LaneModel,
-    t: &Lane,
-    y: &LaneState,
-    winds: &[Option<&WindField>; LANES],
-    s: &Lane,
-    s_dot: &Lane,
-    dy: &mut LaneState,
-) {
-    kernel(m, t, y, winds, s, s_dot, dy)
-}
-
-/// The kernel for the baseline target (SSE2 on x86-64).
-fn kernel_portable(
-    m: &LaneModel,
-    t: &Lane,
-    y: &LaneState,
-    winds: &[Option<&WindField>; LANES],
-    s: &Lane,
-    s_dot: &Lane,
-    dy: &mut LaneState,
-) {
-    kernel(m, t, y, winds, s, s_dot, dy)
+avx2_dispatch! {
+    /// [`kernel`] in the build the CPU can run (the AVX2 one: FMA enabled for the target,
+    /// but no fused operation is written, and Rust does not contract `a * b + c`, so the bits
+    /// equal the baseline build's).
+    fn kernel_built / kernel_avx2(
+        m: &LaneModel,
+        t: &Lane,
+        y: &LaneState,
+        winds: &[Option<&WindField>; LANES],
+        s: &Lane,
+        s_dot: &Lane,
+        dy: &mut LaneState,
+    ) => kernel;
 }
 
 /// The right-hand side of every lane: the same equations as
@@ -470,7 +448,7 @@ mod tests {
                 let t = [0.0; LANES];
                 let none = [None; LANES];
                 unsafe { kernel_avx2(&model, &t, &y, &none, &s, &s_dot, &mut a) };
-                kernel_portable(&model, &t, &y, &none, &s, &s_dot, &mut b);
+                kernel(&model, &t, &y, &none, &s, &s_dot, &mut b);
                 for n in 0..12 {
                     for l in 0..LANES {
                         assert_eq!(
