@@ -207,7 +207,9 @@ pub(crate) fn tiny_step(t0: f64, t_end: f64) -> Option<f64> {
 /// Hairer's initial-step heuristic (`hinit` of `dopri5.f` / `dop853.f`; Hairer, Norsett &
 /// Wanner, Solving ODEs I, 2nd ed., section II.4, "Starting step size"): the first step from
 /// (t0, y0) with derivative `f0`, for a method of order `order` heading for `t_end`; `eval`
-/// gives the derivative at the trial point (one evaluation). Shared by [`Stepper`] and the lanes.
+/// gives the derivative at the trial point (one evaluation). Shared by [`Stepper`] and the lanes
+/// (which take its two halves, [`InitialStep::trial`] and [`InitialStep::step`], apart, to
+/// evaluate every lane's trial point at once).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn initial_step<const N: usize>(
@@ -220,42 +222,93 @@ pub(crate) fn initial_step<const N: usize>(
     t_end: f64,
     eval: impl FnOnce(f64, &[f64; N]) -> [f64; N],
 ) -> f64 {
-    // sk_i = atol + rtol |y_i|, the error weights of dopri5.f / dop853.f
-    let sk = |a: f64, b: f64| atol + rtol * a.abs().max(b.abs());
-    let hmax = (t_end - t0).abs();
-    let (mut dnf, mut dny) = (0.0, 0.0);
-    for i in 0..N {
-        let sk = sk(y0[i], y0[i]);
-        dnf += (f0[i] / sk).powi(2);
-        dny += (y0[i] / sk).powi(2);
+    let trial = InitialStep::trial(atol, rtol, t0, y0, f0, t_end);
+    let f1 = eval(trial.t, &trial.y);
+    trial.step(order, y0, f0, &f1)
+}
+
+/// [`initial_step`] between its two halves: the explicit Euler trial point, where the
+/// derivative is wanted, and what the step size is finished from.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct InitialStep<const N: usize> {
+    atol: f64,
+    rtol: f64,
+    hmax: f64,
+    dnf: f64,
+    h: f64,
+    /// The trial point's time t0 + h0.
+    pub(crate) t: f64,
+    /// The trial point's state y1 = y0 + h0 f0.
+    pub(crate) y: [f64; N],
+}
+
+impl<const N: usize> InitialStep<N> {
+    /// The trial point from (t0, y0) with derivative `f0`, heading for `t_end`.
+    #[inline]
+    pub(crate) fn trial(
+        atol: f64,
+        rtol: f64,
+        t0: f64,
+        y0: &[f64; N],
+        f0: &[f64; N],
+        t_end: f64,
+    ) -> Self {
+        let hmax = (t_end - t0).abs();
+        let (mut dnf, mut dny) = (0.0, 0.0);
+        for i in 0..N {
+            let sk = sk(atol, rtol, y0[i]);
+            dnf += (f0[i] / sk).powi(2);
+            dny += (y0[i] / sk).powi(2);
+        }
+        // h0 = 0.01 ||y0|| / ||f0||
+        let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+            1e-6
+        } else {
+            (dny / dnf).sqrt() * 0.01
+        };
+        h = h.min(hmax);
+        // explicit Euler trial step, y1 = y0 + h0 f0
+        let mut y1 = [0.0; N];
+        for i in 0..N {
+            y1[i] = y0[i] + h * f0[i];
+        }
+        Self {
+            atol,
+            rtol,
+            hmax,
+            dnf,
+            h,
+            t: t0 + h,
+            y: y1,
+        }
     }
-    // h0 = 0.01 ||y0|| / ||f0||
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
-    h = h.min(hmax);
-    // explicit Euler trial step, y1 = y0 + h0 f0
-    let mut y1 = [0.0; N];
-    for i in 0..N {
-        y1[i] = y0[i] + h * f0[i];
+
+    /// The first step for a method of order `order`, given the derivative `f1` at the trial
+    /// point (`y0`, `f0` as given to [`InitialStep::trial`]).
+    #[inline]
+    pub(crate) fn step(&self, order: f64, y0: &[f64; N], f0: &[f64; N], f1: &[f64; N]) -> f64 {
+        let (h, dnf) = (self.h, self.dnf);
+        // der2 = ||f1 - f0|| / h0, an estimate of the second derivative
+        let mut der2 = 0.0;
+        for i in 0..N {
+            der2 += ((f1[i] - f0[i]) / sk(self.atol, self.rtol, y0[i])).powi(2);
+        }
+        let der2 = der2.sqrt() / h;
+        // h1 = (0.01 / max(der2, ||f0||))^(1/order)
+        let der12 = der2.abs().max(dnf.sqrt());
+        let h1 = if der12 <= 1e-15 {
+            (h * 1e-3).max(1e-6)
+        } else {
+            (0.01 / der12).powf(1.0 / order)
+        };
+        (100.0 * h).min(h1).min(self.hmax)
     }
-    let f1 = eval(t0 + h, &y1);
-    // der2 = ||f1 - f0|| / h0, an estimate of the second derivative
-    let mut der2 = 0.0;
-    for i in 0..N {
-        der2 += ((f1[i] - f0[i]) / sk(y0[i], y0[i])).powi(2);
-    }
-    let der2 = der2.sqrt() / h;
-    // h1 = (0.01 / max(der2, ||f0||))^(1/order)
-    let der12 = der2.abs().max(dnf.sqrt());
-    let h1 = if der12 <= 1e-15 {
-        (h * 1e-3).max(1e-6)
-    } else {
-        (0.01 / der12).powf(1.0 / order)
-    };
-    (100.0 * h).min(h1).min(hmax)
+}
+
+/// sk_i = atol + rtol |y_i|, the error weights of dopri5.f / dop853.f at the start.
+#[inline]
+fn sk(atol: f64, rtol: f64, y: f64) -> f64 {
+    atol + rtol * y.abs()
 }
 
 /// Why an integration could not go on.

@@ -25,7 +25,7 @@ use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
-use crate::integrator::{initial_step, tiny_step, StepError};
+use crate::integrator::{tiny_step, InitialStep, StepError};
 use crate::observer::{Observer, Recorder};
 use crate::propagate::{locate_on, segment_end, step_failure, Sampler};
 use crate::scenario::Scenario;
@@ -46,16 +46,18 @@ const FAC1: f64 = 0.333;
 const FAC2: f64 = 6.0;
 const ORDER: f64 = 8.0;
 
-/// A step's non-zero weights (j, w_j) in increasing j, and how many there are.
-struct Weights([(usize, f64); STAGES], usize);
+/// A row of DOP853's coefficients without its zeros: the non-zero (j, w_j) in increasing j,
+/// and how many there are.
+#[derive(Clone, Copy)]
+struct Sparse([(usize, f64); DENSE_STAGES], usize);
 
-impl Weights {
-    fn of(w: &[f64; STAGES]) -> Self {
-        let mut terms = [(0, 0.0); STAGES];
+impl Sparse {
+    fn of(row: &[f64]) -> Self {
+        let mut terms = [(0, 0.0); DENSE_STAGES];
         let mut count = 0;
-        for (j, &wj) in w.iter().enumerate() {
-            if wj != 0.0 {
-                terms[count] = (j, wj);
+        for (j, &w) in row.iter().enumerate() {
+            if w != 0.0 {
+                terms[count] = (j, w);
                 count += 1;
             }
         }
@@ -70,37 +72,23 @@ impl Weights {
 /// DOP853's coefficients (the same table [`crate::integrator`] uses).
 struct Tableau {
     c: [f64; DENSE_STAGES],
-    /// The non-zero (j, weight) of the solution, error and third-order weights, in order,
-    /// and how many of each.
-    b: Weights,
-    er: Weights,
-    bh: Weights,
+    /// Each stage's row a_ij (j < i), and the solution, error and third-order weights.
+    a: [Sparse; DENSE_STAGES],
+    b: Sparse,
+    er: Sparse,
+    bh: Sparse,
     bi: [[f64; DENSE_STAGES]; DENSE_STAGES],
-    /// The non-zero (j, a_ij) of each stage row, in order, and how many.
-    terms: [[(usize, f64); DENSE_STAGES]; DENSE_STAGES],
-    count: [usize; DENSE_STAGES],
 }
 
 impl Tableau {
     fn dop853() -> Self {
         let t = ButcherTableau::<f64, 12, 16>::dop853();
-        let mut terms = [[(0, 0.0); DENSE_STAGES]; DENSE_STAGES];
-        let mut count = [0; DENSE_STAGES];
-        for i in 0..DENSE_STAGES {
-            for j in 0..i {
-                if t.a[i][j] != 0.0 {
-                    terms[i][count[i]] = (j, t.a[i][j]);
-                    count[i] += 1;
-                }
-            }
-        }
         Self {
-            terms,
-            count,
             c: t.c,
-            b: Weights::of(&t.b),
-            er: Weights::of(&t.er.expect("DOP853 error weights")),
-            bh: Weights::of(&t.bh.expect("DOP853 third-order weights")),
+            a: std::array::from_fn(|i| Sparse::of(&t.a[i][..i])),
+            b: Sparse::of(&t.b),
+            er: Sparse::of(&t.er.expect("DOP853 error weights")),
+            bh: Sparse::of(&t.bh.expect("DOP853 third-order weights")),
             bi: t.bi.expect("DOP853 dense weights"),
         }
     }
@@ -361,8 +349,8 @@ impl Batch {
     /// The derivative at the start of every lane that (re)started since the last round, and
     /// its first step by Hairer's heuristic (`integrator::initial_step`), the lanes' two
     /// evaluations taken together: each lane's values are those it would get alone (lanes do
-    /// not mix; the heuristic asks for its one evaluation at a point that does not depend on
-    /// the answer, so it is run once to learn the point and once with the answer).
+    /// not mix; the heuristic's trial point, [`InitialStep::trial`], does not depend on the
+    /// evaluation there, which [`InitialStep::step`] finishes from).
     fn prime(&mut self) {
         let pending: [bool; LANES] =
             std::array::from_fn(|l| self.flights[l].as_ref().is_some_and(|f| f.pending));
@@ -382,41 +370,31 @@ impl Batch {
         // the heuristic's trial points
         let mut ts = self.t;
         let mut ys = self.y;
+        let mut trials: [Option<InitialStep<12>>; LANES] = [None; LANES];
         for l in (0..LANES).filter(|&l| pending[l]) {
             let fl = self.flights[l]
                 .as_ref()
                 .expect("a pending lane has a flight");
             let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
-            let mut trial = (0.0, [0.0; 12]);
-            initial_step(
-                self.atol[l],
-                self.rtol[l],
-                ORDER,
-                self.t[l],
-                &y0,
-                &f0l,
-                fl.seg_end,
-                |t, y| {
-                    trial = (t, *y);
-                    f0l
-                },
-            );
-            ts[l] = trial.0;
+            let trial =
+                InitialStep::trial(self.atol[l], self.rtol[l], self.t[l], &y0, &f0l, fl.seg_end);
+            ts[l] = trial.t;
             for n in 0..12 {
-                ys[n][l] = trial.1[n];
+                ys[n][l] = trial.y[n];
             }
+            trials[l] = Some(trial);
         }
         let mut f1 = [[0.0; LANES]; 12];
         self.model
             .derivative_in(&ts, &ys, &self.laws, &winds, &mut f1);
-        for l in (0..LANES).filter(|&l| pending[l]) {
+        for l in 0..LANES {
+            let Some(trial) = trials[l] else { continue };
             let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
             let f1l = Self::lane_state(&f1, l);
-            let (t0, atol, rtol) = (self.t[l], self.atol[l], self.rtol[l]);
             let fl = self.flights[l]
                 .as_mut()
                 .expect("a pending lane has a flight");
-            fl.h = initial_step(atol, rtol, ORDER, t0, &y0, &f0l, fl.seg_end, |_, _| f1l);
+            fl.h = trial.step(ORDER, &y0, &f0l, &f1l);
             fl.evaluations += 2;
             fl.pending = false;
             for n in 0..12 {
@@ -565,7 +543,7 @@ impl Batch {
         for i in 1..STAGES {
             // term by term, the twelve components' accumulators held together; each sum takes
             // the non-zero coefficients in the order of integrator::stage_state
-            let terms = &self.tab.terms[i][..self.tab.count[i]];
+            let terms = self.tab.a[i].terms();
             let mut acc = [[0.0; LANES]; 12];
             for &(j, a) in terms {
                 for n in 0..12 {
@@ -590,7 +568,7 @@ impl Batch {
         let mut err2 = [0.0; LANES];
         // each sum skips its zero weights, as integrator::axpy (its terms in order), term by
         // term over the twelve components
-        let sum = |w: &Weights| {
+        let sum = |w: &Sparse| {
             let mut acc = [[0.0; LANES]; 12];
             for &(j, wj) in w.terms() {
                 for n in 0..12 {
@@ -826,7 +804,7 @@ impl Batch {
             let mut ys = self.y;
             // the non-zero a_ij in increasing j, term by term, all twelve components'
             // accumulators held at once (each component's sum still takes its terms in order)
-            let terms = &self.tab.terms[i][..self.tab.count[i]];
+            let terms = self.tab.a[i].terms();
             let mut acc = [[0.0; LANES]; 12];
             for &(j, a) in terms {
                 let k = match j {
