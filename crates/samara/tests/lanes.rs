@@ -27,14 +27,31 @@ fn steady_wind(terms: &[[f64; 3]]) -> String {
     format!("environment.wind=[{}]", parts.join(", "))
 }
 
-fn vehicle(frac: f64, mass: f64, nodes: usize, wind: &[[f64; 3]]) -> Thesis {
+/// The baseline vehicle with this moving-mass fraction, mass and node count in the steady
+/// wind of `wind` (components), beside `VARYING_WINDS[k]` for `varying` = Some(k).
+fn vehicle(
+    frac: f64,
+    mass: f64,
+    nodes: usize,
+    wind: &[[f64; 3]],
+    varying: Option<usize>,
+) -> Thesis {
+    let steady = steady_wind(wind);
+    let steady = steady
+        .trim_start_matches("environment.wind=[")
+        .trim_end_matches(']');
+    let parts: Vec<&str> = [steady]
+        .into_iter()
+        .filter(|p| !p.is_empty())
+        .chain(varying.map(|k| VARYING_WINDS[k]))
+        .collect();
     let s = Scenario::preset("baseline")
         .unwrap()
         .with_overrides(&[
             &format!("vehicle.moving_mass_fraction={frac}"),
             &format!("vehicle.mass_kg={mass}"),
             &format!("aero.nodes_per_panel={nodes}"),
-            &steady_wind(wind),
+            &format!("environment.wind=[{}]", parts.join(", ")),
         ])
         .unwrap();
     assert!(lanes::batchable(&s));
@@ -104,50 +121,113 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
     (a - b).abs() <= 1e-12 * scale
 }
 
+/// One lane's case and the kind of its varying wind (`VARYING_WINDS`), if any.
+type VaryingCase = (LaneCase, Option<usize>);
+
+/// One lane's case with a varying wind (the kind of `VARYING_WINDS`, or none).
+fn varying_case() -> impl Strategy<Value = VaryingCase> {
+    (
+        lane_case(),
+        proptest::option::of(0usize..VARYING_WINDS.len()),
+    )
+}
+
+/// Fills lanes with `cases` (Q raised 10 m, so the shear and height tables blow) and returns
+/// the lanes' derivative and each lane's scalar one.
+fn fill(cases: &[VaryingCase]) -> (LaneState, Vec<[f64; 12]>) {
+    let mut models = Vec::new();
+    let mut t = [0.0; LANES];
+    let mut y: LaneState = [[0.0; LANES]; 12];
+    let mut laws = [MassLaw::hold(0.0); LANES];
+    let mut scalar = Vec::new();
+    for (l, (((frac, mass, nodes), (kind, a, b), tl, yl, w), varying)) in cases.iter().enumerate() {
+        let th = vehicle(*frac, *mass, *nodes, w, *varying);
+        let mut yl = *yl;
+        yl[2] += 10.0;
+        t[l] = *tl;
+        laws[l] = law(*kind, *a, *b);
+        for n in 0..12 {
+            y[n][l] = yl[n];
+        }
+        let mut d = [0.0; 12];
+        th.derivative(*tl, &yl, &laws[l], &mut d);
+        scalar.push(d);
+        models.push(th);
+    }
+    let mut model = LaneModel::default();
+    for (l, th) in models.iter().enumerate() {
+        model.set_lane(l, th);
+    }
+    let winds: [Option<&samara::wind::WindField>; LANES] = std::array::from_fn(|l| {
+        // a lane whose wind is not uniform and steady takes its field (as set_lane decides)
+        let w = &models[l].air.wind;
+        w.uniform().is_none().then_some(w)
+    });
+    let mut dy = [[0.0; LANES]; 12];
+    if winds.iter().all(Option::is_none) {
+        model.derivative(&t, &y, &laws, &mut dy);
+    } else {
+        model.derivative_in(&t, &y, &laws, &winds, &mut dy);
+    }
+    (dy, scalar)
+}
+
+/// Each lane's derivative of `cases` is the scalar one to 1e-12 relative: component i of lane
+/// l against `Thesis::derivative`, relative to the size of the terms that make it up (the
+/// largest |dy| among the translational components, or among the rotational ones and the
+/// products of two Euler rates).
+fn agrees_with_the_scalar(cases: &[VaryingCase]) -> Result<(), TestCaseError> {
+    let (dy, scalar) = fill(cases);
+    for (l, d) in scalar.iter().enumerate() {
+        let trans = d[3..6].iter().fold(0.0f64, |m, v| m.max(v.abs())) + 1e-300;
+        // the gyroscopic terms (products of two rates) are part of every rotational
+        // component, and cancel in some
+        let yl = &(cases[l].0).3;
+        let rates = yl[9..12].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let rot = d[9..12].iter().fold(rates * rates, |m, v| m.max(v.abs())) + 1e-300;
+        for n in 0..12 {
+            let scale = if n < 6 {
+                trans.max(d[n].abs())
+            } else {
+                rot.max(d[n].abs())
+            };
+            prop_assert!(
+                close(dy[n][l], d[n], scale),
+                "lane {l} component {n}: {} vs scalar {} (scale {scale:e})",
+                dy[n][l],
+                d[n]
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Lane `slot`'s derivative, `me` beside `others`, is the same bits as `me` in every lane.
+fn same_bits_beside_others(
+    me: VaryingCase,
+    others: &[VaryingCase],
+    slot: usize,
+) -> Result<(), TestCaseError> {
+    let mut mixed = others.to_vec();
+    mixed.insert(slot, me.clone());
+    let (alone, _) = fill(&[me.clone(), me.clone(), me.clone(), me]);
+    let (with_others, _) = fill(&mixed);
+    for n in 0..12 {
+        prop_assert_eq!(with_others[n][slot].to_bits(), alone[n][0].to_bits());
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
-    /// Each lane's derivative is the scalar one to 1e-12 relative, in still air or a steady
-    /// wind of up to three components (|W| up to 10 m/s): component i of lane l against
-    /// `Thesis::derivative`, relative to the size of the terms that make it up (the
-    /// largest |dy| among the translational components, or among the rotational ones and the
-    /// products of two Euler rates).
+    /// Each lane's derivative is the scalar one to 1e-12 relative ([`agrees_with_the_scalar`]),
+    /// in still air or a steady wind of up to three components (|W| up to 10 m/s).
     #[test]
     fn each_lane_agrees_with_the_scalar_right_hand_side(
         cases in proptest::array::uniform4(lane_case())
     ) {
-        let mut model = LaneModel::default();
-        let mut t = [0.0; LANES];
-        let mut y: LaneState = [[0.0; LANES]; 12];
-        let mut laws = [MassLaw::hold(0.0); LANES];
-        let mut scalar = Vec::new();
-        for (l, ((frac, mass, nodes), (kind, a, b), tl, yl, w)) in cases.iter().enumerate() {
-            let th = vehicle(*frac, *mass, *nodes, w);
-            model.set_lane(l, &th);
-            t[l] = *tl;
-            laws[l] = law(*kind, *a, *b);
-            for n in 0..12 {
-                y[n][l] = yl[n];
-            }
-            let mut d = [0.0; 12];
-            th.derivative(*tl, yl, &laws[l], &mut d);
-            scalar.push(d);
-        }
-        let mut dy = [[0.0; LANES]; 12];
-        model.derivative(&t, &y, &laws, &mut dy);
-        for (l, d) in scalar.iter().enumerate() {
-            let trans = d[3..6].iter().fold(0.0f64, |m, v| m.max(v.abs())) + 1e-300;
-            // the gyroscopic terms (products of two rates) are part of every rotational
-            // component, and cancel in some
-            let yl = &cases[l].3;
-            let rates = yl[9..12].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let rot = d[9..12].iter().fold(rates * rates, |m, v| m.max(v.abs())) + 1e-300;
-            for n in 0..12 {
-                let scale = if n < 6 { trans.max(d[n].abs()) } else { rot.max(d[n].abs()) };
-                prop_assert!(close(dy[n][l], d[n], scale),
-                    "lane {l} component {n}: {} vs scalar {} (scale {scale:e})", dy[n][l], d[n]);
-            }
-        }
+        agrees_with_the_scalar(&cases.map(|c| (c, None)))?;
     }
 
     /// A lane's derivative is the same bits whatever the other lanes hold and whichever lane
@@ -156,30 +236,7 @@ proptest! {
     fn a_lane_is_bit_identical_whatever_its_neighbours(
         me in lane_case(), others in proptest::array::uniform3(lane_case()), slot in 0usize..LANES
     ) {
-        let fill = |cases: &[LaneCase]| {
-            let mut model = LaneModel::default();
-            let mut t = [0.0; LANES];
-            let mut y: LaneState = [[0.0; LANES]; 12];
-            let mut laws = [MassLaw::hold(0.0); LANES];
-            for (l, ((frac, mass, nodes), (kind, a, b), tl, yl, w)) in cases.iter().enumerate() {
-                model.set_lane(l, &vehicle(*frac, *mass, *nodes, w));
-                t[l] = *tl;
-                laws[l] = law(*kind, *a, *b);
-                for n in 0..12 {
-                    y[n][l] = yl[n];
-                }
-            }
-            let mut dy = [[0.0; LANES]; 12];
-            model.derivative(&t, &y, &laws, &mut dy);
-            dy
-        };
-        let mut mixed = others.to_vec();
-        mixed.insert(slot, me.clone());
-        let alone = fill(&[me.clone(), me.clone(), me.clone(), me]);
-        let with_others = fill(&mixed);
-        for n in 0..12 {
-            prop_assert_eq!(with_others[n][slot].to_bits(), alone[n][0].to_bits());
-        }
+        same_bits_beside_others((me, None), &others.map(|c| (c, None)), slot)?;
     }
 }
 
@@ -323,13 +380,35 @@ fn rows_bits(study: &Study, idx: &[usize]) -> Vec<Vec<Option<u64>>> {
 /// Largest relative difference of each summary metric between the lanes and the scalar path,
 /// over a sweep of `n` flights.
 fn worst_difference(n: usize, extra: &[&str]) -> Vec<(&'static str, f64)> {
-    worst_difference_of(&fraction_sweep(n, extra)).0
+    worst_difference_of(&fraction_sweep(n, extra)).worst
+}
+
+/// How the lanes' summaries of a study compare with the scalar path's.
+struct Agreement {
+    /// Each metric's largest relative difference.
+    worst: Vec<(&'static str, f64)>,
+    /// Each case's largest relative difference over its metrics.
+    per_case: Vec<f64>,
+    /// The scalar path's summaries (each flown once).
+    scalar: Vec<FlightSummary>,
+}
+
+/// The largest relative difference of the metrics of `a` and `b` (below 1e-3 in their unit:
+/// absolute), the wall time aside.
+fn relative_difference(a: &FlightSummary, b: &FlightSummary) -> f64 {
+    let mut d = 0.0f64;
+    for c in FLOAT_COLUMNS.iter().filter(|c| c.0 != "wall_time_s") {
+        if let (Some(x), Some(y)) = (c.2(a), c.2(b)) {
+            d = d.max((x - y).abs() / y.abs().max(1e-3));
+        }
+    }
+    d
 }
 
 /// Largest relative difference of each summary metric between the lanes and the scalar path
 /// over `study`, every case of which must be batchable, and each case's largest over its
 /// metrics; the terminations and events equal, the step counts within 3 %.
-fn worst_difference_of(study: &Study) -> (Vec<(&'static str, f64)>, Vec<f64>) {
+fn worst_difference_of(study: &Study) -> Agreement {
     let n = study.len();
     for i in 0..n {
         let spec = study.spec(i).unwrap();
@@ -346,6 +425,7 @@ fn worst_difference_of(study: &Study) -> (Vec<(&'static str, f64)>, Vec<f64>) {
         .map(|c| (c.0, 0.0))
         .collect();
     let mut per_case = vec![0.0f64; n];
+    let mut scalars = Vec::with_capacity(n);
     for (i, row) in batched.iter().enumerate() {
         let lane = row.as_ref().unwrap().summary.clone().unwrap();
         let scalar = samara::summary_record::case_row(study, i)
@@ -374,8 +454,13 @@ fn worst_difference_of(study: &Study) -> (Vec<(&'static str, f64)>, Vec<f64>) {
             lane.steps,
             scalar.steps
         );
+        scalars.push(scalar);
     }
-    (worst, per_case)
+    Agreement {
+        worst,
+        per_case,
+        scalar: scalars,
+    }
 }
 
 /// Every summary metric of a batched flight agrees with the scalar `summarize` to 1e-7
@@ -395,7 +480,7 @@ fn batched_summaries_agree_with_the_scalar_path() {
 /// measured: 8e-9 here (docs/lanes.md for 200).
 #[test]
 fn batched_summaries_agree_with_the_scalar_path_in_steady_wind() {
-    let (worst, _) = worst_difference_of(&windy_sweep(40));
+    let worst = worst_difference_of(&windy_sweep(40)).worst;
     for (name, d) in &worst {
         assert!(*d < 1e-7, "{name}: {d:e}");
     }
@@ -443,74 +528,6 @@ const VARYING_WINDS: [&str; 6] = [
     "{kind=\"turbulence\", severity=\"moderate\", seed=3}",
 ];
 
-/// The vehicle of [`vehicle`] in the wind of `wind` (steady components) plus
-/// `VARYING_WINDS[kind]`.
-fn vehicle_varying(frac: f64, mass: f64, nodes: usize, wind: &[[f64; 3]], kind: usize) -> Thesis {
-    let steady = steady_wind(wind);
-    let steady = steady
-        .trim_start_matches("environment.wind=[")
-        .trim_end_matches(']');
-    let sep = if steady.is_empty() { "" } else { ", " };
-    let s = Scenario::preset("baseline")
-        .unwrap()
-        .with_overrides(&[
-            &format!("vehicle.moving_mass_fraction={frac}"),
-            &format!("vehicle.mass_kg={mass}"),
-            &format!("aero.nodes_per_panel={nodes}"),
-            &format!("environment.wind=[{steady}{sep}{}]", VARYING_WINDS[kind]),
-        ])
-        .unwrap();
-    assert!(lanes::batchable(&s));
-    Thesis::build(&s).unwrap()
-}
-
-/// One lane's case with a varying wind (the kind of `VARYING_WINDS`, or none).
-fn varying_case() -> impl Strategy<Value = (LaneCase, Option<usize>)> {
-    (
-        lane_case(),
-        proptest::option::of(0usize..VARYING_WINDS.len()),
-    )
-}
-
-/// Fills lanes with `cases` (Q raised 10 m, so the shear and height tables blow) and returns
-/// the lanes' derivative and each lane's scalar one.
-fn fill_varying(cases: &[(LaneCase, Option<usize>)]) -> (LaneState, Vec<[f64; 12]>) {
-    let mut models = Vec::new();
-    let mut t = [0.0; LANES];
-    let mut y: LaneState = [[0.0; LANES]; 12];
-    let mut laws = [MassLaw::hold(0.0); LANES];
-    let mut scalar = Vec::new();
-    for (l, (((frac, mass, nodes), (kind, a, b), tl, yl, w), varying)) in cases.iter().enumerate() {
-        let th = match varying {
-            Some(k) => vehicle_varying(*frac, *mass, *nodes, w, *k),
-            None => vehicle(*frac, *mass, *nodes, w),
-        };
-        let mut yl = *yl;
-        yl[2] += 10.0;
-        t[l] = *tl;
-        laws[l] = law(*kind, *a, *b);
-        for n in 0..12 {
-            y[n][l] = yl[n];
-        }
-        let mut d = [0.0; 12];
-        th.derivative(*tl, &yl, &laws[l], &mut d);
-        scalar.push(d);
-        models.push(th);
-    }
-    let mut model = LaneModel::default();
-    for (l, th) in models.iter().enumerate() {
-        model.set_lane(l, th);
-    }
-    let winds: [Option<&samara::wind::WindField>; LANES] = std::array::from_fn(|l| {
-        // a lane whose wind is not uniform and steady takes its field (as set_lane decides)
-        let w = &models[l].air.wind;
-        w.uniform().is_none().then_some(w)
-    });
-    let mut dy = [[0.0; LANES]; 12];
-    model.derivative_in(&t, &y, &laws, &winds, &mut dy);
-    (dy, scalar)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(100))]
 
@@ -520,18 +537,7 @@ proptest! {
     fn each_lane_agrees_with_the_scalar_right_hand_side_in_varying_wind(
         cases in proptest::array::uniform4(varying_case())
     ) {
-        let (dy, scalar) = fill_varying(&cases);
-        for (l, d) in scalar.iter().enumerate() {
-            let trans = d[3..6].iter().fold(0.0f64, |m, v| m.max(v.abs())) + 1e-300;
-            let yl = &(cases[l].0).3;
-            let rates = yl[9..12].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            let rot = d[9..12].iter().fold(rates * rates, |m, v| m.max(v.abs())) + 1e-300;
-            for n in 0..12 {
-                let scale = if n < 6 { trans.max(d[n].abs()) } else { rot.max(d[n].abs()) };
-                prop_assert!(close(dy[n][l], d[n], scale),
-                    "lane {l} component {n}: {} vs scalar {} (scale {scale:e})", dy[n][l], d[n]);
-            }
-        }
+        agrees_with_the_scalar(&cases)?;
     }
 
     /// A lane in a varying wind (or beside lanes in one) is the same bits whatever its
@@ -541,13 +547,7 @@ proptest! {
         me in varying_case(), others in proptest::array::uniform3(varying_case()),
         slot in 0usize..LANES
     ) {
-        let mut mixed = others.to_vec();
-        mixed.insert(slot, me.clone());
-        let (alone, _) = fill_varying(&[me.clone(), me.clone(), me.clone(), me]);
-        let (with_others, _) = fill_varying(&mixed);
-        for n in 0..12 {
-            prop_assert_eq!(with_others[n][slot].to_bits(), alone[n][0].to_bits());
-        }
+        same_bits_beside_others(me, &others, slot)?;
     }
 }
 
@@ -594,14 +594,10 @@ fn a_case_row_in_varying_wind_is_the_same_bits_whatever_its_lane_batch_threads_a
 #[test]
 fn batched_summaries_agree_with_the_scalar_path_in_varying_wind() {
     let study = varying_sweep(40);
-    let (_, per_case) = worst_difference_of(&study);
-    for (i, d) in per_case.iter().enumerate() {
+    let agreement = worst_difference_of(&study);
+    for (i, (d, scalar)) in agreement.per_case.iter().zip(&agreement.scalar).enumerate() {
         let scenario = study.spec(i).unwrap().scenario.unwrap();
         let turbulent = turbulent(&scenario);
-        let scalar = samara::summary_record::case_row(&study, i)
-            .unwrap()
-            .summary
-            .unwrap();
         let tumbled = scalar.termination.is_failure();
         let bound = if turbulent || tumbled { 5e-3 } else { 1e-7 };
         assert!(
@@ -620,7 +616,11 @@ fn measure_agreement_over_200_flights() {
     }
     println!("in steady wind:");
     let study = windy_sweep(200);
-    let (worst, per_case) = worst_difference_of(&study);
+    let Agreement {
+        worst,
+        per_case,
+        scalar,
+    } = worst_difference_of(&study);
     for (name, d) in worst {
         println!("{name}: {d:.3e}");
     }
@@ -628,18 +628,12 @@ fn measure_agreement_over_200_flights() {
     // changes by 1e-15 relative (the flight's own conditioning)
     for (i, d) in per_case.iter().enumerate().filter(|(_, d)| **d > 1e-7) {
         let scenario = study.spec(i).unwrap().scenario.unwrap();
-        let base = samara::simulation::summarize(&scenario).unwrap();
         let mut nudged = scenario.clone();
         if let Some(WindSpec::Steady { velocity_m_s }) = nudged.environment.wind.first_mut() {
             velocity_m_s[0] *= 1.0 + 1e-15;
         }
         let other = samara::simulation::summarize(&nudged).unwrap();
-        let mut own = 0.0f64;
-        for c in FLOAT_COLUMNS.iter().filter(|c| c.0 != "wall_time_s") {
-            if let (Some(a), Some(b)) = (c.2(&other), c.2(&base)) {
-                own = own.max((a - b).abs() / b.abs().max(1e-3));
-            }
-        }
+        let own = relative_difference(&other, &scalar[i]);
         println!(
             "case {i} ({:?}, moving with the air: {}): lanes against scalar {d:.3e}, scalar \
              against scalar with W_x (1 + 1e-15) {own:.3e}",
@@ -648,12 +642,11 @@ fn measure_agreement_over_200_flights() {
     }
     println!("in varying wind:");
     let study = varying_sweep(200);
-    let (_, per_case) = worst_difference_of(&study);
+    let agreement = worst_difference_of(&study);
     let (mut det, mut rough) = (0.0f64, 0.0f64);
-    for (i, d) in per_case.iter().enumerate() {
+    for (i, (d, base)) in agreement.per_case.iter().zip(&agreement.scalar).enumerate() {
         let scenario = study.spec(i).unwrap().scenario.unwrap();
         let turbulent = turbulent(&scenario);
-        let base = samara::simulation::summarize(&scenario).unwrap();
         let tumbled = base.termination.is_failure();
         if turbulent || tumbled {
             rough = rough.max(*d);
@@ -665,12 +658,7 @@ fn measure_agreement_over_200_flights() {
             let mut nudged = scenario.clone();
             nudged.vehicle.mass_kg *= 1.0 + 1e-15;
             let other = samara::simulation::summarize(&nudged).unwrap();
-            let mut own = 0.0f64;
-            for c in FLOAT_COLUMNS.iter().filter(|c| c.0 != "wall_time_s") {
-                if let (Some(a), Some(b)) = (c.2(&other), c.2(&base)) {
-                    own = own.max((a - b).abs() / b.abs().max(1e-3));
-                }
-            }
+            let own = relative_difference(&other, base);
             println!(
                 "case {i} (turbulent {turbulent}, tumbled {tumbled}): lanes against scalar \
                  {d:.3e}, scalar against scalar with m (1 + 1e-15) {own:.3e}"
