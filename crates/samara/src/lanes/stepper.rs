@@ -751,53 +751,71 @@ impl Batch {
     /// The dense output of every lane in `which` at once, kept as its flight's dense output
     /// (and its three evaluations counted), by [`Batch::dense_in`].
     fn dense_lanes(&mut self, which: &[bool; LANES]) {
-        let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
-        // only the wanted lanes evaluate their wind fields; the others' stages are discarded
-        let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
-            self.flights[l]
-                .as_deref()
-                .filter(|_| which[l])
-                .and_then(Flight::varying_wind)
-        });
-        let dense = self.dense_in(which, &h, &winds);
-        for (l, fl) in self.flights.iter_mut().enumerate() {
-            if let (true, Some(fl)) = (which[l], fl.as_deref_mut()) {
-                fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
-                fl.dense = Some(dense[l]);
-            }
+        // the flights are set aside while their dense outputs are written
+        let mut flights = std::mem::take(&mut self.flights);
+        let mut h = [0.0; LANES];
+        let mut winds: [Option<&WindField>; LANES] = [None; LANES];
+        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+        for (l, fl) in flights.iter_mut().enumerate() {
+            let (true, Some(fl)) = (which[l], fl.as_deref_mut()) else {
+                continue;
+            };
+            let Flight {
+                model,
+                varying,
+                h_used,
+                evaluations,
+                dense,
+                ..
+            } = fl;
+            *evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+            h[l] = *h_used;
+            // only the wanted lanes evaluate their wind fields; the others' stages are
+            // discarded
+            winds[l] = varying.then_some(&model.air.wind);
+            dst[l] = Some(dense.insert([[0.0; 12]; 8]));
         }
+        self.dense_in(&h, &winds, &mut dst);
+        self.flights = flights;
     }
 
     /// Dense output of lane `l`'s last step, of size `h` in the varying wind `wind` (if any),
     /// for this lane alone: [`Batch::dense_in`] of the one lane (the same bits as beside
-    /// others, lanes do not mix).
+    /// others, lanes do not mix). Rarely wanted (an event's location, a sample whose step's
+    /// dense output the round did not build), so kept out of its callers' loops.
+    #[inline(never)]
     fn dense(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
-        let mut which = [false; LANES];
+        let mut out = [[0.0; 12]; 8];
         let (mut hs, mut winds) = ([0.0; LANES], [None; LANES]);
-        (which[l], hs[l], winds[l]) = (true, h, wind);
-        self.dense_in(&which, &hs, &winds)[l]
+        (hs[l], winds[l]) = (h, wind);
+        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+        dst[l] = Some(&mut out);
+        self.dense_in(&hs, &winds, &mut dst);
+        out
     }
 
     avx2_dispatch! {
-        /// The dense output (dop853.f's contd8 coefficients) of the last step of every lane in
-        /// `which`, of size `h[l]` in the varying wind `winds[l]` (if any): three more stages,
-        /// evaluated together (the other lanes at their current points, their values discarded),
-        /// then contd8, lanes side by side. Compiled for AVX2 too.
+        /// The dense output (dop853.f's contd8 coefficients) of the last step of every lane
+        /// with a destination in `dst`, written there, of size `h[l]` in the varying wind
+        /// `winds[l]` (if any): three more stages, evaluated together (the other lanes at
+        /// their current points, their values discarded), then contd8, lanes side by side.
+        /// Compiled for AVX2 too.
         fn dense_in / dense_in_avx2(
             self: &Self,
-            which: &[bool; LANES],
             h: &Lane,
             winds: &[Option<&WindField>; LANES],
-        ) -> [[[f64; 12]; 8]; LANES] => dense_in_body;
+            dst: &mut [Option<&mut [[f64; 12]; 8]>; LANES],
+        ) => dense_in_body;
     }
 
     #[inline(always)]
     fn dense_in_body(
         &self,
-        which: &[bool; LANES],
         h: &Lane,
         winds: &[Option<&WindField>; LANES],
-    ) -> [[[f64; 12]; 8]; LANES] {
+        dst: &mut [Option<&mut [[f64; 12]; 8]>; LANES],
+    ) {
+        let which: [bool; LANES] = std::array::from_fn(|l| dst[l].is_some());
         let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
         for i in STAGES + 1..DENSE_STAGES {
             let mut ts = self.t;
@@ -842,10 +860,11 @@ impl Batch {
             tab,
             ..
         } = self;
-        let mut dense = [[[0.0; 12]; 8]; LANES];
         let mut put = |i: usize, n: usize, v: &Lane| {
             for l in 0..LANES {
-                dense[l][i][n] = v[l];
+                if let Some(d) = dst[l].as_deref_mut() {
+                    d[i][n] = v[l];
+                }
             }
         };
         let krow = |j: usize| -> &LaneState {
@@ -885,7 +904,6 @@ impl Batch {
                 put(i, n, &c);
             }
         }
-        dense
     }
 
     /// Ends lane `l`'s flight with `termination` at (t, y) (its final state) and frees the
