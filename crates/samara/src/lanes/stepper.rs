@@ -25,9 +25,9 @@ use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
-use crate::integrator::{initial_step, tiny_step, StepError};
-use crate::observer::Observer;
-use crate::propagate::{locate_on, segment_end, step_failure};
+use crate::integrator::{tiny_step, InitialStep, StepError};
+use crate::observer::{Observer, Recorder};
+use crate::propagate::{locate_on, segment_end, step_failure, Sampler};
 use crate::scenario::Scenario;
 use crate::simulation::{initial_observation, RunOutput};
 use crate::summary::{FlightSummary, RunStats, SummaryObserver};
@@ -46,16 +46,18 @@ const FAC1: f64 = 0.333;
 const FAC2: f64 = 6.0;
 const ORDER: f64 = 8.0;
 
-/// A step's non-zero weights (j, w_j) in increasing j, and how many there are.
-struct Weights([(usize, f64); STAGES], usize);
+/// A row of DOP853's coefficients without its zeros: the non-zero (j, w_j) in increasing j,
+/// and how many there are.
+#[derive(Clone, Copy)]
+struct Sparse([(usize, f64); DENSE_STAGES], usize);
 
-impl Weights {
-    fn of(w: &[f64; STAGES]) -> Self {
-        let mut terms = [(0, 0.0); STAGES];
+impl Sparse {
+    fn of(row: &[f64]) -> Self {
+        let mut terms = [(0, 0.0); DENSE_STAGES];
         let mut count = 0;
-        for (j, &wj) in w.iter().enumerate() {
-            if wj != 0.0 {
-                terms[count] = (j, wj);
+        for (j, &w) in row.iter().enumerate() {
+            if w != 0.0 {
+                terms[count] = (j, w);
                 count += 1;
             }
         }
@@ -70,39 +72,23 @@ impl Weights {
 /// DOP853's coefficients (the same table [`crate::integrator`] uses).
 struct Tableau {
     c: [f64; DENSE_STAGES],
-    a: [[f64; DENSE_STAGES]; DENSE_STAGES],
-    /// The non-zero (j, weight) of the solution, error and third-order weights, in order,
-    /// and how many of each.
-    b: Weights,
-    er: Weights,
-    bh: Weights,
+    /// Each stage's row a_ij (j < i), and the solution, error and third-order weights.
+    a: [Sparse; DENSE_STAGES],
+    b: Sparse,
+    er: Sparse,
+    bh: Sparse,
     bi: [[f64; DENSE_STAGES]; DENSE_STAGES],
-    /// The non-zero (j, a_ij) of each stage row, in order, and how many.
-    terms: [[(usize, f64); DENSE_STAGES]; DENSE_STAGES],
-    count: [usize; DENSE_STAGES],
 }
 
 impl Tableau {
     fn dop853() -> Self {
         let t = ButcherTableau::<f64, 12, 16>::dop853();
-        let mut terms = [[(0, 0.0); DENSE_STAGES]; DENSE_STAGES];
-        let mut count = [0; DENSE_STAGES];
-        for i in 0..DENSE_STAGES {
-            for j in 0..i {
-                if t.a[i][j] != 0.0 {
-                    terms[i][count[i]] = (j, t.a[i][j]);
-                    count[i] += 1;
-                }
-            }
-        }
         Self {
-            terms,
-            count,
             c: t.c,
-            a: t.a,
-            b: Weights::of(&t.b),
-            er: Weights::of(&t.er.expect("DOP853 error weights")),
-            bh: Weights::of(&t.bh.expect("DOP853 third-order weights")),
+            a: std::array::from_fn(|i| Sparse::of(&t.a[i][..i])),
+            b: Sparse::of(&t.b),
+            er: Sparse::of(&t.er.expect("DOP853 error weights")),
+            bh: Sparse::of(&t.bh.expect("DOP853 third-order weights")),
             bi: t.bi.expect("DOP853 dense weights"),
         }
     }
@@ -170,16 +156,12 @@ fn winds(flights: &[Option<Box<Flight>>; LANES]) -> [Option<&WindField>; LANES] 
     std::array::from_fn(|l| flights[l].as_deref().and_then(Flight::varying_wind))
 }
 
-/// What a recorded flight keeps besides its summary, as `propagate`'s sampler and
-/// `Simulation::run` keep it: samples at t_k = k dt interpolated on the dense output, the
-/// events that fired, and the final row.
+/// What a recorded flight keeps besides its summary, as `Simulation::run` keeps it: the
+/// samples (taken by `propagate`'s own [`Sampler`], at t_k = k dt interpolated on the dense
+/// output), the events that fired, and the final row.
 struct Recording {
-    /// Output interval (None: the first and last states only).
-    dt: Option<f64>,
-    next_k: u64,
-    row: Vec<f64>,
-    last_emitted: Option<f64>,
-    trajectory: Trajectory,
+    sampler: Sampler,
+    recorder: Recorder,
     events: Vec<crate::event::EventRecord>,
 }
 
@@ -187,70 +169,15 @@ impl Recording {
     fn new(model: &Thesis, scenario: &Scenario) -> Self {
         let dt = scenario.run.output_interval_s;
         Self {
-            dt: (dt > 0.0).then_some(dt),
-            next_k: 0,
-            row: vec![0.0; model.columns().len()],
-            last_emitted: None,
-            trajectory: Trajectory::with_capacity(
-                model.columns(),
-                Trajectory::planned_samples(scenario.run.duration_s, dt),
-            ),
+            sampler: Sampler::new(model, 0.0, (dt > 0.0).then_some(dt)),
+            recorder: Recorder {
+                trajectory: Trajectory::with_capacity(
+                    model.columns(),
+                    Trajectory::planned_samples(scenario.run.duration_s, dt),
+                ),
+                expected_samples: 0,
+            },
             events: Vec::new(),
-        }
-    }
-
-    fn emit(&mut self, model: &Thesis, law: &MassLaw, t: f64, y: &[f64; 12]) {
-        model.output_row(t, y, law, &mut self.row);
-        self.trajectory.push_row(&self.row);
-        self.last_emitted = Some(t);
-    }
-
-    /// The first sample time still due at `upto` that needs the dense output of the step
-    /// ending at `upto` (one not within the slack of `upto`), as `propagate`'s sampler asks it.
-    fn needs_dense(&self, t_prev: f64, upto: f64) -> bool {
-        let Some(dt) = self.dt else { return false };
-        let tk = self.next_k as f64 * dt;
-        crate::propagate::sample_due(tk, upto, dt, false) == Some(false)
-            && tk.clamp(t_prev, upto) != upto
-    }
-
-    /// `propagate`'s `Sampler::emit_samples` (t0 = 0): every sample time t_k <= `upto` (and
-    /// < `upto` when `strict`) of the step from `t_prev`, interpolated by `interp`.
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    fn emit_samples(
-        &mut self,
-        model: &Thesis,
-        law: &MassLaw,
-        t_prev: f64,
-        upto: f64,
-        strict: bool,
-        y_at_upto: &[f64; 12],
-        mut interp: impl FnMut(f64) -> [f64; 12],
-    ) {
-        let Some(dt) = self.dt else { return };
-        loop {
-            let tk = 0.0 + self.next_k as f64 * dt;
-            let Some(at_upto) = crate::propagate::sample_due(tk, upto, dt, strict) else {
-                break;
-            };
-            let y = if at_upto {
-                *y_at_upto
-            } else {
-                interp(tk.clamp(t_prev, upto))
-            };
-            self.emit(model, law, tk.min(upto), &y);
-            self.next_k += 1;
-        }
-    }
-
-    /// The final state closes the record unless a sample already sits on it (as
-    /// `propagate`).
-    fn close(&mut self, model: &Thesis, law: &MassLaw, t: f64, y: &[f64; 12]) {
-        if crate::propagate::final_state_due(self.last_emitted, t, 0.0, self.dt) {
-            self.emit(model, law, t, y);
-        } else {
-            model.output_row(t, y, law, &mut self.row);
         }
     }
 }
@@ -304,23 +231,6 @@ impl Batch {
 
     fn lane_state(s: &LaneState, l: usize) -> [f64; 12] {
         std::array::from_fn(|n| s[n][l])
-    }
-
-    /// The derivative of lane `l` alone at (t, y): the other lanes are evaluated at their
-    /// current points and ignored (lanes do not mix).
-    fn eval_one(&self, l: usize, t: f64, y: &[f64; 12], wind: Option<&WindField>) -> [f64; 12] {
-        let mut ts = self.t;
-        let mut ys = self.y;
-        ts[l] = t;
-        for n in 0..12 {
-            ys[n][l] = y[n];
-        }
-        let mut dy = [[0.0; LANES]; 12];
-        let mut winds = [None; LANES];
-        winds[l] = wind;
-        self.model
-            .derivative_in(&ts, &ys, &self.laws, &winds, &mut dy);
-        std::array::from_fn(|n| dy[n][l])
     }
 
     /// Starts flight `index` of `scenario` in lane `l`, as `Simulation::run` and `propagate`
@@ -398,9 +308,10 @@ impl Batch {
             });
             return Some(conclude(flight, termination, 0.0, &y0));
         }
-        if let Some(rec) = flight.rec.as_mut().filter(|r| r.dt.is_none()) {
+        if let Some(rec) = flight.rec.as_mut() {
             // no output interval: the first state is a sample (as `propagate`)
-            rec.emit(&flight.model, &flight.law, 0.0, &y0);
+            let (model, law) = (&flight.model, &flight.law);
+            rec.sampler.start(model, &y0, law, &mut rec.recorder);
         }
         if t_end <= 0.0 {
             return Some(conclude(flight, Termination::EndTime, 0.0, &y0));
@@ -430,15 +341,16 @@ impl Batch {
         fl.pending = true;
         if let Some(rec) = fl.rec.as_mut() {
             // a sample that falls on the segment start (the state itself)
-            rec.emit_samples(&fl.model, &fl.law, t0, t0, false, y0, |_| *y0);
+            let (sampler, recorder) = (&mut rec.sampler, &mut rec.recorder);
+            sampler.emit_samples(&fl.model, t0, t0, false, y0, |_| *y0, &fl.law, recorder);
         }
     }
 
     /// The derivative at the start of every lane that (re)started since the last round, and
     /// its first step by Hairer's heuristic (`integrator::initial_step`), the lanes' two
     /// evaluations taken together: each lane's values are those it would get alone (lanes do
-    /// not mix; the heuristic asks for its one evaluation at a point that does not depend on
-    /// the answer, so it is run once to learn the point and once with the answer).
+    /// not mix; the heuristic's trial point, [`InitialStep::trial`], does not depend on the
+    /// evaluation there, which [`InitialStep::step`] finishes from).
     fn prime(&mut self) {
         let pending: [bool; LANES] =
             std::array::from_fn(|l| self.flights[l].as_ref().is_some_and(|f| f.pending));
@@ -458,41 +370,31 @@ impl Batch {
         // the heuristic's trial points
         let mut ts = self.t;
         let mut ys = self.y;
+        let mut trials: [Option<InitialStep<12>>; LANES] = [None; LANES];
         for l in (0..LANES).filter(|&l| pending[l]) {
             let fl = self.flights[l]
                 .as_ref()
                 .expect("a pending lane has a flight");
             let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
-            let mut trial = (0.0, [0.0; 12]);
-            initial_step(
-                self.atol[l],
-                self.rtol[l],
-                ORDER,
-                self.t[l],
-                &y0,
-                &f0l,
-                fl.seg_end,
-                |t, y| {
-                    trial = (t, *y);
-                    f0l
-                },
-            );
-            ts[l] = trial.0;
+            let trial =
+                InitialStep::trial(self.atol[l], self.rtol[l], self.t[l], &y0, &f0l, fl.seg_end);
+            ts[l] = trial.t;
             for n in 0..12 {
-                ys[n][l] = trial.1[n];
+                ys[n][l] = trial.y[n];
             }
+            trials[l] = Some(trial);
         }
         let mut f1 = [[0.0; LANES]; 12];
         self.model
             .derivative_in(&ts, &ys, &self.laws, &winds, &mut f1);
-        for l in (0..LANES).filter(|&l| pending[l]) {
+        for l in 0..LANES {
+            let Some(trial) = trials[l] else { continue };
             let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
             let f1l = Self::lane_state(&f1, l);
-            let (t0, atol, rtol) = (self.t[l], self.atol[l], self.rtol[l]);
             let fl = self.flights[l]
                 .as_mut()
                 .expect("a pending lane has a flight");
-            fl.h = initial_step(atol, rtol, ORDER, t0, &y0, &f0l, fl.seg_end, |_, _| f1l);
+            fl.h = trial.step(ORDER, &y0, &f0l, &f1l);
             fl.evaluations += 2;
             fl.pending = false;
             for n in 0..12 {
@@ -611,7 +513,7 @@ impl Batch {
                 && self.flights[l].as_ref().is_some_and(|fl| {
                     fl.rec
                         .as_ref()
-                        .is_some_and(|r| r.needs_dense(self.t_prev[l], self.t[l]))
+                        .is_some_and(|r| r.sampler.needs_interpolation(self.t_prev[l], self.t[l]))
                         && check_finite(self.t_prev[l], &Self::lane_state(&self.y, l)).is_ok()
                 })
         });
@@ -625,24 +527,11 @@ impl Batch {
         }
     }
 
-    /// The twelve stages of every lane's attempt with step `h` (stages kept in `self.k`);
-    /// returns the new states and each lane's error (Hairer's RMS norm, as
-    /// `integrator::Stepper::step`). The stage sums and the norm are compiled for AVX2 too.
-    fn stages(&mut self, h: &Lane) -> (LaneState, Lane) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::thesis::avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { self.stages_avx2(h) };
-            }
-        }
-        self.stages_body(h)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn stages_avx2(&mut self, h: &Lane) -> (LaneState, Lane) {
-        self.stages_body(h)
+    avx2_dispatch! {
+        /// The twelve stages of every lane's attempt with step `h` (stages kept in `self.k`);
+        /// returns the new states and each lane's error (Hairer's RMS norm, as
+        /// `integrator::Stepper::step`). The stage sums and the norm are compiled for AVX2 too.
+        fn stages / stages_avx2(self: &mut Self, h: &Lane) -> (LaneState, Lane) => stages_body;
     }
 
     #[inline(always)]
@@ -654,7 +543,7 @@ impl Batch {
         for i in 1..STAGES {
             // term by term, the twelve components' accumulators held together; each sum takes
             // the non-zero coefficients in the order of integrator::stage_state
-            let terms = &self.tab.terms[i][..self.tab.count[i]];
+            let terms = self.tab.a[i].terms();
             let mut acc = [[0.0; LANES]; 12];
             for &(j, a) in terms {
                 for n in 0..12 {
@@ -679,7 +568,7 @@ impl Batch {
         let mut err2 = [0.0; LANES];
         // each sum skips its zero weights, as integrator::axpy (its terms in order), term by
         // term over the twelve components
-        let sum = |w: &Weights| {
+        let sum = |w: &Sparse| {
             let mut acc = [[0.0; LANES]; 12];
             for &(j, wj) in w.terms() {
                 for n in 0..12 {
@@ -734,7 +623,7 @@ impl Batch {
                 let interp = |c: f64| {
                     let d = cache.get_or_insert_with(|| {
                         built = true;
-                        self.dense(l, &fl)
+                        self.dense(l, fl.h_used, fl.varying_wind())
                     });
                     interpolate(d, (t_prev, t_curr), fl.h_used, &y_curr, c)
                 };
@@ -778,6 +667,10 @@ impl Batch {
         }
         fl.observer.step(&obs);
         self.record_samples(l, &mut fl, t_curr, false, &y_curr);
+        if let Some(rec) = fl.rec.as_mut() {
+            // without samples the unwrapped columns follow every step (as `propagate`)
+            rec.sampler.stepped(&fl.model, t_curr, &y_curr, &fl.law);
+        }
         if t_curr >= fl.seg_end {
             if t_curr >= fl.t_end {
                 self.flights[l] = Some(fl);
@@ -796,30 +689,20 @@ impl Batch {
     /// keeps one (the dense output built if a sample needs it and not built yet). The
     /// interpolation is compiled for AVX2 too (the same operations, so the same bits).
     fn record_samples(&self, l: usize, fl: &mut Flight, upto: f64, strict: bool, y_up: &[f64; 12]) {
-        if fl.rec.is_none() {
-            return;
+        if fl.rec.is_some() {
+            self.record_samples_in(l, fl, upto, strict, y_up);
         }
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::thesis::avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { self.record_samples_avx2(l, fl, upto, strict, y_up) };
-            }
-        }
-        self.record_samples_body(l, fl, upto, strict, y_up)
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn record_samples_avx2(
-        &self,
-        l: usize,
-        fl: &mut Flight,
-        upto: f64,
-        strict: bool,
-        y_up: &[f64; 12],
-    ) {
-        self.record_samples_body(l, fl, upto, strict, y_up)
+    avx2_dispatch! {
+        fn record_samples_in / record_samples_avx2(
+            self: &Self,
+            l: usize,
+            fl: &mut Flight,
+            upto: f64,
+            strict: bool,
+            y_up: &[f64; 12],
+        ) => record_samples_body;
     }
 
     #[inline(always)]
@@ -851,57 +734,95 @@ impl Batch {
         let h_used = *h_used;
         let wind = varying.then_some(&model.air.wind);
         let mut built = false;
-        rec.emit_samples(model, law, t_prev, upto, strict, y_up, |c| {
+        let interp = |c| {
             let d = dense.get_or_insert_with(|| {
                 built = true;
-                self.dense_of(l, h_used, wind)
+                self.dense(l, h_used, wind)
             });
             interpolate(d, (t_prev, t_curr), h_used, &y_curr, c)
-        });
+        };
+        let (sampler, recorder) = (&mut rec.sampler, &mut rec.recorder);
+        sampler.emit_samples(model, t_prev, upto, strict, y_up, interp, law, recorder);
         if built {
             *evaluations += (DENSE_STAGES - STAGES - 1) as u64;
         }
     }
 
-    /// [`Batch::dense`] of every lane in `which` at once, kept as its flight's dense output
-    /// (and its three evaluations counted): the extra stages evaluated together (lanes do
-    /// not mix, so each is the same bits as alone). The stage sums and contd8 run across the
-    /// lanes (compiled for AVX2 too), each lane's arithmetic in [`Batch::dense`]'s order.
+    /// The dense output of every lane in `which` at once, kept as its flight's dense output
+    /// (and its three evaluations counted), by [`Batch::dense_in`].
     fn dense_lanes(&mut self, which: &[bool; LANES]) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if super::thesis::avx2_available() {
-                // SAFETY: the CPU has AVX2 and FMA (checked just above).
-                return unsafe { self.dense_lanes_avx2(which) };
-            }
+        // the flights are set aside while their dense outputs are written
+        let mut flights = std::mem::take(&mut self.flights);
+        let mut h = [0.0; LANES];
+        let mut winds: [Option<&WindField>; LANES] = [None; LANES];
+        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+        for (l, fl) in flights.iter_mut().enumerate() {
+            let (true, Some(fl)) = (which[l], fl.as_deref_mut()) else {
+                continue;
+            };
+            let Flight {
+                model,
+                varying,
+                h_used,
+                evaluations,
+                dense,
+                ..
+            } = fl;
+            *evaluations += (DENSE_STAGES - STAGES - 1) as u64;
+            h[l] = *h_used;
+            // only the wanted lanes evaluate their wind fields; the others' stages are
+            // discarded
+            winds[l] = varying.then_some(&model.air.wind);
+            dst[l] = Some(dense.insert([[0.0; 12]; 8]));
         }
-        self.dense_lanes_body(which)
+        self.dense_in(&h, &winds, &mut dst);
+        self.flights = flights;
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn dense_lanes_avx2(&mut self, which: &[bool; LANES]) {
-        self.dense_lanes_body(which)
+    /// Dense output of lane `l`'s last step, of size `h` in the varying wind `wind` (if any),
+    /// for this lane alone: [`Batch::dense_in`] of the one lane (the same bits as beside
+    /// others, lanes do not mix). Rarely wanted (an event's location, a sample whose step's
+    /// dense output the round did not build), so kept out of its callers' loops.
+    #[inline(never)]
+    fn dense(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
+        let mut out = [[0.0; 12]; 8];
+        let (mut hs, mut winds) = ([0.0; LANES], [None; LANES]);
+        (hs[l], winds[l]) = (h, wind);
+        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+        dst[l] = Some(&mut out);
+        self.dense_in(&hs, &winds, &mut dst);
+        out
+    }
+
+    avx2_dispatch! {
+        /// The dense output (dop853.f's contd8 coefficients) of the last step of every lane
+        /// with a destination in `dst`, written there, of size `h[l]` in the varying wind
+        /// `winds[l]` (if any): three more stages, evaluated together (the other lanes at
+        /// their current points, their values discarded), then contd8, lanes side by side.
+        /// Compiled for AVX2 too.
+        fn dense_in / dense_in_avx2(
+            self: &Self,
+            h: &Lane,
+            winds: &[Option<&WindField>; LANES],
+            dst: &mut [Option<&mut [[f64; 12]; 8]>; LANES],
+        ) => dense_in_body;
     }
 
     #[inline(always)]
-    fn dense_lanes_body(&mut self, which: &[bool; LANES]) {
+    fn dense_in_body(
+        &self,
+        h: &Lane,
+        winds: &[Option<&WindField>; LANES],
+        dst: &mut [Option<&mut [[f64; 12]; 8]>; LANES],
+    ) {
+        let which: [bool; LANES] = std::array::from_fn(|l| dst[l].is_some());
         let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
-        let h: Lane = std::array::from_fn(|l| self.flights[l].as_ref().map_or(0.0, |f| f.h_used));
-        // only the wanted lanes evaluate their wind fields; the others' stages are discarded
-        let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
-            self.flights[l]
-                .as_deref()
-                .filter(|_| which[l])
-                .and_then(Flight::varying_wind)
-        });
         for i in STAGES + 1..DENSE_STAGES {
             let mut ts = self.t;
             let mut ys = self.y;
-            // the non-zero a_ij in increasing j, as `dense` sums them
-            // term by term, all twelve components' accumulators held at once (each
-            // component's sum still takes its terms in order)
-            let terms = &self.tab.terms[i][..self.tab.count[i]];
+            // the non-zero a_ij in increasing j, term by term, all twelve components'
+            // accumulators held at once (each component's sum still takes its terms in order)
+            let terms = self.tab.a[i].terms();
             let mut acc = [[0.0; LANES]; 12];
             for &(j, a) in terms {
                 let k = match j {
@@ -928,11 +849,10 @@ impl Batch {
                 }
             }
             self.model
-                .derivative_in(&ts, &ys, &self.laws, &winds, &mut extra[i - STAGES - 1]);
+                .derivative_in(&ts, &ys, &self.laws, winds, &mut extra[i - STAGES - 1]);
         }
-        // contd8 (as `contd8`), lanes side by side, written into the flights' dense outputs
+        // contd8, lanes side by side
         let Batch {
-            flights,
             k,
             f_now,
             y,
@@ -940,13 +860,6 @@ impl Batch {
             tab,
             ..
         } = self;
-        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
-        for (l, (slot, fl)) in dst.iter_mut().zip(flights.iter_mut()).enumerate() {
-            if let (true, Some(fl)) = (which[l], fl.as_deref_mut()) {
-                fl.evaluations += (DENSE_STAGES - STAGES - 1) as u64;
-                *slot = Some(fl.dense.insert([[0.0; 12]; 8]));
-            }
-        }
         let mut put = |i: usize, n: usize, v: &Lane| {
             for l in 0..LANES {
                 if let Some(d) = dst[l].as_deref_mut() {
@@ -991,61 +904,6 @@ impl Batch {
                 put(i, n, &c);
             }
         }
-    }
-
-    /// Dense output of lane `l`'s last step (dop853.f's contd8 coefficients): three more
-    /// stages, evaluated for this lane alone.
-    fn dense(&self, l: usize, fl: &Flight) -> [[f64; 12]; 8] {
-        self.dense_of(l, fl.h_used, fl.varying_wind())
-    }
-
-    /// [`Batch::dense`] for a step of size `h` in the varying wind `wind` (if any).
-    fn dense_of(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
-        let y_prev = Self::lane_state(&self.y_prev, l);
-        let mut k: [[f64; 12]; DENSE_STAGES] = [[0.0; 12]; DENSE_STAGES];
-        for j in 0..STAGES {
-            k[j] = Self::lane_state(&self.k[j], l);
-        }
-        k[STAGES] = Self::lane_state(&self.f_now, l);
-        for i in STAGES + 1..DENSE_STAGES {
-            let mut acc = [0.0; 12];
-            for j in 0..i {
-                let a = self.tab.a[i][j];
-                if a != 0.0 {
-                    for n in 0..12 {
-                        acc[n] += a * k[j][n];
-                    }
-                }
-            }
-            let ys: [f64; 12] = std::array::from_fn(|n| y_prev[n] + h * acc[n]);
-            k[i] = self.eval_one(l, self.t_prev[l] + self.tab.c[i] * h, &ys, wind);
-        }
-        self.contd8(l, h, &k)
-    }
-
-    /// The contd8 coefficients of lane `l`'s last step of size `h` from its sixteen stages.
-    fn contd8(&self, l: usize, h: f64, k: &[[f64; 12]; DENSE_STAGES]) -> [[f64; 12]; 8] {
-        let y_prev = Self::lane_state(&self.y_prev, l);
-        let y = Self::lane_state(&self.y, l);
-        let mut cont = [[0.0; 12]; 8];
-        for n in 0..12 {
-            let ydiff = y[n] - y_prev[n];
-            let bspl = h * k[0][n] - ydiff;
-            cont[0][n] = y_prev[n];
-            cont[1][n] = ydiff;
-            cont[2][n] = bspl;
-            cont[3][n] = ydiff - h * k[STAGES][n] - bspl;
-        }
-        for i in 4..8 {
-            for n in 0..12 {
-                let mut acc = 0.0;
-                for j in 0..DENSE_STAGES {
-                    acc += self.tab.bi[i][j] * k[j][n];
-                }
-                cont[i][n] = h * acc;
-            }
-        }
-        cont
     }
 
     /// Ends lane `l`'s flight with `termination` at (t, y) (its final state) and frees the
@@ -1112,12 +970,13 @@ fn finish(fl: &Flight, termination: &Termination) -> FlightSummary {
 fn conclude(mut fl: Flight, termination: Termination, t: f64, y: &[f64; 12]) -> Finished {
     let summary = finish(&fl, &termination);
     let out = fl.rec.take().map(|mut rec| {
-        rec.close(&fl.model, &fl.law, t, y);
+        rec.sampler
+            .close(&fl.model, t, y, &fl.law, &mut rec.recorder);
         RunOutput {
-            trajectory: rec.trajectory,
+            trajectory: rec.recorder.trajectory,
             termination,
             events: rec.events,
-            final_row: rec.row,
+            final_row: rec.sampler.row,
             flight: summary.clone(),
             rhs_evaluations: fl.evaluations,
             steps: fl.steps,
