@@ -29,6 +29,10 @@ pub const RUN_FILES: [&str; 4] = [
     "scenario.toml",
     "summary.json",
 ];
+const TRAJECTORY_CSV: &str = RUN_FILES[0];
+const TRAJECTORY_PARQUET: &str = RUN_FILES[1];
+const SCENARIO_TOML: &str = RUN_FILES[2];
+const SUMMARY_JSON: &str = RUN_FILES[3];
 
 /// Rows buffered before they go to both writers (small, so the writers work while the
 /// integration goes on).
@@ -268,7 +272,7 @@ impl Drop for Sink {
 /// (3 to 13 ms measured on a busy ext4), better done off the critical path than inside a
 /// rename over it.
 fn move_earlier_aside(dir: &Path, names: &[&str]) -> Result<Vec<PathBuf>> {
-    let summary = dir.join("summary.json");
+    let summary = dir.join(SUMMARY_JSON);
     match fs::remove_file(&summary) {
         Ok(()) => {}
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
@@ -392,7 +396,7 @@ impl<'a> TrajectoryWriter<'a> {
             metadata,
             threads,
             expected,
-            scenario: ScenarioFile::Pending(dir.join("scenario.toml"), scenario_toml),
+            scenario: ScenarioFile::Pending(dir.join(SCENARIO_TOML), scenario_toml),
             remover: None,
             names: Vec::new(),
             buffer: Vec::new(),
@@ -405,11 +409,11 @@ impl<'a> TrajectoryWriter<'a> {
     }
 
     fn csv_path(&self) -> PathBuf {
-        temp_path(&self.dir.join("trajectory.csv"))
+        temp_path(&self.dir.join(TRAJECTORY_CSV))
     }
 
     fn parquet_path(&self) -> PathBuf {
-        temp_path(&self.dir.join("trajectory.parquet"))
+        temp_path(&self.dir.join(TRAJECTORY_PARQUET))
     }
 
     fn open(&mut self, columns: &[Column]) -> Result<()> {
@@ -418,11 +422,8 @@ impl<'a> TrajectoryWriter<'a> {
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
         if self.threads {
             // the flight has started: an earlier run in the folder is taken out now and its
-            // files removed while the flight goes on
-            let aside = move_earlier_aside(
-                self.dir,
-                &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
-            )?;
+            // files removed while the flight goes on (all but summary.json, removed first)
+            let aside = move_earlier_aside(self.dir, &RUN_FILES[..3])?;
             self.remover = remove_files(aside, true)?;
         }
         let names: Vec<&str> = columns.iter().map(|c| c.name()).collect();
@@ -549,7 +550,8 @@ impl<'a> TrajectoryWriter<'a> {
         if self.schema.is_none() {
             &[]
         } else {
-            &["trajectory.csv", "trajectory.parquet"]
+            // the trajectory files
+            &RUN_FILES[..2]
         }
     }
 
@@ -558,8 +560,8 @@ impl<'a> TrajectoryWriter<'a> {
         if self.schema.is_none() {
             return Ok(());
         }
-        fs::rename(self.csv_path(), self.dir.join("trajectory.csv"))?;
-        fs::rename(self.parquet_path(), self.dir.join("trajectory.parquet"))?;
+        fs::rename(self.csv_path(), self.dir.join(TRAJECTORY_CSV))?;
+        fs::rename(self.parquet_path(), self.dir.join(TRAJECTORY_PARQUET))?;
         Ok(())
     }
 }
@@ -732,10 +734,7 @@ pub fn fly_with(
         Ok(run) => run,
         Err(e) => {
             drop(writer);
-            remove_temps_of(
-                dir,
-                &["trajectory.csv", "trajectory.parquet", "scenario.toml"],
-            );
+            remove_temps_of(dir, &RUN_FILES);
             return Ok(Err(e));
         }
     };
@@ -757,15 +756,15 @@ pub fn fly_with(
             value[*k] = v.clone();
         }
         let summary_text = serde_json::to_string_pretty(&value)?;
-        let scenario_path = dir.join("scenario.toml");
-        let summary_path = dir.join("summary.json");
+        let scenario_path = dir.join(SCENARIO_TOML);
+        let summary_path = dir.join(SUMMARY_JSON);
         fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let samples =
             writer.finish(|| write_synced_temp(&summary_path, summary_text.as_bytes()))?;
         // an earlier run in the folder (run --force, rerun) was taken out when the flight
         // started, with writer threads; else it is now (its summary.json first: from here
         // until the new one is in place the folder holds no finished run)
-        let names = [writer.file_names(), &["scenario.toml"][..]].concat();
+        let names = [writer.file_names(), &[SCENARIO_TOML][..]].concat();
         let aside = move_earlier_aside(dir, &names)?;
         writer.rename()?;
         let place = |path: &Path| {
@@ -793,16 +792,7 @@ pub fn fly_with(
     })();
     if result.is_err() {
         drop(writer);
-        let names = [
-            "trajectory.csv",
-            "trajectory.parquet",
-            "scenario.toml",
-            "summary.json",
-        ];
-        remove_temps_of(dir, &names);
-        for n in names {
-            let _ = fs::remove_file(replaced_path(&dir.join(n)));
-        }
+        remove_temps_of(dir, &RUN_FILES);
     }
     result.map(Ok)
 }

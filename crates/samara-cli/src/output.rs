@@ -68,10 +68,13 @@ pub fn is_temp(name: &str) -> bool {
     name.starts_with('.') && name.ends_with(".tmp")
 }
 
-/// Removes this process's temporary files for `names` in `dir` (after a failed write).
+/// Removes this process's temporary files for `names` in `dir` (after a failed write): the
+/// new files ([`temp_path`]) and the earlier ones moved aside for them ([`replaced_path`]).
 pub fn remove_temps_of(dir: &Path, names: &[&str]) {
     for n in names {
-        let _ = fs::remove_file(temp_path(&dir.join(n)));
+        let path = dir.join(n);
+        let _ = fs::remove_file(temp_path(&path));
+        let _ = fs::remove_file(replaced_path(&path));
     }
 }
 
