@@ -651,9 +651,7 @@ pub fn full_output(scenario: &mut Scenario) -> Option<f64> {
         return None;
     }
     let default = samara::scenario::RunSettings::default().output_interval_s;
-    // at most max_output_samples: floor(duration / interval) + 2 (first and last state)
-    let finest = run.duration_s / (run.max_output_samples as f64 - 2.0).max(1.0);
-    run.output_interval_s = default.max(finest);
+    run.output_interval_s = default.max(run.finest_output_interval_s());
     Some(run.output_interval_s)
 }
 

@@ -181,6 +181,18 @@ fn is_default_max_output_samples(n: &u64) -> bool {
     *n == DEFAULT_MAX_OUTPUT_SAMPLES
 }
 
+impl RunSettings {
+    /// The finest output interval (s) that `max_output_samples` allows over `duration_s`, as
+    /// the limit's error message and a rerun with full output give it: a run writes
+    /// floor(duration / interval) + 2 samples (every interval, the first and the last state),
+    /// so `duration_s / (max_output_samples - 2)` writes as many as allowed (intervals down
+    /// to just above `duration_s / (max_output_samples - 1)` write as many, and are accepted
+    /// too). The whole duration when `max_output_samples` is 2, which allows no interval.
+    pub fn finest_output_interval_s(&self) -> f64 {
+        self.duration_s / (self.max_output_samples as f64 - 2.0).max(1.0)
+    }
+}
+
 impl Default for RunSettings {
     fn default() -> Self {
         Self {
@@ -766,14 +778,13 @@ impl Scenario {
         if r.output_interval_s > 0.0 {
             // samples at every multiple of the interval, plus the first and the last state
             let samples = (r.duration_s / r.output_interval_s).floor() + 2.0;
-            let limit = r.max_output_samples as f64;
-            if samples > limit {
+            if samples > r.max_output_samples as f64 {
                 return Err(InvalidValue {
                     key: "run.output_interval_s".into(),
                     value: crate::validate::compact(r.output_interval_s),
                     allowed: format!(
                         ">= {:.3e} s: run.duration_s = {} s at this interval is {samples:.3e} samples, more than run.max_output_samples = {} (raise it to write more; 0 writes the first and last state only)",
-                        r.duration_s / (limit - 2.0).max(1.0),
+                        r.finest_output_interval_s(),
                         crate::validate::compact(r.duration_s),
                         r.max_output_samples
                     ),
@@ -899,6 +910,24 @@ mod tests {
         let e = s.validate().unwrap_err();
         assert_eq!(e.key, "actuator.r_ub_m");
         assert!(e.allowed.contains("0.041"), "{e}");
+    }
+
+    #[test]
+    fn the_finest_output_interval_is_the_one_the_sample_limit_accepts() {
+        for (duration, limit) in [(100.0, 1002), (20.0, 10_000_000), (1.0, 3), (7.3, 1000)] {
+            let mut s = Scenario::preset("baseline").unwrap();
+            s.run.duration_s = duration;
+            s.run.max_output_samples = limit;
+            let finest = s.run.finest_output_interval_s();
+            s.run.output_interval_s = finest;
+            s.validate().unwrap();
+            assert!((duration / finest).floor() + 2.0 <= limit as f64);
+            // one sample more is refused, and the message gives this bound
+            s.run.output_interval_s = duration / (limit as f64 - 1.0) * (1.0 - 1e-9);
+            let e = s.validate().unwrap_err();
+            assert_eq!(e.key, "run.output_interval_s");
+            assert!(e.allowed.starts_with(&format!(">= {finest:.3e} s")), "{e}");
+        }
     }
 
     #[test]
