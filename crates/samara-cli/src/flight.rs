@@ -265,41 +265,52 @@ impl Drop for Sink {
     }
 }
 
-/// Takes an earlier run out of `dir` (run --force, rerun): its `summary.json` is removed
-/// first, so the folder no longer holds a finished run, then those of its files among
-/// `names` that are there are moved aside (renames to temporary names, quick). Returns the
-/// moved paths, for [`remove_files`]: freeing a synced 5 MB file waits for the file system
-/// (3 to 13 ms measured on a busy ext4), better done off the critical path than inside a
-/// rename over it.
-fn move_earlier_aside(dir: &Path, names: &[&str]) -> Result<Vec<PathBuf>> {
-    let summary = dir.join(SUMMARY_JSON);
-    match fs::remove_file(&summary) {
-        Ok(()) => {}
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(e) => return Err(e).with_context(|| format!("removing {}", summary.display())),
-    }
-    let mut aside = Vec::new();
-    for name in names {
+/// An earlier run's files moved aside in its folder (run --force, rerun): each file's name
+/// and where it waits, in the order they were moved (summary.json first).
+type Aside = Vec<(PathBuf, PathBuf)>;
+
+/// Takes an earlier run out of `dir` once the new one is written (its files wait under
+/// temporary names): its `summary.json` first, so the folder no longer holds a finished
+/// run, then those of `names` that are there, each renamed to its [`replaced_path`] (quick)
+/// and recorded in `aside` (also when a later one fails, so [`put_back`] can restore them).
+/// The moved files are removed by [`remove_files`] once the new run is in place: freeing a
+/// synced 5 MB file waits for the file system (3 to 13 ms measured on a busy ext4), better
+/// done in a thread beside the folder's last sync than inside a rename over it.
+fn move_earlier_aside(dir: &Path, names: &[&str], aside: &mut Aside) -> Result<()> {
+    for name in std::iter::once(&SUMMARY_JSON).chain(names) {
         let (path, old) = (dir.join(name), replaced_path(&dir.join(name)));
         match fs::rename(&path, &old) {
-            Ok(()) => aside.push(old),
+            Ok(()) => aside.push((path, old)),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
             Err(e) => return Err(e).with_context(|| format!("moving aside {}", path.display())),
         }
     }
-    Ok(aside)
+    Ok(())
 }
 
-/// Removes `files`, in a thread of their own if `threaded` (then join it). A file it fails
-/// to remove is a stale temporary file, which a study's resume removes.
-fn remove_files(
-    files: Vec<PathBuf>,
-    threaded: bool,
-) -> Result<Option<std::thread::JoinHandle<()>>> {
-    let none = files.is_empty();
+/// Renames the files of [`move_earlier_aside`] back, over any new file put in their place
+/// (summary.json last, so the run is finished again only when its files are back). Returns
+/// false if one could not be put back (it stays under its temporary name).
+fn put_back(aside: &Aside) -> bool {
+    let mut all = true;
+    for (path, old) in aside.iter().rev() {
+        all &= fs::rename(old, path).is_ok();
+    }
+    if all && crate::output::durable() {
+        if let Some(dir) = aside.first().and_then(|(p, _)| p.parent()) {
+            let _ = sync_dir(dir);
+        }
+    }
+    all
+}
+
+/// Removes the files moved aside, in a thread of their own if `threaded` (then join it). A
+/// file it fails to remove is a stale temporary file, which a study's resume removes.
+fn remove_files(aside: Aside, threaded: bool) -> Result<Option<std::thread::JoinHandle<()>>> {
+    let none = aside.is_empty();
     let remove = move || {
-        for p in files {
-            let _ = fs::remove_file(p);
+        for (_, old) in aside {
+            let _ = fs::remove_file(old);
         }
     };
     if !threaded || none {
@@ -379,8 +390,6 @@ struct TrajectoryWriter<'a> {
     error: Option<anyhow::Error>,
     /// `scenario.toml`, written by the time the trajectory files are finished.
     scenario: ScenarioFile,
-    /// The thread removing the files of an earlier run in the folder.
-    remover: Option<std::thread::JoinHandle<()>>,
 }
 
 impl<'a> TrajectoryWriter<'a> {
@@ -397,7 +406,6 @@ impl<'a> TrajectoryWriter<'a> {
             threads,
             expected,
             scenario: ScenarioFile::Pending(dir.join(SCENARIO_TOML), scenario_toml),
-            remover: None,
             names: Vec::new(),
             buffer: Vec::new(),
             csv: None,
@@ -420,12 +428,6 @@ impl<'a> TrajectoryWriter<'a> {
         self.names = columns.to_vec();
         self.buffer = Vec::with_capacity(BATCH_ROWS * columns.len());
         fs::create_dir_all(self.dir).with_context(|| format!("creating {}", self.dir.display()))?;
-        if self.threads {
-            // the flight has started: an earlier run in the folder is taken out now and its
-            // files removed while the flight goes on (all but summary.json, removed first)
-            let aside = move_earlier_aside(self.dir, &RUN_FILES[..3])?;
-            self.remover = remove_files(aside, true)?;
-        }
         let names: Vec<&str> = columns.iter().map(|c| c.name()).collect();
         let header = crate::output::csv_header(&names)?;
         let csv_path = self.csv_path();
@@ -537,9 +539,6 @@ impl<'a> TrajectoryWriter<'a> {
         let other = also();
         let scenario = self.scenario.finish();
         self.close()?;
-        if let Some(r) = self.remover.take() {
-            let _ = r.join();
-        }
         scenario?;
         other?;
         Ok(self.samples)
@@ -571,9 +570,6 @@ impl Drop for TrajectoryWriter<'_> {
         // never leave a thread writing a file that is about to be removed
         if let ScenarioFile::Thread(_) = self.scenario {
             let _ = self.scenario.finish();
-        }
-        if let Some(r) = self.remover.take() {
-            let _ = r.join();
         }
     }
 }
@@ -679,11 +675,12 @@ pub fn fly(
 /// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
 /// goes, then `scenario.toml`, then `summary.json` (with the `stamp` entries added), each
 /// atomic and (unless `SAMARA_NO_FSYNC` is set) synced with its folder before the next.
-/// An earlier run in `dir` is taken out (its `summary.json` removed, its files moved aside and
-/// removed) when the flight starts, with writer threads (else just before the new files are
-/// renamed into place): a failure after that leaves no finished run. Returns the scenario's
-/// setup error as the inner error (nothing is written then), and any I/O error as the outer
-/// one (temporary files are removed).
+/// An earlier run in `dir` (run --force, rerun) stays whole until the new run's files are
+/// all written and synced under temporary names; then it is moved aside (`summary.json`
+/// first), the new files renamed into place, and the earlier files removed once the new
+/// `summary.json` is in place. A failure before that puts the earlier run back and says so
+/// in the error. Returns the scenario's setup error as the inner error (nothing is written
+/// then), and any I/O error as the outer one (temporary files are removed).
 pub fn fly_with(
     dir: &Path,
     scenario: &Scenario,
@@ -737,6 +734,10 @@ pub fn fly_with(
         }
     };
     let names = run.trajectory.names.clone();
+    // the earlier run's files while they are moved aside, and whether the new summary.json
+    // is in place (until then a failure puts the earlier run back)
+    let mut aside = Aside::new();
+    let mut placed = false;
     let result = (|| -> Result<Flown> {
         // scenario.toml (during the flight, with writer threads) and summary.json are
         // written and synced while the trajectory writers finish; then the three others are
@@ -759,23 +760,25 @@ pub fn fly_with(
         fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let samples =
             writer.finish(|| write_synced_temp(&summary_path, summary_text.as_bytes()))?;
-        // an earlier run in the folder (run --force, rerun) was taken out when the flight
-        // started, with writer threads; else it is now (its summary.json first: from here
-        // until the new one is in place the folder holds no finished run)
+        // the new run is written: only now is an earlier run in the folder (run --force,
+        // rerun) taken out, its summary.json first; from here until the new one is in place
+        // the folder holds no finished run, and a failure puts the earlier one back
         let names = [writer.file_names(), &[SCENARIO_TOML][..]].concat();
-        let aside = move_earlier_aside(dir, &names)?;
+        move_earlier_aside(dir, &names, &mut aside)?;
         writer.rename()?;
         let place = |path: &Path| {
             fs::rename(temp_path(path), path)
                 .with_context(|| format!("renaming into {}", path.display()))
         };
         place(&scenario_path)?;
-        let removing = remove_files(aside, opts.writer_threads)?;
         let durable = crate::output::durable();
         if durable {
             sync_dir(dir)?;
         }
         place(&summary_path)?;
+        placed = true;
+        // the earlier files are removed while the folder is synced
+        let removing = remove_files(std::mem::take(&mut aside), opts.writer_threads)?;
         if durable {
             sync_dir(dir)?;
         }
@@ -788,11 +791,28 @@ pub fn fly_with(
             summary: value,
         })
     })();
-    if result.is_err() {
+    result.map(Ok).map_err(|e| {
         drop(writer);
+        if !placed && !put_back(&aside) {
+            // the earlier run's files stay where they are, under their temporary names
+            return e.context(format!(
+                "no new run in {}, and the earlier run's files could not be put back: they are \
+                 its .NAME.{}.replaced.tmp files",
+                dir.display(),
+                std::process::id()
+            ));
+        }
         remove_temps_of(dir, &RUN_FILES);
-    }
-    result.map(Ok)
+        if !placed && dir.join(SUMMARY_JSON).is_file() {
+            // the summary.json there is the earlier run's: it is whole again
+            e.context(format!(
+                "no new run in {} (the earlier run there is kept)",
+                dir.display()
+            ))
+        } else {
+            e
+        }
+    })
 }
 
 #[cfg(test)]
@@ -828,6 +848,56 @@ mod tests {
             .unwrap();
         assert_eq!(full_output(&mut s), None);
         assert_eq!(s.run.output_interval_s, 0.01);
+    }
+
+    #[test]
+    fn a_failure_while_the_earlier_run_is_moved_aside_puts_it_back() {
+        let dir = std::env::temp_dir().join(format!("samara-fly-back-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let flight = |secs: &str| {
+            Scenario::preset("case1")
+                .unwrap()
+                .with_overrides(&[&format!("run.duration_s={secs}")])
+                .unwrap()
+        };
+        fly(&dir, &flight("1"), &[], &[], &[]).unwrap().unwrap();
+        let before: Vec<Vec<u8>> = RUN_FILES
+            .iter()
+            .map(|n| fs::read(dir.join(n)).unwrap())
+            .collect();
+        // a folder holds scenario.toml's name aside: summary.json and the trajectory files
+        // are moved aside, then scenario.toml cannot be
+        let blocker = replaced_path(&dir.join(SCENARIO_TOML));
+        fs::create_dir_all(blocker.join("x")).unwrap();
+        for writer_threads in [true, false] {
+            let opts = FlyOptions {
+                trajectory: true,
+                writer_threads,
+            };
+            let e = fly_with(&dir, &flight("0.5"), &[], &[], &[], opts).unwrap_err();
+            let text = format!("{e:#}");
+            assert!(
+                text.starts_with(&format!(
+                    "no new run in {} (the earlier run there is kept): moving aside",
+                    dir.display()
+                )),
+                "{text}"
+            );
+            for (n, bytes) in RUN_FILES.iter().zip(&before) {
+                assert_eq!(&fs::read(dir.join(n)).unwrap(), bytes, "{n} changed");
+            }
+            // nothing else is left but the blocking folder
+            let mut left: Vec<_> = fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .filter(|p| *p != blocker)
+                .collect();
+            left.sort();
+            let mut want: Vec<_> = RUN_FILES.iter().map(|n| dir.join(n)).collect();
+            want.sort();
+            assert_eq!(left, want, "threads {writer_threads}");
+        }
+        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]

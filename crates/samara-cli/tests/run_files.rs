@@ -1,7 +1,7 @@
 //! `samara run` and `samara rerun` through the binary: a disk error inside the trajectory
 //! writer threads fails cleanly (exit 1, the file named, no file left as finished, nor a
-//! temporary one), `--force` replaces an earlier run's files, and a case of a study with its
-//! output off reruns with full output.
+//! temporary one), `--force` replaces an earlier run's files (and keeps them when the new run
+//! fails), and a case of a study with its output off reruns with full output.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -108,11 +108,37 @@ fn a_disk_error_in_the_writer_threads_fails_cleanly_and_force_replaces_a_run() {
         .count();
     assert_eq!(rows, 1 + 1001, "1 s at 1 ms and the header");
 
-    // then a --force run that fails: the earlier run was taken out when the flight started
-    // (summary.json first), and nothing is left that looks finished, nor a temporary file
+    // then a --force run that fails: the earlier run stays, every file as it was, readable,
+    // and the error says so; no temporary file is left
+    let before: Vec<Vec<u8>> = files
+        .iter()
+        .map(|n| std::fs::read(out.join(n)).unwrap())
+        .collect();
     let (code, err) = run_with_file_limit(&out, 4000);
     assert_eq!(code, 1, "{err}");
-    assert_eq!(names(&out), Vec::<String>::new());
+    assert!(
+        err.starts_with(&format!(
+            "error: no new run in {} (the earlier run there is kept): writing trajectory.csv",
+            out.display()
+        )) && err.contains("File too large"),
+        "{err}"
+    );
+    assert_eq!(names(&out), files);
+    for (n, bytes) in files.iter().zip(&before) {
+        assert_eq!(&std::fs::read(out.join(n)).unwrap(), bytes, "{n} changed");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["t_final_s"].as_f64(), Some(1.0), "{summary}");
+    let rows = std::fs::read_to_string(out.join("trajectory.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(
+        rows,
+        1 + 1001,
+        "the earlier run's 1 s at 1 ms and the header"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
