@@ -3,8 +3,11 @@
 //! output folder and its protection, output folders checked before the flight, `-q`.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
+
+mod common;
+use common::scratch;
 
 struct Out {
     code: i32,
@@ -41,13 +44,6 @@ fn samara_in(dir: &Path, args: &[&str], stdin: Option<&str>) -> Out {
     }
 }
 
-fn fresh_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("samara-cli-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 const SHORT: &[&str] = &[
     "--set",
     "run.duration_s=0.2",
@@ -57,7 +53,7 @@ const SHORT: &[&str] = &[
 
 #[test]
 fn every_command_has_examples_and_the_help_lists_exit_codes_and_presets() {
-    let d = fresh_dir("help");
+    let d = scratch("cli-help");
     let top = samara_in(&d, &["--help"], None);
     assert_eq!(top.code, 0);
     for needle in [
@@ -107,7 +103,7 @@ fn every_command_has_examples_and_the_help_lists_exit_codes_and_presets() {
 
 #[test]
 fn version_names_the_commit_and_completions_are_generated() {
-    let d = fresh_dir("version");
+    let d = scratch("cli-version");
     let v = samara_in(&d, &["--version"], None);
     assert_eq!(v.code, 0);
     assert!(
@@ -127,7 +123,7 @@ fn version_names_the_commit_and_completions_are_generated() {
 
 #[test]
 fn run_defaults_to_out_scenario_name_and_refuses_to_overwrite_without_force() {
-    let d = fresh_dir("default-out");
+    let d = scratch("cli-default-out");
     let mut args = vec!["run", "--preset", "case2"];
     args.extend_from_slice(SHORT);
     let first = samara_in(&d, &args, None);
@@ -158,7 +154,7 @@ fn run_defaults_to_out_scenario_name_and_refuses_to_overwrite_without_force() {
 
 #[test]
 fn unusable_output_folders_exit_2_naming_the_path_before_any_flight() {
-    let d = fresh_dir("bad-out");
+    let d = scratch("cli-bad-out");
     std::fs::write(d.join("afile"), "x").unwrap();
     // a long flight: were the folder checked only afterwards, this test would take minutes
     let long = [
@@ -181,7 +177,7 @@ fn unusable_output_folders_exit_2_naming_the_path_before_any_flight() {
 
 #[test]
 fn a_scenario_on_standard_input_and_the_resolved_scenario_beside_the_run() {
-    let d = fresh_dir("stdin");
+    let d = scratch("cli-stdin");
     std::fs::write(d.join("wing.csv"), "r_over_R,w_over_b\n0.0,0.4\n1.0,0.6\n").unwrap();
     let partial = "preset = \"case2\"\nname = \"piped\"\n[vehicle]\nmoving_mass_fraction = 0.5\n\
                    [aero]\nplanform = \"wing.csv\"\n";
@@ -231,7 +227,7 @@ fn a_scenario_on_standard_input_and_the_resolved_scenario_beside_the_run() {
 
 #[test]
 fn quiet_says_nothing_verbose_says_more_and_threads_are_checked() {
-    let d = fresh_dir("quiet");
+    let d = scratch("cli-quiet");
     let mut args = vec!["-q", "run", "--preset", "baseline", "--out", "q"];
     args.extend_from_slice(SHORT);
     let q = samara_in(&d, &args, None);
@@ -268,7 +264,7 @@ fn quiet_says_nothing_verbose_says_more_and_threads_are_checked() {
 
 #[test]
 fn run_files_carry_units_and_shortest_round_trip_floats() {
-    let d = fresh_dir("units");
+    let d = scratch("cli-units");
     let r = samara_in(
         &d,
         &[
@@ -352,7 +348,7 @@ fn run_files_carry_units_and_shortest_round_trip_floats() {
 /// covers the parse-validate-fly path with thousands of generated cases.)
 #[test]
 fn hostile_files_and_overrides_end_with_a_clear_exit_code() {
-    let d = fresh_dir("hostile");
+    let d = scratch("cli-hostile");
     let deep_toml = format!("x = {}1{}\n", "[".repeat(5000), "]".repeat(5000));
     let deep_table = format!("{} = 1\n", vec!["a"; 5000].join("."));
     let files: Vec<(&str, String, &str)> = vec![

@@ -3,15 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("samara-disp-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
 mod common;
-use common::samara;
+use common::{samara, scratch};
 
 fn write(dir: &Path, disperse: &str) -> PathBuf {
     let p = dir.join("s.toml");
@@ -28,7 +21,7 @@ fn write(dir: &Path, disperse: &str) -> PathBuf {
 
 #[test]
 fn bad_dispersions_fail_before_any_run_naming_the_key() {
-    let d = temp("bad");
+    let d = scratch("disp-bad");
     for (disperse, key) in [
         ("[[disperse]]\nkey = \"initial.theta_deg\"\ndist = \"normal\"\nmean = 0.0\nsd = -1.0\n", "disperse[0].sd"),
         ("[[disperse]]\nkey = \"initial.theta_deg\"\ndist = \"uniform\"\nlow = 2.0\nhigh = 1.0\n", "disperse[0].high"),
@@ -46,7 +39,7 @@ fn bad_dispersions_fail_before_any_run_naming_the_key() {
 
 #[test]
 fn rerun_replays_a_dispersed_case_with_full_output() {
-    let d = temp("rerun");
+    let d = scratch("disp-rerun");
     let s = write(
         &d,
         "[[disperse]]\nkey = \"initial.theta_deg\"\ndist = \"normal\"\nmean = 0.0\nsd = 5.0\n",
@@ -90,7 +83,7 @@ fn rerun_replays_a_dispersed_case_with_full_output() {
 
 #[test]
 fn a_latin_hypercube_of_a_billion_cases_starts_at_once_and_absurd_ones_are_refused() {
-    let d = temp("huge-lhs");
+    let d = scratch("disp-huge-lhs");
     let study = |samples: u64| {
         let p = d.join(format!("s{samples}.toml"));
         std::fs::write(

@@ -6,12 +6,8 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("samara-growth-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::scratch;
 
 /// Runs `samara sweep STUDY --out OUT --quiet --summaries-only EXTRA...`.
 fn sweep(study: &Path, out: &Path, extra: &[&str]) -> (i32, String) {
@@ -86,7 +82,7 @@ fn by_value(out: &Path, key: &str) -> HashMap<String, Vec<String>> {
 
 #[test]
 fn a_sweep_extended_by_one_value_flies_only_that_run() {
-    let d = temp("extend");
+    let d = scratch("growth-extend");
     let out = d.join("out");
     let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3]");
     assert_eq!(sweep(&a, &out, &[]).0, 0);
@@ -143,7 +139,7 @@ fn a_sweep_extended_by_one_value_flies_only_that_run() {
 
 #[test]
 fn a_changed_base_flies_every_run_again() {
-    let d = temp("base");
+    let d = scratch("growth-base");
     let out = d.join("out");
     let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2]");
     assert_eq!(sweep(&a, &out, &[]).0, 0);
@@ -172,7 +168,7 @@ fn monte_carlo(dir: &Path, name: &str, samples: usize, sampling: &str) -> PathBu
 
 #[test]
 fn a_monte_carlo_with_more_cases_flies_only_the_new_cases() {
-    let d = temp("mc");
+    let d = scratch("growth-mc");
     let out = d.join("out");
     assert_eq!(
         sweep(&monte_carlo(&d, "a.toml", 6, "random"), &out, &[]).0,
@@ -212,7 +208,7 @@ fn failing_study(dir: &Path) -> PathBuf {
 
 #[test]
 fn retry_failed_replaces_exactly_the_failed_rows() {
-    let d = temp("retry");
+    let d = scratch("growth-retry");
     let out = d.join("out");
     let s = failing_study(&d);
     let (code, err) = sweep(&s, &out, &[]);
@@ -263,7 +259,7 @@ fn retry_failed_replaces_exactly_the_failed_rows() {
 
 #[test]
 fn shards_grow_a_study_together_and_a_running_earlier_shard_stops_growth() {
-    let d = temp("shards");
+    let d = scratch("growth-shards");
     let out = d.join("out");
     let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3]");
     for i in 0..2 {
@@ -319,7 +315,7 @@ fn planform(w: f64) -> String {
 
 #[test]
 fn files_named_by_set_and_sweep_values_are_read_beside_the_study_and_fingerprinted() {
-    let d = temp("files");
+    let d = scratch("growth-files");
     std::fs::write(d.join("wide.csv"), planform(0.5)).unwrap();
     std::fs::write(d.join("narrow.csv"), planform(0.4)).unwrap();
     std::fs::write(
@@ -424,7 +420,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 #[test]
 fn shards_grow_a_study_with_run_folders_keeping_each_finished_run() {
-    let d = temp("shard-folders");
+    let d = scratch("growth-shard-folders");
     let out = d.join("out");
     let run = |s: &Path, extra: &[&str]| {
         let o = Command::new(env!("CARGO_BIN_EXE_samara"))
@@ -518,7 +514,7 @@ fn computed(err: &str) -> usize {
 
 #[test]
 fn parts_of_an_older_samara_without_fingerprints_merge_with_new_shards_and_fly_again_on_growth() {
-    let d = temp("old-parts");
+    let d = scratch("growth-old-parts");
     let out = d.join("out");
     let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3, 0.35]");
     // shard 0 ran under an older samara: its part (cases 0 and 2) has no run_fingerprint
@@ -574,7 +570,7 @@ fn parts_of_an_older_samara_without_fingerprints_merge_with_new_shards_and_fly_a
 
 #[test]
 fn a_part_of_other_columns_is_refused_naming_it() {
-    let d = temp("other-columns");
+    let d = scratch("growth-other-columns");
     let out = d.join("out");
     let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2]");
     assert_eq!(sweep(&a, &out, &["--shard", "0/2"]).0, 0);
@@ -598,7 +594,7 @@ fn a_part_of_other_columns_is_refused_naming_it() {
 #[test]
 fn an_empty_termination_counts_as_refused_for_resume_growth_and_retries() {
     use arrow_array::{Array, StringArray};
-    let d = temp("empty-termination");
+    let d = scratch("growth-empty-termination");
     let out = d.join("out");
     let a = trigger_study(&d, "a.toml", "0.4", "[0.1, 0.2, 0.3]");
     assert_eq!(sweep(&a, &out, &[]).0, 0);

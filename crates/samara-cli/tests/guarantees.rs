@@ -8,15 +8,11 @@ use std::time::Duration;
 
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
+mod common;
+use common::scratch;
+
 fn samara() -> Command {
     Command::new(env!("CARGO_BIN_EXE_samara"))
-}
-
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("samara-guar-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 fn status(c: &mut Command) -> (i32, String) {
@@ -75,7 +71,7 @@ fn peak_kb(mut c: Command) -> (u64, i32) {
 
 #[test]
 fn a_long_fine_output_streams_to_disk_in_flat_memory() {
-    let d = temp("flat");
+    let d = scratch("guar-flat");
     // the full thesis model (15 columns): the 3600-s files take about 1.1 GB, removed at once
     let flight = |duration: &str, out: &str| {
         let mut c = samara();
@@ -140,7 +136,7 @@ fn a_long_fine_output_streams_to_disk_in_flat_memory() {
 
 #[test]
 fn an_output_beyond_the_limit_is_refused_before_integrating() {
-    let d = temp("limit");
+    let d = scratch("guar-limit");
     let (code, err) = status(
         samara()
             .args([
@@ -186,7 +182,7 @@ fn an_output_beyond_the_limit_is_refused_before_integrating() {
 
 #[test]
 fn a_study_of_a_million_runs_starts_at_once_in_little_memory() {
-    let d = temp("million");
+    let d = scratch("guar-million");
     let values: Vec<String> = (0..1000)
         .map(|i| format!("{:.4}", 1.0 + 1e-4 * i as f64))
         .collect();
@@ -255,7 +251,7 @@ const SMALL: &str = "name = \"g\"\npreset = \"case1\"\nset = [\"run.duration_s=0
 
 #[test]
 fn a_second_study_into_a_folder_in_use_is_refused() {
-    let d = temp("lock");
+    let d = scratch("guar-lock");
     let long = write_study(
         &d,
         "name = \"long\"\npreset = \"case1\"\nset = [\"run.duration_s=2000\", \"run.output_interval_s=0\", \"integrator.rtol=1e-12\"]\n\
@@ -290,7 +286,7 @@ fn a_second_study_into_a_folder_in_use_is_refused() {
 
 #[test]
 fn failures_set_the_exit_code_and_retry_failed_reruns_them() {
-    let d = temp("retry");
+    let d = scratch("guar-retry");
     let s = write_study(&d, SMALL);
     let out = d.join("out");
     // 0.95 is an invalid mass fraction: one run of four fails, exit 1
@@ -332,7 +328,7 @@ fn failures_set_the_exit_code_and_retry_failed_reruns_them() {
 
 #[test]
 fn a_resumed_summaries_only_study_still_reports_its_earlier_failures() {
-    let d = temp("resume-failed");
+    let d = scratch("guar-resume-failed");
     let s = write_study(&d, SMALL);
     let out = d.join("out");
     // one case of four is invalid: exit 1, and a resume that computes nothing says so again
@@ -357,7 +353,7 @@ fn a_resumed_summaries_only_study_still_reports_its_earlier_failures() {
 
 #[test]
 fn stale_temporary_files_go_on_resume_and_an_io_error_stops_the_study() {
-    let d = temp("temps");
+    let d = scratch("guar-temps");
     let s = write_study(&d, SMALL);
     let out = d.join("out");
     assert_eq!(status(&mut sweep(&s, &out, &[])).0, 1);
@@ -417,7 +413,7 @@ fn walk_temps(dir: &Path) -> Vec<PathBuf> {
 
 #[test]
 fn the_summaries_table_describes_itself() {
-    let d = temp("describe");
+    let d = scratch("guar-describe");
     let s = write_study(&d, SMALL);
     let out = d.join("out");
     assert_eq!(status(&mut sweep(&s, &out, &[])).0, 1);
@@ -489,7 +485,7 @@ fn the_summaries_table_describes_itself() {
 
 #[test]
 fn input_files_are_known_by_content_and_an_edit_stops_a_resume() {
-    let d = temp("inputs");
+    let d = scratch("guar-inputs");
     std::fs::create_dir_all(d.join("wings")).unwrap();
     std::fs::write(
         d.join("wings/wing.csv"),

@@ -3,7 +3,7 @@
 //! input exits 2 naming the key.
 
 mod common;
-use common::samara;
+use common::{samara, scratch};
 
 const DROP: [&str; 8] = [
     "--set",
@@ -18,7 +18,7 @@ const DROP: [&str; 8] = [
 
 #[test]
 fn a_target_gives_the_miss_distance_of_the_landing_point() {
-    let out = std::env::temp_dir().join(format!("samara-guidecli-{}", std::process::id()));
+    let out = scratch("guidecli");
     let o = out.to_str().unwrap();
     let mut args = vec!["run", "--preset", "baseline"];
     args.extend(DROP);
@@ -66,7 +66,7 @@ fn a_target_gives_the_miss_distance_of_the_landing_point() {
 
 #[test]
 fn bad_guidance_input_exits_2_naming_the_key() {
-    let out = std::env::temp_dir().join(format!("samara-guidecli-bad-{}", std::process::id()));
+    let out = scratch("guidecli-bad");
     for (set, key) in [
         (
             r#"controller={kind="phase-pulse", target_x_m=1.0, target_y_m=0.0, max_rail_accel_m_s2=-1.0}"#,
@@ -84,4 +84,5 @@ fn bad_guidance_input_exits_2_naming_the_key() {
         assert_eq!(code, 2, "{err}");
         assert!(err.contains(key), "{err}");
     }
+    let _ = std::fs::remove_dir_all(&out);
 }

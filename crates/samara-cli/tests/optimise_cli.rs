@@ -4,19 +4,15 @@
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::samara;
+use common::{samara, scratch};
 
 fn study_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies/fig-5-2-obstacles.toml")
 }
 
-fn tmp(tag: &str) -> PathBuf {
-    std::env::temp_dir().join(format!("samara-optcli-{tag}-{}", std::process::id()))
-}
-
 #[test]
 fn the_figure_5_2_study_passes_its_obstacles_and_reaches_the_target() {
-    let out = tmp("fig52");
+    let out = scratch("optcli-fig52");
     let (code, err) = samara(&[
         "optimise",
         study_file().to_str().unwrap(),
@@ -62,8 +58,7 @@ fn the_figure_5_2_study_passes_its_obstacles_and_reaches_the_target() {
 
 #[test]
 fn bad_optimisation_input_exits_2_naming_the_key() {
-    let dir = tmp("bad");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("optcli-bad");
     let good = std::fs::read_to_string(study_file()).unwrap();
     for (from, to, key) in [
         (
@@ -97,7 +92,7 @@ fn bad_optimisation_input_exits_2_naming_the_key() {
 
 #[test]
 fn reachable_writes_the_set_and_the_authority_and_rejects_a_bad_size() {
-    let out = tmp("reach");
+    let out = scratch("optcli-reach");
     let o = out.to_str().unwrap();
     let base = [
         "reachable",
@@ -149,8 +144,7 @@ fn reachable_writes_the_set_and_the_authority_and_rejects_a_bad_size() {
 /// history byte for byte; a one-particle swarm exits 2 naming `solver.particles`.
 #[test]
 fn a_particle_swarm_study_is_the_same_on_rerun() {
-    let dir = tmp("pso");
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("optcli-pso");
     let study = dir.join("pso.toml");
     let text = |particles: u32| {
         format!(

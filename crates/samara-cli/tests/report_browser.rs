@@ -15,6 +15,9 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use report::{Block, FigureEntry, View3d};
+
+mod common;
+use common::scratch;
 use samara::thesis::claims::Verdict;
 
 fn chromium() -> Option<PathBuf> {
@@ -129,8 +132,7 @@ fn report_loads_without_script_errors_and_draws_its_3d_views() {
     let Some(browser) = chromium() else {
         return;
     };
-    let dir = std::env::temp_dir().join(format!("samara-browser-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("browser");
     let doc = vec![
         Block::Heading(1, "samara".into()),
         Block::Contents,

@@ -3,18 +3,11 @@
 //! temporary one), `--force` replaces an earlier run's files (and keeps them when the new run
 //! fails), and a case of a study with its output off reruns with full output.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 mod common;
-use common::samara;
-
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("samara-runfiles-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::{samara, scratch};
 
 /// `samara run --preset baseline --out OUT --force` (20 s at 1 ms: a 5 MB CSV and a 1.5 MB
 /// Parquet file) with the file size limit at `blocks` of 512 bytes (`ulimit -f` of the POSIX
@@ -48,7 +41,7 @@ fn names(dir: &Path) -> Vec<String> {
 
 #[test]
 fn a_disk_error_in_the_writer_threads_fails_cleanly_and_force_replaces_a_run() {
-    let d = temp("full");
+    let d = scratch("runfiles-full");
     // 4000 blocks: 2 MB (4 MB in a shell counting kB), below the CSV and above the Parquet
     // file, so the CSV writer fails part-way while the Parquet writer finishes; 100 blocks:
     // both fail
@@ -144,7 +137,7 @@ fn a_disk_error_in_the_writer_threads_fails_cleanly_and_force_replaces_a_run() {
 
 #[test]
 fn a_case_of_a_study_with_output_off_reruns_with_full_output() {
-    let d = temp("rerun");
+    let d = scratch("runfiles-rerun");
     let study = d.join("study.toml");
     std::fs::write(
         &study,

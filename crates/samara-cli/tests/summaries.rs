@@ -8,12 +8,8 @@ use std::time::Duration;
 use arrow_array::{Array, Float64Array, RecordBatch, StringArray, UInt64Array};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("samara-sum-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+mod common;
+use common::scratch;
 
 fn study(dir: &Path, n: usize) -> PathBuf {
     study_with(dir, n, "")
@@ -67,7 +63,7 @@ fn comparable(b: &RecordBatch) -> RecordBatch {
 
 #[test]
 fn a_summaries_only_study_is_one_typed_table_with_impacts() {
-    let d = temp("typed");
+    let d = scratch("sum-typed");
     let s = study(&d, 6);
     let out = d.join("out");
     assert!(sweep(&s, &out, &[]).status().unwrap().success());
@@ -117,7 +113,7 @@ fn a_summaries_only_study_is_one_typed_table_with_impacts() {
 
 #[test]
 fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
-    let d = temp("kill");
+    let d = scratch("sum-kill");
     // six chunks of 512 cases (a part each), short enough runs that kills land between parts
     let s = study(&d, 3000);
     let clean = d.join("clean");
@@ -175,7 +171,7 @@ fn a_study_killed_at_random_and_resumed_loses_and_repeats_nothing() {
 
 #[test]
 fn a_study_with_run_folders_has_the_summaries_only_table_with_the_same_metrics() {
-    let d = temp("both");
+    let d = scratch("sum-both");
     // 10-ms samples in the run folders; the summaries-only study keeps none
     let s = study_with(&d, 4, ", \"run.output_interval_s=0.01\"");
     let (lean, full) = (d.join("lean"), d.join("full"));

@@ -3,15 +3,11 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+use common::scratch;
+
 fn samara() -> Command {
     Command::new(env!("CARGO_BIN_EXE_samara"))
-}
-
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("samara-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 fn study(dir: &Path, values: &str) -> PathBuf {
@@ -47,7 +43,7 @@ fn summaries(out: &Path) -> Vec<String> {
 
 #[test]
 fn failures_are_recorded_and_do_not_stop_the_others() {
-    let d = temp("fail");
+    let d = scratch("sweep-fail");
     let s = study(&d, "[0.6, 0.95]");
     let out = d.join("out");
     let (code, err) = run(&[
@@ -81,7 +77,7 @@ fn failures_are_recorded_and_do_not_stop_the_others() {
 
 #[test]
 fn resume_redoes_nothing_finished_and_loses_nothing() {
-    let d = temp("resume");
+    let d = scratch("sweep-resume");
     let s = study(&d, "[0.6, 0.4, 0.2]");
     let out = d.join("out");
     let args = |extra: &[&str]| {
@@ -136,7 +132,7 @@ fn resume_redoes_nothing_finished_and_loses_nothing() {
 
 #[test]
 fn a_grown_study_keeps_the_runs_that_did_not_change() {
-    let d = temp("grown");
+    let d = scratch("sweep-grown");
     let out = d.join("out");
     let sweep = |s: &Path, extra: &[&str]| {
         let mut a: Vec<&std::ffi::OsStr> = vec![
@@ -186,7 +182,7 @@ fn a_grown_study_keeps_the_runs_that_did_not_change() {
 
 #[test]
 fn a_foreign_run_in_the_folder_is_refused_on_resume() {
-    let d = temp("foreign");
+    let d = scratch("sweep-foreign");
     let out = d.join("out");
     let s = study(&d, "[0.6]");
     let args = |extra: &str| {
@@ -218,7 +214,7 @@ fn a_foreign_run_in_the_folder_is_refused_on_resume() {
 
 #[test]
 fn shards_together_cover_the_study_once() {
-    let d = temp("shard");
+    let d = scratch("sweep-shard");
     let s = study(&d, "[0.6, 0.4]");
     let out = d.join("out");
     // shards of the same study share one folder without --resume (as Slurm array tasks would)
@@ -271,7 +267,7 @@ fn column(out: &Path, name: &str) -> Vec<String> {
 
 #[test]
 fn files_named_only_beside_another_sweep_value_or_by_a_choice_are_read_before_any_run() {
-    let d = temp("combined-files");
+    let d = scratch("sweep-combined-files");
     std::fs::write(d.join("wide.csv"), planform(0.5)).unwrap();
     std::fs::write(d.join("narrow.csv"), planform(0.4)).unwrap();
     // the whole `aero` table of sweep[0] names the planform with r0 above rf: invalid alone,

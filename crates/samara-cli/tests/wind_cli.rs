@@ -1,12 +1,12 @@
 //! Wind through the command line: bad input exits 2 naming the key; a wind table file is read.
 
 mod common;
-use common::samara;
+use common::{samara, scratch};
 
 #[test]
 fn bad_wind_input_exits_2_naming_the_key() {
-    let out = std::env::temp_dir().join(format!("samara-windcli-{}", std::process::id()));
-    let out = out.to_str().unwrap();
+    let dir = scratch("windcli");
+    let out = dir.to_str().unwrap();
     for (wind, key) in [
         (
             r#"environment.wind=[{kind="log-law", velocity_ref_m_s=[3.0, 0.0], roughness_length_m=-0.1}]"#,
@@ -29,4 +29,5 @@ fn bad_wind_input_exits_2_naming_the_key() {
         assert_eq!(code, 2, "{wind}: {err}");
         assert!(err.contains(key), "{wind}: {err}");
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
