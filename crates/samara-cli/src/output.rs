@@ -92,24 +92,13 @@ pub fn sync_dir(dir: &Path) -> Result<()> {
         .with_context(|| format!("syncing the folder {}", dir.display()))
 }
 
-/// `v` in its shortest round-trip form (`ryu`: `1.8608695025355e-11`, not 28 digits of
-/// zeros); whole numbers below 2^53 without a fraction (`3`, not `3.0`). The reference that
-/// [`push_shortest`] (which every CSV writer uses) is tested against.
-#[cfg(test)]
-pub fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
-    if v.fract() == 0.0 && v.abs() < 9.0e15 {
-        // exact: |v| < 2^53, so the integer is the same number
-        let s = buf.format(v);
-        return s.strip_suffix(".0").unwrap_or(s);
-    }
-    buf.format(v)
-}
-
-/// Appends `v` to `out` exactly as [`shortest`] writes it, formatted by `zmij` (130
-/// instructions a float where `ryu` takes 290: the trajectory CSV's millions of floats). Both give the shortest
-/// round-trip digits, nearest the exact value, in the same notation (plain from 1e-5 to below
-/// 1e16); they differ only in the sign of a positive exponent (`1e+16`, `ryu`: `1e16`), which is
-/// dropped here.
+/// Appends `v` to `out` in its shortest round-trip form (`1.8608695025355e-11`, not 28 digits
+/// of zeros), whole numbers below 2^53 without a fraction (`3`, not `3.0`): the text of `ryu`
+/// (its tests' reference) with that `.0` dropped, formatted by `zmij` (130 instructions a
+/// float where `ryu` takes 290: the trajectory CSV's millions of floats). Both give the
+/// shortest round-trip digits, nearest the exact value, in the same notation (plain from 1e-5
+/// to below 1e16); they differ only in the sign of a positive exponent (`1e+16`, `ryu`:
+/// `1e16`), which is dropped here.
 pub fn push_shortest(v: f64, buf: &mut zmij::Buffer, out: &mut Vec<u8>) {
     let s = buf.format(v).as_bytes();
     if v.abs() < 9.0e15 {
@@ -124,6 +113,13 @@ pub fn push_shortest(v: f64, buf: &mut zmij::Buffer, out: &mut Vec<u8>) {
         // exponent's `+` goes (NaN and inf are `NaN`, `inf`, `-inf` in both)
         out.extend(s.iter().copied().filter(|&c| c != b'+'));
     }
+}
+
+/// `v` as `ryu` writes it (shortest round-trip digits; whole numbers keep their fraction,
+/// `3.0`; `NaN`, `inf`, `-inf`), formatted by `zmij` as [`push_shortest`] is, with the `+` of a
+/// positive exponent dropped (`1e+16`, `ryu`: `1e16`). The summary tables' CSV cells.
+pub fn float_text(v: f64, buf: &mut zmij::Buffer) -> String {
+    buf.format(v).replace('+', "")
 }
 
 /// A table as CSV text with a header row; floats in shortest round-trip form.
@@ -212,6 +208,17 @@ pub fn progress_bar(n: usize, name: &str, show: bool) -> indicatif::ProgressBar 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reference [`push_shortest`] is tested against: `ryu`'s text, whole numbers below
+    /// 2^53 without their `.0`.
+    fn shortest(v: f64, buf: &mut ryu::Buffer) -> &str {
+        if v.fract() == 0.0 && v.abs() < 9.0e15 {
+            // exact: |v| < 2^53, so the integer is the same number
+            let s = buf.format(v);
+            return s.strip_suffix(".0").unwrap_or(s);
+        }
+        buf.format(v)
+    }
 
     #[test]
     fn shortest_round_trips_and_drops_the_fraction_of_whole_numbers() {
@@ -354,5 +361,24 @@ mod tests {
             checked += 1;
         }
         assert!(checked > 1_000_000, "{checked}");
+    }
+
+    #[test]
+    fn float_text_writes_the_bytes_of_ryu() {
+        let (mut r, mut z) = (ryu::Buffer::new(), zmij::Buffer::new());
+        let mut checked = 0;
+        for v in awkward_values() {
+            assert_eq!(
+                float_text(v, &mut z),
+                r.format(v),
+                "{v:e} (bits {:#x})",
+                v.to_bits()
+            );
+            checked += 1;
+        }
+        assert!(checked > 1_000_000, "{checked}");
+        // whole numbers keep their fraction, unlike the trajectory CSV's
+        assert_eq!(float_text(3.0, &mut z), "3.0");
+        assert_eq!(float_text(1e16, &mut z), "1e16");
     }
 }

@@ -539,17 +539,14 @@ impl<W: std::io::Write> CsvBatches<W> {
     }
 }
 
+/// Row `i` of a column as a CSV cell: empty if null, a float as [`crate::output::float_text`]
+/// writes it, a count or a text as it is.
 fn cell(c: &dyn Array, i: usize) -> String {
     if c.is_null(i) {
         return String::new();
     }
     if let Some(a) = c.as_any().downcast_ref::<Float64Array>() {
-        let v = a.value(i);
-        return if v.is_finite() {
-            ryu::Buffer::new().format(v).to_string()
-        } else {
-            v.to_string()
-        };
+        return crate::output::float_text(a.value(i), &mut zmij::Buffer::new());
     }
     if let Some(a) = c.as_any().downcast_ref::<UInt64Array>() {
         return a.value(i).to_string();
@@ -558,4 +555,47 @@ fn cell(c: &dyn Array, i: usize) -> String {
         return a.value(i).to_string();
     }
     String::new()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_float_cell_is_the_text_of_ryu_and_a_non_finite_one_that_of_rust() {
+        let values = [
+            0.0,
+            -0.0,
+            3.0,
+            20.0,
+            0.1 + 0.2,
+            1e-7,
+            1.8608695025355e-11,
+            123456789.0,
+            9.5e15,
+            1e16,
+            -2.5e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let column: Vec<Option<f64>> = values.iter().copied().map(Some).chain([None]).collect();
+        let a = Float64Array::from(column);
+        // what the summary tables were written with before zmij: ryu for a finite float,
+        // Rust's own text otherwise
+        let mut r = ryu::Buffer::new();
+        for (i, v) in values.iter().enumerate() {
+            let want = if v.is_finite() {
+                r.format(*v).to_string()
+            } else {
+                v.to_string()
+            };
+            assert_eq!(cell(&a, i), want, "{v:e}");
+        }
+        assert_eq!(cell(&a, values.len()), "");
+    }
 }
