@@ -1,11 +1,13 @@
 //! Figures with plotters, as PNG and SVG, with an embedded font (no system fonts needed).
 
+use std::borrow::Cow;
 use std::cell::RefCell;
 use std::path::Path;
 
 use anyhow::{anyhow, Result};
-use plotters::coord::Shift;
-use plotters::element::{BackendCoordOnly, Drawable, PointCollection};
+use plotters::coord::{CoordTranslate, Shift};
+use plotters::drawing::Rect;
+use plotters::element::{CoordMapper, Drawable, PointCollection};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
@@ -269,90 +271,311 @@ pub fn column_ends(points: &[Pixel]) -> Vec<usize> {
     kept
 }
 
-/// A polyline (as plotters' `LineSeries`) that hands the backend only the points that change
-/// the drawing: [`column_extremes`] at 1 pixel wide; wider lines are filled outlines that skip
-/// a repeated point anyway, so only repeats go. The indices of the points drawn are left in
-/// `kept`.
-struct Polyline<C> {
-    points: Vec<C>,
-    style: ShapeStyle,
-    kept: RefCell<Vec<usize>>,
+/// The pixels of a plotting area, both edges included (plotters clamps a point beyond them
+/// onto them).
+#[derive(Clone, Copy, Debug)]
+struct Frame {
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
 }
 
-impl<C: Copy> Polyline<C> {
-    fn new(points: Vec<C>, style: ShapeStyle) -> Self {
-        let kept = RefCell::new(Vec::new());
+impl Frame {
+    fn of<DB: DrawingBackend, CT: CoordTranslate>(area: &DrawingArea<DB, CT>) -> Self {
+        let (x, y) = area.get_pixel_range();
         Self {
-            points,
-            style,
-            kept,
+            x0: x.start,
+            y0: y.start,
+            x1: x.end,
+            y1: y.end,
         }
     }
 
-    /// The points drawn (all of them before it is drawn).
-    fn drawn(self) -> Vec<C> {
-        let kept = self.kept.into_inner();
-        kept.iter().map(|&i| self.points[i]).collect()
+    /// `p` moved onto the frame, as plotters draws a point beyond it.
+    fn clamp(&self, p: Pixel) -> Pixel {
+        (p.0.clamp(self.x0, self.x1), p.1.clamp(self.y0, self.y1))
+    }
+
+    /// The sides of the frame `p` lies beyond, one bit each (0: inside).
+    fn beyond(&self, p: Pixel) -> u8 {
+        u8::from(p.0 < self.x0)
+            | u8::from(p.0 > self.x1) << 1
+            | u8::from(p.1 < self.y0) << 2
+            | u8::from(p.1 > self.y1) << 3
+    }
+
+    /// The part of the segment from `a` to `b` inside the frame (Liang-Barsky), its ends
+    /// rounded to pixels: an end inside is kept as it is.
+    fn clip(&self, a: Pixel, b: Pixel) -> Option<(Pixel, Pixel)> {
+        let (ax, ay) = (f64::from(a.0), f64::from(a.1));
+        let (dx, dy) = (f64::from(b.0) - ax, f64::from(b.1) - ay);
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (p, q) in [
+            (-dx, ax - f64::from(self.x0)),
+            (dx, f64::from(self.x1) - ax),
+            (-dy, ay - f64::from(self.y0)),
+            (dy, f64::from(self.y1) - ay),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return None;
+                }
+            } else if p < 0.0 {
+                t0 = t0.max(q / p);
+            } else {
+                t1 = t1.min(q / p);
+            }
+        }
+        let at = |t: f64| ((ax + t * dx).round() as i32, (ay + t * dy).round() as i32);
+        (t0 <= t1).then(|| {
+            (
+                if t0 > 0.0 { at(t0) } else { a },
+                if t1 < 1.0 { at(t1) } else { b },
+            )
+        })
+    }
+
+    /// The pieces of a path inside the frame: it is split where it leaves the frame, each
+    /// piece ending on the frame where the path crosses it.
+    fn pieces(&self, path: &[Pixel]) -> Vec<Vec<Pixel>> {
+        let mut out = Vec::new();
+        let mut piece: Vec<Pixel> = Vec::new();
+        for w in path.windows(2) {
+            let Some((from, to)) = self.clip(w[0], w[1]) else {
+                out.push(std::mem::take(&mut piece));
+                continue;
+            };
+            // a piece is open only while the path is inside, so one starting beyond the frame
+            // starts a piece
+            if piece.is_empty() {
+                piece.push(from);
+            }
+            if piece.last() != Some(&to) {
+                piece.push(to);
+            }
+            if to != w[1] {
+                out.push(std::mem::take(&mut piece));
+            }
+        }
+        out.push(piece);
+        out.retain(|p| p.len() >= 2);
+        out
     }
 }
 
-impl<'a, C: 'a> PointCollection<'a, C> for &'a Polyline<C> {
-    type Point = &'a C;
-    type IntoIter = &'a [C];
-    fn point_iter(self) -> &'a [C] {
-        &self.points
-    }
+/// A bitmap backend that paints only the pixels inside a frame, each as the backend would.
+/// Plotters strokes a line wider than a pixel by filling its mitred outline (column by column
+/// or row by row, with [`DrawingBackend::draw_line`] and [`DrawingBackend::draw_pixel`]), and
+/// the inner corner of a sharp turn reaches far along the line: this keeps it in the panel.
+struct Clipped<'a, DB> {
+    inner: &'a mut DB,
+    frame: Frame,
 }
 
-impl<C, DB: DrawingBackend> Drawable<DB> for Polyline<C> {
-    fn draw<I: Iterator<Item = BackendCoord>>(
-        &self,
-        points: I,
-        backend: &mut DB,
-        _: (u32, u32),
+impl<DB: DrawingBackend> DrawingBackend for Clipped<'_, DB> {
+    type ErrorType = DB::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        self.inner.ensure_prepared()
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        self.inner.present()
+    }
+
+    fn draw_pixel(
+        &mut self,
+        p: BackendCoord,
+        colour: BackendColor,
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
-        let pixels: Vec<Pixel> = points.collect();
-        let kept = if self.style.stroke_width == 1 {
-            column_extremes(&pixels)
+        if self.frame.beyond(p) != 0 {
+            return Ok(());
+        }
+        self.inner.draw_pixel(p, colour)
+    }
+
+    /// A row or column: the pixels `BitMapBackend` fills for it (an opaque column from one
+    /// end to the other in either order; otherwise from the first end up to the pixel before
+    /// one past the second, as a rectangle), those in the frame filled by the backend as one
+    /// line; any other line pixel by pixel (as the backend does).
+    fn draw_line<S: plotters_backend::BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        if (from.0 != to.0 && from.1 != to.1) || style.stroke_width() != 1 {
+            return plotters_backend::rasterizer::draw_line(self, from, to, style);
+        }
+        let rect_span = |a: i32, b: i32| (a.min(b + 1), a.max(b + 1) - 1);
+        let ((x0, x1), (y0, y1)) = if style.color().alpha >= 1.0 && from.1 != to.1 {
+            ((from.0, from.0), (from.1.min(to.1), from.1.max(to.1)))
         } else {
-            (0..pixels.len())
-                .filter(|&i| i == 0 || pixels[i - 1] != pixels[i])
-                .collect()
+            (rect_span(from.0, to.0), rect_span(from.1, to.1))
         };
-        let path: Vec<Pixel> = kept.iter().map(|&i| pixels[i]).collect();
-        *self.kept.borrow_mut() = kept;
-        backend.draw_path(path, &self.style)
+        let f = &self.frame;
+        let (x0, x1, y0, y1) = (x0.max(f.x0), x1.min(f.x1), y0.max(f.y0), y1.min(f.y1));
+        if x0 > x1 || y0 > y1 {
+            return Ok(());
+        }
+        self.inner.draw_line((x0, y0), (x1, y1), style)
     }
 }
 
-/// A filled polygon (as plotters' `Polygon`) with the vertices of [`column_ends`], their
-/// indices left in `kept`.
-struct Band {
-    points: Vec<(f64, f64)>,
-    colour: BackendColor,
+/// A backend that draws a line wider than a pixel without painting outside a frame.
+trait FramedPath: DrawingBackend {
+    fn draw_path_in(
+        &mut self,
+        path: Vec<Pixel>,
+        style: &ShapeStyle,
+        frame: Frame,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>>;
+}
+
+impl FramedPath for BitMapBackend<'_> {
+    fn draw_path_in(
+        &mut self,
+        path: Vec<Pixel>,
+        style: &ShapeStyle,
+        frame: Frame,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        Clipped { inner: self, frame }.draw_path(path, style)
+    }
+}
+
+/// An SVG viewer strokes the line itself (its mitres limited to 4 times the width); a path
+/// inside the frame stays within a few pixels of it.
+impl FramedPath for SVGBackend<'_> {
+    fn draw_path_in(
+        &mut self,
+        path: Vec<Pixel>,
+        style: &ShapeStyle,
+        _: Frame,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.draw_path(path, style)
+    }
+}
+
+/// Maps a point to its pixel unclamped (plotters' `BackendCoordOnly` clamps it onto the
+/// plotting area, which a line wider than a pixel cannot be drawn through: see [`Outline`]).
+struct Unclamped;
+
+impl CoordMapper for Unclamped {
+    type Output = BackendCoord;
+    fn map<CT: CoordTranslate>(coord: &CT, from: &CT::From, _: &Rect) -> BackendCoord {
+        coord.translate(from)
+    }
+}
+
+/// How an [`Outline`] is drawn.
+#[derive(Clone, Copy)]
+enum Ink {
+    /// As a line (plotters' `LineSeries`).
+    Line(ShapeStyle),
+    /// Filled (plotters' `Polygon`).
+    Fill(BackendColor),
+}
+
+/// A polyline or a filled polygon that hands the backend only the points that change the
+/// drawing, the indices of the points drawn left in `kept`:
+/// - a 1-pixel line, points beyond the plotting area clamped onto it (as plotters draws
+///   them): [`column_extremes`];
+/// - a wider line (a filled outline, which skips a repeated point anyway): the points but
+///   repeats and those beyond one side of the area between neighbours beyond the same side,
+///   drawn as the pieces inside the area ([`Frame::pieces`]). Plotters would clamp the
+///   points beyond onto the edge, and the mitred outline of the sharp turns there shoots out
+///   of the panel;
+/// - a polygon, clamped: [`column_ends`].
+struct Outline<'a, C: Clone> {
+    points: Cow<'a, [C]>,
+    ink: Ink,
+    frame: Frame,
     kept: RefCell<Vec<usize>>,
 }
 
-impl<'a> PointCollection<'a, (f64, f64)> for &'a Band {
-    type Point = &'a (f64, f64);
-    type IntoIter = &'a [(f64, f64)];
-    fn point_iter(self) -> &'a [(f64, f64)] {
+impl<'a, C: Clone> Outline<'a, C> {
+    fn new(points: Cow<'a, [C]>, ink: Ink, frame: Frame) -> Self {
+        Self {
+            points,
+            ink,
+            frame,
+            kept: RefCell::new(Vec::new()),
+        }
+    }
+
+    /// The points drawn (none before it is drawn).
+    fn drawn(self) -> Vec<C> {
+        let kept = self.kept.into_inner();
+        kept.iter().map(|&i| self.points[i].clone()).collect()
+    }
+}
+
+impl<'b, C: Clone> PointCollection<'b, C, Unclamped> for &'b Outline<'_, C> {
+    type Point = &'b C;
+    type IntoIter = &'b [C];
+    fn point_iter(self) -> &'b [C] {
         &self.points
     }
 }
 
-impl<DB: DrawingBackend> Drawable<DB> for Band {
+/// The points of a line wider than a pixel that change its pieces in `frame` (indices): the
+/// first, and after it each one that neither repeats the last one kept nor lies beyond a side
+/// of the frame with both its neighbours (the segments to it and past it would be beyond
+/// that side, as is the one that replaces them).
+fn wide_line_points(pixels: &[Pixel], frame: &Frame) -> Vec<usize> {
+    let mut kept: Vec<usize> = Vec::with_capacity(pixels.len());
+    for (i, &p) in pixels.iter().enumerate() {
+        let Some(&k) = kept.last() else {
+            kept.push(i);
+            continue;
+        };
+        let outside = |q: Option<&Pixel>| q.map_or(0, |&q| frame.beyond(q));
+        let hidden = frame.beyond(pixels[k]) & frame.beyond(p) & outside(pixels.get(i + 1));
+        if pixels[k] != p && hidden == 0 {
+            kept.push(i);
+        }
+    }
+    kept
+}
+
+impl<C: Clone, DB: FramedPath> Drawable<DB, Unclamped> for Outline<'_, C> {
     fn draw<I: Iterator<Item = BackendCoord>>(
         &self,
         points: I,
         backend: &mut DB,
         _: (u32, u32),
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
-        let pixels: Vec<Pixel> = points.collect();
-        let kept = column_ends(&pixels);
-        let outline: Vec<Pixel> = kept.iter().map(|&i| pixels[i]).collect();
+        let frame = &self.frame;
+        let mut pixels: Vec<Pixel> = points.collect();
+        let wide = matches!(self.ink, Ink::Line(s) if s.stroke_width > 1);
+        if !wide {
+            pixels.iter_mut().for_each(|p| *p = frame.clamp(*p));
+        }
+        let kept = match self.ink {
+            Ink::Fill(_) => column_ends(&pixels),
+            Ink::Line(_) if wide => wide_line_points(&pixels, frame),
+            Ink::Line(_) => column_extremes(&pixels),
+        };
+        let path: Vec<Pixel> = kept.iter().map(|&i| pixels[i]).collect();
         *self.kept.borrow_mut() = kept;
-        backend.fill_polygon(outline, &self.colour)
+        match self.ink {
+            Ink::Fill(colour) => backend.fill_polygon(path, &colour),
+            Ink::Line(style) if wide => {
+                if path.iter().all(|&p| frame.beyond(p) == 0) {
+                    return backend.draw_path_in(path, &style, *frame);
+                }
+                frame
+                    .pieces(&path)
+                    .into_iter()
+                    .try_for_each(|piece| backend.draw_path_in(piece, &style, *frame))
+            }
+            Ink::Line(style) => backend.draw_path(path, &style),
+        }
     }
 }
 
@@ -433,7 +656,7 @@ fn panel_range<DB: DrawingBackend>(
     (x0, x1, y0, y1)
 }
 
-fn draw_panel<DB: DrawingBackend>(
+fn draw_panel<DB: FramedPath>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
     mut memo: Pass<PanelMemo>,
@@ -477,6 +700,7 @@ where
         .y_label_formatter(&y_ticks)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    let frame = Frame::of(chart.plotting_area());
     if let Some(h) = &p.heatmap {
         let max = h.counts.iter().copied().max().unwrap_or(0).max(1) as f64;
         let (dx, dy) = ((h.x1 - h.x0) / h.nx as f64, (h.y1 - h.y0) / h.ny as f64);
@@ -508,23 +732,20 @@ where
             continue;
         }
         // the band between the running minimum and maximum, as one polygon
-        let points: Vec<(f64, f64)> = match &memo {
-            Pass::First(_) => e
-                .iter()
-                .map(|&(x, _, hi)| (x, hi))
-                .chain(e.iter().rev().map(|&(x, lo, _)| (x, lo)))
-                .collect(),
-            Pass::Again(m) => m.bands[i].clone(),
+        let points = match &memo {
+            Pass::First(_) => Cow::Owned(
+                e.iter()
+                    .map(|&(x, _, hi)| (x, hi))
+                    .chain(e.iter().rev().map(|&(x, lo, _)| (x, lo)))
+                    .collect(),
+            ),
+            Pass::Again(m) => Cow::Borrowed(m.bands[i].as_slice()),
         };
-        let band = Band {
-            points,
-            colour: colour(i).mix(band_alpha).to_backend_color(),
-            kept: RefCell::new(Vec::new()),
-        };
-        chart.draw_series::<BackendCoordOnly, Band, _, _>(std::iter::once(&band))?;
+        let ink = Ink::Fill(colour(i).mix(band_alpha).to_backend_color());
+        let band = Outline::new(points, ink, frame);
+        chart.draw_series::<Unclamped, Outline<_>, _, _>(std::iter::once(&band))?;
         if let Pass::First(m) = &mut memo {
-            let kept = band.kept.into_inner();
-            m.bands.push(kept.iter().map(|&k| band.points[k]).collect());
+            m.bands.push(band.drawn());
         }
     }
     for (i, c) in p.scatter.iter().enumerate() {
@@ -544,11 +765,11 @@ where
         };
         let width = if p.envelopes.is_empty() { 1 } else { 2 };
         let points = match &memo {
-            Pass::First(_) => pts().collect(),
-            Pass::Again(m) => m.curves[i].clone(),
+            Pass::First(_) => Cow::Owned(pts().collect()),
+            Pass::Again(m) => Cow::Borrowed(m.curves[i].as_slice()),
         };
-        let line = Polyline::new(points, col.stroke_width(width));
-        chart.draw_series::<BackendCoordOnly, Polyline<_>, _, _>(std::iter::once(&line))?;
+        let line = Outline::new(points, Ink::Line(col.stroke_width(width)), frame);
+        chart.draw_series::<Unclamped, Outline<_>, _, _>(std::iter::once(&line))?;
         if let Pass::First(m) = &mut memo {
             m.curves.push(line.drawn());
         }
@@ -650,7 +871,7 @@ where
     Ok(())
 }
 
-fn draw_3d<DB: DrawingBackend>(
+fn draw_3d<DB: FramedPath>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     paths: &[Path3],
@@ -684,13 +905,15 @@ where
         .y_formatter(&tick)
         .z_formatter(&tick)
         .draw()?;
+    let frame = Frame::of(chart.plotting_area());
     for (i, p) in paths.iter().enumerate() {
         let points = match &memo {
-            Pass::First(_) => p.points.iter().map(|&(x, y, z)| (x, z, y)).collect(),
-            Pass::Again(m) => m[i].clone(),
+            Pass::First(_) => Cow::Owned(p.points.iter().map(|&(x, y, z)| (x, z, y)).collect()),
+            Pass::Again(m) => Cow::Borrowed(m[i].as_slice()),
         };
-        let line = Polyline::new(points, colour(i).stroke_width(1));
-        chart.draw_series::<BackendCoordOnly, Polyline<_>, _, _>(std::iter::once(&line))?;
+        let ink = Ink::Line(colour(i).stroke_width(1));
+        let line = Outline::new(points, ink, frame);
+        chart.draw_series::<Unclamped, Outline<_>, _, _>(std::iter::once(&line))?;
         if let Pass::First(m) = &mut memo {
             m.push(line.drawn());
         }
@@ -739,7 +962,7 @@ impl Figure {
     }
 }
 
-fn draw_figure<DB: DrawingBackend>(
+fn draw_figure<DB: FramedPath>(
     root: DrawingArea<DB, Shift>,
     fig: &Figure,
     mut memo: Pass<Memo>,
@@ -948,11 +1171,16 @@ mod tests {
         assert_eq!(column_ends(&kept), (0..kept.len()).collect::<Vec<_>>());
     }
 
-    /// Draws `points` as plotters' own line and polygon elements, or as this module's, into
-    /// an RGB buffer.
-    fn drawn(points: &[(f64, f64)], band: &[(f64, f64)], ours: bool) -> Vec<u8> {
+    /// A line to draw: its points, colour index and width.
+    type TestLine<'a> = (&'a [(f64, f64)], usize, u32);
+
+    /// Draws `lines` and a band as plotters' own line and
+    /// polygon elements, or as this module's, into a white RGB buffer, and gives the plotting
+    /// area's frame.
+    fn drawn(lines: &[TestLine], band: &[(f64, f64)], ours: bool) -> (Vec<u8>, Frame) {
         let (w, h) = (420u32, 300u32);
         let mut buf = vec![0u8; (w * h * 3) as usize];
+        let frame;
         {
             let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
             root.fill(&WHITE).unwrap();
@@ -963,62 +1191,74 @@ mod tests {
                 .y_label_area_size(30)
                 .build_cartesian_2d(0.0..10.0, -1.2..1.2)
                 .unwrap();
+            frame = Frame::of(chart.plotting_area());
             let fill = colour(1).mix(0.16).filled();
-            for (k, width) in [(0, 1), (2, 2)] {
-                let pts: Vec<(f64, f64)> = points
-                    .iter()
-                    .map(|&(x, y)| (x, y + k as f64 * 0.3))
-                    .collect();
+            for &(pts, k, width) in lines {
                 let style = colour(k).stroke_width(width);
                 if ours {
+                    let line = Outline::new(Cow::Borrowed(pts), Ink::Line(style), frame);
                     chart
-                        .draw_series(std::iter::once(Polyline::new(pts, style)))
+                        .draw_series::<Unclamped, Outline<_>, _, _>(std::iter::once(&line))
                         .unwrap();
                 } else {
-                    chart.draw_series(LineSeries::new(pts, style)).unwrap();
+                    chart
+                        .draw_series(LineSeries::new(pts.to_vec(), style))
+                        .unwrap();
                 }
             }
-            if ours {
-                let colour = fill.color.to_backend_color();
+            if !band.is_empty() && ours {
+                let ink = Ink::Fill(fill.color.to_backend_color());
+                let band = Outline::new(Cow::Borrowed(band), ink, frame);
                 chart
-                    .draw_series(std::iter::once(Band {
-                        points: band.to_vec(),
-                        colour,
-                        kept: RefCell::new(Vec::new()),
-                    }))
+                    .draw_series::<Unclamped, Outline<_>, _, _>(std::iter::once(&band))
                     .unwrap();
-            } else {
+            } else if !band.is_empty() {
                 chart
                     .draw_series(std::iter::once(Polygon::new(band.to_vec(), fill)))
                     .unwrap();
             }
             root.present().unwrap();
         }
-        buf
+        (buf, frame)
     }
 
-    /// The pixel diff: a noisy signal of 6000 points over 380 pixel columns, beyond the
-    /// y-range at its start, as a 1- and a 2-pixel line and a band, draws the same pixels with
-    /// the points this module hands plotters as with all of them.
-    #[test]
-    fn fewer_points_draw_the_same_pixels() {
-        let noise = stream(6000, 1000, 5);
-        let pts: Vec<(f64, f64)> = (0..6000)
+    /// 6000 points over 10 s of a sine of amplitude 0.6 with noise, `burst` times larger in
+    /// the first `until` seconds.
+    fn noisy(seed: u64, burst: f64, until: f64) -> Vec<(f64, f64)> {
+        let noise = stream(6000, 1000, seed);
+        (0..6000)
             .map(|i| {
                 let x = i as f64 * 10.0 / 6000.0;
-                let burst = if x < 0.5 { 3.0 } else { 0.2 };
+                let a = if x < until { burst } else { 0.2 };
                 (
                     x,
-                    (3.0 * x).sin() * 0.6 + burst * (noise[i] as f64 / 1000.0 - 0.5),
+                    (3.0 * x).sin() * 0.6 + a * (noise[i] as f64 / 1000.0 - 0.5),
                 )
             })
+            .collect()
+    }
+
+    /// The pixel diff: a noisy signal of 6000 points over 380 pixel columns as a 1-pixel line
+    /// (beyond the y-range at its start), a 2-pixel line (inside it) and a band (beyond it),
+    /// draws the same pixels with the points this module hands plotters as with all of them.
+    #[test]
+    fn fewer_points_draw_the_same_pixels() {
+        let pts = noisy(5, 3.0, 0.5);
+        // (away from the panel's sides too: half its width would be outside)
+        let inside: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|p| (0.1..9.9).contains(&p.0))
+            .map(|&(x, y)| (x, 0.4 * y + 0.2))
             .collect();
+        assert!(inside.iter().all(|p| p.1.abs() < 1.1));
         let band: Vec<(f64, f64)> = pts
             .iter()
             .map(|&(x, y)| (x, y + 0.3))
             .chain(pts.iter().rev().map(|&(x, y)| (x, y - 0.3)))
             .collect();
-        let (theirs, ours) = (drawn(&pts, &band, false), drawn(&pts, &band, true));
+        let lines = [(pts.as_slice(), 0, 1), (inside.as_slice(), 2, 2)];
+        let (theirs, _) = drawn(&lines, &band, false);
+        let (ours, _) = drawn(&lines, &band, true);
         let coloured = theirs.chunks(3).filter(|p| p != &[255, 255, 255]).count();
         assert!(coloured > 20_000, "{coloured}");
         let differ = theirs
@@ -1029,8 +1269,107 @@ mod tests {
         assert_eq!(differ, 0, "{differ} of {} pixels differ", theirs.len() / 3);
     }
 
+    /// A 2-pixel line whose first second swings far beyond the y-range paints no pixel
+    /// outside the plotting area (plotters' own line, its points clamped onto the edge, mitres
+    /// spikes out of it), reaches both edges where it leaves, and where the data stay in
+    /// range is plotters' line of those data to the pixel.
+    #[test]
+    fn wide_lines_beyond_the_range_stay_in_the_panel() {
+        let outside = |buf: &[u8], f: &Frame| {
+            buf.chunks(3)
+                .enumerate()
+                .filter(|&(k, p)| {
+                    let at = ((k % 420) as i32, (k / 420) as i32);
+                    p != [255, 255, 255] && f.beyond(at) != 0
+                })
+                .count()
+        };
+        for seed in [11, 12, 13] {
+            let pts = noisy(seed, 8.0, 1.0);
+            let lines = [(pts.as_slice(), 3, 2)];
+            let (theirs, frame) = drawn(&lines, &[], false);
+            let (ours, _) = drawn(&lines, &[], true);
+            assert!(
+                outside(&theirs, &frame) > 50,
+                "{}",
+                outside(&theirs, &frame)
+            );
+            assert_eq!(outside(&ours, &frame), 0, "seed {seed}, {frame:?}");
+            let row = |buf: &[u8], y: i32| {
+                (frame.x0..=frame.x1)
+                    .filter(|&x| buf[(y * 420 + x) as usize * 3..][..3] != [255, 255, 255])
+                    .count()
+            };
+            assert!(row(&ours, frame.y0) > 0 && row(&ours, frame.y1) > 0);
+            // from 1.3 s on the same pixels as plotters' line from 1 s (in range from there)
+            let tail: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= 1.0).collect();
+            let (theirs, _) = drawn(&[(tail.as_slice(), 3, 2)], &[], false);
+            let from = frame.x0 + (frame.x1 - frame.x0) * 13 / 100;
+            let differ = (0..300 * 420)
+                .filter(|k| k % 420 >= from as usize)
+                .filter(|k| theirs[k * 3..][..3] != ours[k * 3..][..3])
+                .count();
+            assert_eq!(differ, 0, "seed {seed}");
+        }
+    }
+
+    #[test]
+    fn a_path_is_split_where_it_leaves_the_frame() {
+        let f = Frame {
+            x0: 10,
+            y0: 10,
+            x1: 20,
+            y1: 20,
+        };
+        // in, out through the top, back in, across a corner region, and a pass straight
+        // through with both ends outside
+        let path = [
+            (12, 12),
+            (14, 0),
+            (16, 14),
+            (18, 16),
+            (30, 16),
+            (40, 40),
+            (15, 0),
+            (15, 30),
+        ];
+        assert_eq!(
+            f.pieces(&path),
+            [
+                vec![(12, 12), (12, 10)],
+                vec![(15, 10), (16, 14), (18, 16), (20, 16)],
+                vec![(15, 10), (15, 20)],
+            ]
+        );
+        assert!(f.pieces(&[(0, 0), (5, 30), (0, 40)]).is_empty());
+        assert_eq!(f.pieces(&[(11, 11), (19, 19)]), [vec![(11, 11), (19, 19)]]);
+        // the points kept: repeats and points beyond one side between neighbours beyond it go,
+        // and the pieces of what is kept are the pieces of the whole
+        let path = [
+            (12, 12),
+            (12, 12),
+            (14, 0),
+            (16, -5),
+            (18, -3),
+            (19, 5),
+            (19, 15),
+            (30, 15),
+            (40, 16),
+            (50, 50),
+        ];
+        let kept = wide_line_points(&path, &f);
+        assert_eq!(kept, [0, 2, 5, 6, 7, 9]);
+        let kept: Vec<Pixel> = kept.iter().map(|&i| path[i]).collect();
+        assert_eq!(f.pieces(&kept), f.pieces(&path));
+        assert_eq!(
+            wide_line_points(&kept, &f),
+            (0..kept.len()).collect::<Vec<_>>()
+        );
+    }
+
     /// The SVG is drawn from what the PNG's drawing kept (axis ranges, the points of lines and
-    /// bands): drawn that way into a bitmap, it is the PNG to the pixel, from fewer points.
+    /// bands): drawn that way into a bitmap, it is the PNG to the pixel, from fewer points,
+    /// also where a line leaves its panel.
     #[test]
     fn the_second_drawing_from_the_memo_is_the_first() {
         let noise = stream(8000, 1000, 7);
@@ -1048,7 +1387,22 @@ mod tests {
             label: format!("run {k}"),
             points: wobbly(k),
         };
-        let mut banded = Panel::new("(c) banded", "t (s)", "y", vec![curve(0), curve(1)]);
+        // its 2-pixel lines swing far beyond the y-range (set from 1 s) in the first second
+        let swinging = |k: usize| Curve {
+            label: format!("run {k}"),
+            points: wobbly(k)
+                .into_iter()
+                .zip(&noise)
+                .enumerate()
+                .map(|(i, ((x, y), &n))| {
+                    (
+                        x,
+                        y + f64::from(u8::from(i < 1000)) * (n - 500) as f64 * 1e-2,
+                    )
+                })
+                .collect(),
+        };
+        let mut banded = Panel::new("(c) banded", "t (s)", "y", vec![swinging(0), swinging(1)]);
         banded.envelopes = (0..2)
             .map(|k| {
                 wobbly(k)
