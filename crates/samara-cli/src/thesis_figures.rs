@@ -86,14 +86,21 @@ impl Sink {
         let data = if runs.is_empty() {
             None
         } else {
-            let key: Vec<(String, Scenario)> = runs
-                .iter()
-                .map(|r| (r.label.clone(), r.scenario.clone()))
-                .collect();
-            match self.written.iter().find(|(k, _)| *k == key) {
+            let same = |key: &[(String, Scenario)]| {
+                key.len() == runs.len()
+                    && key
+                        .iter()
+                        .zip(runs)
+                        .all(|((l, s), r)| *l == r.label && *s == r.scenario)
+            };
+            match self.written.iter().find(|(k, _)| same(k)) {
                 Some((_, d)) => Some(d.clone()),
                 None => {
                     write_data(&self.out, stem, runs)?;
+                    let key = runs
+                        .iter()
+                        .map(|r| (r.label.clone(), r.scenario.clone()))
+                        .collect();
                     self.written.push((key, stem.to_string()));
                     Some(stem.to_string())
                 }
@@ -770,12 +777,16 @@ mod tests {
     fn figure_data_is_keyed_by_its_runs_not_by_their_address() {
         let dir = std::env::temp_dir().join(format!("samara-sink-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let runs = |label: &str| -> Vec<Run> {
+        let runs_of = |labels: &[&str]| -> Vec<Run> {
             let mut s = Scenario::preset("baseline").unwrap();
             s.run.duration_s = 0.02;
-            let jobs = vec![samara::thesis::Labelled::new(label, s)];
+            let jobs = labels
+                .iter()
+                .map(|&l| samara::thesis::Labelled::new(l, s.clone()))
+                .collect();
             samara::thesis::run_all(jobs, &|| {}).unwrap()
         };
+        let runs = |label: &str| runs_of(&[label]);
         let fig = || Figure::single("t", Panel::new("p", "x", "y", vec![]), (10, 10));
         let mut sink = Sink::new(&dir);
         let first = runs("first");
@@ -785,8 +796,14 @@ mod tests {
         sink.save("fig-b", fig(), &second).unwrap();
         let again = runs("second");
         sink.save("fig-c", fig(), &again).unwrap();
+        // the runs written for fig-b and one more: not fig-b's data
+        let more = runs_of(&["second", "third"]);
+        sink.save("fig-d", fig(), &more).unwrap();
         let data: Vec<Option<&str>> = sink.saved.iter().map(|f| f.data.as_deref()).collect();
-        assert_eq!(data, [Some("fig-a"), Some("fig-b"), Some("fig-b")]);
+        assert_eq!(
+            data,
+            [Some("fig-a"), Some("fig-b"), Some("fig-b"), Some("fig-d")]
+        );
         let legend = std::fs::read_to_string(dir.join("fig-b.runs.csv")).unwrap();
         assert!(legend.contains("second"), "{legend}");
         sink.pending.clear();
