@@ -871,6 +871,17 @@ where
     Ok(())
 }
 
+/// How many labels to ask of plotters for an axis over `range`: `n`, or more if plotters would
+/// then tick fewer than three values (over -41 to 48 with 4 asked it ticks 0 alone, steps of
+/// 20 giving 5).
+fn labels_for(range: std::ops::Range<f64>, n: usize) -> usize {
+    use plotters::coord::ranged1d::Ranged;
+    let axis = plotters::coord::types::RangedCoordf64::from(range);
+    (n..=3 * n)
+        .find(|&k| axis.key_points(k).len() >= 3)
+        .unwrap_or(n)
+}
+
 fn draw_3d<DB: FramedPath>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
@@ -898,9 +909,9 @@ where
         .label_style(("sans-serif", 11))
         .light_grid_style(RGBColor(230, 230, 230))
         .max_light_lines(3)
-        .x_labels(4)
-        .y_labels(5)
-        .z_labels(4)
+        .x_labels(labels_for(x0..x1, 4))
+        .y_labels(labels_for(z0..z1, 5))
+        .z_labels(labels_for(y0..y1, 4))
         .x_formatter(&tick)
         .y_formatter(&tick)
         .z_formatter(&tick)
@@ -1453,6 +1464,23 @@ mod tests {
             .sum();
         assert!(kept > 1000 && kept < 5 * 8000, "{kept}");
         assert!(memo.paths3d[0].len() < 6000, "{}", memo.paths3d[0].len());
+    }
+
+    #[test]
+    fn a_3d_axis_asks_for_enough_labels_for_three_ticks() {
+        use plotters::coord::ranged1d::Ranged;
+        let ticks = |r: std::ops::Range<f64>, n: usize| {
+            plotters::coord::types::RangedCoordf64::from(r)
+                .key_points(n)
+                .len()
+        };
+        // four asked over -41 to 48 tick 0 alone
+        assert!(ticks(-41.0..48.0, 4) < 3);
+        let n = labels_for(-41.0..48.0, 4);
+        assert!(n > 4 && ticks(-41.0..48.0, n) >= 3, "{n}");
+        // enough already: as asked
+        assert_eq!(labels_for(-0.1..0.12, 4), 4);
+        assert!(ticks(-0.1..0.12, 4) >= 3);
     }
 
     #[test]
