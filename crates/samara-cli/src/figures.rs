@@ -365,9 +365,9 @@ impl Frame {
 }
 
 /// A bitmap backend that paints only the pixels inside a frame, each as the backend would.
-/// Plotters strokes a line wider than a pixel by filling its mitred outline (column by column
-/// or row by row, with [`DrawingBackend::draw_line`] and [`DrawingBackend::draw_pixel`]), and
-/// the inner corner of a sharp turn reaches far along the line: this keeps it in the panel.
+/// Plotters fills a wide line's polygons column by column or row by row, with
+/// [`DrawingBackend::draw_line`] and [`DrawingBackend::draw_pixel`]; a line reaching the edge
+/// of its panel would paint half its width beyond it.
 struct Clipped<'a, DB> {
     inner: &'a mut DB,
     frame: Frame,
@@ -444,7 +444,12 @@ impl FramedPath for BitMapBackend<'_> {
         style: &ShapeStyle,
         frame: Frame,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        Clipped { inner: self, frame }.draw_path(path, style)
+        // each segment a filled quadrilateral of its own (plotters' `draw_line` of a wide line):
+        // plotters' `draw_path` fills one mitred outline of the whole path by pairing its edges,
+        // which leaves holes where a jagged line folds over itself
+        let mut clipped = Clipped { inner: self, frame };
+        path.windows(2)
+            .try_for_each(|w| clipped.draw_line(w[0], w[1], style))
     }
 }
 
@@ -485,11 +490,10 @@ enum Ink {
 /// drawing, the indices of the points drawn left in `kept`:
 /// - a 1-pixel line, points beyond the plotting area clamped onto it (as plotters draws
 ///   them): [`column_extremes`];
-/// - a wider line (a filled outline, which skips a repeated point anyway): the points but
-///   repeats and those beyond one side of the area between neighbours beyond the same side,
-///   drawn as the pieces inside the area ([`Frame::pieces`]). Plotters would clamp the
-///   points beyond onto the edge, and the mitred outline of the sharp turns there shoots out
-///   of the panel;
+/// - a wider line: the points but repeats and those beyond one side of the area between
+///   neighbours beyond the same side, drawn as the pieces inside the area ([`Frame::pieces`])
+///   with [`FramedPath`]. Plotters would clamp the points beyond onto the edge, and the
+///   mitred outline of the sharp turns there shoots out of the panel;
 /// - a polygon, clamped: [`column_ends`].
 struct Outline<'a, C: Clone> {
     points: Cow<'a, [C]>,
@@ -1185,10 +1189,47 @@ mod tests {
     /// A line to draw: its points, colour index and width.
     type TestLine<'a> = (&'a [(f64, f64)], usize, u32);
 
-    /// Draws `lines` and a band as plotters' own line and
-    /// polygon elements, or as this module's, into a white RGB buffer, and gives the plotting
-    /// area's frame.
-    fn drawn(lines: &[TestLine], band: &[(f64, f64)], ours: bool) -> (Vec<u8>, Frame) {
+    /// How [`drawn`] draws.
+    #[derive(Clone, Copy, PartialEq)]
+    enum Way {
+        /// As this module does.
+        Ours,
+        /// As plotters' own `LineSeries` and `Polygon`.
+        Plotters,
+        /// As plotters' own elements, a line wider than a pixel segment by segment
+        /// ([`Segments`]).
+        BySegment,
+    }
+
+    /// A polyline drawn as plotters' own line of each of its segments (every point, clamped
+    /// onto the plotting area as plotters' elements are).
+    struct Segments(Vec<(f64, f64)>, ShapeStyle);
+
+    impl<'a> PointCollection<'a, (f64, f64)> for &'a Segments {
+        type Point = &'a (f64, f64);
+        type IntoIter = &'a [(f64, f64)];
+        fn point_iter(self) -> &'a [(f64, f64)] {
+            &self.0
+        }
+    }
+
+    impl<DB: DrawingBackend> Drawable<DB> for Segments {
+        fn draw<I: Iterator<Item = BackendCoord>>(
+            &self,
+            points: I,
+            backend: &mut DB,
+            _: (u32, u32),
+        ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+            let pixels: Vec<Pixel> = points.collect();
+            pixels
+                .windows(2)
+                .try_for_each(|w| backend.draw_line(w[0], w[1], &self.1))
+        }
+    }
+
+    /// Draws `lines` and a band one of the [`Way`]s into a white RGB buffer, and gives the
+    /// plotting area's frame.
+    fn drawn(lines: &[TestLine], band: &[(f64, f64)], way: Way) -> (Vec<u8>, Frame) {
         let (w, h) = (420u32, 300u32);
         let mut buf = vec![0u8; (w * h * 3) as usize];
         let frame;
@@ -1206,18 +1247,21 @@ mod tests {
             let fill = colour(1).mix(0.16).filled();
             for &(pts, k, width) in lines {
                 let style = colour(k).stroke_width(width);
-                if ours {
+                if way == Way::Ours {
                     let line = Outline::new(Cow::Borrowed(pts), Ink::Line(style), frame);
                     chart
                         .draw_series::<Unclamped, Outline<_>, _, _>(std::iter::once(&line))
                         .unwrap();
+                } else if way == Way::BySegment && width > 1 {
+                    let line = Segments(pts.to_vec(), style);
+                    chart.draw_series(std::iter::once(line)).unwrap();
                 } else {
                     chart
                         .draw_series(LineSeries::new(pts.to_vec(), style))
                         .unwrap();
                 }
             }
-            if !band.is_empty() && ours {
+            if !band.is_empty() && way == Way::Ours {
                 let ink = Ink::Fill(fill.color.to_backend_color());
                 let band = Outline::new(Cow::Borrowed(band), ink, frame);
                 chart
@@ -1231,6 +1275,13 @@ mod tests {
             root.present().unwrap();
         }
         (buf, frame)
+    }
+
+    /// Pixels (indices) that differ between two drawings.
+    fn differing(a: &[u8], b: &[u8]) -> Vec<usize> {
+        (0..a.len() / 3)
+            .filter(|k| a[k * 3..][..3] != b[k * 3..][..3])
+            .collect()
     }
 
     /// 6000 points over 10 s of a sine of amplitude 0.6 with noise, `burst` times larger in
@@ -1251,7 +1302,8 @@ mod tests {
 
     /// The pixel diff: a noisy signal of 6000 points over 380 pixel columns as a 1-pixel line
     /// (beyond the y-range at its start), a 2-pixel line (inside it) and a band (beyond it),
-    /// draws the same pixels with the points this module hands plotters as with all of them.
+    /// draws the same pixels with the points this module hands plotters as with all of them
+    /// (the 2-pixel line segment by segment).
     #[test]
     fn fewer_points_draw_the_same_pixels() {
         let pts = noisy(5, 3.0, 0.5);
@@ -1268,22 +1320,41 @@ mod tests {
             .chain(pts.iter().rev().map(|&(x, y)| (x, y - 0.3)))
             .collect();
         let lines = [(pts.as_slice(), 0, 1), (inside.as_slice(), 2, 2)];
-        let (theirs, _) = drawn(&lines, &band, false);
-        let (ours, _) = drawn(&lines, &band, true);
+        let (theirs, _) = drawn(&lines, &band, Way::BySegment);
+        let (ours, _) = drawn(&lines, &band, Way::Ours);
         let coloured = theirs.chunks(3).filter(|p| p != &[255, 255, 255]).count();
         assert!(coloured > 20_000, "{coloured}");
-        let differ = theirs
-            .chunks(3)
-            .zip(ours.chunks(3))
-            .filter(|(a, b)| a != b)
-            .count();
+        let differ = differing(&theirs, &ours).len();
         assert_eq!(differ, 0, "{differ} of {} pixels differ", theirs.len() / 3);
+    }
+
+    /// Plotters' own 2-pixel line fills one outline of the whole path, pairing its edges, and
+    /// leaves holes where a jagged line folds over itself: pixels that its own segments cover
+    /// are left white. Drawn segment by segment (as this module does), none is.
+    #[test]
+    fn a_jagged_wide_line_has_no_holes() {
+        // (away from the panel's sides: half its width there would be clipped)
+        let pts: Vec<(f64, f64)> = noisy(9, 0.2, 0.0)
+            .into_iter()
+            .filter(|p| (0.1..9.9).contains(&p.0))
+            .collect();
+        let lines = [(pts.as_slice(), 0, 2)];
+        let (whole, _) = drawn(&lines, &[], Way::Plotters);
+        let (segments, _) = drawn(&lines, &[], Way::BySegment);
+        let (ours, _) = drawn(&lines, &[], Way::Ours);
+        let white = |b: &[u8], k: usize| b[k * 3..][..3] == [255, 255, 255];
+        let holes = differing(&whole, &segments)
+            .into_iter()
+            .filter(|&k| white(&whole, k))
+            .count();
+        assert!(holes > 100, "{holes}");
+        assert_eq!(differing(&ours, &segments).len(), 0);
     }
 
     /// A 2-pixel line whose first second swings far beyond the y-range paints no pixel
     /// outside the plotting area (plotters' own line, its points clamped onto the edge, mitres
     /// spikes out of it), reaches both edges where it leaves, and where the data stay in
-    /// range is plotters' line of those data to the pixel.
+    /// range is plotters' segments of those data to the pixel.
     #[test]
     fn wide_lines_beyond_the_range_stay_in_the_panel() {
         let outside = |buf: &[u8], f: &Frame| {
@@ -1298,8 +1369,8 @@ mod tests {
         for seed in [11, 12, 13] {
             let pts = noisy(seed, 8.0, 1.0);
             let lines = [(pts.as_slice(), 3, 2)];
-            let (theirs, frame) = drawn(&lines, &[], false);
-            let (ours, _) = drawn(&lines, &[], true);
+            let (theirs, frame) = drawn(&lines, &[], Way::Plotters);
+            let (ours, _) = drawn(&lines, &[], Way::Ours);
             assert!(
                 outside(&theirs, &frame) > 50,
                 "{}",
@@ -1312,13 +1383,13 @@ mod tests {
                     .count()
             };
             assert!(row(&ours, frame.y0) > 0 && row(&ours, frame.y1) > 0);
-            // from 1.3 s on the same pixels as plotters' line from 1 s (in range from there)
+            // from 1.3 s on the same pixels as plotters' segments from 1 s (in range from there)
             let tail: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 >= 1.0).collect();
-            let (theirs, _) = drawn(&[(tail.as_slice(), 3, 2)], &[], false);
+            let (theirs, _) = drawn(&[(tail.as_slice(), 3, 2)], &[], Way::BySegment);
             let from = frame.x0 + (frame.x1 - frame.x0) * 13 / 100;
-            let differ = (0..300 * 420)
+            let differ = differing(&theirs, &ours)
+                .into_iter()
                 .filter(|k| k % 420 >= from as usize)
-                .filter(|k| theirs[k * 3..][..3] != ours[k * 3..][..3])
                 .count();
             assert_eq!(differ, 0, "seed {seed}");
         }
