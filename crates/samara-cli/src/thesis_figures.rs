@@ -379,7 +379,9 @@ pub fn inertial(title: &str, runs: &[Run]) -> Figure {
     }
 }
 
-/// Euler angles and their rates against time.
+/// Euler angles and their rates against time. (The rates are labelled dθ/dt and so on: the
+/// bitmap's text drawing places each glyph at its advance, ignoring its offset, so a
+/// combining dot above lands after its letter, not over it.)
 pub fn rotational(title: &str, runs: &[Run]) -> Figure {
     let p = |t: &str, c: &str, u: &str, k: f64| cycle_panel(runs, t, c, u, k);
     Figure {
@@ -395,9 +397,9 @@ pub fn rotational(title: &str, runs: &[Run]) -> Figure {
                 REV,
             ),
             p("(c) roll angle", "psi", "ψ (deg)", DEG),
-            p("(d) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
-            p("(e) rotation frequency", "phi_dot", "φ̇ (rev/s)", REV),
-            p("(f) roll rate", "psi_dot", "ψ̇ (deg/s)", DEG),
+            p("(d) coning angle rate", "theta_dot", "dθ/dt (deg/s)", DEG),
+            p("(e) rotation frequency", "phi_dot", "dφ/dt (rev/s)", REV),
+            p("(f) roll rate", "psi_dot", "dψ/dt (deg/s)", DEG),
         ],
         columns: 3,
         size: (1500, 820),
@@ -435,8 +437,8 @@ pub fn verification(pair: &[Run]) -> Figure {
         view3d: None,
         panels: vec![
             p("(a) coning angle", "theta", "θ (deg)", DEG),
-            p("(b) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
-            p("(c) rate of revolution", "phi_dot", "φ̇ (rev/s)", REV),
+            p("(b) coning angle rate", "theta_dot", "dθ/dt (deg/s)", DEG),
+            p("(c) rate of revolution", "phi_dot", "dφ/dt (rev/s)", REV),
             p("(d) vertical velocity", "vz", "v_z (m/s)", 1.0),
         ],
         columns: 2,
