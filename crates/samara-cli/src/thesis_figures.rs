@@ -86,14 +86,21 @@ impl Sink {
         let data = if runs.is_empty() {
             None
         } else {
-            let key: Vec<(String, Scenario)> = runs
-                .iter()
-                .map(|r| (r.label.clone(), r.scenario.clone()))
-                .collect();
-            match self.written.iter().find(|(k, _)| *k == key) {
+            let same = |key: &[(String, Scenario)]| {
+                key.len() == runs.len()
+                    && key
+                        .iter()
+                        .zip(runs)
+                        .all(|((l, s), r)| *l == r.label && *s == r.scenario)
+            };
+            match self.written.iter().find(|(k, _)| same(k)) {
                 Some((_, d)) => Some(d.clone()),
                 None => {
                     write_data(&self.out, stem, runs)?;
+                    let key = runs
+                        .iter()
+                        .map(|r| (r.label.clone(), r.scenario.clone()))
+                        .collect();
                     self.written.push((key, stem.to_string()));
                     Some(stem.to_string())
                 }
@@ -372,7 +379,9 @@ pub fn inertial(title: &str, runs: &[Run]) -> Figure {
     }
 }
 
-/// Euler angles and their rates against time.
+/// Euler angles and their rates against time. (The rates are labelled dθ/dt and so on: the
+/// bitmap's text drawing places each glyph at its advance, ignoring its offset, so a
+/// combining dot above lands after its letter, not over it.)
 pub fn rotational(title: &str, runs: &[Run]) -> Figure {
     let p = |t: &str, c: &str, u: &str, k: f64| cycle_panel(runs, t, c, u, k);
     Figure {
@@ -388,9 +397,9 @@ pub fn rotational(title: &str, runs: &[Run]) -> Figure {
                 REV,
             ),
             p("(c) roll angle", "psi", "ψ (deg)", DEG),
-            p("(d) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
-            p("(e) rotation frequency", "phi_dot", "φ̇ (rev/s)", REV),
-            p("(f) roll rate", "psi_dot", "ψ̇ (deg/s)", DEG),
+            p("(d) coning angle rate", "theta_dot", "dθ/dt (deg/s)", DEG),
+            p("(e) rotation frequency", "phi_dot", "dφ/dt (rev/s)", REV),
+            p("(f) roll rate", "psi_dot", "dψ/dt (deg/s)", DEG),
         ],
         columns: 3,
         size: (1500, 820),
@@ -428,8 +437,8 @@ pub fn verification(pair: &[Run]) -> Figure {
         view3d: None,
         panels: vec![
             p("(a) coning angle", "theta", "θ (deg)", DEG),
-            p("(b) coning angle rate", "theta_dot", "θ̇ (deg/s)", DEG),
-            p("(c) rate of revolution", "phi_dot", "φ̇ (rev/s)", REV),
+            p("(b) coning angle rate", "theta_dot", "dθ/dt (deg/s)", DEG),
+            p("(c) rate of revolution", "phi_dot", "dφ/dt (rev/s)", REV),
             p("(d) vertical velocity", "vz", "v_z (m/s)", 1.0),
         ],
         columns: 2,
@@ -770,12 +779,16 @@ mod tests {
     fn figure_data_is_keyed_by_its_runs_not_by_their_address() {
         let dir = std::env::temp_dir().join(format!("samara-sink-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let runs = |label: &str| -> Vec<Run> {
+        let runs_of = |labels: &[&str]| -> Vec<Run> {
             let mut s = Scenario::preset("baseline").unwrap();
             s.run.duration_s = 0.02;
-            let jobs = vec![samara::thesis::Labelled::new(label, s)];
+            let jobs = labels
+                .iter()
+                .map(|&l| samara::thesis::Labelled::new(l, s.clone()))
+                .collect();
             samara::thesis::run_all(jobs, &|| {}).unwrap()
         };
+        let runs = |label: &str| runs_of(&[label]);
         let fig = || Figure::single("t", Panel::new("p", "x", "y", vec![]), (10, 10));
         let mut sink = Sink::new(&dir);
         let first = runs("first");
@@ -785,8 +798,14 @@ mod tests {
         sink.save("fig-b", fig(), &second).unwrap();
         let again = runs("second");
         sink.save("fig-c", fig(), &again).unwrap();
+        // the runs written for fig-b and one more: not fig-b's data
+        let more = runs_of(&["second", "third"]);
+        sink.save("fig-d", fig(), &more).unwrap();
         let data: Vec<Option<&str>> = sink.saved.iter().map(|f| f.data.as_deref()).collect();
-        assert_eq!(data, [Some("fig-a"), Some("fig-b"), Some("fig-b")]);
+        assert_eq!(
+            data,
+            [Some("fig-a"), Some("fig-b"), Some("fig-b"), Some("fig-d")]
+        );
         let legend = std::fs::read_to_string(dir.join("fig-b.runs.csv")).unwrap();
         assert!(legend.contains("second"), "{legend}");
         sink.pending.clear();
