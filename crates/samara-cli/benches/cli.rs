@@ -52,18 +52,27 @@ fn run_default(c: &mut Criterion) {
     let dir = scratch("run");
     let mut g = c.benchmark_group("cli");
     g.sample_size(40);
+    let run = |force: bool| {
+        let mut args = vec!["run", "--preset", "baseline", "--out", path(&dir)];
+        if force {
+            args.push("--force");
+        }
+        samara(&args)
+    };
+    // a default run into a new folder (the earlier one removed outside the timing)
     g.bench_function("run_default", |b| {
-        b.iter(|| {
-            samara(&[
-                "run",
-                "--preset",
-                "baseline",
-                "--force",
-                "--out",
-                path(&dir),
-            ])
-        })
+        b.iter_batched(
+            || {
+                let _ = std::fs::remove_dir_all(&dir);
+            },
+            |()| run(false),
+            BatchSize::PerIteration,
+        )
     });
+    // `--force` over a finished run: the earlier run is kept until the new one is synced,
+    // then removed
+    run(true);
+    g.bench_function("run_force_over_a_run", |b| b.iter(|| run(true)));
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);
 }
