@@ -555,16 +555,6 @@ impl<'a> TrajectoryWriter<'a> {
         Ok(self.samples)
     }
 
-    /// The names of the files it wrote (none if the flight asked for no samples).
-    fn file_names(&self) -> &'static [&'static str] {
-        if self.schema.is_none() {
-            &[]
-        } else {
-            // the trajectory files
-            &RUN_FILES[..2]
-        }
-    }
-
     /// Renames the finished files into place.
     fn rename(&self) -> Result<()> {
         if self.schema.is_none() {
@@ -774,8 +764,14 @@ pub fn fly_with(
         // the new run is written: only now is an earlier run in the folder (run --force,
         // rerun) taken out, its summary.json first; from here until the new one is in place
         // the folder holds no finished run, and a failure puts the earlier one back
-        let names = [writer.file_names(), &[SCENARIO_TOML][..]].concat();
-        move_earlier_aside(dir, &names, &mut aside)?;
+        // all of the earlier run's files, also those the new run does not write (a run
+        // without a trajectory over one with it must not leave the old trajectory beside
+        // its summary)
+        let earlier: Vec<&str> = RUN_FILES
+            .into_iter()
+            .filter(|&n| n != SUMMARY_JSON)
+            .collect();
+        move_earlier_aside(dir, &earlier, &mut aside)?;
         writer.rename()?;
         let place = |path: &Path| {
             fs::rename(temp_path(path), path)
@@ -859,6 +855,45 @@ mod tests {
             .unwrap();
         assert_eq!(full_output(&mut s), None);
         assert_eq!(s.run.output_interval_s, 0.01);
+    }
+
+    #[test]
+    fn a_run_without_a_trajectory_over_one_with_it_leaves_no_old_trajectory() {
+        let dir = std::env::temp_dir().join(format!("samara-fly-notraj-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let flight = |secs: &str| {
+            Scenario::preset("case1")
+                .unwrap()
+                .with_overrides(&[&format!("run.duration_s={secs}")])
+                .unwrap()
+        };
+        fly(&dir, &flight("1"), &[], &[], &[]).unwrap().unwrap();
+        for name in RUN_FILES {
+            assert!(dir.join(name).is_file(), "{name} written");
+        }
+        for writer_threads in [true, false] {
+            let opts = FlyOptions {
+                trajectory: false,
+                writer_threads,
+            };
+            let flown = fly_with(&dir, &flight("0.5"), &[], &[], &[], opts)
+                .unwrap()
+                .unwrap();
+            assert_eq!(flown.samples, 0);
+            let mut left: Vec<String> = fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            left.sort();
+            assert_eq!(
+                left,
+                [SCENARIO_TOML, SUMMARY_JSON],
+                "threads {writer_threads}"
+            );
+            let summary = fs::read_to_string(dir.join(SUMMARY_JSON)).unwrap();
+            assert!(summary.contains("\"t_final_s\": 0.5"), "{summary}");
+        }
+        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]
