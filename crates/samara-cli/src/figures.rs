@@ -43,11 +43,12 @@ pub struct Panel {
     pub equal_aspect: bool,
     /// Circles to draw: (x, y, radius) in data units (obstacles).
     pub circles: Vec<(f64, f64, f64)>,
-    /// Point clouds drawn as dots (landing scatter); cloud i takes the colour of curve
-    /// `i * scatter_stride` (so it matches the curves drawn for it).
+    /// Point clouds drawn as dots (landing scatter); cloud i takes colour i, the colour of
+    /// the curves drawn for it (see `curves_per_colour`).
     pub scatter: Vec<Curve>,
-    /// See `scatter`.
-    pub scatter_stride: usize,
+    /// Curves drawn in one colour: curve i takes colour `i / curves_per_colour` (2: a
+    /// vehicle's 50 % and 95 % ellipses in the colour of its landing points); 1 by default.
+    pub curves_per_colour: usize,
     /// A density map drawn under everything: a grid of counts over a box.
     pub heatmap: Option<samara::footprint::Histogram2d>,
     /// Envelopes `(x, low, high)` drawn as faint bands; band i takes the colour of curve i.
@@ -72,7 +73,7 @@ impl Panel {
             equal_aspect: false,
             circles: vec![],
             scatter: vec![],
-            scatter_stride: 1,
+            curves_per_colour: 1,
             heatmap: None,
             envelopes: vec![],
             y_from_x: None,
@@ -753,7 +754,7 @@ where
         }
     }
     for (i, c) in p.scatter.iter().enumerate() {
-        let col = colour(i * p.scatter_stride.max(1));
+        let col = colour(i);
         chart.draw_series(
             c.points
                 .iter()
@@ -761,7 +762,7 @@ where
         )?;
     }
     for (i, c) in p.curves.iter().enumerate() {
-        let col = colour(i);
+        let col = colour(i / p.curves_per_colour.max(1));
         let pts = || {
             c.points
                 .iter()
@@ -816,12 +817,12 @@ fn legend_entries(fig: &Figure) -> Vec<LegendEntry> {
     };
     let clouds = p.scatter.iter().enumerate().map(|(i, c)| LegendEntry {
         label: c.label.clone(),
-        colour: i * p.scatter_stride.max(1),
+        colour: i,
         dot: true,
     });
     let lines = p.curves.iter().enumerate().map(|(i, c)| LegendEntry {
         label: c.label.clone(),
-        colour: i,
+        colour: i / p.curves_per_colour.max(1),
         dot: false,
     });
     clouds

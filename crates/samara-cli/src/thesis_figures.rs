@@ -675,6 +675,10 @@ pub fn wind(runs: &[Run], conditions: &[samara::thesis::wind::AirCondition]) -> 
     ]
 }
 
+/// Radius (m) of the disc marking a vehicle's nominal landing point in the footprint figures:
+/// large enough to stand out of the landing points around it.
+const NOMINAL_DISC_M: f64 = 0.2;
+
 /// The footprint figures (`samara::thesis::footprint`): 1, the landing scatter of both
 /// vehicles with their 50 % and 95 % ellipses and nominal landing points; 2, a density map of
 /// each; 3, CEP50 against the number of cases.
@@ -698,9 +702,9 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
         }
         scatter_panel
             .circles
-            .push((f.nominal[0], f.nominal[1], 0.08));
+            .push((f.nominal[0], f.nominal[1], NOMINAL_DISC_M));
     }
-    scatter_panel.scatter_stride = 2;
+    scatter_panel.curves_per_colour = 2;
     scatter_panel.scatter = v
         .iter()
         .map(|f| Curve {
@@ -729,7 +733,7 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
             );
             p.equal_aspect = true;
             p.heatmap = Some(h);
-            p.circles.push((f.nominal[0], f.nominal[1], 0.08));
+            p.circles.push((f.nominal[0], f.nominal[1], NOMINAL_DISC_M));
             p
         })
         .collect();
