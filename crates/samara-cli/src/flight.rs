@@ -857,17 +857,25 @@ mod tests {
         assert_eq!(s.run.output_interval_s, 0.01);
     }
 
+    /// Case 1 flown for `secs` seconds.
+    fn case1_for(secs: &str) -> Scenario {
+        Scenario::preset("case1")
+            .unwrap()
+            .with_overrides(&[&format!("run.duration_s={secs}")])
+            .unwrap()
+    }
+
+    /// A new scratch folder (named after `tag`) holding a finished 1-s Case 1 run.
+    fn folder_with_a_run(tag: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("samara-fly-{tag}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fly(&dir, &case1_for("1"), &[], &[], &[]).unwrap().unwrap();
+        dir
+    }
+
     #[test]
     fn a_run_without_a_trajectory_over_one_with_it_leaves_no_old_trajectory() {
-        let dir = std::env::temp_dir().join(format!("samara-fly-notraj-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        let flight = |secs: &str| {
-            Scenario::preset("case1")
-                .unwrap()
-                .with_overrides(&[&format!("run.duration_s={secs}")])
-                .unwrap()
-        };
-        fly(&dir, &flight("1"), &[], &[], &[]).unwrap().unwrap();
+        let dir = folder_with_a_run("notraj");
         for name in RUN_FILES {
             assert!(dir.join(name).is_file(), "{name} written");
         }
@@ -876,7 +884,7 @@ mod tests {
                 trajectory: false,
                 writer_threads,
             };
-            let flown = fly_with(&dir, &flight("0.5"), &[], &[], &[], opts)
+            let flown = fly_with(&dir, &case1_for("0.5"), &[], &[], &[], opts)
                 .unwrap()
                 .unwrap();
             assert_eq!(flown.samples, 0);
@@ -898,15 +906,7 @@ mod tests {
 
     #[test]
     fn a_failure_while_the_earlier_run_is_moved_aside_puts_it_back() {
-        let dir = std::env::temp_dir().join(format!("samara-fly-back-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        let flight = |secs: &str| {
-            Scenario::preset("case1")
-                .unwrap()
-                .with_overrides(&[&format!("run.duration_s={secs}")])
-                .unwrap()
-        };
-        fly(&dir, &flight("1"), &[], &[], &[]).unwrap().unwrap();
+        let dir = folder_with_a_run("back");
         let before: Vec<Vec<u8>> = RUN_FILES
             .iter()
             .map(|n| fs::read(dir.join(n)).unwrap())
@@ -920,7 +920,7 @@ mod tests {
                 trajectory: true,
                 writer_threads,
             };
-            let e = fly_with(&dir, &flight("0.5"), &[], &[], &[], opts).unwrap_err();
+            let e = fly_with(&dir, &case1_for("0.5"), &[], &[], &[], opts).unwrap_err();
             let text = format!("{e:#}");
             assert!(
                 text.starts_with(&format!(
