@@ -151,10 +151,11 @@ enum Outcome {
     Flew,
 }
 
-/// An error names a key (or is a key error) and prints no NaN or monstrous number.
-fn check_error(e: &ScenarioError) -> Result<Outcome, TestCaseError> {
+/// An error names a key (or is a key error) and prints no NaN or monstrous number. `input`
+/// is what the case gave, as text: an error may quote it, so a NaN written there may appear.
+fn check_error(e: &ScenarioError, input: &str) -> Result<Outcome, TestCaseError> {
     let text = e.to_string();
-    prop_assert!(!text.contains("NaN"), "{}", text);
+    prop_assert!(!text.contains("NaN") || input.contains("NaN"), "{}", text);
     prop_assert!(text.len() < 2000, "{}", &text[..200]);
     prop_assert!(
         !text.contains("00000000000000000000"),
@@ -258,9 +259,10 @@ fn set_lists_fail_with_a_named_key_or_fly() {
                 pairs.insert(0, ("actuator", p));
             }
         }
+        let input = format!("{pairs:?}");
         match base.with_all(pairs) {
             Ok(s) => fly(s),
-            Err(e) => check_error(&e),
+            Err(e) => check_error(&e, &input),
         }
     });
 }
@@ -282,7 +284,7 @@ fn override_texts_fail_with_a_named_key_or_fly() {
         }
         match base.with_overrides(&texts) {
             Ok(s) => fly(s),
-            Err(e) => check_error(&e),
+            Err(e) => check_error(&e, &texts.join("\n")),
         }
     });
 }
@@ -318,7 +320,7 @@ fn partial_scenario_trees_fail_with_a_named_key_or_fly() {
             }
             match base.overlaid(&tree) {
                 Ok(s) => fly(s),
-                Err(e) => check_error(&e),
+                Err(e) => check_error(&e, &tree.to_string()),
             }
         },
     );
