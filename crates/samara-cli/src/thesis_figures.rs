@@ -679,6 +679,10 @@ pub fn wind(runs: &[Run], conditions: &[samara::thesis::wind::AirCondition]) -> 
 /// large enough to stand out of the landing points around it.
 const NOMINAL_DISC_M: f64 = 0.2;
 
+/// Cells per side of the footprint density maps: 20 x 20 over both vehicles' box, so 300
+/// landings fill the densest cells with about ten (40 x 40 left most cells at one or two).
+const DENSITY_CELLS: usize = 20;
+
 /// The footprint figures (`samara::thesis::footprint`): 1, the landing scatter of both
 /// vehicles with their 50 % and 95 % ellipses and nominal landing points; 2, a density map of
 /// each; 3, CEP50 against the number of cases.
@@ -724,9 +728,15 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
     let density: Vec<Panel> = v
         .iter()
         .map(|f| {
-            let h = histogram2d_over(&f.impacts, bx, by, 40, 40);
+            let h = histogram2d_over(&f.impacts, bx, by, DENSITY_CELLS, DENSITY_CELLS);
+            // the shading's scale in the title: the heat map draws sqrt(count / max)
+            let most = h.counts.iter().copied().max().unwrap_or(0);
+            let (dx, dy) = ((h.x1 - h.x0) / h.nx as f64, (h.y1 - h.y0) / h.ny as f64);
             let mut p = Panel::new(
-                &format!("{}: landing density", f.vehicle),
+                &format!(
+                    "{}: landings per {dx:.2} m x {dy:.2} m cell (darkest {most}; shade ~ sqrt of the count)",
+                    f.vehicle
+                ),
                 "x (m)",
                 "y (m)",
                 vec![],
