@@ -708,12 +708,12 @@ where
     let frame = Frame::of(chart.plotting_area());
     if let Some(h) = &p.heatmap {
         let max = h.counts.iter().copied().max().unwrap_or(0).max(1) as f64;
-        let (dx, dy) = ((h.x1 - h.x0) / h.nx as f64, (h.y1 - h.y0) / h.ny as f64);
+        let [dx, dy] = h.bin_size();
         chart.draw_series(
             (0..h.ny)
                 .flat_map(|iy| (0..h.nx).map(move |ix| (ix, iy)))
                 .filter_map(|(ix, iy)| {
-                    let c = h.counts[iy * h.nx + ix];
+                    let c = h.count(ix, iy);
                     (c > 0).then(|| {
                         let f = (c as f64 / max).sqrt();
                         let shade = (235.0 - 200.0 * f) as u8;
@@ -1500,15 +1500,7 @@ mod tests {
         dots.log_y = true;
         let fig = Figure {
             title: "Figure T-2. Memo".into(),
-            view3d: Some(vec![Path3 {
-                label: "helix".into(),
-                points: (0..6000)
-                    .map(|i| {
-                        let a = i as f64 * 0.01;
-                        (a.cos(), a.sin(), -0.05 * a)
-                    })
-                    .collect(),
-            }]),
+            view3d: Some(vec![helix(6000, 0.01)]),
             panels: vec![
                 Panel::new("(b) lines", "t (s)", "y", vec![curve(0), curve(1)]),
                 banded,
@@ -1576,6 +1568,19 @@ mod tests {
         }
     }
 
+    /// A descending helix of `n` points, `step` rad apart: a 3-D path for the test figures.
+    fn helix(n: usize, step: f64) -> Path3 {
+        Path3 {
+            label: "helix".into(),
+            points: (0..n)
+                .map(|i| {
+                    let a = i as f64 * step;
+                    (a.cos(), a.sin(), -0.05 * a)
+                })
+                .collect(),
+        }
+    }
+
     #[test]
     fn figure_files_are_valid_png_and_svg_with_the_title() {
         let dir = std::env::temp_dir().join(format!("samara-fig-test-{}", std::process::id()));
@@ -1584,15 +1589,7 @@ mod tests {
             .collect();
         let fig = Figure {
             title: "Figure T-1. A test figure".into(),
-            view3d: Some(vec![Path3 {
-                label: "helix".into(),
-                points: (0..300)
-                    .map(|i| {
-                        let a = i as f64 * 0.1;
-                        (a.cos(), a.sin(), -0.05 * a)
-                    })
-                    .collect(),
-            }]),
+            view3d: Some(vec![helix(300, 0.1)]),
             panels: vec![Panel::new(
                 "(b) sine",
                 "time t (s)",

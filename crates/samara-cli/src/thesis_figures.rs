@@ -731,7 +731,7 @@ pub fn footprint(v: &[samara::thesis::footprint::VehicleFootprint]) -> [Figure; 
             let h = histogram2d_over(&f.impacts, bx, by, DENSITY_CELLS, DENSITY_CELLS);
             // the shading's scale in the title: the heat map draws sqrt(count / max)
             let most = h.counts.iter().copied().max().unwrap_or(0);
-            let (dx, dy) = ((h.x1 - h.x0) / h.nx as f64, (h.y1 - h.y0) / h.ny as f64);
+            let [dx, dy] = h.bin_size();
             let mut p = Panel::new(
                 &format!(
                     "{}: landings per {dx:.2} m x {dy:.2} m cell (darkest {most}; shade ~ sqrt of the count)",
