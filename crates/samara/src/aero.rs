@@ -89,21 +89,8 @@ fn node_sums<L: LiftDrag>(
             // eq 3-11 (with eq 3-8): element velocity in the wing plane's normal directions
             let vpy = v_ref[1] + omega[2] * lever;
             let vpz = v_ref[2] - omega[1] * lever;
-            // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
-            let u2 = vpy * vpy + vpz * vpz;
-            // 1/|U|; at |U| = 0 the smallest normal number keeps it finite (it changes no
-            // other u2), so the element's sin, cos and load are 0, not NaN
-            let inv_u = 1.0 / (u2 + f64::MIN_POSITIVE).sqrt();
-            // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2, see model notes): sin and cos
-            // with no trigonometric call
-            let sin_a = -vpz * inv_u;
-            let cos_a = vpy * inv_u;
-            let (cl, cd) = law.coefficients(sin_a, cos_a);
-            // eq 3-22: q w dr (sin a C_L - cos a C_D), q w dr (cos a C_L + sin a C_D), with
-            // the dynamic pressure's density applied to the sums
-            let q = hws[k] * u2;
-            let dfy = q * (sin_a * cl - cos_a * cd);
-            let dfz = q * (cos_a * cl + sin_a * cd);
+            // eq 3-22 with eqs 3-15 to 3-20: the element's (dF_y, dF_z) per unit density
+            let (dfy, dfz) = law.element_loads(hws[k], vpy, vpz);
             fy[k] += dfy;
             fz[k] += dfz;
             // eq 3-26
@@ -150,6 +137,39 @@ unsafe fn node_sums_avx2<L: LiftDrag>(
 pub trait LiftDrag: Send + Sync {
     /// (C_L, C_D) at the angle of attack alpha.
     fn coefficients(&self, sin_a: f64, cos_a: f64) -> (f64, f64);
+
+    /// The loads per unit air density (dF_y, dF_z) of an element of half weight
+    /// `half_weight` = w dr / 2 whose velocity in the wing plane's normal directions is
+    /// (v_Py, v_Pz) (eqs 3-11, 3-15): with |U|^2 = v_Py^2 + v_Pz^2 and alpha = atan2(-v_Pz,
+    /// v_Py) (eq 3-18 with atan2, see the model notes), eq 3-22:
+    /// q (sin a C_L - cos a C_D), q (cos a C_L + sin a C_D), q = w dr |U|^2 / 2.
+    /// At |U| = 0 the loads are 0, not NaN. A law may override it with the same algebra
+    /// multiplied out ([`ThinAirfoil`] does).
+    #[inline(always)]
+    fn element_loads(&self, half_weight: f64, vpy: f64, vpz: f64) -> (f64, f64) {
+        element_loads_by_coefficients(self, half_weight, vpy, vpz)
+    }
+}
+
+/// [`LiftDrag::element_loads`] as eq 3-22 writes it: sin and cos of alpha from 1/|U| (no
+/// trigonometric call), the coefficients of the law, then q times their projections.
+#[inline(always)]
+pub fn element_loads_by_coefficients<L: LiftDrag + ?Sized>(
+    law: &L,
+    half_weight: f64,
+    vpy: f64,
+    vpz: f64,
+) -> (f64, f64) {
+    // eq 3-15: |U|^2 = v_Py^2 + v_Pz^2
+    let u2 = vpy * vpy + vpz * vpz;
+    // 1/|U|; at |U| = 0 the smallest normal number keeps it finite (it changes no other u2),
+    // so the element's sin, cos and load are 0, not NaN
+    let inv_u = 1.0 / (u2 + f64::MIN_POSITIVE).sqrt();
+    let sin_a = -vpz * inv_u;
+    let cos_a = vpy * inv_u;
+    let (cl, cd) = law.coefficients(sin_a, cos_a);
+    let q = half_weight * u2;
+    (q * (sin_a * cl - cos_a * cd), q * (cos_a * cl + sin_a * cd))
 }
 
 /// The thin symmetric airfoil of McConnell & Das (eq 3-20): C_L = 2 pi sin(alpha),
@@ -166,6 +186,31 @@ impl LiftDrag for ThinAirfoil {
         // eq 3-20
         let cl = std::f64::consts::TAU * sin_a;
         (cl, cl * sin_a + self.cd0)
+    }
+
+    /// Eq 3-22 with eq 3-20 multiplied out. With S = -v_Pz = |U| sin a and C = v_Py =
+    /// |U| cos a, q = h |U|^2 (h the half weight):
+    /// - dF_y = h (2 pi S^2 - 2 pi C S^2 / |U| - C_D0 C |U|),
+    /// - dF_z = h (2 pi C S + 2 pi S^3 / |U| + C_D0 S |U|).
+    ///
+    /// The same loads as [`element_loads_by_coefficients`] to round-off (tested), but |U| and
+    /// 1/|U|^2 are taken side by side (1/|U| = |U| / |U|^2) and every term not holding them
+    /// is formed meanwhile, so an element's chain of dependent operations is about a third
+    /// shorter: the node loop is bound by that chain, not by its throughput.
+    #[inline(always)]
+    fn element_loads(&self, half_weight: f64, vpy: f64, vpz: f64) -> (f64, f64) {
+        let (s, c) = (-vpz, vpy);
+        // eq 3-15, kept finite at |U| = 0 by the smallest normal (the loads are then 0)
+        let g = c * c + s * s + f64::MIN_POSITIVE;
+        let u = g.sqrt();
+        let inv_g = 1.0 / g;
+        let lift = std::f64::consts::TAU * half_weight;
+        let drag0 = self.cd0 * half_weight;
+        let lift_s2 = lift * (s * s);
+        let inv_u = u * inv_g;
+        let dfy = lift_s2 - (c * lift_s2) * inv_u - (drag0 * c) * u;
+        let dfz = lift * (c * s) + (s * lift_s2) * inv_u + (drag0 * s) * u;
+        (dfy, dfz)
     }
 }
 
@@ -341,5 +386,35 @@ mod tests {
             assert!((a.my - b.my).abs() < 1e-10 * mscale, "{a:?} vs {b:?}");
             assert!((a.mz - b.mz).abs() < 1e-10 * mscale, "{a:?} vs {b:?}");
         }
+    }
+
+    /// The thin airfoil's multiplied-out element loads are eq 3-22 as written (sin and cos of
+    /// alpha, the coefficients of eq 3-20, q times their projections) to round-off, at every
+    /// angle of attack on the circle, over eight decades of speed, and at |U| = 0 (no load,
+    /// no NaN).
+    #[test]
+    fn multiplied_out_element_loads_agree_with_eq_3_22_as_written() {
+        let law = ThinAirfoil { cd0: 0.126 };
+        let half_weight = 3.7e-5;
+        for speed in [1e-4, 1e-2, 0.3, 1.0, 7.5, 40.0, 1e3, 1e4] {
+            for k in 0..720 {
+                let alpha = std::f64::consts::TAU * f64::from(k) / 720.0 + 1e-3;
+                let (vpy, vpz) = (speed * alpha.cos(), -speed * alpha.sin());
+                let (fy, fz) = law.element_loads(half_weight, vpy, vpz);
+                let (gy, gz) = element_loads_by_coefficients(&law, half_weight, vpy, vpz);
+                // the loads' natural scale: q (2 pi + C_D0 + 2 pi) bounds both components
+                let scale = half_weight * speed * speed * (2.0 * std::f64::consts::TAU + 0.126);
+                assert!(
+                    (fy - gy).abs() <= 1e-14 * scale,
+                    "{speed} {alpha}: {fy} vs {gy}"
+                );
+                assert!(
+                    (fz - gz).abs() <= 1e-14 * scale,
+                    "{speed} {alpha}: {fz} vs {gz}"
+                );
+            }
+        }
+        assert_eq!(law.element_loads(half_weight, 0.0, 0.0), (0.0, 0.0));
+        assert_eq!(law.element_loads(0.0, 0.0, 0.0), (0.0, 0.0));
     }
 }
