@@ -156,20 +156,68 @@ impl MassLaw {
     }
 
     /// Position s (m) and rate s' (m/s) at time t with revolution angle phi and rate phi_dot.
+    /// The sinusoids take their sine and cosine from [`crate::trig::sin_cos`], the same code
+    /// as the lanes' [`MassLaw::eval_lanes`], so a lane and the scalar path agree bit for bit.
     #[inline(always)]
     pub fn eval(&self, t: f64, phi: f64, phi_dot: f64) -> (f64, f64) {
+        let trig = match self.phase(t, phi) {
+            Some(x) => crate::trig::sin_cos(x),
+            None => (0.0, 1.0),
+        };
+        self.eval_with(t, phi_dot, trig)
+    }
+
+    /// [`MassLaw::eval`] of every lane: `laws[l]` at (t[l], phi[l], phi_dot[l]), the sines
+    /// of the sinusoidal laws taken together by one [`crate::trig::sin_cos_lanes`]; each lane
+    /// gets the bits [`MassLaw::eval`] gives it alone.
+    #[inline(always)]
+    pub fn eval_lanes<const N: usize>(
+        laws: &[MassLaw; N],
+        t: &[f64; N],
+        phi: &[f64; N],
+        phi_dot: &[f64; N],
+    ) -> ([f64; N], [f64; N]) {
+        let phases: [Option<f64>; N] = std::array::from_fn(|l| laws[l].phase(t[l], phi[l]));
+        let mut sn = [0.0; N];
+        let mut cs = [1.0; N];
+        if phases.iter().any(Option::is_some) {
+            (sn, cs) =
+                crate::trig::sin_cos_lanes(std::array::from_fn(|l| phases[l].unwrap_or(0.0)));
+        }
+        let mut s = [0.0; N];
+        let mut s_dot = [0.0; N];
+        for l in 0..N {
+            let trig = if phases[l].is_some() {
+                (sn[l], cs[l])
+            } else {
+                (0.0, 1.0)
+            };
+            (s[l], s_dot[l]) = laws[l].eval_with(t[l], phi_dot[l], trig);
+        }
+        (s, s_dot)
+    }
+
+    /// The argument of a sinusoidal law's sine at (t, phi): t - t1 + pi/2 (eq 4-1) or
+    /// phi - phi1 + pi/2 (eq 4-4); None for the other laws.
+    #[inline(always)]
+    fn phase(&self, t: f64, phi: f64) -> Option<f64> {
+        match *self {
+            MassLaw::TimeSine { t1, .. } => Some(t - t1 + FRAC_PI_2),
+            MassLaw::PhaseSine { phi1, .. } => Some(phi - phi1 + FRAC_PI_2),
+            _ => None,
+        }
+    }
+
+    /// (s, s') at time t and revolution rate phi_dot, given (sin, cos) of the law's
+    /// [`MassLaw::phase`] (ignored by the laws without one).
+    #[inline(always)]
+    fn eval_with(&self, t: f64, phi_dot: f64, (sn, cs): (f64, f64)) -> (f64, f64) {
         match *self {
             MassLaw::Linear { t0, s0, slope } => (s0 + slope * (t - t0), slope),
-            MassLaw::TimeSine { t1, r_ub } => {
-                // eq 4-1
-                let (sn, cs) = (t - t1 + FRAC_PI_2).sin_cos();
-                (-r_ub * sn + r_ub, -r_ub * cs)
-            }
-            MassLaw::PhaseSine { phi1, r_ub } => {
-                // eq 4-4, s' by the chain rule (model notes, item 5)
-                let (sn, cs) = (phi - phi1 + FRAC_PI_2).sin_cos();
-                (-r_ub * sn + r_ub, -r_ub * cs * phi_dot)
-            }
+            // eq 4-1
+            MassLaw::TimeSine { r_ub, .. } => (-r_ub * sn + r_ub, -r_ub * cs),
+            // eq 4-4, s' by the chain rule (model notes, item 5)
+            MassLaw::PhaseSine { r_ub, .. } => (-r_ub * sn + r_ub, -r_ub * cs * phi_dot),
             MassLaw::Phased {
                 t0,
                 s0,
@@ -614,6 +662,58 @@ impl MovingMassProfile {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The lanes' evaluation gives every lane the bits the scalar `eval` gives it alone,
+    /// whatever law sits beside it (sinusoids in time and in phi up to 1e7 rad, where the sine
+    /// falls back to libm, ramps, holds and phased moves), and the sinusoids are eqs 4-1 and 4-4
+    /// (against libm's sin and cos to 1e-15).
+    #[test]
+    fn lane_evaluation_is_the_scalar_evaluation_bit_for_bit() {
+        let pool = [
+            MassLaw::TimeSine {
+                t1: 3.4263,
+                r_ub: 0.0175,
+            },
+            MassLaw::PhaseSine {
+                phi1: 257.4,
+                r_ub: 0.02,
+            },
+            MassLaw::ramp(1.0, 2.0, 0.0, 0.01),
+            MassLaw::hold(0.004),
+            MassLaw::Phased {
+                t0: 1.0,
+                s0: 0.001,
+                v0: 0.01,
+                accel: [0.5, 0.0, -0.5],
+                until: [1.1, 1.5, 1.6],
+            },
+        ];
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for round in 0..2000 {
+            let laws: [MassLaw; 4] = std::array::from_fn(|_| pool[(next() * 5.0) as usize]);
+            let t: [f64; 4] = std::array::from_fn(|_| 20.0 * next());
+            let scale = if round % 10 == 0 { 1e7 } else { 2e3 };
+            let phi: [f64; 4] = std::array::from_fn(|_| scale * next());
+            let phi_dot: [f64; 4] = std::array::from_fn(|_| 150.0 * next() - 75.0);
+            let (s, s_dot) = MassLaw::eval_lanes(&laws, &t, &phi, &phi_dot);
+            for l in 0..4 {
+                let (a, b) = laws[l].eval(t[l], phi[l], phi_dot[l]);
+                assert_eq!(
+                    (s[l].to_bits(), s_dot[l].to_bits()),
+                    (a.to_bits(), b.to_bits())
+                );
+                if let MassLaw::PhaseSine { phi1, r_ub } = laws[l] {
+                    let x = phi[l] - phi1 + FRAC_PI_2;
+                    assert!((a - (r_ub - r_ub * x.sin())).abs() <= 1e-15 * r_ub, "{x}");
+                    assert!((b + r_ub * x.cos() * phi_dot[l]).abs() <= 1e-15 * r_ub * 75.0);
+                }
+            }
+        }
+    }
 
     fn profiles() -> Vec<MovingMassProfile> {
         vec![

@@ -128,7 +128,8 @@ impl LaneModel {
     /// dy/dt of every lane at its own time `t`, state `y` and moving-mass law `laws`, every
     /// lane in still air or its uniform steady wind (a lane whose wind varies flies in still
     /// air here: use [`LaneModel::derivative_in`]).
-    /// The law is evaluated per lane (it is a pure function of t, phi and phi_dot).
+    /// The laws are evaluated together ([`MassLaw::eval_lanes`]: the sinusoids' sines from one
+    /// vector sin/cos), each lane getting the bits [`MassLaw::eval`] gives it alone.
     pub fn derivative(&self, t: &Lane, y: &LaneState, laws: &[MassLaw; LANES], dy: &mut LaneState) {
         self.derivative_in(t, y, laws, &[None; LANES], dy);
     }
@@ -145,11 +146,7 @@ impl LaneModel {
         winds: &[Option<&WindField>; LANES],
         dy: &mut LaneState,
     ) {
-        let mut s = [0.0; LANES];
-        let mut s_dot = [0.0; LANES];
-        for l in 0..LANES {
-            (s[l], s_dot[l]) = laws[l].eval(t[l], y[7][l], y[10][l]);
-        }
+        let (s, s_dot) = MassLaw::eval_lanes(laws, t, &y[7], &y[10]);
         kernel_built(self, t, y, winds, &s, &s_dot, dy);
     }
 }
