@@ -71,15 +71,19 @@ pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     let mut c = [0.0; N];
     for i in 0..N {
         let (ri, z) = (r[i], r[i] * r[i]);
-        // __kernel_sin
-        let poly_s = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-        let si = ri + z * ri * (S1 + z * poly_s);
+        // __kernel_sin, its polynomial in z = r^2 by Estrin's scheme (pairs of terms formed
+        // side by side, then combined with z^2 and z^4), which shortens the chain of
+        // dependent operations that every later step of a right-hand side waits on
+        let (z2, zr) = (z * z, z * ri);
+        let z4 = z2 * z2;
+        let poly_s = (S2 + z * S3) + z2 * (S4 + z * S5) + z4 * S6;
+        let si = ri + zr * (S1 + z * poly_s);
         // s = r where |r| < TINY, by a bit mask (a plain `if` becomes a branch that stops
         // the vectorisation)
         let tiny = 0u64.wrapping_sub((ri.abs() < TINY) as u64);
         s[i] = f64::from_bits((ri.to_bits() & tiny) | (si.to_bits() & !tiny));
         // __kernel_cos, with 1 - z/2 compensated so the rounding of w is added back
-        let poly_c = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+        let poly_c = z * ((C1 + z * C2) + z2 * (C3 + z * C4) + z4 * (C5 + z * C6));
         let hz = 0.5 * z;
         let w = 1.0 - hz;
         c[i] = w + (((1.0 - w) - hz) + z * poly_c);
