@@ -39,9 +39,8 @@ use crate::wind::WindField;
 /// Stages of a DOP853 step; three more build the dense output.
 const STAGES: usize = 12;
 const DENSE_STAGES: usize = 16;
-/// dop853.f's controller: expo1 = 1/8 (beta = 0, so no facold term), fac1 = 0.333, fac2 = 6;
-/// order 8.
-const EXPO: f64 = 1.0 / 8.0;
+/// dop853.f's controller: expo1 = 1/8 (beta = 0, so no facold term; err^expo is taken as
+/// three square roots), fac1 = 0.333, fac2 = 6; order 8.
 const FAC1: f64 = 0.333;
 const FAC2: f64 = 6.0;
 const ORDER: f64 = 8.0;
@@ -481,7 +480,8 @@ impl Batch {
                 self.end_here(l, Termination::Failed(failure), done);
                 continue;
             }
-            let fac11 = err.powf(EXPO);
+            // err^(1/8) as three square roots, as integrator::Stepper takes it for DOP853
+            let fac11 = err.sqrt().sqrt().sqrt();
             if !accepted[l] {
                 fl.h = h[l] / (1.0 / FAC1).min(fac11 / 0.9);
                 fl.last_rejected = true;
