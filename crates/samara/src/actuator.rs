@@ -167,7 +167,7 @@ impl MassLaw {
         self.eval_with(t, phi_dot, trig)
     }
 
-    /// [`MassLaw::eval`] of every lane: `laws[l]` at (t[l], phi[l], phi_dot[l]), the sines
+    /// [`MassLaw::eval`] of every lane: `laws[l]` at `(t[l], phi[l], phi_dot[l])`, the sines
     /// of the sinusoidal laws taken together by one [`crate::trig::sin_cos_lanes`]; each lane
     /// gets the bits [`MassLaw::eval`] gives it alone.
     #[inline(always)]
