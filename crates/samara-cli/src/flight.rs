@@ -19,7 +19,9 @@ use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
 use samara::termination::Termination;
 
-use crate::output::{remove_temps_of, replaced_path, sync_dir, temp_path, write_synced_temp};
+use crate::output::{
+    remove_temps_of, replaced_path, stale_temps_of, sync_dir, temp_path, write_synced_temp,
+};
 use crate::scenario_file::InputFile;
 
 /// The files of one run, in the order [`fly`] finishes them (summary.json last).
@@ -784,7 +786,14 @@ pub fn fly_with(
         }
         place(&summary_path)?;
         placed = true;
-        // the earlier files are removed while the folder is synced
+        // the earlier files are removed while the folder is synced, and with them any
+        // temporary run files an earlier process left when it was killed (the folder now
+        // holds a whole run, so they are nobody's)
+        aside.extend(
+            stale_temps_of(dir, &RUN_FILES)
+                .into_iter()
+                .map(|p| (p.clone(), p)),
+        );
         let removing = remove_files(std::mem::take(&mut aside), opts.writer_threads);
         if durable {
             sync_dir(dir)?;

@@ -78,6 +78,38 @@ pub fn remove_temps_of(dir: &Path, names: &[&str]) {
     }
 }
 
+/// The temporary files of `names` in `dir` that other processes left (`.NAME.PID.tmp` and
+/// `.NAME.PID.replaced.tmp` with a PID not this process's): what a run killed while it
+/// wrote, or while it swapped an earlier run for its own, leaves behind. Only names of that
+/// exact form are listed, so a user's own dot-files stay.
+pub fn stale_temps_of(dir: &Path, names: &[&str]) -> Vec<PathBuf> {
+    let own = std::process::id().to_string();
+    let Ok(entries) = fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|file| {
+            names.iter().any(|n| {
+                let Some(rest) = file
+                    .strip_prefix('.')
+                    .and_then(|f| f.strip_prefix(n))
+                    .and_then(|f| f.strip_prefix('.'))
+                else {
+                    return false;
+                };
+                let pid = rest
+                    .strip_suffix(".replaced.tmp")
+                    .or_else(|| rest.strip_suffix(".tmp"));
+                pid.is_some_and(|p| {
+                    !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit()) && p != own
+                })
+            })
+        })
+        .map(|file| dir.join(file))
+        .collect()
+}
+
 /// Whether finished files and their folders are synced to the disk (default yes;
 /// `SAMARA_NO_FSYNC=1` turns it off, for scratch file systems and to measure its cost).
 pub fn durable() -> bool {

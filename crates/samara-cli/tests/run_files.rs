@@ -135,6 +135,56 @@ fn a_disk_error_in_the_writer_threads_fails_cleanly_and_force_replaces_a_run() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A run killed while it wrote, or while it swapped an earlier run for its own, leaves its
+/// temporary files (`.NAME.PID.tmp`, `.NAME.PID.replaced.tmp`); the next run that finishes
+/// in the folder removes them, and nothing else: a user's dot-files, and names of that shape
+/// for files that are not run files or without a process number, stay.
+#[test]
+fn a_finished_run_removes_the_temporary_files_a_killed_run_left() {
+    let d = scratch("runfiles-stale");
+    let out = d.join("run");
+    std::fs::create_dir_all(&out).unwrap();
+    let stale = [
+        ".trajectory.csv.4000000001.replaced.tmp",
+        ".summary.json.4000000001.replaced.tmp",
+        ".trajectory.parquet.4000000002.tmp",
+        ".scenario.toml.17.tmp",
+    ];
+    let kept = [
+        ".notes.tmp",
+        ".trajectory.csv.draft.tmp",
+        ".results.csv.17.tmp",
+    ];
+    for n in stale.iter().chain(&kept) {
+        std::fs::write(out.join(n), b"left over").unwrap();
+    }
+    let path = out.to_str().unwrap();
+    let args = [
+        "run",
+        "--preset",
+        "baseline",
+        "--set",
+        "run.duration_s=1",
+        "-q",
+        "--force",
+    ];
+    let (code, err) = samara(&[&args[..], &["--out", path]].concat());
+    assert_eq!(code, 0, "{err}");
+    let mut expected: Vec<String> = kept.iter().map(|s| s.to_string()).collect();
+    expected.extend(
+        [
+            "scenario.toml",
+            "summary.json",
+            "trajectory.csv",
+            "trajectory.parquet",
+        ]
+        .map(String::from),
+    );
+    expected.sort();
+    assert_eq!(names(&out), expected);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn a_case_of_a_study_with_output_off_reruns_with_full_output() {
     let d = scratch("runfiles-rerun");
