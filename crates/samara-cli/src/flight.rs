@@ -20,7 +20,7 @@ use samara::simulation::{SetupError, Simulation};
 use samara::termination::Termination;
 
 use crate::output::{
-    remove_temps_of, replaced_path, stale_temps_of, sync_dir, temp_path, write_synced_temp,
+    remove_stale_temps_of, remove_temps_of, replaced_path, sync_dir, temp_path, write_synced_temp,
 };
 use crate::scenario_file::InputFile;
 
@@ -654,7 +654,11 @@ pub fn full_output(scenario: &mut Scenario) -> Option<f64> {
     Some(run.output_interval_s)
 }
 
-/// [`fly_with`] with the default options: both trajectory files, each by its own thread.
+/// [`fly_with`] with the default options (both trajectory files, each by its own thread), as
+/// `run` and `rerun` fly into a folder of the user's: once the new run is in place, the
+/// temporary run files an earlier process left there when it was killed are removed
+/// ([`remove_stale_temps_of`]; the folder holds a whole run, so they are nobody's). A study
+/// flies its cases by [`fly_with`] and clears its own folder's temporaries on resume.
 ///
 /// # Errors
 /// As [`fly_with`].
@@ -665,14 +669,18 @@ pub fn fly(
     metadata: &[(&str, String)],
     stamp: &[(&str, serde_json::Value)],
 ) -> Result<std::result::Result<Flown, SetupError>> {
-    fly_with(
+    let flown = fly_with(
         dir,
         scenario,
         inputs,
         metadata,
         stamp,
         FlyOptions::default(),
-    )
+    )?;
+    if flown.is_ok() {
+        remove_stale_temps_of(dir, &RUN_FILES);
+    }
+    Ok(flown)
 }
 
 /// Flies `scenario` into `dir`: `trajectory.csv` and `trajectory.parquet` streamed as the run
@@ -786,14 +794,7 @@ pub fn fly_with(
         }
         place(&summary_path)?;
         placed = true;
-        // the earlier files are removed while the folder is synced, and with them any
-        // temporary run files an earlier process left when it was killed (the folder now
-        // holds a whole run, so they are nobody's)
-        aside.extend(
-            stale_temps_of(dir, &RUN_FILES)
-                .into_iter()
-                .map(|p| (p.clone(), p)),
-        );
+        // the earlier files are removed while the folder is synced
         let removing = remove_files(std::mem::take(&mut aside), opts.writer_threads);
         if durable {
             sync_dir(dir)?;

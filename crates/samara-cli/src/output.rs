@@ -78,14 +78,15 @@ pub fn remove_temps_of(dir: &Path, names: &[&str]) {
     }
 }
 
-/// The temporary files of `names` in `dir` that other processes left (`.NAME.PID.tmp` and
-/// `.NAME.PID.replaced.tmp` with a PID not this process's): what a run killed while it
-/// wrote, or while it swapped an earlier run for its own, leaves behind. Only names of that
-/// exact form are listed, so a user's own dot-files stay.
-pub fn stale_temps_of(dir: &Path, names: &[&str]) -> Vec<PathBuf> {
+/// Removes the temporary files of `names` in `dir` that other processes left (the
+/// [`temp_path`] and [`replaced_path`] forms, `.NAME.PID.tmp` and `.NAME.PID.replaced.tmp`,
+/// with a PID not this process's): what a run killed while it wrote, or while it swapped an
+/// earlier run for its own, leaves behind. Only names of that exact form go, so a user's own
+/// dot-files stay; one that cannot be removed is left.
+pub fn remove_stale_temps_of(dir: &Path, names: &[&str]) {
     let own = std::process::id().to_string();
     let Ok(entries) = fs::read_dir(dir) else {
-        return Vec::new();
+        return;
     };
     entries
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
@@ -106,8 +107,9 @@ pub fn stale_temps_of(dir: &Path, names: &[&str]) -> Vec<PathBuf> {
                 })
             })
         })
-        .map(|file| dir.join(file))
-        .collect()
+        .for_each(|file| {
+            let _ = fs::remove_file(dir.join(file));
+        });
 }
 
 /// Whether finished files and their folders are synced to the disk (default yes;
