@@ -659,21 +659,46 @@ impl<const N: usize> Stepper<N> {
         if !self.dense_ready {
             self.build_dense(f);
         }
-        let s = ((t - self.t_prev) / self.h_used).clamp(0.0, 1.0);
-        let s1 = 1.0 - s;
-        let mut out = [0.0; N];
-        let c = &self.cont;
-        for n in 0..N {
-            out[n] = if self.scheme.stages == 7 {
-                // y = r1 + s (r2 + s1 (r3 + s (r4 + s1 r5)))
-                c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * c[4][n])))
-            } else {
-                let inner = c[4][n] + s * (c[5][n] + s1 * (c[6][n] + s * c[7][n]));
-                c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * inner)))
-            };
-        }
-        out
+        let dop853 = self.scheme.stages != 7;
+        dense_at(
+            &self.cont,
+            dop853,
+            (self.t_prev, self.t),
+            self.h_used,
+            &self.y,
+            t,
+        )
     }
+}
+
+/// The state at `t` in the step `span` = (t_prev, t_end) of size `h_used` from its dense
+/// output `cont`: dop853.f's contd8 with `dop853`, else dopri5.f's contd5 (its first five
+/// rows); `y_end` at the step's end itself. Shared by [`Stepper::interpolate`] and the lanes'
+/// recorded flights, so both interpolate to the same bits.
+#[inline(always)]
+pub(crate) fn dense_at<const N: usize>(
+    cont: &[[f64; N]; 8],
+    dop853: bool,
+    span: (f64, f64),
+    h_used: f64,
+    y_end: &[f64; N],
+    t: f64,
+) -> [f64; N] {
+    if t == span.1 {
+        return *y_end;
+    }
+    let s = ((t - span.0) / h_used).clamp(0.0, 1.0);
+    let s1 = 1.0 - s;
+    let c = cont;
+    std::array::from_fn(|n| {
+        if dop853 {
+            let inner = c[4][n] + s * (c[5][n] + s1 * (c[6][n] + s * c[7][n]));
+            c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * inner)))
+        } else {
+            // y = r1 + s (r2 + s1 (r3 + s (r4 + s1 r5)))
+            c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * c[4][n])))
+        }
+    })
 }
 
 #[cfg(test)]

@@ -25,7 +25,7 @@ use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
-use crate::integrator::{tiny_step, InitialStep, StepError};
+use crate::integrator::{dense_at, tiny_step, InitialStep, StepError};
 use crate::observer::{Observer, Recorder};
 use crate::propagate::{locate_on, segment_end, step_failure, Sampler};
 use crate::scenario::Scenario;
@@ -625,7 +625,7 @@ impl Batch {
                         built = true;
                         self.dense(l, fl.h_used, fl.varying_wind())
                     });
-                    interpolate(d, (t_prev, t_curr), fl.h_used, &y_curr, c)
+                    dense_at(d, true, (t_prev, t_curr), fl.h_used, &y_curr, c)
                 };
                 let (g0, g1) = (fl.g_prev[i], fl.g_curr[i]);
                 let (te, ye) = locate_on((t_prev, t_curr), y_curr, interp, g, g0, g1);
@@ -739,7 +739,7 @@ impl Batch {
                 built = true;
                 self.dense(l, h_used, wind)
             });
-            interpolate(d, (t_prev, t_curr), h_used, &y_curr, c)
+            dense_at(d, true, (t_prev, t_curr), h_used, &y_curr, c)
         };
         let (sampler, recorder) = (&mut rec.sampler, &mut rec.recorder);
         sampler.emit_samples(model, t_prev, upto, strict, y_up, interp, law, recorder);
@@ -929,27 +929,6 @@ impl Batch {
     fn busy(&self) -> bool {
         self.flights.iter().any(Option::is_some)
     }
-}
-
-/// The state at `t` in the step `span` from its dense output (dop853.f's contd8).
-#[inline(always)]
-fn interpolate(
-    cont: &[[f64; 12]; 8],
-    span: (f64, f64),
-    h_used: f64,
-    y_end: &[f64; 12],
-    t: f64,
-) -> [f64; 12] {
-    if t == span.1 {
-        return *y_end;
-    }
-    let s = ((t - span.0) / h_used).clamp(0.0, 1.0);
-    let s1 = 1.0 - s;
-    let c = cont;
-    std::array::from_fn(|n| {
-        let inner = c[4][n] + s * (c[5][n] + s1 * (c[6][n] + s * c[7][n]));
-        c[0][n] + s * (c[1][n] + s1 * (c[2][n] + s * (c[3][n] + s1 * inner)))
-    })
 }
 
 /// The flight's summary; its wall time is its share of the batch's: its time in a lane over

@@ -155,7 +155,7 @@ impl LaneModel {
 #[cfg(target_arch = "x86_64")]
 #[inline]
 pub fn avx2_available() -> bool {
-    is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+    crate::aero::NodeKernel::Avx2Fma.available()
 }
 
 avx2_dispatch! {
