@@ -17,7 +17,6 @@ use std::sync::Arc;
 use anyhow::{Context, Result};
 use arrow_array::{Array, ArrayRef, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema};
-use rayon::prelude::*;
 use samara::study::{RunSpec, Shard, Study};
 
 use crate::scenario_file::input_error;
@@ -395,27 +394,14 @@ pub fn retry_failed(
     Ok(retried)
 }
 
-/// Flies `specs` (each with its run fingerprint) on the current rayon pool, the batchable
-/// ones four to a set of SIMD lanes (`samara::lanes`), calling `done(n)` as each group of `n`
-/// lands; the rows come back in order, each with its fingerprint.
+/// Flies `specs` (each with its run fingerprint) through the library's runner
+/// ([`samara::fleet::Fleet`]: the batchable ones four to a set of SIMD lanes, chunks over the
+/// current rayon pool), calling `done(n)` as `n` more land; the rows come back in order, each
+/// with its fingerprint.
 pub fn fly(specs: Vec<(RunSpec, String)>, done: impl Fn(usize) + Sync) -> Vec<(Row, String)> {
-    // the specs move into their groups: no scenario is cloned
-    let mut specs = specs.into_iter();
-    let groups: Vec<Vec<(RunSpec, String)>> = std::iter::from_fn(|| {
-        let group: Vec<_> = specs.by_ref().take(samara::lanes::CHUNK).collect();
-        (!group.is_empty()).then_some(group)
-    })
-    .collect();
-    groups
-        .into_par_iter()
-        .flat_map_iter(|group| {
-            let n = group.len();
-            let (specs, fps): (Vec<RunSpec>, Vec<String>) = group.into_iter().unzip();
-            let rows = samara::lanes::spec_rows(specs);
-            done(n);
-            rows.into_iter().zip(fps)
-        })
-        .collect()
+    let (specs, fps): (Vec<RunSpec>, Vec<String>) = specs.into_iter().unzip();
+    let rows = samara::fleet::Fleet::new().progress(&done).spec_rows(specs);
+    rows.into_iter().zip(fps).collect()
 }
 
 /// Flies the cases of `group` and writes each part with their new rows in place.

@@ -10,14 +10,14 @@ use std::time::Instant;
 use anyhow::{anyhow, Result};
 use samara::actuator::MovingMassProfile;
 use samara::column::Column;
+use samara::fleet::Fleet;
 use samara::footprint::footprint;
 use samara::guidance::{drop_30m, miss_distance, ControllerKind, ControllerSpec, DROP_HEIGHT_M};
-use samara::lanes::{simulate_batch, summarize_batch};
 use samara::optimise::{Objective, Outcome, Problem, Solver, SolverKind, Variable};
 use samara::reachable::{reachable_sets, Reach, ReachGrid};
 use samara::scenario::{Scenario, THESIS_TRIGGER_S};
 use samara::sensors::{SensorKind, SensorsSpec};
-use samara::simulation::SetupError;
+use samara::study::RunError;
 use samara::summary::FlightSummary;
 use samara::thesis::published::PRECESSION_PERIOD_S;
 use serde_json::json;
@@ -46,16 +46,17 @@ fn base(fraction: f64) -> Result<Scenario> {
 }
 
 /// The landing point and time of a flown summary (None: not landed, or not flown).
-fn landing(f: &Result<FlightSummary, SetupError>) -> Option<([f64; 2], f64)> {
+fn landing(f: &Result<FlightSummary, RunError>) -> Option<([f64; 2], f64)> {
     let f = f.as_ref().ok()?;
     Some(([f.impact_x_m?, f.impact_y_m?], f.impact_t_s?))
 }
 
 /// The landing points of `scenarios`, flown together in SIMD lanes where they allow
-/// (`lanes::summarize_batch`, chunks in parallel); each a pure function of its scenario.
+/// (`Fleet::summaries`, chunks in parallel); each a pure function of its scenario.
 fn landings(scenarios: &[Scenario]) -> Vec<Option<[f64; 2]>> {
     let refs: Vec<&Scenario> = scenarios.iter().collect();
-    summarize_batch(&refs)
+    Fleet::new()
+        .summaries(&refs)
         .iter()
         .map(|f| landing(f).map(|l| l.0))
         .collect()
@@ -255,11 +256,11 @@ pub fn section(sink: &mut Sink, dir: &std::path::Path) -> Result<Vec<Block>> {
             rayon::join(
                 || {
                     let refs: Vec<&Scenario> = grid_scenarios.iter().collect();
-                    simulate_batch(&refs, &|| {})
+                    Fleet::new().flights(&refs)
                 },
                 || {
                     let refs: Vec<&Scenario> = still_scenarios.iter().collect();
-                    summarize_batch(&refs)
+                    Fleet::new().summaries(&refs)
                 },
             )
         },

@@ -31,7 +31,7 @@ fn run(
 ) -> Result<Vec<Run>> {
     let jobs: Vec<Labelled> = studies.into_iter().flat_map(|s| s.runs).collect();
     let bar = progress(bars, what, jobs.len());
-    let runs = run_all(jobs, &|| bar.inc(1))?;
+    let runs = run_all(jobs, &|n| bar.inc(n as u64))?;
     bar.finish();
     Ok(runs)
 }
@@ -308,7 +308,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
                         "landing footprints",
                         footprint::VEHICLES.len() * (cases + 1),
                     );
-                    let feet = footprint::footprints(cases, &|| bar.inc(1));
+                    let feet = footprint::footprints(cases, &|n| bar.inc(n as u64));
                     bar.finish();
                     feet
                 },

@@ -561,9 +561,10 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
             .filter(|(_, d)| d.is_none())
             .map(|(s, _)| s)
             .collect();
-        let results: Vec<Option<Result<Value>>> = study::run_parallel(
-            &todo,
-            |spec| {
+        let landed = |n: usize| bar.inc(n as u64);
+        let results = samara::fleet::Fleet::new()
+            .progress(&landed)
+            .each(&todo, |spec| {
                 // the first I/O error stops the study: a full disk is not filled run by run
                 if stop.load(std::sync::atomic::Ordering::Relaxed) {
                     return None;
@@ -574,9 +575,13 @@ pub fn run_study(study: &Study, out: &Path, opts: &Options) -> Result<Outcome> {
                     stop.store(true, std::sync::atomic::Ordering::Relaxed);
                 }
                 Some(r)
-            },
-            || bar.inc(1),
-        );
+            });
+        // a run whose flight panicked is that run's error (the study stops on it)
+        let results: Vec<Option<Result<Value>>> = results
+            .into_iter()
+            .zip(&todo)
+            .map(|(r, spec)| r.unwrap_or_else(|e| Some(Err(anyhow::anyhow!("{}: {e}", spec.id)))))
+            .collect();
         let mut first_error = None;
         let mut results = results.into_iter();
         for (spec, d) in specs.iter().zip(done) {

@@ -800,7 +800,7 @@ mod tests {
                 .iter()
                 .map(|&l| samara::thesis::Labelled::new(l, s.clone()))
                 .collect();
-            samara::thesis::run_all(jobs, &|| {}).unwrap()
+            samara::thesis::run_all(jobs, &|_| {}).unwrap()
         };
         let runs = |label: &str| runs_of(&[label]);
         let fig = || Figure::single("t", Panel::new("p", "x", "y", vec![]), (10, 10));

@@ -9,9 +9,9 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 use samara::study::{value_text, Study as Inner};
-use samara::summary_record::{case_row, unit_of_key, CaseRow, COUNT_COLUMNS, FLOAT_COLUMNS};
+use samara::summary_record::{unit_of_key, CaseRow, COUNT_COLUMNS, FLOAT_COLUMNS};
 
-use crate::convert::{panic_text, validation_error};
+use crate::convert::validation_error;
 use crate::scenario::{read_text, Scenario};
 
 /// A study: its cases, generated on demand. Built from a study file's text, or from a list
@@ -82,21 +82,6 @@ impl Study {
     }
 }
 
-/// A case flown inside a guard: a panic becomes that case's error, never an abort.
-fn guarded_row(study: &Inner, index: usize) -> Option<CaseRow> {
-    std::panic::catch_unwind(|| case_row(study, index)).unwrap_or_else(|payload| {
-        let spec = study.spec(index)?;
-        Some(CaseRow {
-            case: index as u64,
-            run: spec.id,
-            label: spec.label,
-            seed: spec.seed,
-            values: spec.point.into_iter().map(|(_, v)| v).collect(),
-            summary: None,
-            invalid: Some(format!("panic: {}", panic_text(payload.as_ref()))),
-        })
-    })
-}
 
 /// Flies cases `start..stop` of `study` on `threads` threads (None: rayon's default, one per
 /// core) and returns the table's columns in order, each
@@ -115,13 +100,11 @@ pub fn run_cases<'py>(
     let indices: Vec<usize> = (start.min(stop)..stop).collect();
     let inner = &study.inner;
     let rows: Vec<CaseRow> = py.detach(|| -> PyResult<Vec<CaseRow>> {
-        // batchable cases fly in SIMD lanes (samara::lanes); should anything panic there,
-        // the cases are flown again one by one, each inside its own guard
+        // the library's runner flies them (in SIMD lanes where it can) and guards each
+        // flight: a panic becomes that case's `invalid` reason
         let work = || {
-            std::panic::catch_unwind(|| samara::lanes::case_rows(inner, &indices))
-                .unwrap_or_else(|_| {
-                    samara::study::run_parallel(&indices, |&i| guarded_row(inner, i), || ())
-                })
+            samara::fleet::Fleet::new()
+                .case_rows(inner, &indices)
                 .into_iter()
                 .flatten()
                 .collect()

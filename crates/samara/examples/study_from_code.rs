@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         study.runs().len(),
         study.fingerprint()
     );
-    let results = study.run_all(|| ());
+    let results = samara::fleet::Fleet::new().study(&study);
     println!(
         "{:<40} {:>12} {:>12}",
         "run", "lateral (m)", "descent (m/s)"

@@ -9,8 +9,9 @@
 //! [`propagate`] module integrates it between the segment boundaries of an
 //! [`control::Actuator`] (the moving-mass profiles of [`actuator`], or a caller's controller),
 //! locating [`event`]s and showing every sample to an [`observer`]; the result is a
-//! [`trajectory::Trajectory`] plus a [`summary::Summary`]. [`study`] runs many scenarios in
-//! parallel; [`thesis`] holds the thesis's published numbers, its studies and its claims
+//! [`trajectory::Trajectory`] plus a [`summary::Summary`]. [`study`] expands sweeps and
+//! dispersions into runs, and [`fleet`] flies many scenarios in parallel (in SIMD lanes where
+//! it can); [`thesis`] holds the thesis's published numbers, its studies and its claims
 //! with their verdicts. This crate does no I/O.
 //!
 //! ```
@@ -31,6 +32,7 @@ pub mod dispersion;
 pub mod environment;
 pub mod estimation;
 pub mod event;
+pub mod fleet;
 pub mod footprint;
 pub mod formulation;
 pub mod guidance;

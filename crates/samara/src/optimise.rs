@@ -17,7 +17,8 @@ use serde_json::Value;
 
 use crate::column::Column;
 use crate::scenario::{Scenario, ScenarioError};
-use crate::simulation::{simulate, RunOutput, SetupError};
+use crate::simulation::{simulate, RunOutput};
+use crate::study::RunError;
 
 /// The cost given to a flight that fails (a finite number, so the simplex stays ordered).
 pub const FAILED_COST: f64 = 1.0e6;
@@ -208,17 +209,20 @@ impl Problem {
     /// Flies the scenario of `x` and scores it. Outside the bounds the flight is that of the
     /// clamped vector plus a penalty on the scaled excursion, so the cost stays continuous.
     pub fn evaluate(&self, x: &[f64]) -> Evaluation {
-        let run = self.scenario(x).ok().map(|s| simulate(&s));
+        let run = self
+            .scenario(x)
+            .ok()
+            .map(|s| simulate(&s).map_err(RunError::from));
         self.score(x, run)
     }
 
     /// [`Problem::evaluate`] of every vector of `xs`, in order, the flights flown together in
-    /// SIMD lanes where their scenarios allow ([`crate::lanes::simulate_batch`]); each
+    /// SIMD lanes where their scenarios allow ([`crate::fleet::Fleet::flights`]); each
     /// evaluation is a pure function of its vector.
     pub fn evaluate_batch(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
         let scenarios: Vec<Option<Scenario>> = xs.iter().map(|x| self.scenario(x).ok()).collect();
         let refs: Vec<&Scenario> = scenarios.iter().flatten().collect();
-        let mut runs = crate::lanes::simulate_batch(&refs, &|| {}).into_iter();
+        let mut runs = crate::fleet::Fleet::new().flights(&refs).into_iter();
         xs.iter()
             .zip(&scenarios)
             .map(|(x, s)| {
@@ -231,7 +235,7 @@ impl Problem {
     }
 
     /// The evaluation of `x` from its flight (None: its scenario could not be built).
-    fn score(&self, x: &[f64], run: Option<Result<RunOutput, SetupError>>) -> Evaluation {
+    fn score(&self, x: &[f64], run: Option<Result<RunOutput, RunError>>) -> Evaluation {
         let excursion: f64 = self
             .variables
             .iter()

@@ -8,6 +8,7 @@
 use crate::actuator::{Move, MovingMassProfile};
 use crate::scenario::Scenario;
 use crate::simulation::SetupError;
+use crate::study::RunError;
 
 /// The grid of pulses.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,6 +110,9 @@ pub enum ReachError {
     /// A flight that could not start.
     #[error("{0}")]
     Setup(#[from] SetupError),
+    /// A flight that gave no result for another reason (it panicked).
+    #[error("{0}")]
+    Flight(RunError),
     /// A flight that did not land: it failed (`reason` says why, e.g. the coning limit of
     /// the Euler-angle formulations) or ran out of time.
     #[error("the flight with a pulse at phase {phase}, size {size_m} m (NaN: no pulse) did not land: {reason}")]
@@ -124,9 +128,12 @@ pub enum ReachError {
 
 /// The landing of a flight from its summary, or why it did not land.
 fn landing(
-    f: Result<crate::summary::FlightSummary, SetupError>,
+    f: Result<crate::summary::FlightSummary, RunError>,
 ) -> Result<([f64; 2], f64), ReachError> {
-    let f = f?;
+    let f = f.map_err(|e| match e {
+        RunError::Setup(e) => ReachError::Setup(e),
+        other => ReachError::Flight(other),
+    })?;
     match (f.impact_x_m, f.impact_y_m, f.impact_t_s) {
         (Some(x), Some(y), Some(t)) => Ok(([x, y], t)),
         _ => Err(ReachError::NoLanding {
@@ -188,7 +195,7 @@ pub fn reachable_sets(jobs: &[(&Scenario, &ReachGrid)]) -> Vec<Result<Reach, Rea
         .flatten()
         .flat_map(|(_, _, s)| s.iter())
         .collect();
-    let mut flown = crate::lanes::summarize_batch(&flights).into_iter();
+    let mut flown = crate::fleet::Fleet::new().summaries(&flights).into_iter();
     planned
         .into_iter()
         .map(|p| {

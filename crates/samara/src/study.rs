@@ -1,7 +1,7 @@
 //! Studies: a base scenario, overrides and sweeps over scenario keys (grid or zip), expanded
-//! into runs, with shards and a fingerprint of the definition; and samara's one parallel
-//! runner, which the command line, the thesis reproduction and (later) Python and cluster
-//! workers all drive. Nothing here touches a file.
+//! into runs, with shards and a fingerprint of the definition. [`crate::fleet::Fleet`] flies
+//! them (the command line, the thesis reproduction, Python and cluster workers all drive it).
+//! Nothing here touches a file.
 //!
 //! ```
 //! use samara::scenario::Scenario;
@@ -17,7 +17,7 @@
 //! };
 //! let study = Study::new(&def).unwrap();
 //! assert_eq!(study.runs().len(), 2);
-//! let results = study.run_all(|| ());
+//! let results = samara::fleet::Fleet::new().study(&study);
 //! let falls: Vec<f64> = results
 //!     .iter()
 //!     .map(|r| r.as_ref().unwrap().summary().t_final_s)
@@ -25,7 +25,6 @@
 //! assert_eq!(falls, vec![1.0, 1.0]);
 //! ```
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use thiserror::Error;
@@ -263,6 +262,7 @@ pub fn value_text(v: &Value) -> String {
 
 /// Why one run produced no output.
 #[derive(Debug, Clone, Error, PartialEq)]
+#[non_exhaustive]
 pub enum RunError {
     /// Its scenario's values are invalid.
     #[error(transparent)]
@@ -270,6 +270,10 @@ pub enum RunError {
     /// Its scenario could not be made into a model.
     #[error(transparent)]
     Setup(#[from] SetupError),
+    /// Flying it panicked (a defect of samara or of a caller's code; see
+    /// [`crate::fleet`], which turns the panic into this error).
+    #[error("panic: {0}")]
+    Panicked(String),
 }
 
 impl Study {
@@ -579,19 +583,6 @@ impl Study {
         }
         h.hex()
     }
-
-    /// Runs every run in parallel (see [`run_parallel`]); `done` is called after each.
-    pub fn run_all(&self, done: impl Fn() + Sync + Send) -> Vec<Result<RunOutput, RunError>> {
-        let indices: Vec<usize> = (0..self.len()).collect();
-        run_parallel(
-            &indices,
-            |&i| match self.spec(i) {
-                Some(spec) => run(&spec),
-                None => unreachable_index(i),
-            },
-            done,
-        )
-    }
 }
 
 /// FNV-1a (64 bits), the hash of samara's fingerprints: fast, stable across platforms and
@@ -685,14 +676,6 @@ fn sweep_point(sweep: &[Sweep], mode: Mode, p: usize) -> (Vec<(String, Value)>, 
     (point, label)
 }
 
-/// A run index past the end: cannot happen for indices below [`Study::len`].
-fn unreachable_index(i: usize) -> Result<RunOutput, RunError> {
-    Err(RunError::Invalid(ScenarioError::Key {
-        key: format!("run {i}"),
-        message: "no such run in the study".into(),
-    }))
-}
-
 fn is_unknown_key(e: &ScenarioError) -> bool {
     match e {
         ScenarioError::Key { message, .. } => {
@@ -724,25 +707,6 @@ pub fn run(spec: &RunSpec) -> Result<RunOutput, RunError> {
 pub fn summarize(spec: &RunSpec) -> Result<FlightSummary, RunError> {
     let scenario = spec.scenario.as_ref().map_err(|e| e.clone())?;
     Ok(crate::simulation::summarize(scenario)?)
-}
-
-/// Runs `work` on every job in parallel on the current rayon pool (size it with
-/// `rayon::ThreadPoolBuilder`, or call this inside `pool.install`), calling `done` after each
-/// job finishes (for progress), and returns the results in job order.
-pub fn run_parallel<J, T, W, D>(jobs: &[J], work: W, done: D) -> Vec<T>
-where
-    J: Sync,
-    T: Send,
-    W: Fn(&J) -> T + Sync + Send,
-    D: Fn() + Sync + Send,
-{
-    jobs.par_iter()
-        .map(|j| {
-            let out = work(j);
-            done();
-            out
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -912,24 +876,5 @@ mod tests {
             "{e}"
         );
         assert!(e.to_string().contains("1000 x 1000 x 100 x 11"), "{e}");
-    }
-
-    #[test]
-    fn the_runner_returns_results_in_order_and_reports_each() {
-        let study = Study::new(&def(
-            Mode::Grid,
-            vec![Sweep::new("run.duration_s", [0.3, 0.1, 0.2])],
-        ))
-        .unwrap();
-        let count = std::sync::atomic::AtomicUsize::new(0);
-        let out = study.run_all(|| {
-            count.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        });
-        let ends: Vec<f64> = out
-            .iter()
-            .map(|r| r.as_ref().unwrap().summary().t_final_s)
-            .collect();
-        assert_eq!(ends, vec![0.3, 0.1, 0.2]);
-        assert_eq!(count.into_inner(), 3);
     }
 }

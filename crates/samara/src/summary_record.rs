@@ -44,7 +44,7 @@ pub fn spec_row(spec: RunSpec) -> CaseRow {
     row_of(spec, result)
 }
 
-/// The row of a case from its spec and how it flew (shared with [`crate::lanes::case_rows`]).
+/// The row of a case from its spec and how it flew (shared with [`crate::fleet::Fleet`]).
 pub(crate) fn row_of(spec: RunSpec, result: Result<FlightSummary, study::RunError>) -> CaseRow {
     let (summary, invalid) = match result {
         Ok(s) => (Some(s), None),

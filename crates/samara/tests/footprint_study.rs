@@ -1,12 +1,13 @@
 //! The footprint study of the report (`samara::thesis::footprint`) and Monte Carlo case
 //! determinism: a case is the same alone, in a shard or on many threads.
 
-use samara::study::{run_parallel, summarize, Shard};
+use samara::fleet::Fleet;
+use samara::study::{summarize, Shard};
 use samara::thesis::footprint::{footprints, study};
 
 #[test]
 fn regress_both_vehicles_land_in_tight_footprints_about_their_nominal_points() {
-    let f = footprints(200, &|| {});
+    let f = footprints(200, &|_| {});
     assert_eq!(f.len(), 2);
     for v in &f {
         let fp = v.footprint.as_ref().expect("landings");
@@ -49,11 +50,11 @@ fn a_dispersed_case_is_bit_identical_alone_sharded_and_on_many_threads() {
     // the same cases inside a shard, run in parallel with all the others
     let shard: Vec<usize> = st.shard(Shard { index: 1, count: 4 }).collect();
     assert!(shard.contains(&5) && shard.contains(&17) && shard.contains(&61));
-    let all = run_parallel(
-        &shard,
-        |&i| (i, summarize(&st.spec(i).unwrap()).unwrap()),
-        || {},
-    );
+    let all: Vec<_> = Fleet::new()
+        .each(&shard, |&i| (i, summarize(&st.spec(i).unwrap()).unwrap()))
+        .into_iter()
+        .map(Result::unwrap)
+        .collect();
     for (k, &i) in [5usize, 17, 61].iter().enumerate() {
         let (_, s) = all.iter().find(|(j, _)| *j == i).unwrap();
         let strip = |mut f: samara::summary::FlightSummary| {
@@ -93,7 +94,7 @@ fn regress_the_footprint_tolerance_moves_no_landing_by_a_tenth_of_a_millimetre()
             .collect();
         let fly = |ss: &[samara::scenario::Scenario]| {
             let refs: Vec<&samara::scenario::Scenario> = ss.iter().collect();
-            samara::lanes::summarize_batch(&refs)
+            Fleet::new().summaries(&refs)
         };
         let (a, b) = (fly(&at), fly(&tight));
         let worst = a

@@ -4,6 +4,7 @@
 
 use proptest::prelude::*;
 use samara::actuator::MassLaw;
+use samara::fleet::Fleet;
 use samara::formulation::thesis::Thesis;
 use samara::formulation::{Dynamics, Formulation};
 use samara::lanes::{self, LaneModel, LaneState, LANES};
@@ -336,42 +337,43 @@ fn rows_do_not_depend_on_placement(study: &Study) {
         .build()
         .unwrap();
     let reference: Vec<String> = one
-        .install(|| lanes::case_rows(study, &all))
+        .install(|| Fleet::new().case_rows(study, &all))
         .iter()
         .map(|r| key(r.as_ref().unwrap()))
         .collect();
     // two threads
-    let rows = two.install(|| lanes::case_rows(study, &all));
+    let rows = two.install(|| Fleet::new().case_rows(study, &all));
     for (r, k) in rows.iter().zip(&reference) {
         assert_eq!(&key(r.as_ref().unwrap()), k);
     }
     // reversed order (every case in another lane, beside other companions)
     let rev: Vec<usize> = all.iter().rev().copied().collect();
-    let rows = two.install(|| lanes::case_rows(study, &rev));
+    let rows = two.install(|| Fleet::new().case_rows(study, &rev));
     for (i, r) in rev.iter().zip(&rows) {
         assert_eq!(&key(r.as_ref().unwrap()), &reference[*i]);
     }
     // each case alone, and in shards of 3
     for i in [0, 5, 12] {
-        let r = lanes::case_rows(study, &[i]);
+        let r = Fleet::new().case_rows(study, &[i]);
         assert_eq!(key(r[0].as_ref().unwrap()), reference[i]);
     }
     for s in 0..3 {
         let shard = Shard { index: s, count: 3 };
         let idx: Vec<usize> = study.shard(shard).collect();
-        let rows = one.install(|| lanes::case_rows(study, &idx));
+        let rows = one.install(|| Fleet::new().case_rows(study, &idx));
         for (i, r) in idx.iter().zip(&rows) {
             assert_eq!(&key(r.as_ref().unwrap()), &reference[*i]);
         }
     }
     // an index past the end is None; a mixed batch with a scalar-only case keeps the others
-    assert!(lanes::case_rows(study, &[99])[0].is_none());
+    assert!(Fleet::new().case_rows(study, &[99])[0].is_none());
     let summaries: Vec<_> = rows_bits(study, &all);
     assert_eq!(summaries.len(), 13);
 }
 
 fn rows_bits(study: &Study, idx: &[usize]) -> Vec<Vec<Option<u64>>> {
-    lanes::case_rows(study, idx)
+    Fleet::new()
+        .case_rows(study, idx)
         .into_iter()
         .map(|r| bits(r.unwrap().summary.as_ref().unwrap()))
         .collect()
@@ -418,7 +420,7 @@ fn worst_difference_of(study: &Study) -> Agreement {
         );
     }
     let idx: Vec<usize> = (0..n).collect();
-    let batched = lanes::case_rows(study, &idx);
+    let batched = Fleet::new().case_rows(study, &idx);
     let mut worst: Vec<(&'static str, f64)> = FLOAT_COLUMNS
         .iter()
         .filter(|c| c.0 != "wall_time_s")
@@ -776,12 +778,12 @@ fn a_recorded_flight_is_the_same_bits_whatever_its_lane_and_companions() {
         );
     }
     // and through the batch entry point, in chunks on the pool
-    let batch = lanes::simulate_batch(&refs, &|| {});
+    let batch = Fleet::new().flights(&refs);
     for (i, r) in batch.iter().enumerate() {
         assert_eq!(
             output_bits(r.as_ref().unwrap()),
             output_bits(forward[i].as_ref().unwrap()),
-            "case {i} in simulate_batch"
+            "case {i} in Fleet::flights"
         );
     }
 }
@@ -972,7 +974,7 @@ fn closed_loop_landings_agree_with_the_scalar_path() {
         all.push(s);
     }
     let refs: Vec<&Scenario> = all.iter().collect();
-    let batched = lanes::summarize_batch(&refs);
+    let batched = Fleet::new().summaries(&refs);
     let mut worst = 0.0f64;
     let mut worst_t = 0.0f64;
     for (i, (s, lane)) in all.iter().zip(&batched).enumerate() {

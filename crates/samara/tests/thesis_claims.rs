@@ -44,7 +44,7 @@ fn runs() -> &'static Runs {
             .flat_map(|s| s.runs)
             .chain([long])
             .collect();
-        let mut done = run_all(jobs, &|| {})
+        let mut done = run_all(jobs, &|_| {})
             .expect("thesis studies run")
             .into_iter();
         let mut take = |n: usize| done.by_ref().take(n).collect::<Vec<Run>>();
@@ -426,7 +426,7 @@ fn regress_rigid_body_q_ripples_at_the_q_c_offset() {
     let mut s = Scenario::preset("baseline").unwrap();
     s.formulation = samara::scenario::FormulationKind::RigidBody;
     s.run.duration_s = 60.0;
-    let run = run_all(vec![samara::thesis::Labelled::new("rigid", s)], &|| {})
+    let run = run_all(vec![samara::thesis::Labelled::new("rigid", s)], &|_| {})
         .unwrap()
         .remove(0);
     let tr = run.trajectory();

@@ -8,7 +8,7 @@ use samara::thesis::wind::{conditions, drift_study, drifts, VEHICLES};
 fn regress_the_wind_study_keeps_galilean_steering_and_every_run_flies() {
     let study = drift_study();
     assert_eq!(study.runs.len(), conditions().len() * VEHICLES.len());
-    let runs = run_all(study.runs, &|| {}).unwrap();
+    let runs = run_all(study.runs, &|_| {}).unwrap();
     for r in &runs {
         assert!(
             r.run.termination.failure().is_none(),

@@ -119,7 +119,7 @@ pub struct VehicleFootprint {
 /// lanes ([`crate::lanes::summarize_batch_with`], chunks of [`crate::lanes::CHUNK`] in
 /// parallel): each summary is a pure function of its scenario, and agrees with the scalar
 /// `summarize` to the lanes' round-off (impact points within about 2e-7 m, docs/lanes.md).
-pub fn footprints(samples: usize, done: &(dyn Fn() + Sync)) -> Vec<VehicleFootprint> {
+pub fn footprints(samples: usize, done: &(dyn Fn(usize) + Sync)) -> Vec<VehicleFootprint> {
     let studies: Vec<(Study, Scenario)> = VEHICLES
         .iter()
         .map(|v| (study(v, samples), base(v)))
@@ -154,9 +154,12 @@ pub fn footprints(samples: usize, done: &(dyn Fn() + Sync)) -> Vec<VehicleFootpr
 
 /// Per (study, base): the summaries of the study's cases (None for a case whose spec fails or
 /// whose flight is refused), then the base's, every flight of every study in one batch
-/// ([`crate::lanes::summarize_batch_with`]); `done` once per case and base, for a case whose
-/// spec fails at once.
-fn fly(studies: &[(Study, Scenario)], done: &(dyn Fn() + Sync)) -> Vec<Vec<Option<FlightSummary>>> {
+/// ([`crate::fleet::Fleet::summaries`]); `done(n)` as `n` more cases and bases are done, for
+/// a case whose spec fails at once.
+fn fly(
+    studies: &[(Study, Scenario)],
+    done: &(dyn Fn(usize) + Sync),
+) -> Vec<Vec<Option<FlightSummary>>> {
     let per_study: Vec<Vec<Option<Scenario>>> = studies
         .iter()
         .map(|(st, base)| {
@@ -170,9 +173,12 @@ fn fly(studies: &[(Study, Scenario)], done: &(dyn Fn() + Sync)) -> Vec<Vec<Optio
         .iter()
         .flatten()
         .filter(|s| s.is_none())
-        .for_each(|_| done());
+        .for_each(|_| done(1));
     let all: Vec<&Scenario> = per_study.iter().flatten().flatten().collect();
-    let mut flown = crate::lanes::summarize_batch_with(&all, done).into_iter();
+    let mut flown = crate::fleet::Fleet::new()
+        .progress(done)
+        .summaries(&all)
+        .into_iter();
     per_study
         .iter()
         .map(|scenarios| {
@@ -241,8 +247,8 @@ mod tests {
     #[test]
     fn every_flight_and_every_refused_case_ticks_once() {
         let ticks = AtomicUsize::new(0);
-        let tick = || {
-            ticks.fetch_add(1, Ordering::Relaxed);
+        let tick = |n: usize| {
+            ticks.fetch_add(n, Ordering::Relaxed);
         };
         let v = footprints(2, &tick);
         assert_eq!(ticks.load(Ordering::Relaxed), VEHICLES.len() * (2 + 1));

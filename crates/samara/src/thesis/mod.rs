@@ -14,8 +14,9 @@ pub mod wind;
 
 use thiserror::Error;
 
+use crate::fleet::Fleet;
 use crate::scenario::Scenario;
-use crate::simulation::{RunOutput, SetupError};
+use crate::simulation::RunOutput;
 use crate::trajectory::Trajectory;
 
 /// A scenario with the label its curve carries in a figure legend.
@@ -67,63 +68,34 @@ impl Run {
     }
 }
 
-/// A run that could not be set up.
+/// A run that gave no output.
 #[derive(Debug, Error)]
 #[error("run {label}: {source}")]
 pub struct RunError {
     /// Label of the failing run.
     pub label: String,
-    /// Why it could not be set up.
-    pub source: SetupError,
+    /// Why it gave none.
+    pub source: crate::study::RunError,
 }
 
-/// Runs `jobs` in parallel, in order, through [`crate::lanes::simulate_batch`]: the
+/// Runs `jobs` in parallel, in order, through [`crate::fleet::Fleet::flights`]: the
 /// thesis-formulation flights four at a time in SIMD lanes (trajectories sampled on each
 /// lane's dense output, in any wind and with or without a controller), the others (reduced,
-/// rigid-body) through the scalar `simulate`; `on_done` is called after each job (for a
-/// progress bar). A scenario that several jobs
-/// share (a sweep's run that another sweep repeats, e.g. a case's T_phi and T_P sweeps both
-/// start at its mass sweep's run at the preset fraction) is flown once and its output copied:
-/// a flight is a pure function of its scenario, so the copy is the output flying it again
-/// would give (its wall time aside).
+/// rigid-body) alone; `on_done(n)` as `n` more jobs are done (for a progress bar). A scenario
+/// that several jobs share (a sweep's run that another sweep repeats, e.g. a case's T_phi and
+/// T_P sweeps both start at its mass sweep's run at the preset fraction) is flown once.
 ///
 /// # Errors
-/// The first run whose scenario cannot be set up.
-pub fn run_all(jobs: Vec<Labelled>, on_done: &(dyn Fn() + Sync)) -> Result<Vec<Run>, RunError> {
-    // the first job with each scenario flies; the others point at it
-    let mut flown: Vec<usize> = Vec::new();
-    let source: Vec<usize> = (0..jobs.len())
-        .map(|i| {
-            let same = flown
-                .iter()
-                .position(|&u| jobs[u].scenario == jobs[i].scenario);
-            same.unwrap_or_else(|| {
-                flown.push(i);
-                flown.len() - 1
-            })
-        })
-        .collect();
-    let scenarios: Vec<&Scenario> = flown.iter().map(|&u| &jobs[u].scenario).collect();
-    let results = crate::lanes::simulate_batch(&scenarios, on_done);
-    for _ in flown.len()..jobs.len() {
-        on_done();
-    }
-    // the last job of each flight takes its output, the others copy it
-    let mut last = vec![0; flown.len()];
-    for (i, &u) in source.iter().enumerate() {
-        last[u] = i;
-    }
-    let mut results: Vec<Option<_>> = results.into_iter().map(Some).collect();
+/// The first run that gave no output.
+pub fn run_all(
+    jobs: Vec<Labelled>,
+    on_done: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<Run>, RunError> {
+    let scenarios: Vec<&Scenario> = jobs.iter().map(|j| &j.scenario).collect();
+    let flown = Fleet::new().progress(on_done).flights(&scenarios);
     jobs.into_iter()
-        .zip(source)
-        .enumerate()
-        .map(|(i, (j, u))| {
-            let out = if last[u] == i {
-                results[u].take()
-            } else {
-                results[u].clone()
-            };
-            let run = out.expect("a flight's output is taken by its last job");
+        .zip(flown)
+        .map(|(j, run)| {
             let run = run.map_err(|source| RunError {
                 label: j.label.clone(),
                 source,
