@@ -69,22 +69,23 @@ pub const TINY_SEGMENT: f64 = 1e-9;
 /// Equal steps across a tiny segment.
 pub const TINY_SEGMENT_STEPS: f64 = 64.0;
 
-/// Coefficients and controller constants of one method.
+/// Coefficients and controller constants of one method: the one statement of them, which
+/// [`Stepper`] and the lanes ([`crate::lanes::stepper`]) both step with.
 #[derive(Debug, Clone)]
-struct Scheme {
-    stages: usize,
-    dense_stages: usize,
-    c: [f64; MAX_STAGES],
+pub(crate) struct Scheme {
+    pub(crate) stages: usize,
+    pub(crate) dense_stages: usize,
+    pub(crate) c: [f64; MAX_STAGES],
     /// Row i of the Runge-Kutta matrix, its nonzero entries only.
-    a: [SparseRow; MAX_STAGES],
+    pub(crate) a: [SparseRow; MAX_STAGES],
     /// Weights of the solution, of the error estimate and (DOP853) of the third-order
     /// estimate, nonzero entries only.
-    b: SparseRow,
-    er: SparseRow,
-    bh: Option<SparseRow>,
+    pub(crate) b: SparseRow,
+    pub(crate) er: SparseRow,
+    pub(crate) bh: Option<SparseRow>,
     /// Dense-output weights: DOPRI5 uses row 0 (Hairer's d), DOP853 rows 4 to 7.
-    bi: [[f64; MAX_STAGES]; MAX_STAGES],
-    order: usize,
+    pub(crate) bi: [[f64; MAX_STAGES]; MAX_STAGES],
+    pub(crate) order: usize,
     expo: f64,
     /// expo = 1/8 (DOP853): err^expo is taken as three square roots instead of `powf`.
     expo_is_eighth: bool,
@@ -110,13 +111,23 @@ fn pad2<const K: usize>(m: [[f64; K]; K]) -> [[f64; MAX_STAGES]; MAX_STAGES] {
 /// The nonzero entries of one row of coefficients, as (column, value) in column order: stage
 /// sums touch only these, with no test per coefficient (half of DOP853's matrix is zero).
 #[derive(Debug, Clone, Copy)]
-struct SparseRow {
+pub(crate) struct SparseRow {
     len: usize,
     col: [usize; MAX_STAGES],
     val: [f64; MAX_STAGES],
 }
 
 impl SparseRow {
+    /// The nonzero entries as (column, value), in column order.
+    #[inline(always)]
+    pub(crate) fn terms(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let len = self.len.min(MAX_STAGES);
+        self.col[..len]
+            .iter()
+            .copied()
+            .zip(self.val[..len].iter().copied())
+    }
+
     fn of(row: &[f64]) -> Self {
         let mut out = SparseRow {
             len: 0,
@@ -150,7 +161,7 @@ impl SparseRow {
 }
 
 impl Scheme {
-    fn of(method: Method) -> Self {
+    pub(crate) fn of(method: Method) -> Self {
         let rows = |a: [[f64; MAX_STAGES]; MAX_STAGES]| a.map(|r| SparseRow::of(&r));
         match method {
             Method::Dopri5 => {
@@ -195,6 +206,139 @@ impl Scheme {
             }
         }
     }
+}
+
+/// Step-size control (dopri5.f / dop853.f), written once for [`Stepper`] and the lanes, which
+/// call it per lane.
+impl Scheme {
+    /// err^expo of the scaled error `err`: DOP853's 1/8 as three square roots (exact up to
+    /// their roundings).
+    #[inline(always)]
+    pub(crate) fn error_factor(&self, err: f64) -> f64 {
+        if self.expo_is_eighth {
+            err.sqrt().sqrt().sqrt()
+        } else {
+            err.powf(self.expo)
+        }
+    }
+
+    /// The scaled error of a step of size `h` from the sums of squared, weighted component
+    /// errors `err` (fifth order) and `err2` (DOP853's third order) over `n` components:
+    /// Hairer's RMS norm, with dop853.f's blend of the two estimates.
+    #[inline(always)]
+    pub(crate) fn scaled_error(&self, err: f64, err2: f64, h: f64, n: usize) -> f64 {
+        let mut deno = if self.bh.is_some() {
+            err + 0.01 * err2
+        } else {
+            err
+        };
+        if deno <= 0.0 {
+            deno = 1.0;
+        }
+        h.abs() * err * (1.0 / (n as f64 * deno)).sqrt()
+    }
+
+    /// The next step after an accepted step of size `h` with error factor `fac11`
+    /// ([`Scheme::error_factor`]), `facold` the previous accepted step's error (the PI term,
+    /// used only where beta != 0, DOPRI5), no larger than `h` after a rejection.
+    #[inline(always)]
+    pub(crate) fn after_accept(&self, h: f64, fac11: f64, facold: f64, last_rejected: bool) -> f64 {
+        let fac = if self.beta == 0.0 {
+            fac11
+        } else {
+            fac11 / facold.powf(self.beta)
+        };
+        let fac = (fac / 0.9).clamp(1.0 / self.fac2, 1.0 / self.fac1);
+        let h_new = h / fac;
+        if last_rejected {
+            h_new.min(h)
+        } else {
+            h_new
+        }
+    }
+
+    /// The retry after a rejected step of size `h` with error factor `fac11`.
+    #[inline(always)]
+    pub(crate) fn after_reject(&self, h: f64, fac11: f64) -> f64 {
+        h / (1.0 / self.fac1).min(fac11 / 0.9)
+    }
+}
+
+/// The squared, weighted errors of one component, (e1 / sk)^2 and (e3 / sk)^2 with
+/// sk = atol + rtol max(|y|, |y_new|): its terms of [`Scheme::scaled_error`]'s sums, as the
+/// lanes take them (two divisions).
+///
+/// [`error_terms_by_reciprocal`] is the same norm as [`Stepper`] takes it (one division, two
+/// products). The two round differently in the last bit, and a last-bit change of the error
+/// estimate moves the step sizes and, in the chaotic flights (a tumbling Case 4, the
+/// rigid-body wind runs), grows to differences of order one by the end of a 20-s flight
+/// (measured: the report's wind and comparison figures change), so each path keeps the form
+/// its results were published with.
+#[inline(always)]
+pub(crate) fn error_terms(
+    atol: f64,
+    rtol: f64,
+    y: f64,
+    y_new: f64,
+    e1: f64,
+    e3: f64,
+) -> (f64, f64) {
+    let sk = atol + rtol * y.abs().max(y_new.abs());
+    let (d1, d3) = (e1 / sk, e3 / sk);
+    (d1 * d1, d3 * d3)
+}
+
+/// [`error_terms`] with one division for both estimates (see there): [`Stepper`]'s form.
+#[inline(always)]
+pub(crate) fn error_terms_by_reciprocal(
+    atol: f64,
+    rtol: f64,
+    y: f64,
+    y_new: f64,
+    e1: f64,
+    e3: f64,
+) -> (f64, f64) {
+    let inv_sk = 1.0 / (atol + rtol * y.abs().max(y_new.abs()));
+    let (d1, d3) = (e1 * inv_sk, e3 * inv_sk);
+    (d1 * d1, d3 * d3)
+}
+
+/// The step to attempt from `t` towards the segment end `t_end` with the proposed size `h`
+/// (or the tiny segment's fixed step `tiny_h`), and whether it is the segment's last: a step
+/// that ends within round-off of `t_end` is stretched onto it, unless it has shrunk below half
+/// of what remains (stretching would undo the shrinking).
+///
+/// # Errors
+/// [`StepError::StepSize`] where the step has fallen below round-off of t.
+#[inline(always)]
+pub(crate) fn attempt(
+    h: f64,
+    t: f64,
+    t_end: f64,
+    tiny_h: Option<f64>,
+) -> Result<(f64, bool), StepError> {
+    let remaining = t_end - t;
+    let mut h = tiny_h.unwrap_or(h);
+    let last = match tiny_h {
+        Some(hw) => t + 1.5 * hw >= t_end,
+        None => t + h >= t_end - 1e-12 * t_end.abs().max(1.0) && h >= 0.5 * remaining,
+    };
+    if last {
+        h = remaining;
+    }
+    if h.abs() <= 10.0 * f64::EPSILON * t.abs().max(1e-300) {
+        return Err(StepError::StepSize { t });
+    }
+    Ok((h, last))
+}
+
+/// dop853.f's / dopri5.f's first four dense-output coefficients of one component of a step of
+/// size `h` from `y_prev` (derivative `f_prev`) to `y` (derivative `f_now`).
+#[inline(always)]
+pub(crate) fn dense_head(y_prev: f64, y: f64, f_prev: f64, f_now: f64, h: f64) -> [f64; 4] {
+    let ydiff = y - y_prev;
+    let bspl = h * f_prev - ydiff;
+    [y_prev, ydiff, bspl, ydiff - h * f_now - bspl]
 }
 
 /// The equal step that crosses a tiny segment [t0, t_end] (see [`TINY_SEGMENT`]), if it is one.
@@ -423,10 +567,6 @@ impl<const N: usize> Stepper<N> {
         self.evaluations
     }
 
-    fn sk(&self, a: f64, b: f64) -> f64 {
-        self.atol + self.rtol * a.abs().max(b.abs())
-    }
-
     /// Starts (or restarts) at (t0, y0) heading for `t_end`, choosing the first step by
     /// Hairer's heuristic.
     pub fn init<F>(&mut self, f: &F, t0: f64, y0: &[f64; N], t_end: f64)
@@ -498,7 +638,6 @@ impl<const N: usize> Stepper<N> {
     {
         let sc = &self.scheme;
         let s = sc.stages;
-        let remaining = t_end - self.t;
         // A tiny segment (see `init`) is crossed in TINY_SEGMENT_STEPS equal steps, accepted as
         // they come: error control cannot resolve it, since stage times are quantised at
         // round-off of t (a 1e-10-s ramp of the mass would otherwise be retried until
@@ -509,19 +648,7 @@ impl<const N: usize> Stepper<N> {
                 return Err(StepError::MaxSteps { t: self.t });
             }
             self.steps += 1;
-            let mut h = whole.unwrap_or(self.h);
-            // stretch a step that ends within round-off of t_end onto it, unless the step
-            // has shrunk below half of what remains (then stretching would undo the shrinking)
-            let last = match whole {
-                Some(hw) => self.t + 1.5 * hw >= t_end,
-                None => self.t + h >= t_end - 1e-12 * t_end.abs().max(1.0) && h >= 0.5 * remaining,
-            };
-            if last {
-                h = remaining;
-            }
-            if h.abs() <= 10.0 * f64::EPSILON * self.t.abs().max(1e-300) {
-                return Err(StepError::StepSize { t: self.t });
-            }
+            let (h, last) = attempt(self.h, self.t, t_end, whole)?;
             // stages
             self.k[0] = self.f_now;
             let mut ystage = [0.0; N];
@@ -539,52 +666,35 @@ impl<const N: usize> Stepper<N> {
             let (mut err, mut err2) = (0.0, 0.0);
             for n in 0..N {
                 y_new[n] = self.y[n] + h * yseg[n];
-                // one division per component for both estimates
-                let inv_sk = 1.0 / self.sk(self.y[n], y_new[n]);
-                let (d1, d2) = (e1[n] * inv_sk, (yseg[n] - e2[n]) * inv_sk);
-                err += d1 * d1;
-                err2 += d2 * d2;
+                let (d1, d3) = error_terms_by_reciprocal(
+                    self.atol,
+                    self.rtol,
+                    self.y[n],
+                    y_new[n],
+                    e1[n],
+                    yseg[n] - e2[n],
+                );
+                err += d1;
+                err2 += d3;
             }
             if sc.stages == 7 {
                 // DOPRI5: the 7th stage is evaluated at y_new itself (FSAL)
                 y_new = ystage;
             }
-            let mut deno = if sc.bh.is_some() {
-                err + 0.01 * err2
-            } else {
-                err
-            };
-            if deno <= 0.0 {
-                deno = 1.0;
-            }
-            let err = h.abs() * err * (1.0 / (N as f64 * deno)).sqrt();
+            let err = sc.scaled_error(err, err2, h, N);
             if !err.is_finite() {
                 return Err(StepError::NotFinite { t: self.t });
             }
-            // err^expo: DOP853's 1/8 as three square roots (exact up to their roundings)
-            let fac11 = if sc.expo_is_eighth {
-                err.sqrt().sqrt().sqrt()
-            } else {
-                err.powf(sc.expo)
-            };
+            let fac11 = sc.error_factor(err);
             if err <= 1.0 || whole.is_some() {
-                // accepted; the PI term facold^beta only where beta != 0 (DOPRI5)
-                let fac = if sc.beta == 0.0 {
-                    fac11
-                } else {
-                    fac11 / self.facold.powf(sc.beta)
-                };
-                let fac = (fac / 0.9).clamp(1.0 / sc.fac2, 1.0 / sc.fac1);
-                let mut h_new = h / fac;
+                // accepted
+                let h_new = sc.after_accept(h, fac11, self.facold, self.last_rejected);
                 self.facold = err.max(1e-4);
                 if sc.stages == 7 {
                     self.f_now = self.k[6];
                 } else {
                     f(self.t + h, &y_new, &mut self.f_now);
                     self.evaluations += 1;
-                }
-                if self.last_rejected {
-                    h_new = h_new.min(h);
                 }
                 self.last_rejected = false;
                 self.t_prev = self.t;
@@ -597,7 +707,7 @@ impl<const N: usize> Stepper<N> {
                 return Ok(());
             }
             // rejected
-            self.h = h / (1.0 / sc.fac1).min(fac11 / 0.9);
+            self.h = sc.after_reject(h, fac11);
             self.last_rejected = true;
         }
     }
@@ -609,12 +719,10 @@ impl<const N: usize> Stepper<N> {
         let sc = &self.scheme;
         let h = self.h_used;
         for n in 0..N {
-            let ydiff = self.y[n] - self.y_prev[n];
-            let bspl = h * self.k[0][n] - ydiff;
-            self.cont[0][n] = self.y_prev[n];
-            self.cont[1][n] = ydiff;
-            self.cont[2][n] = bspl;
-            self.cont[3][n] = ydiff - h * self.f_now[n] - bspl;
+            let head = dense_head(self.y_prev[n], self.y[n], self.k[0][n], self.f_now[n], h);
+            for (i, c) in head.into_iter().enumerate() {
+                self.cont[i][n] = c;
+            }
         }
         if sc.stages == 7 {
             // dopri5.f: rcont5 = h (d1 k1 + d3 k3 + ... + d7 k7)

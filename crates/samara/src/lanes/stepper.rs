@@ -16,8 +16,6 @@
 
 use std::time::Instant;
 
-use differential_equations::tableau::ButcherTableau;
-
 use super::thesis::{Lane, LaneModel, LaneState, LANES};
 use crate::actuator::MassLaw;
 use crate::control::Actuator;
@@ -25,7 +23,9 @@ use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
-use crate::integrator::{dense_at, tiny_step, InitialStep, StepError};
+use crate::integrator::{
+    dense_at, dense_head, error_terms, tiny_step, InitialStep, Method, Scheme, SparseRow, StepError,
+};
 use crate::observer::{Observer, Recorder};
 use crate::propagate::{locate_on, segment_end, step_failure, Sampler};
 use crate::scenario::Scenario;
@@ -39,59 +39,6 @@ use crate::wind::WindField;
 /// Stages of a DOP853 step; three more build the dense output.
 const STAGES: usize = 12;
 const DENSE_STAGES: usize = 16;
-/// dop853.f's controller: expo1 = 1/8 (beta = 0, so no facold term; err^expo is taken as
-/// three square roots), fac1 = 0.333, fac2 = 6; order 8.
-const FAC1: f64 = 0.333;
-const FAC2: f64 = 6.0;
-const ORDER: f64 = 8.0;
-
-/// A row of DOP853's coefficients without its zeros: the non-zero (j, w_j) in increasing j,
-/// and how many there are.
-#[derive(Clone, Copy)]
-struct Sparse([(usize, f64); DENSE_STAGES], usize);
-
-impl Sparse {
-    fn of(row: &[f64]) -> Self {
-        let mut terms = [(0, 0.0); DENSE_STAGES];
-        let mut count = 0;
-        for (j, &w) in row.iter().enumerate() {
-            if w != 0.0 {
-                terms[count] = (j, w);
-                count += 1;
-            }
-        }
-        Self(terms, count)
-    }
-
-    fn terms(&self) -> &[(usize, f64)] {
-        &self.0[..self.1]
-    }
-}
-
-/// DOP853's coefficients (the same table [`crate::integrator`] uses).
-struct Tableau {
-    c: [f64; DENSE_STAGES],
-    /// Each stage's row a_ij (j < i), and the solution, error and third-order weights.
-    a: [Sparse; DENSE_STAGES],
-    b: Sparse,
-    er: Sparse,
-    bh: Sparse,
-    bi: [[f64; DENSE_STAGES]; DENSE_STAGES],
-}
-
-impl Tableau {
-    fn dop853() -> Self {
-        let t = ButcherTableau::<f64, 12, 16>::dop853();
-        Self {
-            c: t.c,
-            a: std::array::from_fn(|i| Sparse::of(&t.a[i][..i])),
-            b: Sparse::of(&t.b),
-            er: Sparse::of(&t.er.expect("DOP853 error weights")),
-            bh: Sparse::of(&t.bh.expect("DOP853 third-order weights")),
-            bi: t.bi.expect("DOP853 dense weights"),
-        }
-    }
-}
 
 /// The built-in events of a batched flight, in the scalar path's order.
 enum BuiltIn {
@@ -190,7 +137,10 @@ enum Attempt {
 
 /// Four lanes of flights and their integrator arrays.
 struct Batch {
-    tab: Tableau,
+    /// DOP853's coefficients and step-size control, as [`crate::integrator::Stepper`] takes
+    /// them, and its third-order weights.
+    scheme: Scheme,
+    bh: SparseRow,
     model: LaneModel,
     flights: [Option<Box<Flight>>; LANES],
     laws: [MassLaw; LANES],
@@ -212,8 +162,10 @@ type Finished = (usize, Flown);
 
 impl Batch {
     fn new() -> Self {
+        let scheme = Scheme::of(Method::Dop853);
         Self {
-            tab: Tableau::dop853(),
+            bh: scheme.bh.expect("DOP853's third-order weights"),
+            scheme,
             model: LaneModel::default(),
             flights: Default::default(),
             laws: [MassLaw::hold(0.0); LANES],
@@ -393,7 +345,7 @@ impl Batch {
             let fl = self.flights[l]
                 .as_mut()
                 .expect("a pending lane has a flight");
-            fl.h = trial.step(ORDER, &y0, &f0l, &f1l);
+            fl.h = trial.step(self.scheme.order as f64, &y0, &f0l, &f1l);
             fl.evaluations += 2;
             fl.pending = false;
             for n in 0..12 {
@@ -418,21 +370,13 @@ impl Batch {
                 continue;
             }
             fl.segment_steps += 1;
-            let t_end = fl.seg_end;
-            let remaining = t_end - t;
-            let mut hl = fl.tiny_h.unwrap_or(fl.h);
-            let last = match fl.tiny_h {
-                Some(hw) => t + 1.5 * hw >= t_end,
-                None => t + hl >= t_end - 1e-12 * t_end.abs().max(1.0) && hl >= 0.5 * remaining,
+            let (hl, last) = match crate::integrator::attempt(fl.h, t, fl.seg_end, fl.tiny_h) {
+                Ok(step) => step,
+                Err(e) => {
+                    self.end_here(l, Termination::Failed(step_failure(&e)), done);
+                    continue;
+                }
             };
-            if last {
-                hl = remaining;
-            }
-            if hl.abs() <= 10.0 * f64::EPSILON * t.abs().max(1e-300) {
-                let failure = step_failure(&StepError::StepSize { t });
-                self.end_here(l, Termination::Failed(failure), done);
-                continue;
-            }
             h[l] = hl;
             attempt[l] = Attempt::Step { last };
         }
@@ -480,19 +424,15 @@ impl Batch {
                 self.end_here(l, Termination::Failed(failure), done);
                 continue;
             }
-            // err^(1/8) as three square roots, as integrator::Stepper takes it for DOP853
-            let fac11 = err.sqrt().sqrt().sqrt();
+            let fac11 = self.scheme.error_factor(err);
             if !accepted[l] {
-                fl.h = h[l] / (1.0 / FAC1).min(fac11 / 0.9);
+                fl.h = self.scheme.after_reject(h[l], fac11);
                 fl.last_rejected = true;
                 continue;
             }
-            let fac = (fac11 / 0.9).clamp(1.0 / FAC2, 1.0 / FAC1);
-            let mut h_new = h[l] / fac;
+            // DOP853 has no PI term (beta = 0), so no facold
+            let h_new = self.scheme.after_accept(h[l], fac11, 1.0, fl.last_rejected);
             fl.evaluations += 1;
-            if fl.last_rejected {
-                h_new = h_new.min(h[l]);
-            }
             fl.last_rejected = false;
             self.t_prev[l] = self.t[l];
             self.t[l] = if last { fl.seg_end } else { self.t[l] + h[l] };
@@ -543,9 +483,8 @@ impl Batch {
         for i in 1..STAGES {
             // term by term, the twelve components' accumulators held together; each sum takes
             // the non-zero coefficients in the order of integrator::stage_state
-            let terms = self.tab.a[i].terms();
             let mut acc = [[0.0; LANES]; 12];
-            for &(j, a) in terms {
+            for (j, a) in self.scheme.a[i].terms() {
                 for n in 0..12 {
                     for l in 0..LANES {
                         acc[n][l] += a * self.k[j][n][l];
@@ -558,7 +497,7 @@ impl Batch {
                 }
             }
             for l in 0..LANES {
-                ts[l] = self.t[l] + self.tab.c[i] * h[l];
+                ts[l] = self.t[l] + self.scheme.c[i] * h[l];
             }
             self.model
                 .derivative_in(&ts, &ystage, &self.laws, &winds, &mut self.k[i]);
@@ -568,9 +507,9 @@ impl Batch {
         let mut err2 = [0.0; LANES];
         // each sum skips its zero weights, as integrator::axpy (its terms in order), term by
         // term over the twelve components
-        let sum = |w: &Sparse| {
+        let sum = |w: &SparseRow| {
             let mut acc = [[0.0; LANES]; 12];
-            for &(j, wj) in w.terms() {
+            for (j, wj) in w.terms() {
                 for n in 0..12 {
                     for l in 0..LANES {
                         acc[n][l] += wj * self.k[j][n][l];
@@ -579,21 +518,24 @@ impl Batch {
             }
             acc
         };
-        let (yseg, e1, e2) = (sum(&self.tab.b), sum(&self.tab.er), sum(&self.tab.bh));
+        let (yseg, e1, e2) = (sum(&self.scheme.b), sum(&self.scheme.er), sum(&self.bh));
         for n in 0..12 {
             for l in 0..LANES {
                 y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
-                let sk = self.atol[l] + self.rtol[l] * self.y[n][l].abs().max(y_new[n][l].abs());
-                err[l] += (e1[n][l] / sk).powi(2);
-                err2[l] += ((yseg[n][l] - e2[n][l]) / sk).powi(2);
+                let (d1, d3) = error_terms(
+                    self.atol[l],
+                    self.rtol[l],
+                    self.y[n][l],
+                    y_new[n][l],
+                    e1[n][l],
+                    yseg[n][l] - e2[n][l],
+                );
+                err[l] += d1;
+                err2[l] += d3;
             }
         }
         for l in 0..LANES {
-            let mut deno = err[l] + 0.01 * err2[l];
-            if deno <= 0.0 {
-                deno = 1.0;
-            }
-            err[l] = h[l].abs() * err[l] * (1.0 / (12.0 * deno)).sqrt();
+            err[l] = self.scheme.scaled_error(err[l], err2[l], h[l], 12);
         }
         (y_new, err)
     }
@@ -822,9 +764,8 @@ impl Batch {
             let mut ys = self.y;
             // the non-zero a_ij in increasing j, term by term, all twelve components'
             // accumulators held at once (each component's sum still takes its terms in order)
-            let terms = self.tab.a[i].terms();
             let mut acc = [[0.0; LANES]; 12];
-            for &(j, a) in terms {
+            for (j, a) in self.scheme.a[i].terms() {
                 let k = match j {
                     j if j < STAGES => &self.k[j],
                     STAGES => &self.f_now,
@@ -845,7 +786,7 @@ impl Batch {
             }
             for l in 0..LANES {
                 if which[l] {
-                    ts[l] = self.t_prev[l] + self.tab.c[i] * h[l];
+                    ts[l] = self.t_prev[l] + self.scheme.c[i] * h[l];
                 }
             }
             self.model
@@ -857,7 +798,7 @@ impl Batch {
             f_now,
             y,
             y_prev,
-            tab,
+            scheme,
             ..
         } = self;
         let mut put = |i: usize, n: usize, v: &Lane| {
@@ -877,12 +818,10 @@ impl Batch {
         for n in 0..12 {
             let mut c = [[0.0; LANES]; 4];
             for l in 0..LANES {
-                let ydiff = y[n][l] - y_prev[n][l];
-                let bspl = h[l] * k[0][n][l] - ydiff;
-                c[0][l] = y_prev[n][l];
-                c[1][l] = ydiff;
-                c[2][l] = bspl;
-                c[3][l] = ydiff - h[l] * f_now[n][l] - bspl;
+                let head = dense_head(y_prev[n][l], y[n][l], k[0][n][l], f_now[n][l], h[l]);
+                for (i, v) in head.into_iter().enumerate() {
+                    c[i][l] = v;
+                }
             }
             for (i, v) in c.iter().enumerate() {
                 put(i, n, v);
@@ -892,7 +831,7 @@ impl Batch {
             for n in 0..12 {
                 let mut acc = [0.0; LANES];
                 for j in 0..DENSE_STAGES {
-                    let (b, kj) = (tab.bi[i][j], &krow(j)[n]);
+                    let (b, kj) = (scheme.bi[i][j], &krow(j)[n]);
                     for l in 0..LANES {
                         acc[l] += b * kj[l];
                     }
