@@ -51,7 +51,7 @@ macro_rules! key_values {
   environment.gravity_model constant | inverse-square
   environment.wind[i].kind  steady | power-law | log-law | gust | table | turbulence
   events[i].kind            altitude | time
-Every key and its unit: the README's \"Scenario reference\"."
+Every key and its unit: docs/scenario.md."
     };
 }
 
