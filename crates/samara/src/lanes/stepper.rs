@@ -507,18 +507,11 @@ impl Batch {
         let mut err2 = [0.0; LANES];
         // each sum skips its zero weights, as integrator::axpy (its terms in order), term by
         // term over the twelve components
-        let sum = |w: &SparseRow| {
-            let mut acc = [[0.0; LANES]; 12];
-            for (j, wj) in w.terms() {
-                for n in 0..12 {
-                    for l in 0..LANES {
-                        acc[n][l] += wj * self.k[j][n][l];
-                    }
-                }
-            }
-            acc
-        };
-        let (yseg, e1, e2) = (sum(&self.scheme.b), sum(&self.scheme.er), sum(&self.bh));
+        let (yseg, e1, e2) = (
+            weighted(&self.scheme.b, &self.k),
+            weighted(&self.scheme.er, &self.k),
+            weighted(&self.bh, &self.k),
+        );
         for n in 0..12 {
             for l in 0..LANES {
                 y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
@@ -868,6 +861,21 @@ impl Batch {
     fn busy(&self) -> bool {
         self.flights.iter().any(Option::is_some)
     }
+}
+
+/// sum_j w_j k_j over the nonzero weights of `w` in column order, term by term over the
+/// twelve components and the lanes (as `integrator::SparseRow::combine`, so the same bits).
+#[inline(always)]
+fn weighted(w: &SparseRow, k: &[LaneState; DENSE_STAGES]) -> LaneState {
+    let mut acc = [[0.0; LANES]; 12];
+    for (j, wj) in w.terms() {
+        for n in 0..12 {
+            for l in 0..LANES {
+                acc[n][l] += wj * k[j][n][l];
+            }
+        }
+    }
+    acc
 }
 
 /// The flight's summary; its wall time is its share of the batch's: its time in a lane over
