@@ -73,14 +73,14 @@ use crate::scenario::{FormulationKind, Scenario};
 
 /// True if `scenario` can fly in a lane: the thesis formulation with DOP853, any wind (still
 /// air, steady, shear, gusts, tables, turbulence), constant gravity and density, the wing
-/// enabled, and no events besides the ground and the coning limit. The mass follows
+/// enabled, and any events (the ground, the coning limit and the scenario's own
+/// `[[events]]`, located on each lane's dense output as the scalar path locates them). The mass follows
 /// the scenario's moving-mass profile or, with a `[controller]`, the controller reading its
 /// `[sensors]` ([`crate::guidance::GuidedActuator`], as the scalar path drives it).
 pub fn batchable(scenario: &Scenario) -> bool {
     let env = &scenario.environment;
     scenario.formulation == FormulationKind::Thesis
         && scenario.integrator.method == Method::Dop853
-        && scenario.events.is_empty()
         && env.atmosphere == AtmosphereModel::Constant
         && env.gravity_model == GravityModel::Constant
         && scenario.aero.enabled

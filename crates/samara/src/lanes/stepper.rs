@@ -19,7 +19,7 @@ use std::time::Instant;
 use super::thesis::{Lane, LaneModel, LaneState, LANES};
 use crate::actuator::MassLaw;
 use crate::control::Actuator;
-use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground};
+use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground, ScenarioEvent};
 use crate::formulation::thesis::Thesis;
 use crate::formulation::Output;
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
@@ -40,17 +40,20 @@ use crate::wind::WindField;
 const STAGES: usize = 12;
 const DENSE_STAGES: usize = 16;
 
-/// The built-in events of a batched flight, in the scalar path's order.
-enum BuiltIn {
+/// The events of a batched flight, in the scalar path's order: the ground, the coning limit,
+/// then the scenario's own (`[[events]]`).
+enum LaneEvent {
     Ground(Ground),
     Coning(ConingLimit),
+    Listed(ScenarioEvent),
 }
 
-impl BuiltIn {
+impl LaneEvent {
     fn event(&self) -> &dyn Event {
         match self {
-            BuiltIn::Ground(g) => g,
-            BuiltIn::Coning(c) => c,
+            LaneEvent::Ground(g) => g,
+            LaneEvent::Coning(c) => c,
+            LaneEvent::Listed(e) => e,
         }
     }
 }
@@ -67,7 +70,7 @@ struct Flight {
     /// As `Simulation::run` chooses it ([`crate::simulation::actuator_of`]).
     actuator: Box<dyn Actuator<MassLaw>>,
     law: MassLaw,
-    events: Vec<BuiltIn>,
+    events: Vec<LaneEvent>,
     g_prev: Vec<f64>,
     g_curr: Vec<f64>,
     observer: SummaryObserver,
@@ -213,11 +216,12 @@ impl Batch {
         let y0 = model.initial_state(scenario, s0, s_dot0);
         let mut events = Vec::new();
         if let Some(z) = scenario.run.ground_altitude_m {
-            events.push(BuiltIn::Ground(Ground { altitude_m: z }));
+            events.push(LaneEvent::Ground(Ground { altitude_m: z }));
         }
-        events.push(BuiltIn::Coning(ConingLimit {
+        events.push(LaneEvent::Coning(ConingLimit {
             limit: scenario.run.max_coning_deg.to_radians(),
         }));
+        events.extend(scenario.events.iter().map(|e| LaneEvent::Listed(e.build())));
         let mut observer = SummaryObserver::for_scenario(scenario);
         let rec = record.then(|| Recording::new(&model, scenario));
         let obs0 = model.observe(0.0, &y0);
