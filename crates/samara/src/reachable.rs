@@ -171,7 +171,7 @@ pub fn with_pulse(base: &Scenario, at_s: f64, size_m: f64, ramp_s: f64, hold_s: 
 }
 
 /// Flies the passive drop and every pulse of the grid (in SIMD lanes where the scenario
-/// allows, [`crate::lanes::summarize_batch`], chunks in parallel; each flight deterministic, so
+/// allows, [`crate::fleet::Fleet::summaries`], chunks in parallel; each flight deterministic, so
 /// the set is the same bit for bit on any thread count).
 ///
 /// # Errors

@@ -113,10 +113,10 @@ pub struct VehicleFootprint {
     pub cases: Vec<FlightSummary>,
 }
 
-/// Flies every case of both vehicles and computes their footprints (`done` after each flight:
+/// Flies every case of both vehicles and computes their footprints (`done(n)` as `n` more are done:
 /// the cases, a refused one included, and each vehicle's undispersed drop,
 /// `VEHICLES.len() * (samples + 1)` in all). The cases and the undispersed drop fly in SIMD
-/// lanes ([`crate::lanes::summarize_batch_with`], chunks of [`crate::lanes::CHUNK`] in
+/// lanes ([`crate::fleet::Fleet::summaries`], chunks of [`crate::fleet::CHUNK`] in
 /// parallel): each summary is a pure function of its scenario, and agrees with the scalar
 /// `summarize` to the lanes' round-off (impact points within about 2e-7 m, docs/lanes.md).
 pub fn footprints(samples: usize, done: &(dyn Fn(usize) + Sync)) -> Vec<VehicleFootprint> {
