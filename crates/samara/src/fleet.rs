@@ -30,6 +30,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use rayon::prelude::*;
 
+use crate::actuator::MassLaw;
+use crate::control::Actuator;
 use crate::lanes::{self, LANES};
 use crate::scenario::Scenario;
 use crate::simulation::{self, RunOutput, SetupError};
@@ -84,8 +86,39 @@ impl<'a> Fleet<'a> {
     /// once is flown once.
     pub fn summaries(&self, scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, RunError>> {
         self.deduplicated(scenarios, |unique| {
-            self.split(unique, CHUNK, lanes::stepper::fly, simulation::summarize)
+            self.split(
+                unique,
+                CHUNK,
+                |group| lanes::stepper::fly(&pick(unique, group)),
+                |i| simulation::summarize(unique[i]),
+            )
         })
+    }
+
+    /// The flight summaries of `scenarios`, in order, flight i's mass driven by `driver(i)`
+    /// instead of its scenario's profile or controller (as [`simulation::Simulation::actuator`]
+    /// drives it): a planner's rollouts, say. Each actuator is made on the worker thread that
+    /// flies it; no scenario is deduplicated (two flights may share a scenario and differ in
+    /// their drivers).
+    pub fn summaries_driven(
+        &self,
+        scenarios: &[&Scenario],
+        driver: &lanes::stepper::Driver<'_>,
+    ) -> Vec<Result<FlightSummary, RunError>> {
+        self.split(
+            scenarios,
+            CHUNK,
+            |group| lanes::stepper::fly_driven(&pick(scenarios, group), &|k| driver(group[k])),
+            |i| {
+                let mut quiet = scenarios[i].clone();
+                quiet.run.output_interval_s = 0.0;
+                simulation::Simulation::new(&quiet)
+                    .actuator(Driven(driver(i)))
+                    .record(false)
+                    .run()
+                    .map(|run| run.flight)
+            },
+        )
     }
 
     /// The run outputs of `scenarios` (trajectories sampled every `run.output_interval_s`),
@@ -97,8 +130,8 @@ impl<'a> Fleet<'a> {
             self.split(
                 unique,
                 RECORDED_CHUNK,
-                lanes::stepper::fly_recorded,
-                simulation::simulate,
+                |group| lanes::stepper::fly_recorded(&pick(unique, group)),
+                |i| simulation::simulate(unique[i]),
             )
         })
     }
@@ -149,7 +182,12 @@ impl<'a> Fleet<'a> {
             .collect();
         let refused = specs.len() - flyable.len();
         let mut flown = self
-            .split(&flyable, CHUNK, lanes::stepper::fly, simulation::summarize)
+            .split(
+                &flyable,
+                CHUNK,
+                |group| lanes::stepper::fly(&pick(&flyable, group)),
+                |i| simulation::summarize(flyable[i]),
+            )
             .into_iter();
         self.landed(refused);
         specs
@@ -223,17 +261,18 @@ impl<'a> Fleet<'a> {
             .collect()
     }
 
-    /// The results of `scenarios`, in order: the batchable ones flown by `in_lanes`, chunks of
-    /// `chunk` in parallel on the current rayon pool, beside every other one flown alone by
-    /// `alone`; each chunk and each lone flight inside a guard.
+    /// The results of `scenarios`, in order: the batchable ones flown by `in_lanes` (given
+    /// their indices), chunks of `chunk` in parallel on the current rayon pool, beside every
+    /// other one flown alone by `alone` (given its index); each chunk and each lone flight
+    /// inside a guard.
     fn split<T: Send>(
         &self,
         scenarios: &[&Scenario],
         chunk: usize,
-        in_lanes: impl Fn(&[&Scenario]) -> Vec<Result<T, SetupError>> + Sync,
-        alone: impl Fn(&Scenario) -> Result<T, SetupError> + Sync,
+        in_lanes: impl Fn(&[usize]) -> Vec<Result<T, SetupError>> + Sync,
+        alone: impl Fn(usize) -> Result<T, SetupError> + Sync,
     ) -> Vec<Result<T, RunError>> {
-        let fly_alone = |s: &Scenario| guarded(|| alone(s)).and_then(|r| r.map_err(RunError::from));
+        let fly_alone = |i: usize| guarded(|| alone(i)).and_then(|r| r.map_err(RunError::from));
         let (batched, lone): (Vec<usize>, Vec<usize>) =
             (0..scenarios.len()).partition(|&i| lanes::batchable(scenarios[i]));
         let (from_lanes, flown_alone) = rayon::join(
@@ -241,14 +280,13 @@ impl<'a> Fleet<'a> {
                 batched
                     .par_chunks(chunk)
                     .flat_map_iter(|chunk| {
-                        let group: Vec<&Scenario> = chunk.iter().map(|&i| scenarios[i]).collect();
                         let out: Vec<Result<T, RunError>> =
-                            match catch_unwind(AssertUnwindSafe(|| in_lanes(&group))) {
+                            match catch_unwind(AssertUnwindSafe(|| in_lanes(chunk))) {
                                 Ok(out) => {
                                     out.into_iter().map(|r| r.map_err(RunError::from)).collect()
                                 }
                                 // a panic in the lanes: each flight again, alone in its guard
-                                Err(_) => group.iter().map(|s| fly_alone(s)).collect(),
+                                Err(_) => chunk.iter().map(|&i| fly_alone(i)).collect(),
                             };
                         self.landed(chunk.len());
                         out
@@ -258,7 +296,7 @@ impl<'a> Fleet<'a> {
             || {
                 lone.par_iter()
                     .map(|&i| {
-                        let out = fly_alone(scenarios[i]);
+                        let out = fly_alone(i);
                         self.landed(1);
                         out
                     })
@@ -277,6 +315,31 @@ impl<'a> Fleet<'a> {
         out.into_iter()
             .map(|r| r.expect("every scenario was flown"))
             .collect()
+    }
+}
+
+/// The scenarios of `indices`.
+fn pick<'s>(scenarios: &[&'s Scenario], indices: &[usize]) -> Vec<&'s Scenario> {
+    indices.iter().map(|&i| scenarios[i]).collect()
+}
+
+/// A caller's actuator as `Simulation::actuator` takes it.
+struct Driven(Box<dyn Actuator<MassLaw>>);
+
+impl Actuator<MassLaw> for Driven {
+    fn next_breakpoint(&self, t: f64) -> Option<f64> {
+        self.0.next_breakpoint(t)
+    }
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        self.0.next_sample(t)
+    }
+    fn input(
+        &mut self,
+        t_start: f64,
+        t_end: f64,
+        obs: &crate::observation::Observation,
+    ) -> MassLaw {
+        self.0.input(t_start, t_end, obs)
     }
 }
 

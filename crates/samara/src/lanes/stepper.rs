@@ -67,7 +67,8 @@ struct Flight {
     varying: bool,
     /// Started or restarted, its first derivative and step not yet taken ([`Batch::prime`]).
     pending: bool,
-    /// As `Simulation::run` chooses it ([`crate::simulation::actuator_of`]).
+    /// As `Simulation::run` chooses it ([`crate::simulation::actuator_of`]), or the caller's
+    /// ([`fly_driven`]).
     actuator: Box<dyn Actuator<MassLaw>>,
     law: MassLaw,
     events: Vec<LaneEvent>,
@@ -195,6 +196,7 @@ impl Batch {
         index: usize,
         scenario: &Scenario,
         record: bool,
+        driver: Option<Box<dyn Actuator<MassLaw> + 'static>>,
     ) -> Option<Finished> {
         let started = Instant::now();
         if let Err(e) = scenario.validate() {
@@ -206,7 +208,7 @@ impl Batch {
         };
         // the controller's first input is chosen from the initial conditions as given, once
         // (as `Simulation::run`'s `Primed` actuator hands it out), then at every segment start
-        let mut actuator = crate::simulation::actuator_of(scenario);
+        let mut actuator = driver.unwrap_or_else(|| crate::simulation::actuator_of(scenario));
         let t_end = scenario.run.duration_s;
         let q0 = initial_q_state(scenario, model.air());
         let obs_q = initial_observation(&q0);
@@ -921,7 +923,7 @@ fn conclude(mut fl: Flight, termination: Termination, t: f64, y: &[f64; 12]) -> 
 /// [`super::batchable`] (the caller decides); the summary of each is the one
 /// [`crate::simulation::summarize`] computes, up to the round-off of the lane kernel.
 pub fn fly(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
-    fly_all(scenarios, false)
+    fly_all(scenarios, false, &|_| None)
         .into_iter()
         .map(|r| r.map(|(summary, _)| summary))
         .collect()
@@ -932,13 +934,30 @@ pub fn fly(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
 /// the events, the final row and the summary), up to the round-off of the lane kernel. A
 /// flight's output is the same bits whatever its lane and companions.
 pub fn fly_recorded(scenarios: &[&Scenario]) -> Vec<Result<RunOutput, SetupError>> {
-    fly_all(scenarios, true)
+    fly_all(scenarios, true, &|_| None)
         .into_iter()
         .map(|r| r.map(|(_, out)| out.expect("a recorded flight has its output")))
         .collect()
 }
 
-fn fly_all(scenarios: &[&Scenario], record: bool) -> Vec<Flown> {
+/// [`fly`] with flight i's mass driven by `driver(i)` instead of the scenario's profile or
+/// controller (as `Simulation::actuator` drives it): a planner's rollouts.
+pub fn fly_driven(
+    scenarios: &[&Scenario],
+    driver: &Driver<'_>,
+) -> Vec<Result<FlightSummary, SetupError>> {
+    fly_all(scenarios, false, &|i| Some(driver(i)))
+        .into_iter()
+        .map(|r| r.map(|(summary, _)| summary))
+        .collect()
+}
+
+/// The actuator of flight i of a batch (its index in the caller's list).
+pub type Driver<'a> = dyn Fn(usize) -> Box<dyn Actuator<MassLaw>> + Sync + 'a;
+
+type MaybeDriver<'a> = dyn Fn(usize) -> Option<Box<dyn Actuator<MassLaw>>> + 'a;
+
+fn fly_all(scenarios: &[&Scenario], record: bool, driver: &MaybeDriver) -> Vec<Flown> {
     let mut results: Vec<Option<Flown>> = (0..scenarios.len()).map(|_| None).collect();
     let mut batch = Batch::new();
     let mut next = 0;
@@ -946,7 +965,7 @@ fn fly_all(scenarios: &[&Scenario], record: bool) -> Vec<Flown> {
     loop {
         for l in 0..LANES {
             while batch.flights[l].is_none() && next < scenarios.len() {
-                if let Some(f) = batch.start(l, next, scenarios[next], record) {
+                if let Some(f) = batch.start(l, next, scenarios[next], record, driver(next)) {
                     done.push(f);
                 }
                 next += 1;
