@@ -877,4 +877,16 @@ mod tests {
         );
         assert!(e.to_string().contains("1000 x 1000 x 100 x 11"), "{e}");
     }
+
+    #[test]
+    fn fnv_matches_the_published_fnv1a_test_vectors() {
+        // FNV-1a 64-bit test vectors (Fowler, Noll and Vo's reference list)
+        assert_eq!(Fnv::of(b""), "cbf29ce484222325");
+        assert_eq!(Fnv::of(b"a"), "af63dc4c8601ec8c");
+        assert_eq!(Fnv::of(b"foobar"), "85944171f73967e8");
+        let mut h = Fnv::default();
+        h.eat(b"foo");
+        h.eat(b"bar");
+        assert_eq!(h.hex(), Fnv::of(b"foobar"));
+    }
 }
