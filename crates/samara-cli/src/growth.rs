@@ -432,7 +432,7 @@ fn replace_rows(
         .collect();
     let new = flown_batch(&flown, keys)?;
     for (path, _) in group {
-        let lock = crate::study::open_lock(guard)?;
+        let lock = crate::run_folder::open_lock(guard)?;
         lock.lock()?;
         let old = read_part(path)?;
         let case = column::<UInt64Array>(&old, "case", path)?;

@@ -68,6 +68,18 @@ pub fn prepare(dir: &Path, replace: bool) -> Result<()> {
     Ok(())
 }
 
+/// Opens (creating it if absent) the lock file `path` of a study folder, for the caller to
+/// lock.
+pub(crate) fn open_lock(path: &Path) -> Result<std::fs::File> {
+    std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .read(true)
+        .write(true)
+        .open(path)
+        .map_err(|e| InputError(format!("cannot open the lock {}: {e}", path.display())).into())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

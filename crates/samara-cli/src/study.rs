@@ -31,6 +31,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::output::{progress_bar, write_atomic};
+use crate::run_folder::open_lock;
 use crate::scenario_file::{self, input_error, InputError, InputFile};
 use crate::summaries;
 
@@ -182,16 +183,6 @@ struct Taken {
     exclusive: bool,
     /// The fingerprints of the earlier definitions this folder grew from, oldest first.
     earlier: Vec<String>,
-}
-
-pub(crate) fn open_lock(path: &Path) -> Result<std::fs::File> {
-    std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .read(true)
-        .write(true)
-        .open(path)
-        .map_err(|e| InputError(format!("cannot open the lock {}: {e}", path.display())).into())
 }
 
 /// Takes the folder for `study`. Every process holds `DIR/.lock` while it runs: exclusively,
