@@ -8,8 +8,8 @@ use crate::column::{Column, MissingColumn};
 use crate::thesis::published::{self, PhiAtTrigger};
 use crate::trajectory::Trajectory;
 
+use super::claim::{Claim, ClaimInputs};
 use super::measure::{fractions, peak_to_peak, rank_correlation, round2};
-use super::{Claim, ClaimInputs};
 
 pub(super) fn phi_claim(tr: &Trajectory, p: &PhiAtTrigger) -> Result<Claim, MissingColumn> {
     let v = analysis::value_at(tr.column(Column::T)?, tr.column(Column::Phi)?, p.t1_s)
@@ -143,7 +143,7 @@ pub(super) fn baseline(inp: &ClaimInputs, out: &mut Vec<Claim>) -> Result<(), Mi
     // eq C-1 with s = 0
     let rho_x = inp.baseline_60s.scenario.vehicle.centre_of_mass(0.0, 0.0).0;
     let theta = analysis::window_mean(t, bt.column(Column::Theta)?, 50.0, 60.0).unwrap_or(0.0);
-    let ripple = super::ripple_radius(bt, base.t_phi, 50.0)?;
+    let ripple = super::measure::ripple_radius(bt, base.t_phi, 50.0)?;
     let expected = rho_x * theta.cos();
     out.push(
         Claim::new(

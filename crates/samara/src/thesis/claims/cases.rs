@@ -9,11 +9,19 @@ use crate::thesis::studies::{chosen_run, trigger_phases, CASES};
 use crate::thesis::Run;
 use crate::trajectory::Trajectory;
 
+use super::claim::{Claim, ClaimInputs};
 use super::measure::{
-    direction, fall_at, fractions, peak_to_peak, rank_correlation, round2, straightness, wrap_deg,
-    SmoothVelocity,
+    direction, fall_at, fractions, glide, horizontal, peak_to_peak, rank_correlation, round2,
+    straightness, wrap_deg, SmoothVelocity,
 };
-use super::{glide, horizontal, Claim, ClaimInputs, CASE2_NEAR_OPTIMAL, CASE4_SIZING_CAUSE};
+
+/// Case 2's "lightest moving mass that still achieves the optimal displacement": the lightest
+/// fraction whose displacement is within this share of the largest.
+pub const CASE2_NEAR_OPTIMAL: f64 = 0.1;
+
+/// Why samara's Case 4 sizing disagrees, from the experiment in `docs/model.md` ("Case 4
+/// sizing: why samara disagrees").
+pub const CASE4_SIZING_CAUSE: &str = "samara reads 'optimal displacement' as the largest net displacement at 20 s. Why it grows with the moving mass, by experiment (docs/model.md, 'Case 4 sizing: why samara disagrees'): at Table 4-9's fixed stroke the forcing m_m R_ub grows with m_m (holding m_m R_ub fixed flattens the sweep to 42.8-47.7 m); planform scale and shape, the singularity guard, tolerance and trigger time leave the best at 0.8m; the printed atan flattens it (45-50 m) and slows the fall; only the rigid-body formulation reshapes the curve";
 
 /// The thesis's words on each case's choice of mass, and its criterion (sections 4.3.x.1).
 const MASS_CHOICE: [(&str, &str, &str); 4] = [

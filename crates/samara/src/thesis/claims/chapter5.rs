@@ -6,8 +6,8 @@ use crate::analysis;
 use crate::column::{Column, MissingColumn};
 use crate::thesis::studies::{chosen_run, CASES};
 
+use super::claim::{Claim, ClaimInputs, Verdict};
 use super::measure::{wrap_deg, SmoothVelocity};
-use super::{Claim, ClaimInputs, Verdict};
 
 /// Chapter 5: the terminal velocity restated, and how long the mass may stay extended.
 pub(super) fn chapter5(inp: &ClaimInputs, out: &mut Vec<Claim>) -> Result<(), MissingColumn> {

@@ -2,9 +2,8 @@
 
 use crate::analysis;
 use crate::column::{Column, MissingColumn};
+use crate::thesis::Run;
 use crate::trajectory::Trajectory;
-
-use super::Run;
 
 /// Net horizontal displacement (m) and its direction (rad from +x towards +y).
 pub(super) fn direction(r: &Run) -> Result<(f64, f64), MissingColumn> {
@@ -121,4 +120,47 @@ pub(super) fn fractions(runs: &[Run]) -> Vec<f64> {
 
 pub(super) fn round2(v: &[f64]) -> Vec<f64> {
     v.iter().map(|v| (v * 100.0).round() / 100.0).collect()
+}
+
+/// Net horizontal displacement of a run (m), 0 if it has no samples.
+///
+/// # Errors
+/// A run of a formulation without lateral motion (the reduced model).
+pub fn horizontal(r: &Run) -> Result<f64, MissingColumn> {
+    Ok(direction(r)?.0)
+}
+
+/// Net horizontal displacement over altitude lost (NaN if no altitude was lost).
+///
+/// # Errors
+/// A run of a formulation without lateral motion (the reduced model).
+pub fn glide(r: &Run) -> Result<f64, MissingColumn> {
+    let t = r.trajectory();
+    Ok(analysis::glide_ratio(
+        t.column(Column::X)?,
+        t.column(Column::Y)?,
+        t.column(Column::Z)?,
+    )
+    .unwrap_or(f64::NAN))
+}
+
+/// Mean radius (m) of the per-revolution ripple of Q's horizontal path over `from <= t`: the
+/// distance of (x, y) from its moving average over one revolution `t_phi` (s). If Q circles
+/// the centre of mass C at the offset rho_x, it is rho_x cos(theta).
+///
+/// # Errors
+/// A trajectory without lateral motion (the reduced model).
+pub fn ripple_radius(tr: &Trajectory, t_phi: f64, from: f64) -> Result<f64, MissingColumn> {
+    let (t, x, y) = (
+        tr.column(Column::T)?,
+        tr.column(Column::X)?,
+        tr.column(Column::Y)?,
+    );
+    let sx = analysis::moving_average(t, x, t_phi);
+    let sy = analysis::moving_average(t, y, t_phi);
+    let (i0, i1) = (t.partition_point(|&s| s < from), t.len());
+    Ok((i0..i1)
+        .map(|i| (x[i] - sx[i]).hypot(y[i] - sy[i]))
+        .sum::<f64>()
+        / (i1 - i0).max(1) as f64)
 }
