@@ -36,6 +36,8 @@ pub mod fleet;
 pub mod footprint;
 pub mod formulation;
 pub mod guidance;
+// read through the re-exports of `scenario_file`
+mod input_files;
 pub mod integrator;
 pub mod kinematics;
 pub mod lanes;

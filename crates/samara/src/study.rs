@@ -185,7 +185,7 @@ enum Plan {
         points: usize,
         dispersion: Option<Dispersion>,
         /// The texts of the input files the overrides and sweep values name, by path.
-        files: std::sync::Arc<crate::scenario_file::InputTexts>,
+        files: std::sync::Arc<crate::input_files::InputTexts>,
     },
 }
 
@@ -377,7 +377,7 @@ impl Study {
     /// files from them (so the runs are self-contained and no run touches a file), and the
     /// fingerprint covers their contents. [`crate::scenario_file::study_from_text`] reads them
     /// through its reader.
-    pub fn with_files(mut self, texts: crate::scenario_file::InputTexts) -> Self {
+    pub fn with_files(mut self, texts: crate::input_files::InputTexts) -> Self {
         if let Plan::Generated { files, .. } = &mut self.plan {
             *files = std::sync::Arc::new(texts);
         }
@@ -415,7 +415,7 @@ impl Study {
             Plan::Listed(_) => None,
             Plan::Generated { base, files, .. } => Scenario::from_value(base.clone())
                 .ok()
-                .and_then(|s| crate::scenario_file::resolve_from_texts(s, files).ok())
+                .and_then(|s| crate::input_files::resolve_from_texts(s, files).ok())
                 .map(|(s, _)| s),
         }
     }
@@ -470,7 +470,7 @@ impl Study {
                     )
                     .and_then(|sc| {
                         // a file named by an override or a sweep value, from the texts read
-                        let (sc, paths) = crate::scenario_file::resolve_from_texts(sc, files)
+                        let (sc, paths) = crate::input_files::resolve_from_texts(sc, files)
                             .map_err(|e| ScenarioError::Key {
                                 key: e.key.clone().unwrap_or_default(),
                                 message: e.message,
