@@ -268,7 +268,7 @@ struct Primed<'a> {
 /// ([`crate::guidance::GuidedActuator`], reading its `[sensors]`) if it has one, else its
 /// moving-mass profile. The scalar path and the lanes both take it from here.
 pub(crate) fn actuator_of(sc: &Scenario) -> Box<dyn Actuator<MassLaw>> {
-    match crate::guidance::GuidedActuator::of(sc) {
+    match crate::guidance::controller::GuidedActuator::of(sc) {
         Some(c) => Box::new(c),
         None => Box::new(sc.actuator.actuator()),
     }

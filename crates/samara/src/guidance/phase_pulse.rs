@@ -10,60 +10,9 @@
 //! enough height is left for the pulse to act (`min_time_to_go_s`). Between pulses it rests
 //! `rest_s` so the vehicle settles and the estimate of the new drift catches up.
 
-use super::Aim;
+use super::aim::Aim;
 use crate::estimation::Estimate;
-use crate::validate::{finite, finite_at_least, positive, InvalidValue};
-
-/// Parameters of the phase-pulse law (`[controller]` keys).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PhasePulseParams {
-    /// Direction of a pulse's displacement relative to the precession phase at its trigger
-    /// (deg), a property of the vehicle and the rail limits (calibrated in
-    /// `docs/guidance.md`).
-    pub phase_offset_deg: f64,
-    /// Miss at which a pulse uses the full travel (m); smaller misses scale the stroke down.
-    pub full_pulse_distance_m: f64,
-    /// Time from a pulse's trigger to the command back to 0 (s).
-    pub hold_s: f64,
-    /// Rest after a pulse before the next may fire (s).
-    pub rest_s: f64,
-    /// Misses below this are left alone (m).
-    pub deadband_m: f64,
-    /// No pulse fires with less than this time to the ground left (s).
-    pub min_time_to_go_s: f64,
-}
-
-impl Default for PhasePulseParams {
-    fn default() -> Self {
-        Self {
-            phase_offset_deg: super::offsets::calibrated_offset_deg(
-                super::ControllerKind::PhasePulse,
-                crate::scenario::FormulationKind::Thesis,
-                0.4,
-            ),
-            full_pulse_distance_m: 0.5,
-            hold_s: 1.2,
-            rest_s: 1.5,
-            deadband_m: 0.05,
-            min_time_to_go_s: 3.0,
-        }
-    }
-}
-
-impl PhasePulseParams {
-    /// Checks the values, naming keys `controller.<name>`.
-    pub fn validate(&self) -> Result<(), InvalidValue> {
-        finite("controller.phase_offset_deg", self.phase_offset_deg)?;
-        positive(
-            "controller.full_pulse_distance_m",
-            self.full_pulse_distance_m,
-        )?;
-        positive("controller.hold_s", self.hold_s)?;
-        finite_at_least("controller.rest_s", self.rest_s, 0.0)?;
-        finite_at_least("controller.deadband_m", self.deadband_m, 0.0)?;
-        finite_at_least("controller.min_time_to_go_s", self.min_time_to_go_s, 0.0)
-    }
-}
+pub use crate::scenario::PhasePulseParams;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Stage {

@@ -10,8 +10,8 @@
 //! authority (about 0.5 m/s, `docs/guidance.md`). It stops `min_time_to_go_s` before the
 //! ground.
 
+use super::aim::Aim;
 use super::phase_pulse::PhasePulseParams;
-use super::Aim;
 use crate::estimation::Estimate;
 
 /// Velocity error at which the law uses the full travel (m/s).

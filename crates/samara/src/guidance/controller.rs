@@ -1,0 +1,162 @@
+//! The controller as the moving mass's actuator: sensors, estimator, law and rail servo
+//! ([`GuidedActuator`]). A flight of a scenario with a `[controller]` takes its actuator from
+//! here (through `simulation::actuator_of`, which the lanes use too); the guidance studies'
+//! helpers, above the flights, are in [`crate::guidance`].
+
+use crate::actuator::MassLaw;
+use crate::control::Actuator;
+use crate::estimation::{Estimate, Estimator};
+use crate::observation::Observation;
+use crate::scenario::{ControllerKind, ControllerSpec, FormulationKind, Scenario};
+use crate::sensors::{SensorKind, SensorSuite, SensorsSpec};
+
+use super::aim::Aim;
+use super::phase_pulse::PhasePulse;
+use super::predictive::Predictive;
+use super::rail::{RailLimits, RailServo};
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Law {
+    PhasePulse(PhasePulse),
+    Predictive(Predictive),
+    Passive,
+}
+
+/// A sampled guidance controller as the moving mass's actuator: sensors, estimator, law and
+/// rail servo.
+#[derive(Debug, Clone)]
+pub struct GuidedActuator {
+    spec: ControllerSpec,
+    aim: Aim,
+    travel_m: f64,
+    sensors: SensorSuite,
+    estimator: Estimator,
+    law: Law,
+    servo: RailServo,
+    last_estimate: Option<Estimate>,
+}
+
+/// The in-flight wind estimate (`controller.wind_estimate_tau_s`): a first-order low-pass of
+/// the estimated drift velocity. A samara drifts with the air, so its mean horizontal velocity
+/// is the wind plus its own glide relative to the air (a few cm/s passive; up to about
+/// 0.5 m/s while a law pumps, which then leaks into the estimate).
+fn follow_wind(wind: [f64; 2], est: &Estimate, dt: f64, tau_s: f64) -> [f64; 2] {
+    // exact first-order low-pass over dt, w += (1 - e^(-dt/tau)) (v_drift - w): samara's, not
+    // in the thesis
+    let a = 1.0 - (-dt / tau_s).exp();
+    [
+        wind[0] + a * (est.drift_velocity[0] - wind[0]),
+        wind[1] + a * (est.drift_velocity[1] - wind[1]),
+    ]
+}
+
+impl GuidedActuator {
+    /// The controller of `spec` reading `sensors` on a vehicle whose rail ends at `rail_end`
+    /// (m), landing on `ground_m` (the scenario's `run.ground_altitude_m`; 0 if absent),
+    /// flown with `formulation` at `moving_mass_fraction` (the last two choose the calibrated
+    /// phase offset when the spec gives none).
+    pub fn new(
+        spec: &ControllerSpec,
+        sensors: &SensorsSpec,
+        rail_end: f64,
+        ground_m: f64,
+        formulation: FormulationKind,
+        moving_mass_fraction: f64,
+    ) -> Self {
+        let travel_m = spec.travel_m.unwrap_or(rail_end);
+        let g = sensors.gnss;
+        let (gnss_sd, vel_sd, baro_sd) = match sensors.kind {
+            SensorKind::Perfect => ([0.0; 3], 0.0, 0.0),
+            SensorKind::Realistic => (
+                [g.horizontal_sd_m, g.horizontal_sd_m, g.vertical_sd_m],
+                g.velocity_sd_m_s,
+                sensors.barometer.noise_sd,
+            ),
+        };
+        let law = match spec.kind {
+            ControllerKind::PhasePulse => Law::PhasePulse(PhasePulse::new(
+                spec.law_for(formulation, moving_mass_fraction),
+            )),
+            ControllerKind::Predictive => Law::Predictive(Predictive::new(
+                spec.law_for(formulation, moving_mass_fraction),
+            )),
+            ControllerKind::Passive => Law::Passive,
+        };
+        Self {
+            spec: *spec,
+            aim: Aim {
+                target: [spec.target_x_m, spec.target_y_m],
+                ground_m,
+                wind_m_s: spec.known_wind_m_s,
+            },
+            travel_m,
+            sensors: SensorSuite::new(sensors),
+            estimator: Estimator::new(gnss_sd, vel_sd, baro_sd),
+            law,
+            servo: RailServo::new(
+                RailLimits {
+                    travel_m,
+                    max_speed_m_s: spec.max_rail_speed_m_s,
+                    max_accel_m_s2: spec.max_rail_accel_m_s2,
+                },
+                0.0,
+            ),
+            last_estimate: None,
+        }
+    }
+
+    /// The controller a scenario with a `[controller]` runs (None without one).
+    pub fn of(scenario: &Scenario) -> Option<Self> {
+        let c = scenario.controller.as_ref()?;
+        Some(Self::new(
+            c,
+            &scenario.sensors.unwrap_or_default(),
+            scenario.vehicle.rail_end(),
+            scenario.run.ground_altitude_m.unwrap_or(0.0),
+            scenario.formulation,
+            scenario.vehicle.moving_mass_fraction,
+        ))
+    }
+
+    /// The estimate at the last sample.
+    pub fn last_estimate(&self) -> Option<Estimate> {
+        self.last_estimate
+    }
+
+    /// The wind (x, y) the landing prediction uses now (m/s): `known_wind_m_s`, or its
+    /// in-flight estimate with `wind_estimate_tau_s`.
+    pub fn wind_m_s(&self) -> [f64; 2] {
+        self.aim.wind_m_s
+    }
+}
+
+impl Actuator<MassLaw> for GuidedActuator {
+    fn next_breakpoint(&self, _t: f64) -> Option<f64> {
+        None
+    }
+
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        let r = self.spec.sample_rate_hz;
+        Some(((t * r).floor() + 1.0) / r)
+    }
+
+    fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
+        let m = self.sensors.read(obs);
+        let est = self.estimator.update(&m);
+        if let (Some(tau), Some(prev)) = (self.spec.wind_estimate_tau_s, self.last_estimate) {
+            let dt = (est.t - prev.t).max(0.0);
+            self.aim.wind_m_s = follow_wind(self.aim.wind_m_s, &est, dt, tau);
+        }
+        self.last_estimate = Some(est);
+        let command = if t_start < self.spec.start_s {
+            0.0
+        } else {
+            match &mut self.law {
+                Law::PhasePulse(l) => l.command(&est, &self.aim, self.travel_m),
+                Law::Predictive(l) => l.command(&est, &self.aim, self.travel_m),
+                Law::Passive => 0.0,
+            }
+        };
+        self.servo.command(t_start, t_end, command)
+    }
+}
