@@ -7,6 +7,9 @@ use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 use super::frame::Frame;
 use super::pixels::Pixel;
 
+/// The error of a drawing: plotters' errors, boxed.
+pub(super) type AnyErr = Box<dyn std::error::Error>;
+
 /// A bitmap backend that paints only the pixels inside a frame, each as the backend would.
 /// Plotters fills a wide line's polygons column by column or row by row, with
 /// [`DrawingBackend::draw_line`] and [`DrawingBackend::draw_pixel`]; a line reaching the edge

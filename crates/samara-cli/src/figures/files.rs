@@ -6,9 +6,10 @@ use std::path::Path;
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 
+use super::content::Figure;
 use super::layout::draw_figure;
 use super::memo::{Memo, Pass};
-use super::{register_fonts, Figure};
+use super::style::register_fonts;
 
 /// The figure drawn into an RGB buffer (8 bits a channel, row by row), as the PNG holds it,
 /// and what that drawing leaves for the SVG's.

@@ -3,12 +3,12 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::backend::FramedPath;
+use super::backend::{AnyErr, FramedPath};
+use super::content::Figure;
 use super::legend::{draw_legend, legend_entries, legend_layout, LEGEND_ROW};
 use super::memo::{Memo, PanelMemo, Pass};
 use super::panel::draw_panel;
 use super::view3d::draw_3d;
-use super::{AnyErr, Figure};
 
 pub(super) fn draw_figure<DB: FramedPath>(
     root: DrawingArea<DB, Shift>,

@@ -3,8 +3,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::colour;
-use super::{AnyErr, Figure};
+use super::backend::AnyErr;
+use super::content::Figure;
+use super::style::colour;
 
 /// One legend entry: text, colour index, and whether it is a dot (a point cloud) or a line.
 pub(super) struct LegendEntry {

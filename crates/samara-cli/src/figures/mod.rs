@@ -27,7 +27,3 @@ mod view3d;
 
 pub use content::{thin, Curve, Figure, Panel, Path3};
 pub use files::save;
-pub use pixels::{column_ends, column_extremes};
-pub use style::{colour, register_fonts};
-
-type AnyErr = Box<dyn std::error::Error>;

@@ -12,8 +12,7 @@ use plotters_backend::{BackendColor, BackendCoord, DrawingErrorKind};
 
 use super::backend::FramedPath;
 use super::frame::Frame;
-use super::pixels::Pixel;
-use super::{column_ends, column_extremes};
+use super::pixels::{column_ends, column_extremes, Pixel};
 
 /// Maps a point to its pixel unclamped (plotters' `BackendCoordOnly` clamps it onto the
 /// plotting area, which a line wider than a pixel cannot be drawn through: see [`Outline`]).

@@ -6,13 +6,13 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axes::{panel_range, panel_y};
-use super::backend::FramedPath;
-use super::colour;
+use super::backend::{AnyErr, FramedPath};
+use super::content::Panel;
 use super::frame::Frame;
 use super::memo::{PanelMemo, Pass};
 use super::outline::{Ink, Outline, Unclamped};
+use super::style::colour;
 use super::ticks::{decade_tick, log_tick, tick, whole_decades};
-use super::{AnyErr, Panel};
 
 pub(super) fn draw_panel<DB: FramedPath>(
     area: &DrawingArea<DB, Shift>,

@@ -6,13 +6,13 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axes::range;
-use super::backend::FramedPath;
-use super::colour;
+use super::backend::{AnyErr, FramedPath};
+use super::content::Path3;
 use super::frame::Frame;
 use super::memo::Pass;
 use super::outline::{Ink, Outline, Unclamped};
+use super::style::colour;
 use super::ticks::tick;
-use super::{AnyErr, Path3};
 
 /// How many labels to ask of plotters for an axis over `range`: `n`, or more if plotters would
 /// then tick fewer than three values (over -41 to 48 with 4 asked it ticks 0 alone, steps of

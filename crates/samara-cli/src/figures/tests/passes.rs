@@ -6,7 +6,8 @@ use super::{helix, stream};
 use crate::figures::files::rgb;
 use crate::figures::layout::draw_figure;
 use crate::figures::memo::Pass;
-use crate::figures::{register_fonts, save, Curve, Figure, Panel};
+use crate::figures::style::register_fonts;
+use crate::figures::{save, Curve, Figure, Panel};
 
 /// The SVG is drawn from what the PNG's drawing kept (axis ranges, the points of lines and
 /// bands): drawn that way into a bitmap, it is the PNG to the pixel, from fewer points,

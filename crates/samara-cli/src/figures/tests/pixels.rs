@@ -8,10 +8,10 @@ use plotters::prelude::*;
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use super::stream;
-use crate::figures::colour;
 use crate::figures::frame::Frame;
 use crate::figures::outline::{Ink, Outline, Unclamped};
 use crate::figures::pixels::Pixel;
+use crate::figures::style::colour;
 
 /// A line to draw: its points, colour index and width.
 type TestLine<'a> = (&'a [(f64, f64)], usize, u32);

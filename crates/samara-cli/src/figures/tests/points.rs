@@ -5,7 +5,7 @@ use super::stream;
 use crate::figures::frame::Frame;
 use crate::figures::outline::wide_line_points;
 use crate::figures::pixels::Pixel;
-use crate::figures::{column_ends, column_extremes};
+use crate::figures::pixels::{column_ends, column_extremes};
 
 /// The maximal runs of consecutive points in one pixel column.
 fn runs(v: &[Pixel]) -> Vec<&[Pixel]> {
