@@ -8,14 +8,46 @@ use anyhow::{Context, Result};
 use samara::observer::Observer;
 use samara::scenario::Scenario;
 use samara::simulation::{SetupError, Simulation};
+use samara::termination::Termination;
 
+use super::names::{RUN_FILES, SCENARIO_TOML, SUMMARY_JSON};
 use super::replace::{move_earlier_aside, put_back, remove_files, Aside};
 use super::trajectory::TrajectoryWriter;
-use super::{Flown, FlyOptions, RUN_FILES, SCENARIO_TOML, SUMMARY_JSON};
 use crate::output::{
     remove_stale_temps_of, remove_temps_of, sync_dir, temp_path, write_synced_temp,
 };
 use crate::scenario_file::InputFile;
+
+/// What a flight written to its folder did.
+#[derive(Debug)]
+pub struct Flown {
+    /// How it ended.
+    pub termination: Termination,
+    /// Samples written.
+    pub samples: usize,
+    /// The summary as written to `summary.json`.
+    pub summary: serde_json::Value,
+}
+
+/// How [`fly_with`] writes a flight.
+#[derive(Debug, Clone, Copy)]
+pub struct FlyOptions {
+    /// Write `trajectory.csv` and `trajectory.parquet` (false: only `scenario.toml` and
+    /// `summary.json`, whose end state and metrics need no samples).
+    pub trajectory: bool,
+    /// Write each trajectory file in its own thread while the flight goes on (for one flight;
+    /// a study's runs already fill the cores).
+    pub writer_threads: bool,
+}
+
+impl Default for FlyOptions {
+    fn default() -> Self {
+        Self {
+            trajectory: true,
+            writer_threads: true,
+        }
+    }
+}
 
 /// The most output samples a flight of `scenario` can have: every interval of its duration,
 /// the first and the final state.

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 
-use super::SUMMARY_JSON;
+use super::names::SUMMARY_JSON;
 use crate::output::{replaced_path, sync_dir};
 
 /// An earlier run's files moved aside in its folder (run --force, rerun): each file's name

@@ -6,8 +6,9 @@ use std::fs;
 use arrow_array::{Array, Float64Array};
 use samara::scenario::Scenario;
 
+use super::names::{RUN_FILES, SCENARIO_TOML, SUMMARY_JSON};
 use super::trajectory::BATCH_ROWS;
-use super::{fly, fly_with, full_output, FlyOptions, RUN_FILES, SCENARIO_TOML, SUMMARY_JSON};
+use super::{fly, fly_with, full_output, FlyOptions};
 use crate::output::replaced_path;
 
 #[test]

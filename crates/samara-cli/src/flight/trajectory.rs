@@ -13,10 +13,10 @@ use samara::column::Column;
 use samara::observer::Observer;
 
 use super::encode::{CsvFile, ParquetFile, Rows};
+use super::names::{SCENARIO_TOML, TRAJECTORY_CSV, TRAJECTORY_PARQUET};
 use super::scenario_toml::ScenarioFile;
 use super::sink::Sink;
 use super::write_behind::WriteBehind;
-use super::{SCENARIO_TOML, TRAJECTORY_CSV, TRAJECTORY_PARQUET};
 use crate::output::temp_path;
 
 /// Rows buffered before they go to both writers (small, so the writers work while the
