@@ -13,8 +13,12 @@ import re
 import sys
 from pathlib import Path
 
+ROOT = Path(__file__).resolve().parent.parent
 CRATES = ["crates/samara/src", "crates/samara-cli/src", "crates/samara-py/src"]
-LITERAL = re.compile(r"""//[^\n]*|/\*.*?\*/|b?r(#*)".*?"\1|b?"(?:\\.|[^"\\])*"|b?'(?:\\.[^']*|[^\\'])'""", re.S)
+# comments, then raw strings, strings and char literals (not lifetimes)
+LITERAL = re.compile(
+    r"""//[^\n]*|/\*.*?\*/|b?r(#*)".*?"\1|b?"(?:\\.|[^"\\])*"|b?'(?:\\.[^']*|[^\\'])'""", re.S
+)
 PATH = re.compile(r"(?<![\w:])(?:crate|super|self|[A-Za-z_]\w*)(?:::[A-Za-z_]\w*)+")
 USE = re.compile(r"\buse\s+([^;]+);")
 CHILD = re.compile(r"^\s*(?:pub(?:\([^)]*\))?\s+)?mod\s+(\w+)\s*;", re.M)
@@ -39,7 +43,8 @@ def code_of(text):
 
 
 def expand(tree):
-    """`a::{b, c::{self, d as e}}` -> [(["a", "b"], "b"), (["a", "c"], "c"), (["a", "c", "d"], "e")]."""
+    """The (path, name) pairs of a use tree: `a::{b, c::{self, d as e}}` gives
+    (["a", "b"], "b"), (["a", "c"], "c") and (["a", "c", "d"], "e")."""
     tree = re.sub(r"\s+", "", re.sub(r"\s+as\s+", "@", tree))
     if "{" not in tree:
         path, _, alias = tree.partition("@")
@@ -65,7 +70,8 @@ def graph(src):
 
     def file_of(segs):  # the deepest module file along the path
         for k in range(len(segs), 0, -1):
-            for cand in (src.joinpath(*segs[:k]).with_suffix(".rs"), src.joinpath(*segs[:k], "mod.rs")):
+            module = src.joinpath(*segs[:k])
+            for cand in (module.with_suffix(".rs"), module / "mod.rs"):
                 if cand.exists():
                     return cand
         return root
@@ -93,7 +99,11 @@ def graph(src):
                 for segs, alias in trees:
                     if segs and (full := absolute(segs)) is not None:
                         names[alias] = full
-        refs = [(m.start(), "use " + " ".join(m.group(1).split()), segs) for m, trees in uses for segs, _ in trees]
+        refs = [
+            (m.start(), "use " + " ".join(m.group(1).split()), segs)
+            for m, trees in uses
+            for segs, _ in trees
+        ]
         inline = USE.sub(lambda m: re.sub(r"[^\n]", " ", m.group(0)), code)
         refs += [(m.start(), m.group(0), m.group(0).split("::")) for m in PATH.finditer(inline)]
         for pos, text, segs in refs:
@@ -106,7 +116,8 @@ def graph(src):
 
 def main():
     failed = False
-    for src in map(Path, CRATES):
+    for crate in CRATES:
+        src = ROOT / crate
         files, edges = graph(src)
         for comp in components(files, edges):
             failed = True

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Every test: formatting, lints and docs of both Cargo workspaces, the Rust workspace's tests,
-# the library's examples, then the Python package in a virtual environment this script creates
-# (or reuses) at target/py-venv with the pinned dependencies of
+# Every test: formatting, import circles, lints and docs of both Cargo workspaces, the Rust
+# workspace's tests, the library's examples, then the Python package in a virtual environment
+# this script creates (or reuses) at target/py-venv with the pinned dependencies of
 # crates/samara-py/requirements-test.txt, its pytest suite, and the Python examples.
 # `--python-only` skips everything before the Python package; SAMARA_PY_VENV names another
 # virtual environment.
@@ -18,6 +18,8 @@ if [ "${1:-}" != "--python-only" ]; then
         done
     fi
     cargo fmt --all --check
+    # no two source files of a crate import each other, directly or round a circle
+    python3 scripts/check-import-floors.py
     cargo clippy --workspace --all-targets -- -D warnings
     RUSTDOCFLAGS=-Dwarnings cargo doc --no-deps --workspace
     # the Python package is its own workspace
