@@ -82,7 +82,6 @@ impl Study {
     }
 }
 
-
 /// Flies cases `start..stop` of `study` on `threads` threads (None: rayon's default, one per
 /// core) and returns the table's columns in order, each
 /// `(name, type, nullable, unit, values, valid)` with `type` one of `u64`, `f64`, `str`;
