@@ -88,10 +88,11 @@ fn flights(c: &mut Criterion) {
     });
     g.bench_function("lanes", |b| {
         b.iter(|| {
-            let n: u64 = samara::lanes::stepper::fly(&refs)
-                .into_iter()
-                .map(|r| r.unwrap().steps)
-                .sum();
+            let n: u64 =
+                samara::lanes::stepper::fly(&refs, &samara::simulation::own_actuators(&refs))
+                    .into_iter()
+                    .map(|r| r.unwrap().steps)
+                    .sum();
             black_box(n)
         })
     });

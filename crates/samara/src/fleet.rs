@@ -89,7 +89,7 @@ impl<'a> Fleet<'a> {
             self.split(
                 unique,
                 CHUNK,
-                |group| lanes::stepper::fly(&pick(unique, group)),
+                |group| in_lanes(unique, group),
                 |i| simulation::summarize(unique[i]),
             )
         })
@@ -108,7 +108,7 @@ impl<'a> Fleet<'a> {
         self.split(
             scenarios,
             CHUNK,
-            |group| lanes::stepper::fly_driven(&pick(scenarios, group), &|k| driver(group[k])),
+            |group| lanes::stepper::fly(&pick(scenarios, group), &|k| driver(group[k])),
             |i| {
                 let mut quiet = scenarios[i].clone();
                 quiet.run.output_interval_s = 0.0;
@@ -130,7 +130,12 @@ impl<'a> Fleet<'a> {
             self.split(
                 unique,
                 RECORDED_CHUNK,
-                |group| lanes::stepper::fly_recorded(&pick(unique, group)),
+                |group| {
+                    let group = pick(unique, group);
+                    let flown =
+                        lanes::stepper::fly_recorded(&group, &simulation::own_actuators(&group));
+                    flown
+                },
                 |i| simulation::simulate(unique[i]),
             )
         })
@@ -185,7 +190,7 @@ impl<'a> Fleet<'a> {
             .split(
                 &flyable,
                 CHUNK,
-                |group| lanes::stepper::fly(&pick(&flyable, group)),
+                |group| in_lanes(&flyable, group),
                 |i| simulation::summarize(flyable[i]),
             )
             .into_iter();
@@ -316,6 +321,14 @@ impl<'a> Fleet<'a> {
             .map(|r| r.expect("every scenario was flown"))
             .collect()
     }
+}
+
+/// Summaries of the scenarios `indices` of `scenarios` flown in lanes, each with its own
+/// actuator.
+fn in_lanes(scenarios: &[&Scenario], indices: &[usize]) -> Vec<Result<FlightSummary, SetupError>> {
+    let group = pick(scenarios, indices);
+    let flown = lanes::stepper::fly(&group, &simulation::own_actuators(&group));
+    flown
 }
 
 /// The scenarios of `indices`.

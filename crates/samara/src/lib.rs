@@ -47,6 +47,7 @@ pub mod optimise;
 pub mod planform;
 pub mod propagate;
 pub mod reachable;
+pub mod run_output;
 pub mod scenario;
 pub mod scenario_file;
 pub mod sensors;

@@ -226,6 +226,9 @@ pub enum ControllerKind {
     Predictive,
     /// No guidance: the mass stays at 0 (the passive drop through the same rail and sensors).
     Passive,
+    /// The model-predictive law ([`crate::guidance::mpc`]): plans the pumping of the mass by
+    /// flying candidate plans to the ground through the vehicle's own model, and replans.
+    Mpc,
 }
 
 /// The `[controller]` table.
@@ -283,7 +286,24 @@ pub struct ControllerSpec {
     /// See [`PhasePulseParams::min_time_to_go_s`]. Default 3.
     #[serde(default = "d_min_tg")]
     pub min_time_to_go_s: f64,
+    /// The formulation the `mpc` planner flies its rollouts with (the plant is the scenario's
+    /// `formulation`, so a different one studies model mismatch). Default `thesis`, the one
+    /// the SIMD lanes fly; the only one allowed for now.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<FormulationKind>,
+    /// Time between the `mpc` planner's replanning instants (s). Absent: 2
+    /// ([`ControllerSpec::replan_s`]).
+    #[serde(default, skip_serializing_if = "Option::is_none", rename = "replan_s")]
+    pub replan_interval_s: Option<f64>,
+    /// Relative (and absolute) tolerance of the `mpc` planner's rollouts. Absent: 1e-6.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rollout_rtol: Option<f64>,
 }
+
+/// The `mpc` planner's replanning interval when the scenario gives none (s).
+pub const DEFAULT_REPLAN_S: f64 = 2.0;
+/// The `mpc` planner's rollout tolerance when the scenario gives none.
+pub const DEFAULT_ROLLOUT_RTOL: f64 = 1e-6;
 
 fn d_full() -> f64 {
     PhasePulseParams::default().full_pulse_distance_m
@@ -334,7 +354,20 @@ impl ControllerSpec {
             rest_s: d_rest(),
             deadband_m: d_deadband(),
             min_time_to_go_s: d_min_tg(),
+            model: None,
+            replan_interval_s: None,
+            rollout_rtol: None,
         }
+    }
+
+    /// The `mpc` planner's replanning interval (s).
+    pub fn replan_s(&self) -> f64 {
+        self.replan_interval_s.unwrap_or(DEFAULT_REPLAN_S)
+    }
+
+    /// The `mpc` planner's rollout tolerance.
+    pub fn rollout_rtol(&self) -> f64 {
+        self.rollout_rtol.unwrap_or(DEFAULT_ROLLOUT_RTOL)
     }
 
     /// The law's parameters with the `thesis` formulation at moving-mass fraction 0.4.
@@ -388,6 +421,32 @@ impl ControllerSpec {
             positive("controller.wind_estimate_tau_s", tau)?;
         }
         finite_at_least("controller.start_s", self.start_s, 0.0)?;
+        if let Some(m) = self.model {
+            if m != FormulationKind::Thesis {
+                return Err(InvalidValue {
+                    key: "controller.model".into(),
+                    value: serde_json::to_string(&m).unwrap_or_default(),
+                    allowed: "\"thesis\": the planner flies its rollouts in SIMD lanes, which fly the thesis formulation only".into(),
+                });
+            }
+        }
+        if let Some(r) = self.replan_interval_s {
+            check(
+                "controller.replan_s",
+                r,
+                r.is_finite() && r >= 1.0 / self.sample_rate_hz && r <= 1e6,
+                "at least one control sample (1 / controller.sample_rate_hz) and at most 1e6 s",
+            )?;
+        }
+        if let Some(r) = self.rollout_rtol {
+            let (lo, hi) = crate::validate::RTOL_RANGE;
+            check(
+                "controller.rollout_rtol",
+                r,
+                (lo..=hi).contains(&r),
+                &format!("[{lo:e}, {hi}]"),
+            )?;
+        }
         self.law().validate()
     }
 }
@@ -471,7 +530,7 @@ pub fn calibrated_offset_deg(
     fraction: f64,
 ) -> f64 {
     let table = match (kind, formulation) {
-        (ControllerKind::Passive, _) => return 0.0,
+        (ControllerKind::Passive | ControllerKind::Mpc, _) => return 0.0,
         (ControllerKind::PhasePulse, FormulationKind::RigidBody) => &RIGID_BODY_PHASE_PULSE_DEG,
         (ControllerKind::Predictive, FormulationKind::RigidBody) => &RIGID_BODY_PREDICTIVE_DEG,
         (ControllerKind::PhasePulse, _) => &THESIS_PHASE_PULSE_DEG,

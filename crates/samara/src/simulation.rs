@@ -18,7 +18,7 @@ use std::time::Instant;
 
 use crate::actuator::MassLaw;
 use crate::control::Actuator;
-use crate::event::{ConingLimit, Event, EventRecord, Ground, ScenarioEvent};
+use crate::event::{ConingLimit, Event, Ground, ScenarioEvent};
 use crate::formulation::reduced::Reduced;
 use crate::formulation::rigid_body::RigidBody;
 use crate::formulation::thesis::Thesis;
@@ -26,51 +26,12 @@ use crate::formulation::Formulation;
 use crate::observation::Observation;
 use crate::observer::{Observer, Recorder};
 use crate::propagate::{propagate, PropagationSettings};
+use crate::run_output::initial_observation;
+pub use crate::run_output::RunOutput;
 use crate::scenario::{FormulationKind, Scenario};
-use crate::summary::{FlightSummary, RunStats, Summary, SummaryObserver};
-use crate::termination::Termination;
+use crate::summary::{FlightSummary, RunStats, SummaryObserver};
 use crate::trajectory::Trajectory;
 pub use crate::validate::SetupError;
-
-/// The result of one run.
-#[derive(Debug, Clone)]
-pub struct RunOutput {
-    /// Sampled time histories (empty when recording was switched off).
-    pub trajectory: Trajectory,
-    /// Why the run stopped.
-    pub termination: Termination,
-    /// Every event that fired, in time order.
-    pub events: Vec<EventRecord>,
-    /// The final output row (same columns as the trajectory).
-    pub final_row: Vec<f64>,
-    /// The flight's summary, computed from every accepted step during the integration (the
-    /// metrics of `summary.json` and of the summaries tables; independent of the output
-    /// interval).
-    pub flight: FlightSummary,
-    /// Right-hand-side evaluations.
-    pub rhs_evaluations: u64,
-    /// Accepted integrator steps.
-    pub steps: u64,
-    /// Wall-clock time of the integration (s).
-    pub wall_time_s: f64,
-}
-
-impl RunOutput {
-    /// Summary statistics of the recorded samples (which may have been cut; see
-    /// [`Summary`]); the integration's own are in [`RunOutput::flight`].
-    pub fn summary(&self) -> Summary {
-        Summary::new(
-            &self.trajectory,
-            &self.termination,
-            &self.final_row,
-            RunStats {
-                rhs_evaluations: self.rhs_evaluations,
-                steps: self.steps,
-                wall_time_s: self.wall_time_s,
-            },
-        )
-    }
-}
 
 /// A run being set up: a scenario, plus optionally the caller's actuator (replacing the
 /// scenario's moving-mass profile), events and observer.
@@ -266,12 +227,22 @@ struct Primed<'a> {
 
 /// The actuator a scenario's mass follows when the caller gives none: its `[controller]`
 /// ([`crate::guidance::GuidedActuator`], reading its `[sensors]`) if it has one, else its
-/// moving-mass profile. The scalar path and the lanes both take it from here.
-pub(crate) fn actuator_of(sc: &Scenario) -> Box<dyn Actuator<MassLaw>> {
+/// moving-mass profile. The scalar path takes it from here, and the runner
+/// ([`crate::fleet`]) hands it to the lanes.
+pub fn actuator_of(sc: &Scenario) -> Box<dyn Actuator<MassLaw>> {
     match crate::guidance::controller::GuidedActuator::of(sc) {
         Some(c) => Box::new(c),
         None => Box::new(sc.actuator.actuator()),
     }
+}
+
+/// Each scenario's own actuator ([`actuator_of`]) by its index in `scenarios`: the driver
+/// with which the lanes fly a batch as the scalar path would
+/// ([`crate::lanes::stepper::Driver`]).
+pub fn own_actuators<'a>(
+    scenarios: &'a [&'a Scenario],
+) -> impl Fn(usize) -> Box<dyn Actuator<MassLaw>> + Sync + 'a {
+    move |i| actuator_of(scenarios[i])
 }
 
 impl Actuator<MassLaw> for Primed<'_> {
@@ -318,18 +289,4 @@ pub fn summarize(scenario: &Scenario) -> Result<FlightSummary, SetupError> {
     let mut quiet = scenario.clone();
     quiet.run.output_interval_s = 0.0;
     Ok(Simulation::new(&quiet).record(false).run()?.flight)
-}
-
-/// What the actuator sees at t = 0: the initial conditions as given (Q state; body rates not
-/// yet known). Shared with the lanes, which start each flight as `Simulation::run` does.
-#[inline]
-pub(crate) fn initial_observation(q0: &[f64; 12]) -> Observation {
-    Observation {
-        t: 0.0,
-        position: [q0[0], q0[1], q0[2]],
-        velocity: [q0[3], q0[4], q0[5]],
-        attitude: [q0[6], q0[7], q0[8]],
-        attitude_rate: [q0[9], q0[10], q0[11]],
-        body_rates: [0.0; 3],
-    }
 }

@@ -55,7 +55,7 @@ fn scenario_events_are_located_in_lanes_as_alone() {
     ];
     let refs: Vec<&Scenario> = flights.iter().collect();
     assert!(refs.iter().all(|s| lanes::batchable(s)));
-    let in_lanes = stepper::fly_recorded(&refs);
+    let in_lanes = stepper::fly_recorded(&refs, &samara::simulation::own_actuators(&refs));
     for (i, (s, lane)) in flights.iter().zip(&in_lanes).enumerate() {
         let lane = lane.as_ref().unwrap();
         let alone = simulate(s).unwrap();

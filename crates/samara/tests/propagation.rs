@@ -125,11 +125,12 @@ fn recorded_runs_fill_columns_reserved_for_their_planned_samples() {
         s.run.output_interval_s = dt;
         let planned = Trajectory::planned_samples(s.run.duration_s, dt);
         let scalar = simulate(&s).unwrap().trajectory;
-        let lane = samara::lanes::stepper::fly_recorded(&[&s])
-            .pop()
-            .unwrap()
-            .unwrap()
-            .trajectory;
+        let lane =
+            samara::lanes::stepper::fly_recorded(&[&s], &samara::simulation::own_actuators(&[&s]))
+                .pop()
+                .unwrap()
+                .unwrap()
+                .trajectory;
         for t in [&scalar, &lane] {
             let n = t.len();
             assert!(

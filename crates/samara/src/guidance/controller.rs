@@ -11,15 +11,26 @@ use crate::scenario::{ControllerKind, ControllerSpec, FormulationKind, Scenario}
 use crate::sensors::{SensorKind, SensorSuite, SensorsSpec};
 
 use super::aim::Aim;
+use super::mpc::{pump_command, Plan, Planner, Replan};
 use super::phase_pulse::PhasePulse;
 use super::predictive::Predictive;
 use super::rail::{RailLimits, RailServo};
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone)]
 enum Law {
     PhasePulse(PhasePulse),
     Predictive(Predictive),
     Passive,
+    Mpc(Box<MpcLaw>),
+}
+
+/// The `mpc` law's state: its planner, the plan it flies and when it plans next.
+#[derive(Debug, Clone)]
+struct MpcLaw {
+    planner: Planner,
+    plan: Option<Plan>,
+    next_replan_s: f64,
+    replans: Vec<Replan>,
 }
 
 /// A sampled guidance controller as the moving mass's actuator: sensors, estimator, law and
@@ -80,7 +91,8 @@ impl GuidedActuator {
             ControllerKind::Predictive => Law::Predictive(Predictive::new(
                 spec.law_for(formulation, moving_mass_fraction),
             )),
-            ControllerKind::Passive => Law::Passive,
+            // the planner needs the whole scenario: `of` gives it
+            ControllerKind::Passive | ControllerKind::Mpc => Law::Passive,
         };
         Self {
             spec: *spec,
@@ -108,14 +120,44 @@ impl GuidedActuator {
     /// The controller a scenario with a `[controller]` runs (None without one).
     pub fn of(scenario: &Scenario) -> Option<Self> {
         let c = scenario.controller.as_ref()?;
-        Some(Self::new(
+        let ground_m = scenario.run.ground_altitude_m.unwrap_or(0.0);
+        let mut a = Self::new(
             c,
             &scenario.sensors.unwrap_or_default(),
             scenario.vehicle.rail_end(),
-            scenario.run.ground_altitude_m.unwrap_or(0.0),
+            ground_m,
             scenario.formulation,
             scenario.vehicle.moving_mass_fraction,
-        ))
+        );
+        if c.kind == ControllerKind::Mpc {
+            let planner = Planner::new(
+                scenario,
+                c.model.unwrap_or(FormulationKind::Thesis),
+                c.known_wind_m_s,
+                [c.target_x_m, c.target_y_m],
+                ground_m,
+                a.travel_m,
+                c.sample_rate_hz,
+                c.min_time_to_go_s,
+                c.replan_s(),
+                c.rollout_rtol(),
+            );
+            a.law = Law::Mpc(Box::new(MpcLaw {
+                planner,
+                plan: None,
+                next_replan_s: c.start_s,
+                replans: Vec::new(),
+            }));
+        }
+        Some(a)
+    }
+
+    /// The `mpc` law's replanning instants so far (empty for the other laws).
+    pub fn replans(&self) -> &[Replan] {
+        match &self.law {
+            Law::Mpc(m) => &m.replans,
+            _ => &[],
+        }
     }
 
     /// The estimate at the last sample.
@@ -155,6 +197,30 @@ impl Actuator<MassLaw> for GuidedActuator {
                 Law::PhasePulse(l) => l.command(&est, &self.aim, self.travel_m),
                 Law::Predictive(l) => l.command(&est, &self.aim, self.travel_m),
                 Law::Passive => 0.0,
+                Law::Mpc(l) => {
+                    let tg = self.aim.time_to_go(&est);
+                    let min_tg = self.spec.min_time_to_go_s;
+                    if t_start >= l.next_replan_s && tg > min_tg {
+                        // the planner starts from the estimated position and velocity; the
+                        // attitude and its rates are the vehicle's own (an ideal attitude
+                        // reference: samara has no attitude estimator yet)
+                        let start = Observation {
+                            position: est.position,
+                            velocity: est.velocity,
+                            ..*obs
+                        };
+                        if self.spec.wind_estimate_tau_s.is_some() {
+                            l.planner.set_wind(self.aim.wind_m_s);
+                        }
+                        let r = l
+                            .planner
+                            .plan(&start, &est, &self.estimator, &self.servo, l.plan);
+                        l.plan = Some(r.plan);
+                        l.replans.push(r);
+                        l.next_replan_s = t_start + l.planner.replan_s();
+                    }
+                    l.plan.map_or(0.0, |p| pump_command(p, &est, tg, min_tg))
+                }
             }
         };
         self.servo.command(t_start, t_end, command)

@@ -22,6 +22,7 @@
 
 mod aim;
 pub(crate) mod controller;
+pub mod mpc;
 pub mod offsets;
 pub mod phase_pulse;
 pub mod predictive;

@@ -28,8 +28,8 @@ use crate::integrator::{
 };
 use crate::observer::{Observer, Recorder};
 use crate::propagate::{locate_on, segment_end, step_failure, Sampler};
+use crate::run_output::{initial_observation, RunOutput};
 use crate::scenario::Scenario;
-use crate::simulation::{initial_observation, RunOutput};
 use crate::summary::{FlightSummary, RunStats, SummaryObserver};
 use crate::termination::{Failure, Termination};
 use crate::trajectory::Trajectory;
@@ -67,8 +67,7 @@ struct Flight {
     varying: bool,
     /// Started or restarted, its first derivative and step not yet taken ([`Batch::prime`]).
     pending: bool,
-    /// As `Simulation::run` chooses it ([`crate::simulation::actuator_of`]), or the caller's
-    /// ([`fly_driven`]).
+    /// The caller's ([`Driver`]).
     actuator: Box<dyn Actuator<MassLaw>>,
     law: MassLaw,
     events: Vec<LaneEvent>,
@@ -196,7 +195,7 @@ impl Batch {
         index: usize,
         scenario: &Scenario,
         record: bool,
-        driver: Option<Box<dyn Actuator<MassLaw> + 'static>>,
+        mut actuator: Box<dyn Actuator<MassLaw>>,
     ) -> Option<Finished> {
         let started = Instant::now();
         if let Err(e) = scenario.validate() {
@@ -208,7 +207,6 @@ impl Batch {
         };
         // the controller's first input is chosen from the initial conditions as given, once
         // (as `Simulation::run`'s `Primed` actuator hands it out), then at every segment start
-        let mut actuator = driver.unwrap_or_else(|| crate::simulation::actuator_of(scenario));
         let t_end = scenario.run.duration_s;
         let q0 = initial_q_state(scenario, model.air());
         let obs_q = initial_observation(&q0);
@@ -918,12 +916,19 @@ fn conclude(mut fl: Flight, termination: Termination, t: f64, y: &[f64; 12]) -> 
     (fl.index, Ok((summary, out)))
 }
 
+/// The actuator of flight i of a batch (its index in the caller's list): the runner passes
+/// each scenario's own ([`crate::simulation::actuator_of`]: its profile, or its controller
+/// reading its sensors), a planner its rollouts' drivers. The lanes take their actuators
+/// from the caller, so a controller may itself fly rollouts in lanes.
+pub type Driver<'a> = dyn Fn(usize) -> Box<dyn Actuator<MassLaw>> + Sync + 'a;
+
 /// Flies every scenario of `scenarios` in lanes, four at a time, a lane taking the next
-/// scenario as soon as its flight ends; results in the order given. Every scenario must be
-/// [`super::batchable`] (the caller decides); the summary of each is the one
-/// [`crate::simulation::summarize`] computes, up to the round-off of the lane kernel.
-pub fn fly(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
-    fly_all(scenarios, false, &|_| None)
+/// scenario as soon as its flight ends, flight i's mass driven by `driver(i)`; results in the
+/// order given. Every scenario must be [`super::batchable`] (the caller decides); with each
+/// scenario's own actuator the summary of each is the one [`crate::simulation::summarize`]
+/// computes, up to the round-off of the lane kernel.
+pub fn fly(scenarios: &[&Scenario], driver: &Driver<'_>) -> Vec<Result<FlightSummary, SetupError>> {
+    fly_all(scenarios, false, driver)
         .into_iter()
         .map(|r| r.map(|(summary, _)| summary))
         .collect()
@@ -933,31 +938,17 @@ pub fn fly(scenarios: &[&Scenario]) -> Vec<Result<FlightSummary, SetupError>> {
 /// gives (samples every `run.output_interval_s` interpolated on each lane's own dense output,
 /// the events, the final row and the summary), up to the round-off of the lane kernel. A
 /// flight's output is the same bits whatever its lane and companions.
-pub fn fly_recorded(scenarios: &[&Scenario]) -> Vec<Result<RunOutput, SetupError>> {
-    fly_all(scenarios, true, &|_| None)
+pub fn fly_recorded(
+    scenarios: &[&Scenario],
+    driver: &Driver<'_>,
+) -> Vec<Result<RunOutput, SetupError>> {
+    fly_all(scenarios, true, driver)
         .into_iter()
         .map(|r| r.map(|(_, out)| out.expect("a recorded flight has its output")))
         .collect()
 }
 
-/// [`fly`] with flight i's mass driven by `driver(i)` instead of the scenario's profile or
-/// controller (as `Simulation::actuator` drives it): a planner's rollouts.
-pub fn fly_driven(
-    scenarios: &[&Scenario],
-    driver: &Driver<'_>,
-) -> Vec<Result<FlightSummary, SetupError>> {
-    fly_all(scenarios, false, &|i| Some(driver(i)))
-        .into_iter()
-        .map(|r| r.map(|(summary, _)| summary))
-        .collect()
-}
-
-/// The actuator of flight i of a batch (its index in the caller's list).
-pub type Driver<'a> = dyn Fn(usize) -> Box<dyn Actuator<MassLaw>> + Sync + 'a;
-
-type MaybeDriver<'a> = dyn Fn(usize) -> Option<Box<dyn Actuator<MassLaw>>> + 'a;
-
-fn fly_all(scenarios: &[&Scenario], record: bool, driver: &MaybeDriver) -> Vec<Flown> {
+fn fly_all(scenarios: &[&Scenario], record: bool, driver: &Driver<'_>) -> Vec<Flown> {
     let mut results: Vec<Option<Flown>> = (0..scenarios.len()).map(|_| None).collect();
     let mut batch = Batch::new();
     let mut next = 0;

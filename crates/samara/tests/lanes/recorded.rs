@@ -96,12 +96,13 @@ fn output_bits(o: &samara::simulation::RunOutput) -> (Vec<Vec<u64>>, Vec<u64>, S
 fn a_recorded_flight_is_the_same_bits_whatever_its_lane_and_companions() {
     let all = recorded_scenarios();
     let refs: Vec<&Scenario> = all.iter().collect();
-    let forward = lanes::stepper::fly_recorded(&refs);
+    let forward = lanes::stepper::fly_recorded(&refs, &samara::simulation::own_actuators(&refs));
     let reversed: Vec<&Scenario> = refs.iter().rev().copied().collect();
-    let mut backward = lanes::stepper::fly_recorded(&reversed);
+    let mut backward =
+        lanes::stepper::fly_recorded(&reversed, &samara::simulation::own_actuators(&reversed));
     backward.reverse();
     for (i, s) in all.iter().enumerate() {
-        let alone = lanes::stepper::fly_recorded(&[s]);
+        let alone = lanes::stepper::fly_recorded(&[s], &samara::simulation::own_actuators(&[s]));
         let a = output_bits(alone[0].as_ref().unwrap());
         assert_eq!(
             output_bits(forward[i].as_ref().unwrap()),
@@ -143,7 +144,11 @@ fn recorded_flights_take_the_samples_of_the_scalar_simulate() {
                 s.run.ground_altitude_m = Some(0.0);
                 s.run.duration_s = 30.0;
             }
-            let lane = lanes::stepper::fly_recorded(&[&s]).pop().unwrap().unwrap();
+            let lane =
+                lanes::stepper::fly_recorded(&[&s], &samara::simulation::own_actuators(&[&s]))
+                    .pop()
+                    .unwrap()
+                    .unwrap();
             let scalar = samara::simulation::simulate(&s).unwrap();
             let (tl, ts) = (&lane.trajectory.columns[0], &scalar.trajectory.columns[0]);
             assert_eq!(tl.len(), ts.len(), "{preset}, dt {dt}: sample count");
@@ -169,7 +174,10 @@ fn recorded_flights_agree_with_the_scalar_simulate() {
         // the turbulent flight here: lanes 9.4e-7)
         let turbulent = turbulent(s);
         let tol = if turbulent { 1e-5 } else { 1e-7 };
-        let lane = lanes::stepper::fly_recorded(&[s]).pop().unwrap().unwrap();
+        let lane = lanes::stepper::fly_recorded(&[s], &samara::simulation::own_actuators(&[s]))
+            .pop()
+            .unwrap()
+            .unwrap();
         let scalar = samara::simulation::simulate(s).unwrap();
         let (tl, ts) = (&lane.trajectory, &scalar.trajectory);
         assert_eq!(tl.names, ts.names, "case {i}");

@@ -1,0 +1,371 @@
+//! The model-predictive law (`controller.kind = "mpc"`): plan the moving mass with the
+//! vehicle's own model, fly the plan's first part, and plan again.
+//!
+//! **What is planned.** The moving mass pumps in step with the precession, as the predictive
+//! law does, because pumping at the precession frequency is what gives this vehicle its
+//! lateral authority (`docs/guidance.md`): the rail is commanded to
+//! `s = A max(0, cos(chi + phase))`, with chi the estimated precession phase
+//! ([`crate::estimation::Estimate::precession_phase`]). A plan is the pair (A, phase), held
+//! to the ground; the mass is at rest at 0 once the time to go falls below
+//! `controller.min_time_to_go_s`. Locking the pumping to the estimated phase instead of to
+//! time makes a plan mean the same thing whatever the vehicle's precession frequency, so one
+//! plan carries over from one replanning instant to the next (a warm start). The plan is
+//! searched as the pump vector p = (A cos(phase), A sin(phase)): the landing point moves
+//! smoothly with p (and not at all with the phase at A = 0).
+//!
+//! **How it is chosen.** At each replanning instant (every `controller.replan_s`, from
+//! `controller.start_s` on) the planner takes the estimate, builds the flight that is left
+//! as a scenario (the state now as its initial conditions; the planner's model,
+//! `controller.model`, in constant gravity and density and the wind it believes in,
+//! `controller.known_wind_m_s` or its in-flight estimate) and flies candidate plans to the
+//! ground four to a set of SIMD lanes ([`crate::lanes::stepper::fly`]), each rollout driven by
+//! a copy of the plant's estimator and rail servo so that the mass moves in the rollout as it
+//! will in the flight. The first instant searches a ring
+//! of pump vectors (8 phases at two amplitudes, and no pumping); every instant then takes
+//! Newton steps on the landing point against the pump vector (its Jacobian by finite
+//! differences, two more rollouts a step), clamped to the rail's travel, keeping a step only
+//! if its rollout lands nearer. The plan with the nearest predicted landing is flown until
+//! the next instant. All of this is samara's, not the thesis's (which leaves closed-loop
+//! control to future work).
+
+use crate::actuator::MassLaw;
+use crate::control::Actuator;
+use crate::environment::{AtmosphereModel, GravityModel};
+use crate::estimation::{Estimate, Estimator};
+use crate::integrator::Method;
+use crate::lanes::stepper;
+use crate::observation::Observation;
+use crate::scenario::{FormulationKind, Scenario};
+use crate::sensors::{SensorSuite, SensorsSpec};
+use crate::wind::WindSpec;
+
+use super::aim::Aim;
+use super::rail::RailServo;
+
+/// A plan: the pump vector (A cos(phase), A sin(phase)) (m).
+pub type Plan = [f64; 2];
+
+/// The rail command of a plan at the estimate `est` (m): A max(0, cos(chi + phase)), 0 once
+/// the time to go `time_to_go_s` is below `min_time_to_go_s`.
+#[inline]
+pub fn pump_command(plan: Plan, est: &Estimate, time_to_go_s: f64, min_time_to_go_s: f64) -> f64 {
+    let amplitude = plan[0].hypot(plan[1]);
+    if time_to_go_s <= min_time_to_go_s || amplitude == 0.0 {
+        return 0.0;
+    }
+    let phase = plan[1].atan2(plan[0]);
+    // s = A max(0, cos(chi + phase)): samara's, not in the thesis
+    amplitude * (est.precession_phase() + phase).cos().max(0.0)
+}
+
+/// What the planner knows of the vehicle and the rail, fixed for a flight.
+#[derive(Debug, Clone)]
+pub struct Planner {
+    /// The flight left at a replanning instant, before its initial state is set: the plant's
+    /// scenario with the planner's model and wind, no controller, no events, output off.
+    base: Scenario,
+    /// The plant's control sample rate (Hz): the rollouts sample as the flight does.
+    sample_rate_hz: f64,
+    /// Where the vehicle aims (m).
+    target: [f64; 2],
+    /// The ground's altitude (m).
+    ground_m: f64,
+    /// The rail's travel (m): the largest amplitude.
+    travel_m: f64,
+    /// Pumping stops this long before the ground (s).
+    min_time_to_go_s: f64,
+    /// Time between replanning instants (s).
+    replan_s: f64,
+    /// Newton steps at each instant.
+    newton_steps: usize,
+}
+
+/// How a replanning instant went, for the record.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Replan {
+    /// Time of the instant (s).
+    pub t: f64,
+    /// The plan chosen.
+    pub plan: Plan,
+    /// Its predicted landing point (m), None if no rollout landed.
+    pub landing: Option<[f64; 2]>,
+    /// Rollouts flown at this instant.
+    pub rollouts: usize,
+}
+
+impl Planner {
+    /// A planner for the flight of `scenario` (its `[controller]` gives the target, the rail
+    /// and the planner's settings), the rollouts flown with `model`, in the steady wind
+    /// `wind_m_s` (x, y), over a rail of travel `travel_m` to ground at `ground_m`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        scenario: &Scenario,
+        model: FormulationKind,
+        wind_m_s: [f64; 2],
+        target: [f64; 2],
+        ground_m: f64,
+        travel_m: f64,
+        sample_rate_hz: f64,
+        min_time_to_go_s: f64,
+        replan_s: f64,
+        rtol: f64,
+    ) -> Self {
+        let mut base = scenario.clone();
+        base.controller = None;
+        base.sensors = None;
+        base.events.clear();
+        base.formulation = model;
+        base.run.output_interval_s = 0.0;
+        base.run.ground_altitude_m = Some(ground_m);
+        base.integrator.rtol = rtol;
+        base.integrator.atol = rtol;
+        base.initial.moving_with_air = false;
+        // what the SIMD lanes fly (the planner's model: constant gravity and density)
+        base.integrator.method = Method::Dop853;
+        base.environment.atmosphere = AtmosphereModel::Constant;
+        base.environment.gravity_model = GravityModel::Constant;
+        base.environment.wind = if wind_m_s == [0.0; 2] {
+            Vec::new()
+        } else {
+            vec![WindSpec::Steady {
+                velocity_m_s: [wind_m_s[0], wind_m_s[1], 0.0],
+            }]
+        };
+        Self {
+            base,
+            sample_rate_hz,
+            target,
+            ground_m,
+            travel_m,
+            min_time_to_go_s,
+            replan_s,
+            newton_steps: 2,
+        }
+    }
+
+    /// Time between replanning instants (s).
+    pub fn replan_s(&self) -> f64 {
+        self.replan_s
+    }
+
+    /// The wind (x, y) the rollouts fly in (m/s).
+    pub fn set_wind(&mut self, wind_m_s: [f64; 2]) {
+        self.base.environment.wind = if wind_m_s == [0.0; 2] {
+            Vec::new()
+        } else {
+            vec![WindSpec::Steady {
+                velocity_m_s: [wind_m_s[0], wind_m_s[1], 0.0],
+            }]
+        };
+    }
+
+    /// The flight left from the vehicle's state `obs` at time `t0`, as a scenario starting at
+    /// 0 (its initial conditions in the units of `[initial]`).
+    fn rest_of_flight(&self, obs: &Observation, t0: f64) -> Scenario {
+        let mut s = self.base.clone();
+        let deg = 1.0_f64.to_degrees();
+        let rev = 1.0 / std::f64::consts::TAU;
+        let i = &mut s.initial;
+        [i.x_m, i.y_m, i.z_m] = obs.position;
+        [i.vx_m_s, i.vy_m_s, i.vz_m_s] = obs.velocity;
+        i.theta_deg = obs.attitude[0] * deg;
+        i.phi_rev = obs.attitude[1] * rev;
+        i.psi_deg = obs.attitude[2] * deg;
+        i.theta_dot_deg_s = obs.attitude_rate[0] * deg;
+        i.phi_dot_rev_s = obs.attitude_rate[1] * rev;
+        i.psi_dot_deg_s = obs.attitude_rate[2] * deg;
+        s.run.duration_s = (self.base.run.duration_s - t0).max(0.0);
+        s
+    }
+
+    /// The predicted landing points of `plans` flown from the state `obs` at `t0`, the mass
+    /// driven by copies of `estimator` (last updated with `est`) and `servo`.
+    fn rollouts(
+        &self,
+        plans: &[Plan],
+        obs: &Observation,
+        est: &Estimate,
+        estimator: &Estimator,
+        servo: &RailServo,
+    ) -> Vec<Option<[f64; 2]>> {
+        let t0 = obs.t;
+        let scenario = self.rest_of_flight(obs, t0);
+        let scenarios: Vec<&Scenario> = plans.iter().map(|_| &scenario).collect();
+        let driver = |i: usize| -> Box<dyn Actuator<MassLaw>> {
+            Box::new(Rollout {
+                t0,
+                rate: self.sample_rate_hz,
+                ground_m: self.ground_m,
+                min_time_to_go_s: self.min_time_to_go_s,
+                plan: plans[i],
+                sensors: SensorSuite::new(&SensorsSpec::default()),
+                estimator: estimator.clone(),
+                first: Some(*est),
+                servo: *servo,
+            })
+        };
+        stepper::fly(&scenarios, &driver)
+            .into_iter()
+            .map(|f| {
+                let f = f.ok()?;
+                Some([f.impact_x_m?, f.impact_y_m?])
+            })
+            .collect()
+    }
+
+    fn miss(&self, landing: Option<[f64; 2]>) -> f64 {
+        landing.map_or(f64::INFINITY, |l| {
+            (l[0] - self.target[0]).hypot(l[1] - self.target[1])
+        })
+    }
+
+    /// `p` with its amplitude clamped to the travel.
+    fn clamp(&self, p: Plan) -> Plan {
+        let a = p[0].hypot(p[1]);
+        if a <= self.travel_m || a == 0.0 {
+            p
+        } else {
+            [p[0] * self.travel_m / a, p[1] * self.travel_m / a]
+        }
+    }
+
+    /// Chooses the plan at the state `obs` (the plant's estimate `est`, estimator and servo
+    /// as they stand at this instant), starting from `warm` (the last plan; None at the first
+    /// instant, which searches a ring first).
+    pub fn plan(
+        &self,
+        obs: &Observation,
+        est: &Estimate,
+        estimator: &Estimator,
+        servo: &RailServo,
+        warm: Option<Plan>,
+    ) -> Replan {
+        let mut rollouts = 0;
+        let mut fly = |plans: &[Plan]| {
+            rollouts += plans.len();
+            self.rollouts(plans, obs, est, estimator, servo)
+        };
+        // the starting set: the warm plan and no pumping, or a ring of pump vectors
+        let mut candidates: Vec<Plan> = vec![[0.0, 0.0]];
+        match warm {
+            Some(p) => candidates.push(p),
+            None => {
+                for a in [0.5 * self.travel_m, self.travel_m] {
+                    for k in 0..8 {
+                        let phase = std::f64::consts::TAU * k as f64 / 8.0;
+                        candidates.push([a * phase.cos(), a * phase.sin()]);
+                    }
+                }
+            }
+        }
+        let landed = fly(&candidates);
+        let (mut best, mut best_landing) = candidates
+            .iter()
+            .zip(&landed)
+            .min_by(|a, b| self.miss(*a.1).total_cmp(&self.miss(*b.1)))
+            .map(|(p, l)| (*p, *l))
+            .expect("at least one candidate");
+        // Newton steps on landing(p) = target, the Jacobian by finite differences
+        for _ in 0..self.newton_steps {
+            let Some(l0) = best_landing else { break };
+            if self.miss(best_landing) < 1e-3 {
+                break;
+            }
+            let h = 0.05 * self.travel_m;
+            let probes = [
+                self.clamp([best[0] + h, best[1]]),
+                self.clamp([best[0], best[1] + h]),
+            ];
+            let got = fly(&probes);
+            let (Some(lx), Some(ly)) = (got[0], got[1]) else {
+                break;
+            };
+            let (hx, hy) = (probes[0][0] - best[0], probes[1][1] - best[1]);
+            if hx == 0.0 || hy == 0.0 {
+                break;
+            }
+            // J = [dL/dpx dL/dpy], dp = J^-1 (target - L)
+            let j = [
+                [(lx[0] - l0[0]) / hx, (ly[0] - l0[0]) / hy],
+                [(lx[1] - l0[1]) / hx, (ly[1] - l0[1]) / hy],
+            ];
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if !det.is_finite() || det.abs() < 1e-12 {
+                break;
+            }
+            let r = [self.target[0] - l0[0], self.target[1] - l0[1]];
+            let dp = [
+                (j[1][1] * r[0] - j[0][1] * r[1]) / det,
+                (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
+            ];
+            // the full step and a half step, the nearer landing kept if nearer than now
+            let steps = [
+                self.clamp([best[0] + dp[0], best[1] + dp[1]]),
+                self.clamp([best[0] + 0.5 * dp[0], best[1] + 0.5 * dp[1]]),
+            ];
+            let got = fly(&steps);
+            let mut improved = false;
+            for (p, l) in steps.iter().zip(got) {
+                if self.miss(l) < self.miss(best_landing) {
+                    (best, best_landing) = (*p, l);
+                    improved = true;
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+        Replan {
+            t: obs.t,
+            plan: best,
+            landing: best_landing,
+            rollouts,
+        }
+    }
+}
+
+/// A rollout's actuator: the plant's sampling, estimator, pumping law and rail servo, copied
+/// at the replanning instant `t0` and run on in the rollout's own time (which starts at 0).
+struct Rollout {
+    t0: f64,
+    rate: f64,
+    ground_m: f64,
+    min_time_to_go_s: f64,
+    plan: Plan,
+    sensors: SensorSuite,
+    estimator: Estimator,
+    /// The plant's estimate at t0, which the first sample takes (the plant's estimator has
+    /// seen that instant's measurements already).
+    first: Option<Estimate>,
+    servo: RailServo,
+}
+
+impl Actuator<MassLaw> for Rollout {
+    fn next_breakpoint(&self, _t: f64) -> Option<f64> {
+        None
+    }
+
+    fn next_sample(&self, t: f64) -> Option<f64> {
+        Some(((t * self.rate).floor() + 1.0) / self.rate)
+    }
+
+    fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
+        let est = match self.first.take() {
+            Some(est) => est,
+            None => {
+                let mut at = *obs;
+                at.t += self.t0;
+                let m = self.sensors.read(&at);
+                self.estimator.update(&m)
+            }
+        };
+        let aim = Aim {
+            target: [0.0; 2],
+            ground_m: self.ground_m,
+            wind_m_s: [0.0; 2],
+        };
+        let tg = aim.time_to_go(&est);
+        let command = pump_command(self.plan, &est, tg, self.min_time_to_go_s);
+        self.servo.command(t_start, t_end, command)
+    }
+}
