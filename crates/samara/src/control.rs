@@ -25,6 +25,14 @@ pub trait Actuator<I> {
     /// The input for the segment [`t_start`, `t_end`), chosen from the observation at
     /// `t_start`. Called once per segment, in time order.
     fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> I;
+
+    /// Whether a flight in SIMD lanes may carry its step size over a segment start instead of
+    /// choosing its first step afresh by Hairer's heuristic (one evaluation fewer per segment,
+    /// and no small first steps): false by default, so a flight's steps are the scalar
+    /// path's. A planner's rollouts, which sample at the control rate, say true.
+    fn warm_restarts(&self) -> bool {
+        false
+    }
 }
 
 impl<I, A: Actuator<I> + ?Sized> Actuator<I> for Box<A> {
@@ -37,6 +45,9 @@ impl<I, A: Actuator<I> + ?Sized> Actuator<I> for Box<A> {
     fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> I {
         (**self).input(t_start, t_end, obs)
     }
+    fn warm_restarts(&self) -> bool {
+        (**self).warm_restarts()
+    }
 }
 
 impl<I, A: Actuator<I> + ?Sized> Actuator<I> for &mut A {
@@ -48,5 +59,8 @@ impl<I, A: Actuator<I> + ?Sized> Actuator<I> for &mut A {
     }
     fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> I {
         (**self).input(t_start, t_end, obs)
+    }
+    fn warm_restarts(&self) -> bool {
+        (**self).warm_restarts()
     }
 }

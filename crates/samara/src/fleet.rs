@@ -30,8 +30,6 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use rayon::prelude::*;
 
-use crate::actuator::MassLaw;
-use crate::control::Actuator;
 use crate::lanes::{self, LANES};
 use crate::scenario::Scenario;
 use crate::simulation::{self, RunOutput, SetupError};
@@ -113,7 +111,7 @@ impl<'a> Fleet<'a> {
                 let mut quiet = scenarios[i].clone();
                 quiet.run.output_interval_s = 0.0;
                 simulation::Simulation::new(&quiet)
-                    .actuator(Driven(driver(i)))
+                    .actuator(driver(i))
                     .record(false)
                     .run()
                     .map(|run| run.flight)
@@ -334,26 +332,6 @@ fn in_lanes(scenarios: &[&Scenario], indices: &[usize]) -> Vec<Result<FlightSumm
 /// The scenarios of `indices`.
 fn pick<'s>(scenarios: &[&'s Scenario], indices: &[usize]) -> Vec<&'s Scenario> {
     indices.iter().map(|&i| scenarios[i]).collect()
-}
-
-/// A caller's actuator as `Simulation::actuator` takes it.
-struct Driven(Box<dyn Actuator<MassLaw>>);
-
-impl Actuator<MassLaw> for Driven {
-    fn next_breakpoint(&self, t: f64) -> Option<f64> {
-        self.0.next_breakpoint(t)
-    }
-    fn next_sample(&self, t: f64) -> Option<f64> {
-        self.0.next_sample(t)
-    }
-    fn input(
-        &mut self,
-        t_start: f64,
-        t_end: f64,
-        obs: &crate::observation::Observation,
-    ) -> MassLaw {
-        self.0.input(t_start, t_end, obs)
-    }
 }
 
 /// `work()` inside a guard: a panic becomes [`RunError::Panicked`] with its message.

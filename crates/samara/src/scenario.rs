@@ -291,19 +291,19 @@ pub struct ControllerSpec {
     /// the SIMD lanes fly; the only one allowed for now.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<FormulationKind>,
-    /// Time between the `mpc` planner's replanning instants (s). Absent: 2
+    /// Time between the `mpc` planner's replanning instants (s). Absent: 3
     /// ([`ControllerSpec::replan_s`]).
     #[serde(default, skip_serializing_if = "Option::is_none", rename = "replan_s")]
     pub replan_interval_s: Option<f64>,
-    /// Relative (and absolute) tolerance of the `mpc` planner's rollouts. Absent: 1e-6.
+    /// Relative (and absolute) tolerance of the `mpc` planner's rollouts. Absent: 1e-5.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rollout_rtol: Option<f64>,
 }
 
 /// The `mpc` planner's replanning interval when the scenario gives none (s).
-pub const DEFAULT_REPLAN_S: f64 = 2.0;
+pub const DEFAULT_REPLAN_S: f64 = 3.0;
 /// The `mpc` planner's rollout tolerance when the scenario gives none.
-pub const DEFAULT_ROLLOUT_RTOL: f64 = 1e-6;
+pub const DEFAULT_ROLLOUT_RTOL: f64 = 1e-5;
 
 fn d_full() -> f64 {
     PhasePulseParams::default().full_pulse_distance_m

@@ -42,6 +42,10 @@ use crate::wind::WindSpec;
 use super::aim::Aim;
 use super::rail::RailServo;
 
+/// A predicted miss below which a replanning instant keeps its plan without Newton steps (m):
+/// well inside the 0.1 m the law is tested to, and a few times the rollouts' own error.
+pub const GOOD_ENOUGH_M: f64 = 0.005;
+
 /// A plan: the pump vector (A cos(phase), A sin(phase)) (m).
 pub type Plan = [f64; 2];
 
@@ -139,7 +143,7 @@ impl Planner {
             travel_m,
             min_time_to_go_s,
             replan_s,
-            newton_steps: 2,
+            newton_steps: 3,
         }
     }
 
@@ -231,7 +235,7 @@ impl Planner {
 
     /// Chooses the plan at the state `obs` (the plant's estimate `est`, estimator and servo
     /// as they stand at this instant), starting from `warm` (the last plan; None at the first
-    /// instant, which searches a ring first).
+    /// instant, which searches a ring first). Each batch of rollouts fills the four lanes.
     pub fn plan(
         &self,
         obs: &Observation,
@@ -245,50 +249,62 @@ impl Planner {
             rollouts += plans.len();
             self.rollouts(plans, obs, est, estimator, servo)
         };
-        // the starting set: the warm plan and no pumping, or a ring of pump vectors
-        let mut candidates: Vec<Plan> = vec![[0.0, 0.0]];
+        let mut best: (Plan, Option<[f64; 2]>) = ([0.0; 2], None);
+        let consider =
+            |best: &mut (Plan, Option<[f64; 2]>), plans: &[Plan], got: &[Option<[f64; 2]>]| {
+                for (p, l) in plans.iter().zip(got) {
+                    if self.miss(*l) < self.miss(best.1) {
+                        *best = (*p, *l);
+                    }
+                }
+            };
+        // the landing point's Jacobian against the pump vector
+        let mut jacobian: Option<[[f64; 2]; 2]> = None;
         match warm {
-            Some(p) => candidates.push(p),
             None => {
-                for a in [0.5 * self.travel_m, self.travel_m] {
-                    for k in 0..8 {
-                        let phase = std::f64::consts::TAU * k as f64 / 8.0;
-                        candidates.push([a * phase.cos(), a * phase.sin()]);
+                // no pumping and a ring of seven pump vectors (two batches of four); the
+                // landing points fitted by a plane, L(p) = L0 + J p (least squares), for the
+                // first Newton step
+                let a = 0.7 * self.travel_m;
+                let mut plans = vec![[0.0; 2]];
+                for k in 0..7 {
+                    let phase = std::f64::consts::TAU * k as f64 / 7.0;
+                    plans.push([a * phase.cos(), a * phase.sin()]);
+                }
+                let got = fly(&plans);
+                consider(&mut best, &plans, &got);
+                jacobian = fit_plane(&plans, &got);
+            }
+            Some(p) => {
+                // the warm plan and two probes for the Jacobian (one batch)
+                let h = 0.05 * self.travel_m;
+                let plans = [
+                    p,
+                    self.clamp([p[0] + h, p[1]]),
+                    self.clamp([p[0], p[1] + h]),
+                ];
+                let got = fly(&plans);
+                consider(&mut best, &plans[..1], &got[..1]);
+                if let (Some(l0), Some(lx), Some(ly)) = (got[0], got[1], got[2]) {
+                    let (hx, hy) = (plans[1][0] - p[0], plans[2][1] - p[1]);
+                    if hx != 0.0 && hy != 0.0 {
+                        jacobian = Some([
+                            [(lx[0] - l0[0]) / hx, (ly[0] - l0[0]) / hy],
+                            [(lx[1] - l0[1]) / hx, (ly[1] - l0[1]) / hy],
+                        ]);
                     }
                 }
             }
         }
-        let landed = fly(&candidates);
-        let (mut best, mut best_landing) = candidates
-            .iter()
-            .zip(&landed)
-            .min_by(|a, b| self.miss(*a.1).total_cmp(&self.miss(*b.1)))
-            .map(|(p, l)| (*p, *l))
-            .expect("at least one candidate");
-        // Newton steps on landing(p) = target, the Jacobian by finite differences
+        // Newton steps on L(p) = target along the Jacobian, four step lengths a batch, the
+        // nearest landing kept; the Jacobian refreshed by Broyden's update from the step taken
         for _ in 0..self.newton_steps {
-            let Some(l0) = best_landing else { break };
-            if self.miss(best_landing) < 1e-3 {
-                break;
-            }
-            let h = 0.05 * self.travel_m;
-            let probes = [
-                self.clamp([best[0] + h, best[1]]),
-                self.clamp([best[0], best[1] + h]),
-            ];
-            let got = fly(&probes);
-            let (Some(lx), Some(ly)) = (got[0], got[1]) else {
+            let (Some(j), Some(l0)) = (jacobian, best.1) else {
                 break;
             };
-            let (hx, hy) = (probes[0][0] - best[0], probes[1][1] - best[1]);
-            if hx == 0.0 || hy == 0.0 {
+            if self.miss(best.1) < GOOD_ENOUGH_M {
                 break;
             }
-            // J = [dL/dpx dL/dpy], dp = J^-1 (target - L)
-            let j = [
-                [(lx[0] - l0[0]) / hx, (ly[0] - l0[0]) / hy],
-                [(lx[1] - l0[1]) / hx, (ly[1] - l0[1]) / hy],
-            ];
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
             if !det.is_finite() || det.abs() < 1e-12 {
                 break;
@@ -298,30 +314,87 @@ impl Planner {
                 (j[1][1] * r[0] - j[0][1] * r[1]) / det,
                 (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
             ];
-            // the full step and a half step, the nearer landing kept if nearer than now
-            let steps = [
-                self.clamp([best[0] + dp[0], best[1] + dp[1]]),
-                self.clamp([best[0] + 0.5 * dp[0], best[1] + 0.5 * dp[1]]),
-            ];
-            let got = fly(&steps);
-            let mut improved = false;
-            for (p, l) in steps.iter().zip(got) {
-                if self.miss(l) < self.miss(best_landing) {
-                    (best, best_landing) = (*p, l);
-                    improved = true;
-                }
-            }
-            if !improved {
+            let p0 = best.0;
+            let plans: Vec<Plan> = [1.0, 0.5, 0.75, 1.25]
+                .iter()
+                .map(|f| self.clamp([p0[0] + f * dp[0], p0[1] + f * dp[1]]))
+                .collect();
+            let got = fly(&plans);
+            let before = self.miss(best.1);
+            consider(&mut best, &plans, &got);
+            if self.miss(best.1) >= before {
                 break;
+            }
+            // Broyden: J += (dL - J dp) dp^T / |dp|^2 over the step taken
+            let (p1, l1) = (best.0, best.1.expect("a nearer landing"));
+            let d = [p1[0] - p0[0], p1[1] - p0[1]];
+            let n2 = d[0] * d[0] + d[1] * d[1];
+            if n2 > 0.0 {
+                let dl = [l1[0] - l0[0], l1[1] - l0[1]];
+                let jd = [
+                    j[0][0] * d[0] + j[0][1] * d[1],
+                    j[1][0] * d[0] + j[1][1] * d[1],
+                ];
+                let u = [(dl[0] - jd[0]) / n2, (dl[1] - jd[1]) / n2];
+                jacobian = Some([
+                    [j[0][0] + u[0] * d[0], j[0][1] + u[0] * d[1]],
+                    [j[1][0] + u[1] * d[0], j[1][1] + u[1] * d[1]],
+                ]);
             }
         }
         Replan {
             t: obs.t,
-            plan: best,
-            landing: best_landing,
+            plan: best.0,
+            landing: best.1,
             rollouts,
         }
     }
+}
+
+/// The least-squares plane L(p) = L0 + J p through the landed points of `plans`: its J, None
+/// with fewer than three landings or a degenerate spread.
+fn fit_plane(plans: &[Plan], got: &[Option<[f64; 2]>]) -> Option<[[f64; 2]; 2]> {
+    let pts: Vec<(Plan, [f64; 2])> = plans
+        .iter()
+        .zip(got)
+        .filter_map(|(p, l)| Some((*p, (*l)?)))
+        .collect();
+    if pts.len() < 3 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let (mut px, mut py, mut lx, mut ly) = (0.0, 0.0, 0.0, 0.0);
+    for (p, l) in &pts {
+        (px, py, lx, ly) = (px + p[0] / n, py + p[1] / n, lx + l[0] / n, ly + l[1] / n);
+    }
+    // normal equations of the centred fit: J^T = S_pp^-1 S_pl
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    let mut spl = [[0.0; 2]; 2];
+    for (p, l) in &pts {
+        let (dx, dy) = (p[0] - px, p[1] - py);
+        let (ex, ey) = (l[0] - lx, l[1] - ly);
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+        spl[0][0] += dx * ex;
+        spl[0][1] += dx * ey;
+        spl[1][0] += dy * ex;
+        spl[1][1] += dy * ey;
+    }
+    let det = sxx * syy - sxy * sxy;
+    if !det.is_finite() || det <= 0.0 {
+        return None;
+    }
+    // rows of S_pp^-1 S_pl are dL/dpx and dL/dpy
+    let dx = [
+        (syy * spl[0][0] - sxy * spl[1][0]) / det,
+        (syy * spl[0][1] - sxy * spl[1][1]) / det,
+    ];
+    let dy = [
+        (-sxy * spl[0][0] + sxx * spl[1][0]) / det,
+        (-sxy * spl[0][1] + sxx * spl[1][1]) / det,
+    ];
+    Some([[dx[0], dy[0]], [dx[1], dy[1]]])
 }
 
 /// A rollout's actuator: the plant's sampling, estimator, pumping law and rail servo, copied
@@ -367,5 +440,9 @@ impl Actuator<MassLaw> for Rollout {
         let tg = aim.time_to_go(&est);
         let command = pump_command(self.plan, &est, tg, self.min_time_to_go_s);
         self.servo.command(t_start, t_end, command)
+    }
+
+    fn warm_restarts(&self) -> bool {
+        true
     }
 }

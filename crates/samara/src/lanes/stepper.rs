@@ -67,6 +67,9 @@ struct Flight {
     varying: bool,
     /// Started or restarted, its first derivative and step not yet taken ([`Batch::prime`]).
     pending: bool,
+    /// Restarted keeping its step size ([`Actuator::warm_restarts`]): no initial-step
+    /// heuristic at the restart.
+    warm: bool,
     /// The caller's ([`Driver`]).
     actuator: Box<dyn Actuator<MassLaw>>,
     law: MassLaw,
@@ -236,6 +239,7 @@ impl Batch {
             index,
             varying: model.air.wind.uniform().is_none(),
             pending: false,
+            warm: false,
             model,
             actuator,
             law,
@@ -294,6 +298,8 @@ impl Batch {
         fl.dense = None;
         fl.tiny_h = tiny_step(t0, t_end);
         fl.pending = true;
+        // a restart with a step size to keep (never the flight's start, where h is 0)
+        fl.warm = fl.h > 0.0 && fl.actuator.warm_restarts();
         if let Some(rec) = fl.rec.as_mut() {
             // a sample that falls on the segment start (the state itself)
             let (sampler, recorder) = (&mut rec.sampler, &mut rec.recorder);
@@ -326,7 +332,9 @@ impl Batch {
         let mut ts = self.t;
         let mut ys = self.y;
         let mut trials: [Option<InitialStep<12>>; LANES] = [None; LANES];
-        for l in (0..LANES).filter(|&l| pending[l]) {
+        let warm: [bool; LANES] =
+            std::array::from_fn(|l| pending[l] && self.flights[l].as_ref().is_some_and(|f| f.warm));
+        for l in (0..LANES).filter(|&l| pending[l] && !warm[l]) {
             let fl = self.flights[l]
                 .as_ref()
                 .expect("a pending lane has a flight");
@@ -340,8 +348,21 @@ impl Batch {
             trials[l] = Some(trial);
         }
         let mut f1 = [[0.0; LANES]; 12];
-        self.model
-            .derivative_in(&ts, &ys, &self.laws, &winds, &mut f1);
+        if trials.iter().any(Option::is_some) {
+            self.model
+                .derivative_in(&ts, &ys, &self.laws, &winds, &mut f1);
+        }
+        for l in (0..LANES).filter(|&l| warm[l]) {
+            // the step size carried over (the step is cut to the segment's end)
+            let fl = self.flights[l]
+                .as_mut()
+                .expect("a pending lane has a flight");
+            fl.evaluations += 1;
+            fl.pending = false;
+            for n in 0..12 {
+                self.f_now[n][l] = f0[n][l];
+            }
+        }
         for l in 0..LANES {
             let Some(trial) = trials[l] else { continue };
             let (y0, f0l) = (Self::lane_state(&self.y, l), Self::lane_state(&f0, l));
