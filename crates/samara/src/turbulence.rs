@@ -1,10 +1,14 @@
-//! Atmospheric turbulence as a frozen field carried by the mean wind (Taylor's hypothesis).
+//! Atmospheric turbulence: a three-dimensional field that evolves in time, with the intensities
+//! and scale lengths of MIL-F-8785C's low-altitude model at the height of each sample.
 //!
-//! The field is a deterministic, seeded, precomputed 1-D spatial series of the three velocity
-//! components along the mean-wind direction. The caller evaluates it at the advection
-//! coordinate `xi = (horizontal position) . e_wind - U t` (m), rotates the components
-//! (along-wind, cross-wind, up) into the inertial frame and scales them by the intensities
-//! of [`low_altitude`]. This module provides unit-variance series and the formulas.
+//! [`TurbulenceField`] is a sum of random Fourier modes (Kraichnan 1970; the random flow
+//! generation of Smirnov, Shi & Celik 2001 and its height-dependent form in Huang, Li & Wu
+//! 2010): wavevectors drawn over the 3-D energy spectrum of the Dryden or von Kármán form, each
+//! mode with its own random frequency so that the air a vehicle is carried along with
+//! decorrelates on Hanna's (1982) Lagrangian time scale 0.5 z / sigma_w, and carried by the
+//! wind at 20 ft. It can be evaluated anywhere in space and time, costs O(modes) per
+//! evaluation, allocates nothing, and its memory does not depend on the flight. See
+//! `docs/model.md` (turbulence) for the choice and its limits.
 //!
 //! Sources: MIL-F-8785C §3.7 (continuous random turbulence: Dryden and von Kármán forms, the
 //! low-altitude model for h < 1000 ft) and MIL-HDBK-1797 (the von Kármán forms with the
@@ -12,12 +16,12 @@
 //! here is SI, converted at the edges with [`FT_TO_M`] and [`KT_TO_M_S`].
 //!
 //! ```
-//! use samara::turbulence::{low_altitude, FrozenTurbulence, Severity, SpectrumForm};
-//! let (sigma, scales) = low_altitude(10.0, Severity::Light.wind_20ft_m_s());
-//! let field = FrozenTurbulence::new(SpectrumForm::VonKarman, scales, 200.0, 0.05, 7);
-//! let (unit, _d_dxi) = field.at(-12.3);
-//! let gust_up_m_s = sigma[2] * unit[2];
-//! assert!(gust_up_m_s.is_finite());
+//! use samara::turbulence::{FieldSpec, Severity, SpectrumForm, TurbulenceField};
+//! let spec = FieldSpec::new(SpectrumForm::VonKarman, Severity::Light.wind_20ft_m_s(), 7);
+//! let field = TurbulenceField::new(spec);
+//! // at t = 2 s, (x, y) = (-12.3, 4) m, 10 m above ground; derivative along the vertical
+//! let (gust_m_s, _d_ds) = field.at(2.0, -12.3, 4.0, 10.0, &[0.0, 0.0, 1.0]);
+//! assert!(gust_m_s.iter().all(|g| g.is_finite()));
 //! ```
 
 use std::f64::consts::PI;
@@ -25,8 +29,6 @@ use std::sync::{Arc, Mutex};
 
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rustfft::num_complex::Complex;
-use rustfft::FftPlannerScalar;
 
 /// One international foot in metres (exact).
 pub const FT_TO_M: f64 = 0.3048;
@@ -35,14 +37,6 @@ pub const KT_TO_M_S: f64 = 1852.0 / 3600.0;
 /// The von Kármán constant `a` in `(1 + (a L k)^2)` (MIL-HDBK-1797): the rounding of
 /// Γ(1/3) / (√π Γ(5/6)) = 1.33898..., so the von Kármán spectra integrate to 1 within 1e-5.
 pub const VON_KARMAN_A: f64 = 1.339;
-/// The most grid points a [`FrozenTurbulence`] uses (2^24: 384 MiB of `f64` triples); a
-/// longer request gets this many points and a shorter period (see [`FrozenTurbulence::period_m`]).
-pub const MAX_POINTS: usize = 1 << 24;
-/// The fewest grid points a [`FrozenTurbulence`] uses.
-pub const MIN_POINTS: usize = 16;
-/// The period is at least this many times the largest scale length.
-pub const MIN_PERIOD_SCALES: f64 = 8.0;
-
 /// The shape of the turbulence spectra (MIL-F-8785C §3.7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SpectrumForm {
@@ -147,126 +141,236 @@ pub fn integral_scale(component: usize, l_m: f64) -> f64 {
     }
 }
 
-/// Checks the inputs of [`FrozenTurbulence::new`]: every scale length finite and > 0, the
-/// length finite and > 0, the spacing finite and > 0. The error names the first bad input.
-pub fn validate(scales_m: [f64; 3], length_m: f64, dx_m: f64) -> Result<(), String> {
-    for (c, l) in scales_m.iter().enumerate() {
-        if !(l.is_finite() && *l > 0.0) {
-            return Err(format!("scales_m[{c}] must be finite and > 0 (m), got {l}"));
+/// The lowest height of the low-altitude model (m): 10 ft. Below it [`low_altitude`] holds its
+/// values, and so does a [`TurbulenceField`]'s amplitude table.
+pub const H_MIN_M: f64 = 10.0 * FT_TO_M;
+/// The highest height of the low-altitude model (m): 1000 ft, where it meets the isotropic
+/// medium-altitude values. Above it the values are held.
+pub const H_MAX_M: f64 = 1000.0 * FT_TO_M;
+/// Heights of a [`TurbulenceField`]'s amplitude table: uniform in ln h over
+/// [[`H_MIN_M`], [`H_MAX_M`]] (ln 100 / 32: one level every 15 % of height); the amplitudes are
+/// linear in ln h between them.
+pub const LEVELS: usize = 33;
+/// Modes evaluated side by side ([`crate::trig::sin_cos_lanes`] width); the mode counts are
+/// rounded up to a multiple of it.
+pub const LANES: usize = 8;
+/// The default number of Fourier modes per mode set (one set for the horizontal components,
+/// one for the vertical).
+pub const DEFAULT_MODES: usize = 32;
+/// The allowed numbers of modes per set: at most 4096 (a field of about 13 MB).
+pub const MODES_RANGE: (usize, usize) = (8, 4096);
+/// The default smallest eddy (m): the wavelength 2 pi / k_max of the shortest mode.
+pub const DEFAULT_SMALLEST_EDDY_M: f64 = 1.0;
+/// The allowed smallest eddies (m).
+pub const SMALLEST_EDDY_RANGE_M: (f64, f64) = (0.05, 10.0);
+/// The longest mode has k_min = this / (largest scale length): the Dryden and von Kármán
+/// energy spectra hold about 1e-4 of their energy below it.
+pub const K_MIN_TIMES_L: f64 = 0.2;
+/// 4 / (3 pi): for isotropic turbulence the longitudinal integral scale L is
+/// (3 pi / 4) int E(k)/k dk / int E(k) dk (Pope 2000, eq. 6.213), so the energy-weighted mean
+/// of 1/k is this times L, for the Dryden and the von Kármán forms alike.
+pub const MEAN_INVERSE_K_PER_L: f64 = 4.0 / (3.0 * PI);
+/// Hanna (1982), neutral surface layer: T_L = 0.5 z / sigma_w for each component.
+pub const HANNA_T_L_COEFF: f64 = 0.5;
+
+/// What a [`TurbulenceField`] is built from; two equal specifications give the same field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldSpec {
+    /// Spectrum form.
+    pub form: SpectrumForm,
+    /// The wind at 20 ft (m/s), which sets the intensities; it also carries the field
+    /// (Taylor's hypothesis for the eddies, with their own evolution on top).
+    pub w20_m_s: f64,
+    /// Direction the field is carried towards (rad from +x towards +y).
+    pub toward_rad: f64,
+    /// None: the scale lengths of the height of each sample (MIL-F-8785C low altitude). Some(h):
+    /// those of height h everywhere (a homogeneous field but for the intensities).
+    pub scale_height_m: Option<f64>,
+    /// Fourier modes per set (horizontal, vertical); rounded up to a multiple of [`LANES`].
+    pub modes: usize,
+    /// Wavelength of the shortest mode (m).
+    pub smallest_eddy_m: f64,
+    /// Seed of the modes' random wavevectors, directions, phases and frequencies.
+    pub seed: u64,
+}
+
+impl FieldSpec {
+    /// A field of `form` and wind at 20 ft `w20_m_s`, carried towards +x, with height-dependent
+    /// scales, [`DEFAULT_MODES`] and [`DEFAULT_SMALLEST_EDDY_M`].
+    pub fn new(form: SpectrumForm, w20_m_s: f64, seed: u64) -> Self {
+        FieldSpec {
+            form,
+            w20_m_s,
+            toward_rad: 0.0,
+            scale_height_m: None,
+            modes: DEFAULT_MODES,
+            smallest_eddy_m: DEFAULT_SMALLEST_EDDY_M,
+            seed,
         }
     }
-    if !(length_m.is_finite() && length_m > 0.0) {
-        return Err(format!(
-            "length_m must be finite and > 0 (m), got {length_m}"
-        ));
+
+    /// Checks the values: `w20_m_s` finite and >= 0, `toward_rad` finite, `scale_height_m`
+    /// finite and > 0, `modes` in [`MODES_RANGE`], `smallest_eddy_m` in
+    /// [`SMALLEST_EDDY_RANGE_M`]. The error names the first bad field.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.w20_m_s.is_finite() && self.w20_m_s >= 0.0) {
+            return Err(format!(
+                "w20_m_s must be finite and >= 0, got {}",
+                self.w20_m_s
+            ));
+        }
+        if !self.toward_rad.is_finite() {
+            return Err(format!(
+                "toward_rad must be finite, got {}",
+                self.toward_rad
+            ));
+        }
+        if let Some(h) = self.scale_height_m {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(format!("scale_height_m must be finite and > 0, got {h}"));
+            }
+        }
+        if !(MODES_RANGE.0..=MODES_RANGE.1).contains(&self.modes) {
+            return Err(format!(
+                "modes must be in [{}, {}], got {}",
+                MODES_RANGE.0, MODES_RANGE.1, self.modes
+            ));
+        }
+        let (lo, hi) = SMALLEST_EDDY_RANGE_M;
+        if !(self.smallest_eddy_m >= lo && self.smallest_eddy_m <= hi) {
+            return Err(format!(
+                "smallest_eddy_m must be in [{lo}, {hi}] m, got {}",
+                self.smallest_eddy_m
+            ));
+        }
+        Ok(())
     }
-    if !(dx_m.is_finite() && dx_m > 0.0) {
-        return Err(format!("dx_m must be finite and > 0 (m), got {dx_m}"));
+
+    fn key(&self) -> [u64; 7] {
+        [
+            self.form as u64,
+            self.w20_m_s.to_bits(),
+            self.toward_rad.to_bits(),
+            self.scale_height_m.map_or(u64::MAX, f64::to_bits),
+            self.modes as u64,
+            self.smallest_eddy_m.to_bits(),
+            self.seed,
+        ]
     }
-    Ok(())
 }
 
-/// The number of grid points [`FrozenTurbulence::new`] uses for these inputs: the next power
-/// of two >= max(`length_m`, 8 x largest scale) / `dx_m`, at least [`MIN_POINTS`] and at most
-/// [`MAX_POINTS`]. Memory is 24 bytes per point. Invalid inputs (see [`validate`]) give
-/// [`MIN_POINTS`].
-pub fn grid_points(scales_m: [f64; 3], length_m: f64, dx_m: f64) -> usize {
-    if validate(scales_m, length_m, dx_m).is_err() {
-        return MIN_POINTS;
-    }
-    let l_max = scales_m.iter().copied().fold(0.0, f64::max);
-    let span = length_m.max(MIN_PERIOD_SCALES * l_max);
-    // A relative 1e-12 slack so that a span of exactly 2^k dx is not pushed to 2^(k+1) by
-    // rounding in the division.
-    let cells = (span / dx_m) * (1.0 - 1e-12);
-    if cells >= MAX_POINTS as f64 {
-        return MAX_POINTS;
-    }
-    (cells.ceil() as usize)
-        .next_power_of_two()
-        .clamp(MIN_POINTS, MAX_POINTS)
+/// Four modes' wavevectors (rad/m), phase rates (rad/s) and phases (rad), side by side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Chunk {
+    kx: [f64; LANES],
+    ky: [f64; LANES],
+    kz: [f64; LANES],
+    /// omega_n - U k_n . e: the mode's own frequency, and its being carried by the mean wind.
+    rate: [f64; LANES],
+    phase: [f64; LANES],
 }
 
-/// A frozen, periodic, unit-variance turbulence field: three independent components
-/// (along-wind u, cross-wind v, up w) sampled on a uniform grid along the mean-wind
-/// direction, interpolated by [`FrozenTurbulence::at`].
+/// One set of modes and its amplitudes: `C` inertial components per mode.
+#[derive(Clone, Debug, PartialEq)]
+struct ModeSet<const C: usize> {
+    chunks: Vec<Chunk>,
+    /// `amp[level * chunks.len() + chunk][c]`: the amplitude (m/s) of component c of the four
+    /// modes at table level `level`.
+    amp: Vec<[[f64; LANES]; C]>,
+    /// Each mode's wavenumber |k| (rad/m), Gaussian frequency std (rad/s) and 1-D time scale
+    /// T_n (s), for the record.
+    k: Vec<f64>,
+    freq_sd: Vec<f64>,
+}
+
+/// A three-dimensional, time-evolving turbulence field of MIL-F-8785C's low-altitude model:
+/// random Fourier modes (Kraichnan 1970; Smirnov, Shi & Celik 2001; Huang, Li & Wu 2010) with
+/// height-dependent amplitudes.
 ///
-/// Generated by deterministic-amplitude, random-phase spectral synthesis: each positive
-/// wavenumber bin k_j = 2 pi j / (N dx), j = 1 .. N/2 - 1, carries the variance
-/// Phi(k_j) dk of the target one-sided [`spectrum`] (renormalised so that the bins sum to
-/// exactly 1) with a phase uniform on [0, 2 pi); the mean (j = 0) and the Nyquist bin are
-/// empty. Over one period the grid's variance and spectrum therefore match the target exactly;
-/// the content at wavelengths longer than the period (k < pi / period) is missing and, through
-/// the renormalisation, redistributed over the resolved bins, so choose the period much longer
-/// than the largest scale when the low-wavenumber end matters (see [`MIN_PERIOD_SCALES`]).
-#[derive(Clone)]
-pub struct FrozenTurbulence {
-    form: SpectrumForm,
-    scales_m: [f64; 3],
-    dx_m: f64,
-    inv_dx: f64,
-    mask: usize,
-    resolved: [f64; 3],
-    nodes: Vec<[f64; 3]>,
+/// u(x, t) = sum_n a_n(h) cos(k_n . x + (omega_n - U k_n . e) t + phi_n), in two sets of
+/// modes: one for the horizontal components (scale L_u = L_v), one for the vertical (L_w).
+/// - wavenumbers |k_n| log-spaced over [[`K_MIN_TIMES_L`] / L_max, 2 pi / smallest eddy], one
+///   per shell at a random place in it; directions uniform on the sphere; each mode's velocity
+///   direction zeta_n random in the plane normal to k_n (divergence-free per mode);
+/// - amplitudes a_n(h) from the isotropic 3-D energy spectrum E(k; L(h)) of the form
+///   (Dryden: (Lk)^4 / (1 + (Lk)^2)^3, von Kármán: (aLk)^4 / (1 + (aLk)^2)^(17/6)), times the
+///   shell width, then each component renormalised at each table height so that its variance
+///   is exactly sigma(h)^2 of [`low_altitude`] (the one-dimensional spectra along any line are
+///   then the standard's longitudinal and transverse forms, in expectation);
+/// - the field is carried at U = W20 along e (Taylor), and each mode evolves with a random
+///   frequency omega_n ~ N(0, s_n^2) (Smirnov et al. 2001), so a probe carried by the mean wind
+///   sees mode n decorrelate as exp(-s_n^2 tau^2 / 2), time scale T_n = sqrt(pi/2) / s_n; T_n is
+///   set so that the energy-weighted time scale at height h is Hanna's (1982) Lagrangian time
+///   scale 0.5 h / sigma_w: T_n = 0.5 h*(k_n) / sigma_w with h* the height whose scale length
+///   L satisfies (4 / 3 pi) L k_n = 1 (the energy-weighted mean of 1/k is (4 / 3 pi) L).
+///
+/// Evaluation is allocation-free and costs O(modes); memory is O(modes x [`LEVELS`]),
+/// independent of the flight's length and of the wind speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TurbulenceField {
+    spec: FieldSpec,
+    horizontal: ModeSet<2>,
+    vertical: ModeSet<1>,
+    ln_h0: f64,
+    inv_dln: f64,
+    /// Whether this CPU runs the AVX2 build of the sums (the same operations four at a time,
+    /// no fused multiply-add, so the same bits as the portable build).
+    avx2: bool,
 }
 
-impl std::fmt::Debug for FrozenTurbulence {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("FrozenTurbulence")
-            .field("form", &self.form)
-            .field("scales_m", &self.scales_m)
-            .field("dx_m", &self.dx_m)
-            .field("len", &self.nodes.len())
-            .field("period_m", &self.period_m())
-            .finish_non_exhaustive()
-    }
-}
+/// The fields [`TurbulenceField::shared`] keeps, newest last.
+static SHARED: Mutex<Vec<([u64; 7], Arc<TurbulenceField>)>> = Mutex::new(Vec::new());
 
-/// The fields [`FrozenTurbulence::shared`] keeps, newest last.
-static SHARED: Mutex<Vec<(FieldKey, Arc<FrozenTurbulence>)>> = Mutex::new(Vec::new());
-
-/// The most fields [`FrozenTurbulence::shared`] keeps.
+/// The most fields [`TurbulenceField::shared`] keeps (each at most about 13 MB).
 pub const SHARED_FIELDS: usize = 16;
 
-/// The largest field [`FrozenTurbulence::shared`] keeps (grid points: 24 MiB of `f64`
-/// triples); a larger one is built for its caller alone.
-pub const SHARED_MAX_POINTS: usize = 1 << 20;
-
-/// The most grid points [`FrozenTurbulence::shared`] keeps in all (96 MiB of `f64` triples):
-/// the oldest fields go first.
-pub const SHARED_TOTAL_POINTS: usize = 1 << 22;
-
-/// The inputs of [`FrozenTurbulence::new`], compared bit for bit.
-#[derive(Clone, Copy, PartialEq, Eq)]
-struct FieldKey {
-    form: SpectrumForm,
-    scales_m: [u64; 3],
-    length_m: u64,
-    dx_m: u64,
-    seed: u64,
+/// Whether the CPU has AVX2 (cached by std).
+fn avx2_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
-impl FrozenTurbulence {
-    /// [`FrozenTurbulence::new`], shared: the field of the same inputs (bit for bit) built
-    /// earlier in this process if it is among the last [`SHARED_FIELDS`] asked for, else a new
-    /// one. The field is a pure function of its inputs, so sharing changes no value; it saves
-    /// the spectral synthesis (several ms) when several flights fly the same air (the vehicles
-    /// of a study in one seed's turbulence). Fields over [`SHARED_MAX_POINTS`] are not kept, and
-    /// all kept fields hold at most [`SHARED_TOTAL_POINTS`].
-    pub fn shared(
-        form: SpectrumForm,
-        scales_m: [f64; 3],
-        length_m: f64,
-        dx_m: f64,
-        seed: u64,
-    ) -> Arc<Self> {
-        let key = FieldKey {
-            form,
-            scales_m: scales_m.map(f64::to_bits),
-            length_m: length_m.to_bits(),
-            dx_m: dx_m.to_bits(),
-            seed,
-        };
+/// A uniform [0, 1) number from 53 random bits (explicit, so the mapping is ours to keep).
+fn uniform(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// The shape of the isotropic 3-D energy spectrum E(k) of scale length `l` (unnormalised).
+fn energy_shape(form: SpectrumForm, l: f64, k: f64) -> f64 {
+    match form {
+        // Dryden: f(r) = exp(-r/L) <=> E ~ (Lk)^4 / (1 + (Lk)^2)^3
+        SpectrumForm::Dryden => {
+            let x2 = (l * k).powi(2);
+            x2 * x2 / (1.0 + x2).powi(3)
+        }
+        // von Kármán (MIL-HDBK-1797): E ~ (aLk)^4 / (1 + (aLk)^2)^(17/6)
+        SpectrumForm::VonKarman => {
+            let x2 = (VON_KARMAN_A * l * k).powi(2);
+            x2 * x2 / (1.0 + x2).powf(17.0 / 6.0)
+        }
+    }
+}
+
+/// Scale lengths (L_uv, L_w) and intensities (sigma_uv, sigma_w) of `spec` at height `h`.
+fn scales_at(spec: &FieldSpec, h: f64) -> ([f64; 2], [f64; 2]) {
+    let (sigma, _) = low_altitude(h, spec.w20_m_s);
+    let (_, l) = low_altitude(spec.scale_height_m.unwrap_or(h), spec.w20_m_s);
+    ([l[0], l[2]], [sigma[0], sigma[2]])
+}
+
+impl TurbulenceField {
+    /// [`TurbulenceField::new`], shared: the field of the same specification (bit for bit)
+    /// built earlier in this process if it is among the last [`SHARED_FIELDS`] asked for, else
+    /// a new one. A field is a pure function of its specification, so sharing changes no value;
+    /// every flight naming the same field and seed flies in the same air.
+    pub fn shared(spec: FieldSpec) -> Arc<Self> {
+        let key = spec.key();
         let lock = || {
             SHARED
                 .lock()
@@ -276,227 +380,363 @@ impl FrozenTurbulence {
             return Arc::clone(f);
         }
         // built outside the lock: two threads may build the same field once each
-        let field = Arc::new(Self::new(form, scales_m, length_m, dx_m, seed));
-        if field.nodes.len() <= SHARED_MAX_POINTS {
-            let mut kept = lock();
-            if !kept.iter().any(|(k, _)| *k == key) {
-                let points = |kept: &[(FieldKey, Arc<Self>)]| {
-                    kept.iter().map(|(_, f)| f.nodes.len()).sum::<usize>()
-                };
-                while !kept.is_empty()
-                    && (kept.len() >= SHARED_FIELDS
-                        || points(&kept) + field.nodes.len() > SHARED_TOTAL_POINTS)
-                {
-                    kept.remove(0);
-                }
-                kept.push((key, Arc::clone(&field)));
+        let field = Arc::new(Self::new(spec));
+        let mut kept = lock();
+        if !kept.iter().any(|(k, _)| *k == key) {
+            if kept.len() >= SHARED_FIELDS {
+                kept.remove(0);
             }
+            kept.push((key, Arc::clone(&field)));
         }
         field
     }
 
-    /// Unit-variance series of the three components over at least `length_m` of air (it is
-    /// periodic beyond), spacing `dx_m`, scale lengths `scales_m`, generated from `seed`.
+    /// The field of `spec` (see the type's notes). Valid input: see [`FieldSpec::validate`];
+    /// debug builds assert it, release builds return a field whose values are all NaN.
     ///
-    /// Valid inputs: every scale finite and > 0, `length_m` finite and > 0, `dx_m` finite
-    /// and > 0 (check with [`validate`]). Debug builds assert them; release builds do not panic
-    /// but return a field whose values are all NaN, so misuse shows in the output.
-    ///
-    /// The grid has [`grid_points`] points: the next power of two >= max(`length_m`, 8 x
-    /// largest scale) / `dx_m`, capped at [`MAX_POINTS`] = 2^24 (then the period is shorter
-    /// than `length_m`: check [`FrozenTurbulence::period_m`]). Memory is 24 bytes per point;
-    /// generation briefly needs about 36 more bytes per point and takes O(N log N).
-    ///
-    /// Component c draws its phases from `ChaCha8Rng::seed_from_u64(seed)` on stream c, so the
-    /// components are independent and the field is a pure function of the inputs: the same
-    /// inputs give bit-identical values on the same platform (the FFT is rustfft's scalar
-    /// planner, so the CPU's SIMD features do not change the result).
-    pub fn new(
-        form: SpectrumForm,
-        scales_m: [f64; 3],
-        length_m: f64,
-        dx_m: f64,
-        seed: u64,
-    ) -> Self {
-        let valid = validate(scales_m, length_m, dx_m);
+    /// Deterministic: the horizontal set draws from `ChaCha8Rng::seed_from_u64(seed)` stream 0,
+    /// the vertical set from stream 1, so the same specification gives the same bits.
+    pub fn new(spec: FieldSpec) -> Self {
+        let valid = spec.validate();
         debug_assert!(
             valid.is_ok(),
-            "FrozenTurbulence::new: {}",
+            "TurbulenceField::new: {}",
             valid.unwrap_err()
         );
-        let n = grid_points(scales_m, length_m, dx_m);
-        let mut field = FrozenTurbulence {
-            form,
-            scales_m,
-            dx_m,
-            inv_dx: 1.0 / dx_m,
-            mask: n - 1,
-            resolved: [f64::NAN; 3],
-            nodes: vec![[f64::NAN; 3]; n],
+        let modes = if valid.is_ok() { spec.modes } else { LANES };
+        let ln_h0 = H_MIN_M.ln();
+        let inv_dln = (LEVELS - 1) as f64 / (H_MAX_M / H_MIN_M).ln();
+        let mut field = TurbulenceField {
+            spec,
+            horizontal: Self::mode_set::<2>(&spec, modes, 0),
+            vertical: Self::mode_set::<1>(&spec, modes, 1),
+            ln_h0,
+            inv_dln,
+            avx2: avx2_available(),
         };
         if valid.is_err() {
-            return field;
-        }
-        let period = n as f64 * dx_m;
-        let dk = 2.0 * PI / period;
-        let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(n);
-        let mut buf = vec![Complex::new(0.0, 0.0); n];
-        let mut amp = vec![0.0; n / 2];
-        for (c, &l) in scales_m.iter().enumerate() {
-            // Bin variances Phi(k_j) dk; the series' variance is exactly their sum.
-            let mut total = 0.0;
-            for (j, a) in amp.iter_mut().enumerate().skip(1) {
-                let var_j = spectrum(form, c, l, j as f64 * dk) * dk;
-                *a = var_j;
-                total += var_j;
+            for a in field.horizontal.amp.iter_mut() {
+                *a = [[f64::NAN; LANES]; 2];
             }
-            field.resolved[c] = total;
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            rng.set_stream(c as u64);
-            buf.fill(Complex::new(0.0, 0.0));
-            for (j, var_j) in amp.iter().enumerate().skip(1) {
-                // x_n = sum_j A_j cos(k_j x_n + phi_j), A_j^2 / 2 = var_j / total.
-                let a_j = (2.0 * var_j / total).sqrt();
-                // 53 random bits -> uniform [0, 1): explicit so the mapping is ours to keep.
-                let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-                buf[j] = Complex::from_polar(a_j, 2.0 * PI * u);
-            }
-            // rustfft's inverse is unnormalised: x_n = sum_j X_j exp(+2 pi i j n / N); with
-            // only positive bins filled, the real part is the cosine series above.
-            fft.process(&mut buf);
-            for (node, x) in field.nodes.iter_mut().zip(&buf) {
-                node[c] = x.re;
+            for a in field.vertical.amp.iter_mut() {
+                *a = [[f64::NAN; LANES]; 1];
             }
         }
         field
     }
 
-    /// Components (along-wind, cross-wind, up) at xi (m) and their derivatives d/dxi (1/m);
-    /// unit variance. No allocation, O(1): Catmull-Rom cubic Hermite interpolation on the
-    /// periodic grid (C1; the derivative is the exact derivative of the interpolant). Works
-    /// for any finite xi (negative too); beyond |xi| ~ 2^52 dx the grid position is no longer
-    /// resolved and the value is that of some node. NaN xi gives NaN.
-    ///
-    /// The grid values have variance exactly 1; the interpolant between nodes is slightly
-    /// smoother, so a record sampled off the nodes has a variance a little below 1 when the
-    /// spacing is coarse relative to the smallest scale.
-    #[inline]
-    pub fn at(&self, xi: f64) -> ([f64; 3], [f64; 3]) {
-        let s = xi * self.inv_dx;
-        let f = s.floor();
-        let t = s - f;
-        // Saturating for huge |s|; two's complement and the power-of-two mask make negative
-        // indices wrap correctly.
-        let i = f as i64 as usize;
-        let m = self.mask;
-        let p0 = self.nodes[i.wrapping_sub(1) & m];
-        let p1 = self.nodes[i & m];
-        let p2 = self.nodes[i.wrapping_add(1) & m];
-        let p3 = self.nodes[i.wrapping_add(2) & m];
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
-        let h10 = t3 - 2.0 * t2 + t;
-        let h01 = -2.0 * t3 + 3.0 * t2;
-        let h11 = t3 - t2;
-        let d00 = 6.0 * (t2 - t);
-        let d10 = 3.0 * t2 - 4.0 * t + 1.0;
-        let d11 = 3.0 * t2 - 2.0 * t;
-        let mut v = [0.0; 3];
-        let mut d = [0.0; 3];
-        for c in 0..3 {
-            // Catmull-Rom node slopes, per cell.
-            let m1 = 0.5 * (p2[c] - p0[c]);
-            let m2 = 0.5 * (p3[c] - p1[c]);
-            v[c] = h00 * p1[c] + h10 * m1 + h01 * p2[c] + h11 * m2;
-            d[c] = (d00 * (p1[c] - p2[c]) + d10 * m1 + d11 * m2) * self.inv_dx;
+    /// The table height of level `j` (m).
+    fn level_height(j: usize) -> f64 {
+        H_MIN_M * (H_MAX_M / H_MIN_M).powf(j as f64 / (LEVELS - 1) as f64)
+    }
+
+    /// One mode set: `C` = 2 for the horizontal components (scale L_u = L_v, components along
+    /// and across the wind), 1 for the vertical (scale L_w).
+    fn mode_set<const C: usize>(spec: &FieldSpec, modes: usize, stream: u64) -> ModeSet<C> {
+        let which = if C == 2 { 0 } else { 1 };
+        let n = modes.div_ceil(LANES) * LANES;
+        let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+        rng.set_stream(stream);
+        let w20 = if spec.w20_m_s.is_finite() {
+            spec.w20_m_s
+        } else {
+            0.0
+        };
+        let l_of = |h: f64| scales_at(spec, h).0[which];
+        let l_max = (0..LEVELS)
+            .map(|j| l_of(Self::level_height(j)))
+            .fold(0.0, f64::max)
+            .max(1e-3);
+        let eddy = spec
+            .smallest_eddy_m
+            .clamp(SMALLEST_EDDY_RANGE_M.0, SMALLEST_EDDY_RANGE_M.1);
+        let k_max = 2.0 * PI / eddy;
+        let k_min = (K_MIN_TIMES_L / l_max).min(0.01 * k_max);
+        let ratio = (k_max / k_min).powf(1.0 / n as f64);
+        let sigma_w = 0.1 * w20;
+        let (e_x, e_y) = (spec.toward_rad.cos(), spec.toward_rad.sin());
+        let (mut k, mut width, mut freq_sd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut zeta = vec![[0.0; 3]; n];
+        let mut chunks = vec![
+            Chunk {
+                kx: [0.0; LANES],
+                ky: [0.0; LANES],
+                kz: [0.0; LANES],
+                rate: [0.0; LANES],
+                phase: [0.0; LANES],
+            };
+            n / LANES
+        ];
+        for m in 0..n {
+            // shell m: [k_min r^m, k_min r^(m+1)], the mode at a random place in it (log-uniform)
+            let lo = k_min * ratio.powi(m as i32);
+            let km = lo * ratio.powf(uniform(&mut rng));
+            k[m] = km;
+            width[m] = lo * (ratio - 1.0);
+            // direction uniform on the sphere
+            let mu = 2.0 * uniform(&mut rng) - 1.0;
+            let az = 2.0 * PI * uniform(&mut rng);
+            let st = (1.0 - mu * mu).max(0.0).sqrt();
+            let d = [st * az.cos(), st * az.sin(), mu];
+            // an orthonormal pair normal to d, and zeta at a random angle between them
+            let p = if d[2].abs() < 0.9 {
+                let n = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                [-d[1] / n, d[0] / n, 0.0]
+            } else {
+                let n = (d[1] * d[1] + d[2] * d[2]).sqrt();
+                [0.0, -d[2] / n, d[1] / n]
+            };
+            let q = [
+                d[1] * p[2] - d[2] * p[1],
+                d[2] * p[0] - d[0] * p[2],
+                d[0] * p[1] - d[1] * p[0],
+            ];
+            let psi = 2.0 * PI * uniform(&mut rng);
+            let (sp, cp) = psi.sin_cos();
+            zeta[m] = std::array::from_fn(|i| cp * p[i] + sp * q[i]);
+            let phase = 2.0 * PI * uniform(&mut rng);
+            // Box-Muller: a standard normal for the frequency
+            let (u1, u2) = (uniform(&mut rng), uniform(&mut rng));
+            let gauss = (-2.0 * (1.0 - u1).ln()).sqrt() * (2.0 * PI * u2).cos();
+            // T_n = 0.5 h* / sigma_w (Hanna 1982) with (4 / 3 pi) L(h*) k = 1; the decorrelation
+            // exp(-s^2 tau^2 / 2) of a N(0, s^2) frequency integrates to sqrt(pi/2) / s
+            let t_n = HANNA_T_L_COEFF * Self::eddy_height(spec, which, km) / sigma_w;
+            let s = (PI / 2.0).sqrt() / t_n;
+            freq_sd[m] = s;
+            let kv = [km * d[0], km * d[1], km * d[2]];
+            let c = &mut chunks[m / LANES];
+            let i = m % LANES;
+            c.kx[i] = kv[0];
+            c.ky[i] = kv[1];
+            c.kz[i] = kv[2];
+            c.rate[i] = s * gauss - w20 * (kv[0] * e_x + kv[1] * e_y);
+            c.phase[i] = phase;
         }
-        (v, d)
+        // the components' directions in the inertial frame: along and across the wind for the
+        // horizontal set, up for the vertical
+        let along = [e_x, e_y, 0.0];
+        let across = [-e_y, e_x, 0.0];
+        let proj = |z: &[f64; 3], a: &[f64; 3]| z[0] * a[0] + z[1] * a[1] + z[2] * a[2];
+        let mut amp = vec![[[0.0; LANES]; C]; LEVELS * (n / LANES)];
+        for j in 0..LEVELS {
+            let h = Self::level_height(j);
+            let (l, sigma) = scales_at(spec, h);
+            let (l, sigma) = (l[which], sigma[which]);
+            let energy: Vec<f64> = (0..n)
+                .map(|m| energy_shape(spec.form, l, k[m]) * width[m])
+                .collect();
+            // per component: raw amplitude sqrt(2 E dk) zeta . axis, renormalised to sigma^2
+            let axes: Vec<[f64; 3]> = if C == 2 {
+                vec![along, across]
+            } else {
+                vec![[0.0, 0.0, 1.0]]
+            };
+            let mut raw = vec![[0.0; 3]; n];
+            for (a, axis) in axes.iter().enumerate() {
+                let mut var = 0.0;
+                for m in 0..n {
+                    raw[m][a] = (2.0 * energy[m]).sqrt() * proj(&zeta[m], axis);
+                    var += 0.5 * raw[m][a] * raw[m][a];
+                }
+                let scale = if var > 0.0 { sigma / var.sqrt() } else { 0.0 };
+                for m in 0..n {
+                    raw[m][a] *= scale;
+                }
+            }
+            for m in 0..n {
+                let cell = &mut amp[j * (n / LANES) + m / LANES];
+                for (c, comp) in cell.iter_mut().enumerate() {
+                    // inertial component c: x, y from the along/across amplitudes; z
+                    comp[m % LANES] = if C == 2 {
+                        raw[m][0] * along[c] + raw[m][1] * across[c]
+                    } else {
+                        raw[m][0]
+                    };
+                }
+            }
+        }
+        ModeSet {
+            chunks,
+            amp,
+            k,
+            freq_sd,
+        }
     }
 
-    /// The number of grid points N (a power of two).
-    pub fn len(&self) -> usize {
-        self.nodes.len()
+    /// The height h* (m) whose scale length L of set `which` (0 horizontal, 1 vertical)
+    /// satisfies (4 / 3 pi) L k = 1, within [[`H_MIN_M`], [`H_MAX_M`]]; with a fixed scale
+    /// height h_s, h_s / ((4 / 3 pi) L(h_s) k) (the same ratio of height to scale).
+    fn eddy_height(spec: &FieldSpec, which: usize, k: f64) -> f64 {
+        let target = 1.0 / (MEAN_INVERSE_K_PER_L * k);
+        let l_of = |h: f64| scales_at(spec, h).0[which];
+        if let Some(h_s) = spec.scale_height_m {
+            return h_s * target / l_of(h_s);
+        }
+        // L grows with h in the low-altitude model: bisect in ln h
+        let (mut lo, mut hi) = (H_MIN_M.ln(), H_MAX_M.ln());
+        if l_of(H_MIN_M) >= target {
+            return H_MIN_M * target / l_of(H_MIN_M);
+        }
+        if l_of(H_MAX_M) <= target {
+            return H_MAX_M * target / l_of(H_MAX_M);
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if l_of(mid.exp()) < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        (0.5 * (lo + hi)).exp()
     }
 
-    /// Always false: a field has at least [`MIN_POINTS`] points.
-    pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
+    /// The air velocity of the turbulence (m/s, inertial x, y, z) at time `t` (s), horizontal
+    /// position (`x`, `y`) (m) and height `h` above ground (m), and its derivative along the
+    /// unit vector `dir` (1/s). No allocation; O(modes). Heights outside
+    /// [[`H_MIN_M`], [`H_MAX_M`]] take the amplitudes of the nearest end (the wave phases use
+    /// the true height). NaN input gives NaN.
+    #[inline]
+    pub fn at(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: `avx2` is true only if the CPU has AVX2 (`avx2_available`).
+            return unsafe { self.at_avx2(t, x, y, h, dir) };
+        }
+        self.at_any(t, x, y, h, dir)
     }
 
-    /// The grid spacing (m).
-    pub fn spacing_m(&self) -> f64 {
-        self.dx_m
+    /// [`TurbulenceField::at`] compiled for AVX2 (no FMA: the same bits as the portable build).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn at_avx2(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+        self.at_any(t, x, y, h, dir)
     }
 
-    /// The period N dx (m): `at(xi + period_m())` equals `at(xi)` up to rounding.
-    pub fn period_m(&self) -> f64 {
-        self.nodes.len() as f64 * self.dx_m
+    /// The portable sums: the code both builds of [`TurbulenceField::at`] run, also when asked
+    /// for directly (tests compare them).
+    #[inline(always)]
+    pub fn at_any(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+        // level position, uniform in ln h; the amplitude slope d/ds is zero where clamped
+        let hc = h.clamp(H_MIN_M, H_MAX_M);
+        let inside = (h > H_MIN_M && h < H_MAX_M) as u8 as f64;
+        let s = (hc.ln() - self.ln_h0) * self.inv_dln;
+        let j = (s.floor().max(0.0) as usize).min(LEVELS - 2);
+        let f = s - j as f64;
+        let dlevel_ds = inside * dir[2] * self.inv_dln / hc;
+        let pos = [x, y, h];
+        let (wh, dh) = Self::sum(&self.horizontal, j, f, dlevel_ds, t, &pos, dir);
+        let (wv, dv) = Self::sum(&self.vertical, j, f, dlevel_ds, t, &pos, dir);
+        ([wh[0], wh[1], wv[0]], [dh[0], dh[1], dv[0]])
     }
 
-    /// The spectrum form the field was generated with.
-    pub fn form(&self) -> SpectrumForm {
-        self.form
+    /// The sum over one mode set, four modes side by side, each lane's partial sums added in
+    /// a fixed order (the same bits with or without wider vector units).
+    #[inline(always)]
+    fn sum<const C: usize>(
+        set: &ModeSet<C>,
+        j: usize,
+        f: f64,
+        dlevel_ds: f64,
+        t: f64,
+        pos: &[f64; 3],
+        dir: &[f64; 3],
+    ) -> ([f64; C], [f64; C]) {
+        let nc = set.chunks.len();
+        let lo = &set.amp[j * nc..(j + 1) * nc];
+        let hi = &set.amp[(j + 1) * nc..(j + 2) * nc];
+        let mut w = [[0.0; LANES]; C];
+        let mut d = [[0.0; LANES]; C];
+        for ((ch, a0), a1) in set.chunks.iter().zip(lo).zip(hi) {
+            let mut theta = [0.0; LANES];
+            let mut kd = [0.0; LANES];
+            for i in 0..LANES {
+                theta[i] = ch.kx[i] * pos[0]
+                    + ch.ky[i] * pos[1]
+                    + ch.kz[i] * pos[2]
+                    + ch.rate[i] * t
+                    + ch.phase[i];
+                kd[i] = ch.kx[i] * dir[0] + ch.ky[i] * dir[1] + ch.kz[i] * dir[2];
+            }
+            let (sn, cs) = crate::trig::sin_cos_lanes(theta);
+            for c in 0..C {
+                for i in 0..LANES {
+                    let slope = a1[c][i] - a0[c][i];
+                    let a = a0[c][i] + f * slope;
+                    w[c][i] += a * cs[i];
+                    d[c][i] += slope * dlevel_ds * cs[i] - a * kd[i] * sn[i];
+                }
+            }
+        }
+        // a fixed pairwise order over the lanes
+        let reduce = |v: &[f64; LANES]| {
+            let mut m = *v;
+            let mut width = LANES;
+            while width > 1 {
+                width /= 2;
+                for i in 0..width {
+                    m[i] += m[i + width];
+                }
+            }
+            m[0]
+        };
+        (
+            std::array::from_fn(|c| reduce(&w[c])),
+            std::array::from_fn(|c| reduce(&d[c])),
+        )
     }
 
-    /// The scale lengths (L_u, L_v, L_w) the field was generated with (m).
-    pub fn scales_m(&self) -> [f64; 3] {
-        self.scales_m
+    /// The specification the field was built from.
+    pub fn spec(&self) -> &FieldSpec {
+        &self.spec
     }
 
-    /// The grid values, node n at xi = n dx: (u, v, w), unit variance each.
-    pub fn grid(&self) -> &[[f64; 3]] {
-        &self.nodes
+    /// Modes per set (horizontal, vertical), after rounding up to a multiple of [`LANES`].
+    pub fn modes(&self) -> usize {
+        self.horizontal.k.len()
     }
 
-    /// The fraction of each component's target variance that the grid's bins carry before
-    /// the renormalisation to unit variance: the sum of Phi(k_j) dk over j = 1 .. N/2 - 1.
-    /// The rest lies at wavelengths longer than the period (k < pi / period) or shorter than
-    /// two cells; the renormalisation spreads it over the resolved bins, so the resolved
-    /// spectrum is 1 / fraction times the target. Near 1 when period >> L >> dx. NaN for a
-    /// field built from invalid input.
-    pub fn resolved_variance_fraction(&self) -> [f64; 3] {
-        self.resolved
+    /// The wavenumbers |k_n| (rad/m) of the horizontal (`vertical` false) or vertical set.
+    pub fn wavenumbers(&self, vertical: bool) -> &[f64] {
+        if vertical {
+            &self.vertical.k
+        } else {
+            &self.horizontal.k
+        }
     }
 
-    /// The memory the grid holds (bytes): 24 per point.
+    /// Each mode's frequency standard deviation s_n (rad/s): a probe carried by the mean wind
+    /// sees mode n decorrelate as exp(-s_n^2 tau^2 / 2).
+    pub fn frequency_sd(&self, vertical: bool) -> &[f64] {
+        if vertical {
+            &self.vertical.freq_sd
+        } else {
+            &self.horizontal.freq_sd
+        }
+    }
+
+    /// The memory the field holds (bytes), without the struct itself.
     pub fn memory_bytes(&self) -> usize {
-        std::mem::size_of_val(self.nodes.as_slice())
+        let set = |chunks: &[Chunk], amp: usize, k: &[f64]| {
+            std::mem::size_of_val(chunks) + amp + 2 * std::mem::size_of_val(k)
+        };
+        set(
+            &self.horizontal.chunks,
+            std::mem::size_of_val(self.horizontal.amp.as_slice()),
+            &self.horizontal.k,
+        ) + set(
+            &self.vertical.chunks,
+            std::mem::size_of_val(self.vertical.amp.as_slice()),
+            &self.vertical.k,
+        )
     }
 }
 
 #[cfg(test)]
 mod tests {
-    #[test]
-    fn a_shared_field_is_the_field_of_its_inputs_built_once() {
-        let scales = [30.0, 15.0, 15.0];
-        let a = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
-        let b = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
-        assert!(Arc::ptr_eq(&a, &b));
-        let fresh = FrozenTurbulence::new(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
-        assert_eq!(a.nodes, fresh.nodes);
-        // any other input is another field
-        let c = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_243);
-        let d = FrozenTurbulence::shared(SpectrumForm::Dryden, scales, 300.0, 0.1, 424_242);
-        assert!(!Arc::ptr_eq(&a, &c) && !Arc::ptr_eq(&a, &d) && a.nodes != c.nodes);
-        // the cache stays bounded: after SHARED_FIELDS others, the first is built anew
-        for seed in 0..SHARED_FIELDS as u64 + 1 {
-            let _ = FrozenTurbulence::shared(SpectrumForm::Dryden, scales, 300.0, 0.1, seed);
-        }
-        let again = FrozenTurbulence::shared(SpectrumForm::VonKarman, scales, 300.0, 0.1, 424_242);
-        assert!(!Arc::ptr_eq(&a, &again) && again.nodes == a.nodes);
-    }
-
     use super::*;
-    use rustfft::FftPlannerScalar;
 
     const FORMS: [SpectrumForm; 2] = [SpectrumForm::Dryden, SpectrumForm::VonKarman];
-
-    /// The test scale lengths: MIL-F-8785C low altitude at 10 m (L_u = L_v = 67.37 m,
-    /// L_w = 10 m).
-    fn test_scales() -> [f64; 3] {
-        low_altitude(10.0, 7.7).1
-    }
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs()
@@ -588,238 +828,68 @@ mod tests {
     }
 
     #[test]
-    fn turbulence_validate_names_the_bad_input() {
-        assert!(validate([1.0, 2.0, 3.0], 10.0, 0.1).is_ok());
-        let e = validate([1.0, f64::NAN, 3.0], 10.0, 0.1).unwrap_err();
-        assert!(e.contains("scales_m[1]"), "{e}");
-        let e = validate([1.0, 2.0, 0.0], 10.0, 0.1).unwrap_err();
-        assert!(e.contains("scales_m[2]"), "{e}");
-        let e = validate([1.0, 2.0, 3.0], -1.0, 0.1).unwrap_err();
-        assert!(e.contains("length_m"), "{e}");
-        let e = validate([1.0, 2.0, 3.0], 10.0, f64::INFINITY).unwrap_err();
-        assert!(e.contains("dx_m"), "{e}");
+    fn turbulence_field_spec_validation_names_the_bad_input() {
+        let ok = FieldSpec::new(SpectrumForm::Dryden, 3.0, 1);
+        assert!(ok.validate().is_ok());
+        let bad = |f: &dyn Fn(&mut FieldSpec)| {
+            let mut s = ok;
+            f(&mut s);
+            s.validate().unwrap_err()
+        };
+        assert!(bad(&|s| s.w20_m_s = -1.0).contains("w20_m_s"));
+        assert!(bad(&|s| s.w20_m_s = f64::NAN).contains("w20_m_s"));
+        assert!(bad(&|s| s.toward_rad = f64::INFINITY).contains("toward_rad"));
+        assert!(bad(&|s| s.scale_height_m = Some(-3.0)).contains("scale_height_m"));
+        assert!(bad(&|s| s.modes = 1 << 30).contains("modes"));
+        assert!(bad(&|s| s.modes = 0).contains("modes"));
+        assert!(bad(&|s| s.smallest_eddy_m = f64::NAN).contains("smallest_eddy_m"));
+        assert!(bad(&|s| s.smallest_eddy_m = 1e-9).contains("smallest_eddy_m"));
     }
 
     /// Release builds: bad input does not panic; the field is NaN.
     #[cfg(not(debug_assertions))]
     #[test]
     fn turbulence_bad_input_gives_nan_without_panic() {
-        for (scales, length, dx) in [
-            ([1.0, -1.0, 1.0], 10.0, 0.1),
-            ([1.0, 1.0, 1.0], f64::NAN, 0.1),
-            ([1.0, 1.0, 1.0], 10.0, 0.0),
-        ] {
-            let f = FrozenTurbulence::new(SpectrumForm::Dryden, scales, length, dx, 1);
-            assert_eq!(f.len(), MIN_POINTS);
-            let (v, d) = f.at(1.0);
-            assert!(v.iter().chain(&d).all(|x| x.is_nan()));
-        }
+        let mut s = FieldSpec::new(SpectrumForm::Dryden, 3.0, 1);
+        s.modes = usize::MAX;
+        let f = TurbulenceField::new(s);
+        assert_eq!(f.modes(), LANES);
+        let (v, d) = f.at(1.0, 2.0, 3.0, 10.0, &[0.0, 0.0, 1.0]);
+        assert!(v.iter().chain(&d).all(|x| x.is_nan()));
     }
 
     #[test]
-    fn turbulence_grid_sizes() {
-        let l = test_scales();
-        // 20 s at 7.7 m/s = 154 m < 8 L_u = 538.9 m: 10779 cells -> 2^14, period 819.2 m.
-        assert_eq!(grid_points(l, 20.0 * 7.7, 0.05), 1 << 14);
-        // 3600 s at 7.7 m/s = 27720 m: 554400 cells -> 2^20, period 52428.8 m.
-        assert_eq!(grid_points(l, 3600.0 * 7.7, 0.05), 1 << 20);
-        // An exact power of two of cells is not rounded up.
-        assert_eq!(
-            grid_points(l, 77_000.0, 77_000.0 / (1 << 18) as f64),
-            1 << 18
-        );
-        // Minimum and cap.
-        assert_eq!(grid_points([0.1; 3], 0.1, 0.1), MIN_POINTS);
-        assert_eq!(grid_points(l, 1e9, 0.05), MAX_POINTS);
-        let f = FrozenTurbulence::new(SpectrumForm::Dryden, l, 154.0, 0.05, 3);
-        assert_eq!(f.len(), 1 << 14);
-        assert!(rel(f.period_m(), 819.2) < 1e-12);
-        assert_eq!(f.memory_bytes(), 24 << 14);
-        // A period of only 12 L_u: the wavelengths beyond it hold (2/pi) atan(pi L / P) of
-        // the Dryden u variance (~ 16 %); w (L = 10 m) loses little at either end.
-        let frac = f.resolved_variance_fraction();
-        println!("20 s flight, Dryden, resolved fractions {frac:?}");
-        let low_u = 2.0 / PI * (PI * l[0] / f.period_m()).atan();
-        assert!(
-            (frac[0] - (1.0 - low_u)).abs() < 0.01,
-            "{frac:?} vs {low_u}"
-        );
-        assert!(frac[2] > 0.97 && frac[2] < 1.0, "{frac:?}");
-        for form in FORMS {
-            for (length, label) in [(154.0, "20 s"), (27_720.0, "3600 s"), (4288.0, "64 L_u")] {
-                let f = FrozenTurbulence::new(form, l, length, 0.05, 3);
-                println!(
-                    "{form:?} {label}: N = {}, period {:.1} m, resolved {:?}",
-                    f.len(),
-                    f.period_m(),
-                    f.resolved_variance_fraction()
-                );
-            }
-        }
-    }
-
-    /// The normalised circular autocorrelation of a record (lag step = sample step).
-    fn autocorrelation(x: &[f64]) -> Vec<f64> {
-        let n = x.len();
-        let mean = x.iter().sum::<f64>() / n as f64;
-        let mut buf: Vec<Complex<f64>> = x.iter().map(|v| Complex::new(v - mean, 0.0)).collect();
-        let mut planner = FftPlannerScalar::<f64>::new();
-        planner.plan_fft_forward(n).process(&mut buf);
-        for z in buf.iter_mut() {
-            *z = Complex::new(z.norm_sqr(), 0.0);
-        }
-        planner.plan_fft_inverse(n).process(&mut buf);
-        let r0 = buf[0].re;
-        buf.iter().map(|z| z.re / r0).collect()
-    }
-
-    /// Trapezoid integral of the autocorrelation up to its first zero crossing (interpolated)
-    /// or up to `max_lag_m`, whichever comes first.
-    fn integrate_autocorrelation(
-        r: &[f64],
-        step_m: f64,
-        max_lag_m: f64,
-        stop_at_zero: bool,
-    ) -> f64 {
-        let mut sum = 0.0;
-        let max_i = (max_lag_m / step_m).round() as usize;
-        for i in 0..max_i.min(r.len() - 1) {
-            let (a, b) = (r[i], r[i + 1]);
-            if stop_at_zero && b <= 0.0 {
-                // Linear to the crossing.
-                return sum + 0.5 * a * (a / (a - b)) * step_m;
-            }
-            sum += 0.5 * (a + b) * step_m;
-        }
-        sum
-    }
-
-    #[test]
-    fn turbulence_record_statistics_match_the_model() {
-        // A 10^4 s record at U = 7.7 m/s, dt = 0.05 s, through `at` at xi = U t: 77 km of
-        // air = exactly one period (2^19 points, dx = 0.147 m), so the record's second-order
-        // statistics are those of the deterministic amplitudes, whatever the seed.
-        // Known biases of the integral scale (deterministic): the variance missing beyond
-        // the grid's Nyquist wavenumber and below pi / period is redistributed over the
-        // resolved bins by the unit-variance renormalisation, raising Phi(0) by that fraction
-        // (von Kármán w: 2.2 % at this dx, 3.5 % at 2x dx); the interpolant loses a little
-        // high-wavenumber variance (+0.1..0.8 %); the empty mean bin lowers the integral to
-        // 10 L by about 20 L / period (1.7 % for u and v).
-        let u = 7.7;
-        let dt = 0.05;
-        let samples = 200_000;
-        let length = u * dt * samples as f64;
-        let l = test_scales();
-        let dx = length / (1 << 19) as f64;
-        for form in FORMS {
-            let field = FrozenTurbulence::new(form, l, length, dx, 20_240_611);
-            assert_eq!(field.len(), 1 << 19);
-            assert!(rel(field.period_m(), length) < 1e-12);
-            let mut rec: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(samples)).collect();
-            for n in 0..samples {
-                let t = n as f64 * dt;
-                let (v, _) = field.at(u * t);
-                for c in 0..3 {
-                    rec[c].push(v[c]);
-                }
-            }
-            for (c, x) in rec.iter().enumerate() {
-                let mean = x.iter().sum::<f64>() / samples as f64;
-                let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (samples - 1) as f64;
-                let std = var.sqrt();
-                let r = autocorrelation(x);
-                let step = u * dt;
-                let theory = integral_scale(c, l[c]);
-                // Integral over all lags (to 10 L, where the correlation has died out).
-                let full = integrate_autocorrelation(&r, step, 10.0 * l[c], false);
-                // Integral to the first zero crossing.
-                let to_zero = integrate_autocorrelation(&r, step, 0.5 * length, true);
-                println!(
-                    "{form:?} c={c}: std {std:.4}, integral scale to 10 L {full:.3} m, \
-                     to first zero {to_zero:.3} m, theory {theory:.3} m, resolved {:.4}",
-                    field.resolved_variance_fraction()[c]
-                );
-                assert!((std - 1.0).abs() < 0.05, "{form:?} c={c}: std {std}");
-                assert!(
-                    rel(full, theory) < 0.05,
-                    "{form:?} c={c}: {full} vs {theory}"
-                );
-                if c == 0 {
-                    // Positive correlation all the way: the zero-crossing integral is L too.
-                    assert!(
-                        rel(to_zero, theory) < 0.05,
-                        "{form:?}: {to_zero} vs {theory}"
-                    );
-                } else if form == SpectrumForm::Dryden {
-                    // Dryden transverse correlation (1 - r/2L) e^{-r/L} crosses zero at 2L
-                    // and has a negative lobe: its integral to the crossing is
-                    // (L/2)(1 + e^-2) = 0.5677 L, not L/2.
-                    let lobe = 0.5 * l[c] * (1.0 + (-2.0f64).exp());
-                    assert!(rel(to_zero, lobe) < 0.05, "c={c}: {to_zero} vs {lobe}");
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn turbulence_periodogram_matches_the_target_spectrum() {
-        let l = test_scales();
-        let dx = 0.25;
-        for form in FORMS {
-            let field = FrozenTurbulence::new(form, l, 16_384.0, dx, 99);
-            let n = field.len();
-            assert_eq!(n, 1 << 16);
-            let dk = 2.0 * PI / field.period_m();
-            let fft = FftPlannerScalar::<f64>::new().plan_fft_forward(n);
-            for c in 0..3 {
-                let mut buf: Vec<Complex<f64>> = field
-                    .grid()
-                    .iter()
-                    .map(|p| Complex::new(p[c], 0.0))
-                    .collect();
-                let var_grid = buf.iter().map(|z| z.re * z.re).sum::<f64>() / n as f64;
-                assert!((var_grid - 1.0).abs() < 1e-12, "{form:?} c={c}: {var_grid}");
-                fft.process(&mut buf);
-                // One-sided periodogram: bin j holds variance 2 |X_j|^2 / N^2; per rad/m
-                // divide by dk. Compare band sums over log-spaced bands (4 per decade).
-                let mut band_start = 1usize;
-                let mut bands = 0;
-                while band_start < n / 2 {
-                    let band_end = ((band_start as f64 * 10f64.powf(0.25)).ceil() as usize)
-                        .max(band_start + 1)
-                        .min(n / 2);
-                    let (mut est, mut target) = (0.0, 0.0);
-                    for (j, x) in buf.iter().enumerate().take(band_end).skip(band_start) {
-                        est += 2.0 * x.norm_sqr() / (n as f64).powi(2) / dk;
-                        target += spectrum(form, c, l[c], j as f64 * dk);
-                    }
-                    let ratio = est / target;
-                    assert!(
-                        (ratio - 1.0).abs() < 0.10,
-                        "{form:?} c={c} bins {band_start}..{band_end}: ratio {ratio}"
-                    );
-                    band_start = band_end;
-                    bands += 1;
-                }
-                assert!(bands > 15);
-                // Nothing at the mean or the Nyquist bin.
-                assert!(buf[0].norm() < 1e-9 && buf[n / 2].norm() < 1e-9);
-            }
-        }
-    }
-
-    #[test]
-    fn turbulence_is_deterministic_per_seed() {
-        let l = test_scales();
-        let a = FrozenTurbulence::new(SpectrumForm::VonKarman, l, 1000.0, 0.1, 42);
-        let b = FrozenTurbulence::new(SpectrumForm::VonKarman, l, 1000.0, 0.1, 42);
-        let c = FrozenTurbulence::new(SpectrumForm::VonKarman, l, 1000.0, 0.1, 43);
+    fn turbulence_field_is_deterministic_per_seed_and_shared() {
+        let spec = FieldSpec::new(SpectrumForm::VonKarman, 5.0, 42);
+        let a = TurbulenceField::new(spec);
+        let b = TurbulenceField::shared(spec);
+        let c = TurbulenceField::new(FieldSpec { seed: 43, ..spec });
+        assert!(Arc::ptr_eq(&b, &TurbulenceField::shared(spec)));
+        assert_eq!(&a, b.as_ref());
         let mut max_diff: f64 = 0.0;
-        for i in 0..10_000 {
-            let xi = -3000.0 + 0.617 * i as f64;
-            let (va, da) = a.at(xi);
-            let (vb, db) = b.at(xi);
-            let (vc, _) = c.at(xi);
+        for i in 0..2000 {
+            let x = -300.0 + 0.617 * i as f64;
+            let (va, da) = a.at(
+                0.1 * i as f64,
+                x,
+                0.3 * x,
+                2.0 + 0.05 * i as f64,
+                &[0.0, 0.6, 0.8],
+            );
+            let (vb, db) = b.at(
+                0.1 * i as f64,
+                x,
+                0.3 * x,
+                2.0 + 0.05 * i as f64,
+                &[0.0, 0.6, 0.8],
+            );
+            let (vc, _) = c.at(
+                0.1 * i as f64,
+                x,
+                0.3 * x,
+                2.0 + 0.05 * i as f64,
+                &[0.0, 0.6, 0.8],
+            );
             for k in 0..3 {
                 assert_eq!(va[k].to_bits(), vb[k].to_bits());
                 assert_eq!(da[k].to_bits(), db[k].to_bits());
@@ -827,71 +897,65 @@ mod tests {
             }
         }
         assert!(
-            max_diff > 1.0,
+            max_diff > 0.5,
             "seeds 42 and 43 give near-identical fields: {max_diff}"
         );
+        // the cache stays bounded: after SHARED_FIELDS others, the first is built anew
+        for seed in 0..SHARED_FIELDS as u64 + 1 {
+            let _ = TurbulenceField::shared(FieldSpec {
+                seed: 1000 + seed,
+                ..spec
+            });
+        }
+        let again = TurbulenceField::shared(spec);
+        assert!(!Arc::ptr_eq(&b, &again) && *again == a);
     }
 
     #[test]
-    fn turbulence_components_are_uncorrelated() {
-        // A long period (2^20 points, 524 km, ~7800 L_u) so that chance correlations between
-        // random-phase series are small (std ~ sqrt(L / period) ~ 0.01).
-        let l = test_scales();
-        for form in FORMS {
-            let field = FrozenTurbulence::new(form, l, 524_288.0, 0.5, 7);
-            let g = field.grid();
-            let n = g.len() as f64;
-            for (a, b) in [(0, 1), (0, 2), (1, 2)] {
-                let cov = g.iter().map(|p| p[a] * p[b]).sum::<f64>() / n;
-                println!("{form:?} corr({a},{b}) = {cov:.4}");
-                assert!(cov.abs() < 0.05, "{form:?} corr({a},{b}) = {cov}");
-            }
+    fn turbulence_zero_intensity_is_exactly_zero() {
+        let f = TurbulenceField::new(FieldSpec::new(SpectrumForm::Dryden, 0.0, 9));
+        for i in 0..500 {
+            let (v, d) = f.at(
+                0.37 * i as f64,
+                3.0 * i as f64,
+                -1.0,
+                0.2 * i as f64,
+                &[0.6, 0.0, 0.8],
+            );
+            assert!(v.iter().chain(&d).all(|x| x.to_bits() == 0), "{v:?} {d:?}");
         }
     }
 
     #[test]
     fn turbulence_derivative_matches_finite_difference() {
-        let l = test_scales();
-        let field = FrozenTurbulence::new(SpectrumForm::Dryden, l, 500.0, 0.25, 5);
-        let dx = field.spacing_m();
-        let h = 1e-6;
-        let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut xs: Vec<f64> = (0..2000)
-            .map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 4000.0 - 2000.0)
-            .collect();
-        // Nodes and points near them, negative too.
-        xs.extend([-2.0 * dx, -dx, 0.0, dx, 7.0 * dx + 1e-3]);
-        for xi in xs {
-            let (_, d) = field.at(xi);
-            let (vp, _) = field.at(xi + h);
-            let (vm, _) = field.at(xi - h);
-            for c in 0..3 {
-                let fd = (vp[c] - vm[c]) / (2.0 * h);
-                assert!(
-                    (d[c] - fd).abs() < 1e-5 * (1.0 + d[c].abs()),
-                    "xi={xi} c={c}: {} vs {fd}",
-                    d[c]
-                );
+        // the derivative along dir includes the amplitudes' change with height; checked inside
+        // the table, across its levels, and where it is clamped (below 10 ft, above 1000 ft)
+        for form in [SpectrumForm::Dryden, SpectrumForm::VonKarman] {
+            let f = TurbulenceField::new(FieldSpec::new(form, 8.0, 5));
+            let mut rng = ChaCha8Rng::seed_from_u64(0);
+            let e = 1e-6;
+            for _ in 0..500 {
+                let t = 100.0 * uniform(&mut rng);
+                let x = 400.0 * uniform(&mut rng) - 200.0;
+                let y = 400.0 * uniform(&mut rng) - 200.0;
+                let h = 0.5 + 400.0 * uniform(&mut rng).powi(3);
+                let a = 2.0 * PI * uniform(&mut rng);
+                let dir = [0.6 * a.cos(), 0.6 * a.sin(), 0.8];
+                let (_, d) = f.at(t, x, y, h, &dir);
+                let (p, _) = f.at(t, x + e * dir[0], y + e * dir[1], h + e * dir[2], &dir);
+                let (m, _) = f.at(t, x - e * dir[0], y - e * dir[1], h - e * dir[2], &dir);
+                for c in 0..3 {
+                    let fd = (p[c] - m[c]) / (2.0 * e);
+                    assert!(
+                        (d[c] - fd).abs() < 1e-5 * (1.0 + d[c].abs()),
+                        "h {h} c {c}: {} vs {fd}",
+                        d[c]
+                    );
+                }
             }
+            assert!(f.at(f64::NAN, 0.0, 0.0, 10.0, &[0.0, 0.0, 1.0]).0[0].is_nan());
+            assert!(f.at(0.0, 0.0, 0.0, f64::NAN, &[0.0, 0.0, 1.0]).0[2].is_nan());
         }
-        // C1 at a node; values continuous; periodic (also for negative xi).
-        let node = 123.0 * dx;
-        let (v_lo, d_lo) = field.at(node - 1e-9);
-        let (v_hi, d_hi) = field.at(node + 1e-9);
-        let (v_p, d_p) = field.at(node - 17.3 - field.period_m());
-        let (v_0, d_0) = field.at(node - 17.3);
-        for c in 0..3 {
-            assert!((v_lo[c] - v_hi[c]).abs() < 1e-6);
-            assert!((d_lo[c] - d_hi[c]).abs() < 1e-5 * (1.0 + d_lo[c].abs()));
-            assert!((v_p[c] - v_0[c]).abs() < 1e-9);
-            assert!((d_p[c] - d_0[c]).abs() < 1e-7);
-            // At a node the interpolant equals the grid value.
-            assert_eq!(field.at(5.0 * dx).0[c], field.grid()[5][c]);
-        }
-        // Huge and non-finite xi do not panic.
-        let _ = field.at(1e300);
-        let _ = field.at(-1e300);
-        assert!(field.at(f64::NAN).0[0].is_nan());
     }
 
     /// The cost of `at`: `cargo test --release -p samara --lib turbulence -- --ignored
@@ -900,26 +964,33 @@ mod tests {
     #[ignore]
     fn turbulence_at_cost() {
         use std::time::Instant;
-        let l = test_scales();
-        for (length, label) in [(154.0, "20 s flight"), (27_720.0, "3600 s flight")] {
-            let field = FrozenTurbulence::new(SpectrumForm::VonKarman, l, length, 0.05, 1);
+        for modes in [32, 64, 128] {
+            let spec = FieldSpec {
+                modes,
+                ..FieldSpec::new(SpectrumForm::VonKarman, 3.0, 1)
+            };
             let t0 = Instant::now();
-            let _ = FrozenTurbulence::new(SpectrumForm::VonKarman, l, length, 0.05, 2);
+            let field = TurbulenceField::new(spec);
             let gen = t0.elapsed();
-            let n = 20_000_000;
+            let n = 2_000_000;
             let mut acc = 0.0;
             let t0 = Instant::now();
             for i in 0..n {
-                let xi = std::hint::black_box(0.385 * i as f64 - 1000.0);
-                let (v, d) = field.at(xi);
+                let x = std::hint::black_box(0.0385 * i as f64 - 1000.0);
+                let (v, d) = field.at(
+                    0.01 * i as f64,
+                    x,
+                    1.0,
+                    20.0 - 1e-5 * i as f64,
+                    &[0.0, 0.6, 0.8],
+                );
                 acc += v[0] + v[1] + v[2] + d[2];
             }
             let el = t0.elapsed();
             std::hint::black_box(acc);
             println!(
-                "{label}: N = {}, {:.1} MiB, generated in {:.1} ms, {:.2} ns per at()",
-                field.len(),
-                field.memory_bytes() as f64 / (1 << 20) as f64,
+                "{modes} modes per set: {:.1} KiB, built in {:.2} ms, {:.1} ns per at()",
+                field.memory_bytes() as f64 / 1024.0,
                 gen.as_secs_f64() * 1e3,
                 el.as_secs_f64() * 1e9 / n as f64
             );

@@ -14,7 +14,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::kinematics::Vec3;
-use crate::turbulence::{self, FrozenTurbulence, SpectrumForm};
+use crate::turbulence::{self, FieldSpec, SpectrumForm, TurbulenceField};
 use crate::validate::{check, finite, finite_at_least, positive, InvalidValue};
 
 fn ten() -> f64 {
@@ -56,7 +56,7 @@ pub enum Severity {
     Severe,
 }
 
-/// What the frozen field needs to know of the run: how long it lasts and where it starts.
+/// What a wind component may need to know of the run: how long it lasts and where it starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FlightSpan {
     /// Simulated time (s).
@@ -131,12 +131,13 @@ pub enum WindSpec {
         /// Peak air velocity [x, y, z] (m/s).
         amplitude_m_s: [f64; 3],
     },
-    /// Low-altitude turbulence of MIL-F-8785C (Dryden or von Karman spectra), as a seeded field
-    /// frozen in the air and carried along `toward_deg` at the wind at 20 ft (Taylor's
-    /// hypothesis): the gust at (t, position) is the field at xi = e . position - W20 t along the
-    /// mean-wind direction e. Intensities follow the height above ground; scale lengths are those
-    /// at `reference_height_m`. Add the mean wind itself as another component (a log-law with
-    /// the same wind at 6.1 m, say).
+    /// Low-altitude turbulence of MIL-F-8785C (Dryden or von Karman spectra) as a seeded
+    /// three-dimensional field that evolves in time (random Fourier modes): intensities and
+    /// scale lengths follow the height above ground, the field is carried along `toward_deg`
+    /// at the wind at 20 ft, and the air a vehicle drifts with decorrelates on Hanna's
+    /// Lagrangian time scale 0.5 h / sigma_w. Every flight naming the same keys flies in the
+    /// same air. Add the mean wind itself as another component (a log-law with the same wind at
+    /// 6.1 m, say).
     Turbulence {
         /// Spectrum: `dryden` (default) or `von-karman`.
         #[serde(default)]
@@ -150,19 +151,23 @@ pub enum WindSpec {
         /// Direction the mean wind blows towards (deg from +x towards +y); default 0.
         #[serde(default)]
         toward_deg: f64,
-        /// Height above ground for the scale lengths (m); default the release height.
+        /// Height above ground whose scale lengths hold everywhere (m); default none: the scale
+        /// lengths of each sample's height.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         reference_height_m: Option<f64>,
         /// z of the ground (m); default 0.
         #[serde(default)]
         ground_altitude_m: f64,
-        /// Seed of the random phases; the same seed gives the same field.
+        /// Seed of the random modes; the same seed (and keys) gives the same field.
         #[serde(default)]
         seed: u64,
-        /// Grid spacing of the frozen field (m); default a fortieth of the smallest scale
-        /// length, within [0.05, 1] m.
+        /// Fourier modes per set (one set for the horizontal components, one for the vertical);
+        /// default 32, within [8, 4096].
         #[serde(default, skip_serializing_if = "Option::is_none")]
-        spacing_m: Option<f64>,
+        modes: Option<usize>,
+        /// Wavelength of the shortest mode (m); default 1, within [0.05, 10].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        smallest_eddy_m: Option<f64>,
     },
     /// A table of air velocities by height or time, interpolated linearly and held constant
     /// beyond its ends (a sounding or a measured series; the command line reads `file`).
@@ -251,7 +256,8 @@ impl WindSpec {
                 toward_deg,
                 reference_height_m,
                 ground_altitude_m,
-                spacing_m,
+                modes,
+                smallest_eddy_m,
                 ..
             } => {
                 match (severity, wind_20ft_m_s) {
@@ -269,20 +275,30 @@ impl WindSpec {
                             allowed: "light, moderate or severe, or a wind_20ft_m_s".into(),
                         })
                     }
-                    (None, Some(w)) => positive(&k("wind_20ft_m_s"), *w)?,
+                    (None, Some(w)) => check(
+                        &k("wind_20ft_m_s"),
+                        *w,
+                        w.is_finite() && *w >= 0.0 && *w <= 100.0,
+                        "[0, 100] m/s (0 is still air)",
+                    )?,
                     (Some(_), None) => {}
                 }
                 finite(&k("toward_deg"), *toward_deg)?;
                 if let Some(h) = reference_height_m {
                     positive(&k("reference_height_m"), *h)?;
                 }
-                if let Some(dx) = spacing_m {
+                if let Some(n) = modes {
+                    let (lo, hi) = turbulence::MODES_RANGE;
                     check(
-                        &k("spacing_m"),
-                        *dx,
-                        dx.is_finite() && *dx >= 1e-3 && *dx <= 10.0,
-                        "[0.001, 10] m",
+                        &k("modes"),
+                        *n as f64,
+                        (lo..=hi).contains(n),
+                        &format!("[{lo}, {hi}] (each mode costs about 0.4 kB and 2 ns a sample)"),
                     )?;
+                }
+                if let Some(e) = smallest_eddy_m {
+                    let (lo, hi) = turbulence::SMALLEST_EDDY_RANGE_M;
+                    crate::validate::within(&k("smallest_eddy_m"), *e, lo, hi)?;
                 }
                 finite(&k("ground_altitude_m"), *ground_altitude_m)
             }
@@ -376,22 +392,14 @@ enum Term {
 /// A built turbulence component.
 #[derive(Debug, Clone)]
 struct Gusts {
-    /// Shared with every other flight in the same air ([`FrozenTurbulence::shared`]).
-    field: std::sync::Arc<FrozenTurbulence>,
-    w20: f64,
-    along: Vec3,
-    cross: Vec3,
-    speed: f64,
+    /// Shared with every other flight in the same air ([`TurbulenceField::shared`]).
+    field: std::sync::Arc<TurbulenceField>,
     ground: f64,
 }
 
 impl PartialEq for Gusts {
     fn eq(&self, other: &Self) -> bool {
-        self.w20 == other.w20
-            && self.along == other.along
-            && self.ground == other.ground
-            && self.field.scales_m() == other.field.scales_m()
-            && self.field.grid() == other.field.grid()
+        self.ground == other.ground && self.field == other.field
     }
 }
 
@@ -404,11 +412,12 @@ struct TurbulenceFields<'a> {
     reference_height_m: &'a Option<f64>,
     ground_altitude_m: &'a f64,
     seed: &'a u64,
-    spacing_m: &'a Option<f64>,
+    modes: &'a Option<usize>,
+    smallest_eddy_m: &'a Option<f64>,
 }
 
 impl Gusts {
-    fn new(spec: TurbulenceFields<'_>, span: FlightSpan) -> Self {
+    fn new(spec: TurbulenceFields<'_>) -> Self {
         let TurbulenceFields {
             model,
             severity,
@@ -417,7 +426,8 @@ impl Gusts {
             reference_height_m,
             ground_altitude_m,
             seed,
-            spacing_m,
+            modes,
+            smallest_eddy_m,
         } = spec;
         let w20 = match (severity, wind_20ft_m_s) {
             (Some(s), _) => match s {
@@ -429,47 +439,28 @@ impl Gusts {
             (None, Some(w)) => *w,
             (None, None) => 0.0,
         };
-        let h_ref = reference_height_m.unwrap_or(span.release[2] - ground_altitude_m);
-        let (_, scales) = turbulence::low_altitude(h_ref, w20);
-        let smallest = scales.iter().copied().fold(f64::INFINITY, f64::min);
-        let dx = spacing_m.unwrap_or((smallest / 40.0).clamp(0.05, 1.0));
-        let largest = scales.iter().copied().fold(0.0, f64::max);
-        // the air that passes in the flight, plus room to drift; and long enough that the
-        // longest scale is resolved (64 L: 98 % of the u variance on the grid)
-        let length = (w20 * span.duration_s + 200.0).max(64.0 * largest);
         let form = match model {
             TurbulenceModel::Dryden => SpectrumForm::Dryden,
             TurbulenceModel::VonKarman => SpectrumForm::VonKarman,
         };
-        let (s, c) = toward_deg.to_radians().sin_cos();
+        let field = FieldSpec {
+            form,
+            w20_m_s: w20,
+            toward_rad: toward_deg.to_radians(),
+            scale_height_m: *reference_height_m,
+            modes: modes.unwrap_or(turbulence::DEFAULT_MODES),
+            smallest_eddy_m: smallest_eddy_m.unwrap_or(turbulence::DEFAULT_SMALLEST_EDDY_M),
+            seed: *seed,
+        };
         Gusts {
-            field: FrozenTurbulence::shared(form, scales, length, dx, *seed),
-            w20,
-            along: [c, s, 0.0],
-            cross: [-s, c, 0.0],
-            speed: w20,
+            field: TurbulenceField::shared(field),
             ground: *ground_altitude_m,
         }
     }
 
     #[inline]
     fn at(&self, t: f64, pos: &Vec3, dir: &Vec3) -> (Vec3, Vec3) {
-        // Taylor: the field moves with the mean wind, so at (t, x) it is the field at
-        // xi = e . x - U t of the air that is there
-        let xi = self.along[0] * pos[0] + self.along[1] * pos[1] - self.speed * t;
-        let (n, dn) = self.field.at(xi);
-        let (sigma, _) = turbulence::low_altitude(pos[2] - self.ground, self.w20);
-        let axes = [self.along, self.cross, [0.0, 0.0, 1.0]];
-        let dxi_ds = self.along[0] * dir[0] + self.along[1] * dir[1];
-        let mut w = [0.0; 3];
-        let mut d = [0.0; 3];
-        for c in 0..3 {
-            for i in 0..3 {
-                w[i] += sigma[c] * n[c] * axes[c][i];
-                d[i] += sigma[c] * dn[c] * dxi_ds * axes[c][i];
-            }
-        }
-        (w, d)
+        self.field.at(t, pos[0], pos[1], pos[2] - self.ground, dir)
     }
 }
 
@@ -584,9 +575,11 @@ pub struct WindField {
 }
 
 impl WindField {
-    /// The field of validated specifications, for a flight of `span` (turbulence generates its
-    /// frozen field for the air that passes in that time).
+    /// The field of validated specifications, for a flight of `span`. No component depends on
+    /// the span today (the turbulence field covers all space and time in bounded memory); it
+    /// is kept so that a component may.
     pub fn new(specs: &[WindSpec], span: FlightSpan) -> Self {
+        let _ = span;
         let terms = specs
             .iter()
             .map(|s| match s {
@@ -598,20 +591,19 @@ impl WindField {
                     reference_height_m,
                     ground_altitude_m,
                     seed,
-                    spacing_m,
-                } => Term::Turbulence(Box::new(Gusts::new(
-                    TurbulenceFields {
-                        model,
-                        severity,
-                        wind_20ft_m_s,
-                        toward_deg,
-                        reference_height_m,
-                        ground_altitude_m,
-                        seed,
-                        spacing_m,
-                    },
-                    span,
-                ))),
+                    modes,
+                    smallest_eddy_m,
+                } => Term::Turbulence(Box::new(Gusts::new(TurbulenceFields {
+                    model,
+                    severity,
+                    wind_20ft_m_s,
+                    toward_deg,
+                    reference_height_m,
+                    ground_altitude_m,
+                    seed,
+                    modes,
+                    smallest_eddy_m,
+                }))),
                 WindSpec::Steady { velocity_m_s } => Term::Steady(*velocity_m_s),
                 WindSpec::PowerLaw {
                     velocity_ref_m_s,
@@ -891,51 +883,62 @@ mod tests {
             severity: Some(Severity::Moderate),
             wind_20ft_m_s: None,
             toward_deg: 30.0,
-            reference_height_m: Some(10.0),
-            ground_altitude_m: 0.0,
+            reference_height_m: None,
+            ground_altitude_m: -2.0,
             seed,
-            spacing_m: None,
+            modes: None,
+            smallest_eddy_m: None,
         })
     }
 
     #[test]
-    fn turbulence_has_the_standard_intensities_on_the_wind_axes_and_is_carried_by_the_wind() {
+    fn turbulence_has_the_standard_intensities_on_the_wind_axes() {
         let f = turbulence(7);
         let w20 = 30.0 * 1852.0 / 3600.0;
+        // 10 m above the ground at z = -2
         let (sigma, _) = turbulence::low_altitude(10.0, w20);
-        let pos = [3.0, -2.0, 10.0];
         let (e, c) = (
             [30f64.to_radians().cos(), 30f64.to_radians().sin(), 0.0],
             [-30f64.to_radians().sin(), 30f64.to_radians().cos(), 0.0],
         );
-        // 10^4 s at one place: the frozen field passes at W20
-        let n = 200_000;
+        // 1000 places 150 m apart across the wind, 200 times 5 s apart at each: the variance
+        // of the space-time average is sigma^2 by construction (renormalised at the table
+        // heights, of which 10 m is within 1 %); 5 % for the sampling (it fails for the
+        // intensities of 20 m, 7 % lower for u and v)
         let mut sums = [0.0; 3];
-        for k in 0..n {
-            let w = f.velocity(0.05 * k as f64, &pos);
-            let comps = [w[0] * e[0] + w[1] * e[1], w[0] * c[0] + w[1] * c[1], w[2]];
-            for i in 0..3 {
-                sums[i] += comps[i] * comps[i];
+        let mut n = 0.0;
+        for p in 0..1000 {
+            let pos = [150.0 * p as f64 * c[0], 150.0 * p as f64 * c[1], 8.0];
+            for k in 0..200 {
+                let w = f.velocity(5.0 * k as f64, &pos);
+                let comps = [w[0] * e[0] + w[1] * e[1], w[0] * c[0] + w[1] * c[1], w[2]];
+                for i in 0..3 {
+                    sums[i] += comps[i] * comps[i];
+                }
+                n += 1.0;
             }
         }
         for i in 0..3 {
-            let sd = (sums[i] / n as f64).sqrt();
+            let sd = (sums[i] / n).sqrt();
             assert!(
                 (sd / sigma[i] - 1.0).abs() < 0.05,
                 "component {i}: {sd} vs {}",
                 sigma[i]
             );
         }
-        // Taylor: what is at x at t is at x + W20 e tau at t + tau
-        for tau in [0.37, 4.0, 60.0] {
-            let a = f.velocity(2.0, &pos);
-            let moved = [pos[0] + w20 * e[0] * tau, pos[1] + w20 * e[1] * tau, pos[2]];
-            let b = f.velocity(2.0 + tau, &moved);
-            for i in 0..3 {
-                assert!((a[i] - b[i]).abs() < 1e-9, "tau {tau}: {a:?} vs {b:?}");
-            }
-        }
+        // the field of the turbulence module, above this component's ground
+        let spec = turbulence::FieldSpec {
+            toward_rad: 30f64.to_radians(),
+            ..turbulence::FieldSpec::new(SpectrumForm::Dryden, w20, 7)
+        };
+        let direct = TurbulenceField::new(spec);
+        let dir = [0.0, 0.6, 0.8];
+        assert_eq!(
+            f.at(3.5, &[4.0, -1.0, 18.0], &dir),
+            direct.at(3.5, 4.0, -1.0, 20.0, &dir)
+        );
         // seeded: the same seed is the same field, another is another
+        let pos = [3.0, -2.0, 10.0];
         let g = turbulence(7);
         let h = turbulence(8);
         assert_eq!(f.velocity(1.5, &pos), g.velocity(1.5, &pos));
@@ -952,7 +955,8 @@ mod tests {
             reference_height_m: None,
             ground_altitude_m: 0.0,
             seed: 0,
-            spacing_m: None,
+            modes: None,
+            smallest_eddy_m: None,
         };
         assert_eq!(
             base.validate(0).unwrap_err().key,
@@ -971,6 +975,61 @@ mod tests {
         assert_eq!(
             both.validate(3).unwrap_err().key,
             "environment.wind[3].wind_20ft_m_s"
+        );
+        // each bad value names its key: negative or NaN intensity or scale height, absurd
+        // mode counts (a billion modes would need hundreds of GB), eddies out of range
+        let with = |f: &dyn Fn(&mut WindSpec)| {
+            let mut s = base.clone();
+            if let WindSpec::Turbulence { severity, .. } = &mut s {
+                *severity = Some(Severity::Light);
+            }
+            f(&mut s);
+            s.validate(1).err().map(|e| e.key)
+        };
+        assert_eq!(with(&|_| {}), None);
+        macro_rules! set {
+            ($field:ident = $v:expr) => {
+                |s: &mut WindSpec| {
+                    if let WindSpec::Turbulence { $field, .. } = s {
+                        *$field = $v;
+                    }
+                }
+            };
+        }
+        let key = |k: &str| Some(format!("environment.wind[1].{k}"));
+        let no_severity = |s: &mut WindSpec| {
+            if let WindSpec::Turbulence { severity, .. } = s {
+                *severity = None;
+            }
+        };
+        for w in [-1.0, f64::NAN, 1e6] {
+            assert_eq!(
+                with(&|s| {
+                    no_severity(s);
+                    set!(wind_20ft_m_s = Some(w))(s)
+                }),
+                key("wind_20ft_m_s")
+            );
+        }
+        for h in [-5.0, 0.0, f64::NAN] {
+            assert_eq!(
+                with(&set!(reference_height_m = Some(h))),
+                key("reference_height_m")
+            );
+        }
+        for n in [0, 7, 1 << 30] {
+            assert_eq!(with(&set!(modes = Some(n))), key("modes"));
+        }
+        for e in [-1.0, 0.0, f64::INFINITY, 1e3] {
+            assert_eq!(
+                with(&set!(smallest_eddy_m = Some(e))),
+                key("smallest_eddy_m")
+            );
+        }
+        assert_eq!(with(&set!(toward_deg = f64::NAN)), key("toward_deg"));
+        assert_eq!(
+            with(&set!(ground_altitude_m = f64::NAN)),
+            key("ground_altitude_m")
         );
     }
 }

@@ -57,7 +57,8 @@ fn turbulent(severity: Severity, w20: f64, seed: u64) -> Vec<WindSpec> {
             reference_height_m: None,
             ground_altitude_m: 0.0,
             seed,
-            spacing_m: None,
+            modes: None,
+            smallest_eddy_m: None,
         },
     ]
 }
