@@ -16,6 +16,24 @@ fn bad_wind_input_exits_2_naming_the_key() {
             r#"environment.wind=[{kind="turbulence", severity="violent"}]"#,
             "environment.wind[0]",
         ),
+        // bad turbulence input fails before flying: an absurd mode count (a billion modes
+        // would need hundreds of GB), a negative scale height, a NaN eddy size
+        (
+            r#"environment.wind=[{kind="turbulence", wind_20ft_m_s=3.0, modes=1000000000}]"#,
+            "environment.wind[0].modes",
+        ),
+        (
+            r#"environment.wind=[{kind="turbulence", severity="light", reference_height_m=-10.0}]"#,
+            "environment.wind[0].reference_height_m",
+        ),
+        (
+            r#"environment.wind=[{kind="turbulence", wind_20ft_m_s=3.0, smallest_eddy_m=nan}]"#,
+            "environment.wind[0].smallest_eddy_m",
+        ),
+        (
+            r#"environment.wind=[{kind="turbulence", wind_20ft_m_s=-3.0}]"#,
+            "environment.wind[0].wind_20ft_m_s",
+        ),
         (
             r#"environment.wind=[{kind="table", at=[0.0, 1.0], velocity_m_s=[[1.0, 0.0, 0.0]]}]"#,
             "environment.wind[0].at",

@@ -539,8 +539,8 @@ impl TurbulenceField {
                     var += 0.5 * raw[m][a] * raw[m][a];
                 }
                 let scale = if var > 0.0 { sigma / var.sqrt() } else { 0.0 };
-                for m in 0..n {
-                    raw[m][a] *= scale;
+                for r in raw.iter_mut() {
+                    r[a] *= scale;
                 }
             }
             for m in 0..n {

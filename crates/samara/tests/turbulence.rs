@@ -162,7 +162,7 @@ fn spectra_along_the_wind_match_the_standard_forms() {
         let mut recs: Vec<Vec<Vec<f64>>> = vec![Vec::new(); 3];
         for seed in 0..16 {
             let f = field(form, w20, 500 + seed);
-            let mut r = vec![Vec::with_capacity(n); 3];
+            let mut r: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(n)).collect();
             for i in 0..n {
                 let v = f.at(0.0, i as f64 * dx, 0.0, h, &UP).0;
                 for c in 0..3 {
