@@ -3,7 +3,9 @@
 //! intensities against the standard at several heights, the velocity seen along paths carried
 //! by the mean wind (falling or not) against Hanna's (1982) Lagrangian time scale and
 //! Csanady's (1963) crossing trajectories, seeds, zero turbulence, memory; and the done-when
-//! checks of issue 26 on 60-m drops. Each tolerance says what it fails against.
+//! checks of issue 26 on 60-m drops. Each tolerance says what it should fail against; those
+//! claims are reasoned from the measured margins and the theory, not yet run against a
+//! deliberately wrong field (except the old frozen field's done-when numbers, measured).
 
 use std::f64::consts::PI;
 
