@@ -108,7 +108,7 @@ impl<'a> Simulation<'a> {
     /// # Errors
     /// [`SetupError`] if the scenario is invalid or cannot be made into a model. A run that
     /// fails while integrating is not an error: it returns what it computed, with
-    /// [`Termination::Failed`].
+    /// [`crate::termination::Termination::Failed`].
     pub fn run(self) -> Result<RunOutput, SetupError> {
         self.scenario.validate()?;
         // The one place that maps a formulation kind to its type.

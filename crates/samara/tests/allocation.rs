@@ -102,7 +102,7 @@ fn allocations_do_not_grow_with_run_length_in_wind_shear_and_turbulence() {
         ]),
     ] {
         // both flown once first, so both find their turbulent field already synthesised
-        // (FrozenTurbulence::shared) and neither pays for it in the count
+        // (TurbulenceField::shared) and neither pays for it in the count
         let _ = allocations_in_air(10.0, wind.clone());
         let _ = allocations_in_air(40.0, wind.clone());
         let (short, steps_short) = allocations_in_air(10.0, wind.clone());
