@@ -5,8 +5,10 @@ For each crate below, every `crate::`/`super::`/`self::` path (in `use` items an
 paths through a name a `use` brought in or a child `mod` declared) is resolved to the file of
 the deepest module it names; the files and these references make a graph, and every strongly
 connected component of more than one file is printed with one example reference for each edge
-inside it. `mod child;` declarations are not references (a parent only points down to its
-children if it uses them). Comments (so doc links), string literals and `#[cfg(test)]` items
+inside it. A path through a module that a `pub use` re-exports (`pub use physics::aero;` in
+lib.rs, so `crate::aero::Vec3` is `crate::physics::aero::Vec3`) resolves to that module's own
+file, not to the re-exporting one. `mod child;` declarations are not references (a parent only
+points down to its children if it uses them). Comments (so doc links), string literals and `#[cfg(test)]` items
 are skipped: a file's tests may import from above it.
 """
 import re
@@ -21,6 +23,7 @@ LITERAL = re.compile(
 )
 PATH = re.compile(r"(?<![\w:])(?:crate|super|self|[A-Za-z_]\w*)(?:::[A-Za-z_]\w*)+")
 USE = re.compile(r"\buse\s+([^;]+);")
+PUB_USE = re.compile(r"\bpub(?:\([^)]*\))?\s+use\s+([^;]+);")
 CHILD = re.compile(r"^\s*(?:pub(?:\([^)]*\))?\s+)?mod\s+(\w+)\s*;", re.M)
 
 
@@ -69,6 +72,7 @@ def graph(src):
     root = next(f for f in (src / "lib.rs", src / "main.rs") if f.exists())
 
     def file_of(segs):  # the deepest module file along the path
+        segs = canonical(segs)
         for k in range(len(segs), 0, -1):
             module = src.joinpath(*segs[:k])
             for cand in (module.with_suffix(".rs"), module / "mod.rs"):
@@ -76,8 +80,21 @@ def graph(src):
                     return cand
         return root
 
-    edges = {}
-    for f in files:
+    def is_module(segs):
+        module = src.joinpath(*segs) if segs else None
+        return module is not None and any(
+            c.exists() for c in (module.with_suffix(".rs"), module / "mod.rs")
+        )
+
+    def canonical(segs):  # the path with every re-exported module replaced by its own path
+        for _ in range(len(reexports) + 1):
+            k = next((k for k in range(len(segs), 0, -1) if tuple(segs[:k]) in reexports), 0)
+            if not k:
+                break
+            segs = reexports[tuple(segs[:k])] + segs[k:]
+        return segs
+
+    def parse(f):  # the file's code, its module path, and an `absolute` over its names
         code = code_of(f.read_text()).replace("$crate", "crate")
         parts = list(f.relative_to(src).with_suffix("").parts)
         here = [] if f == root else parts[:-1] if parts[-1] == "mod" else parts
@@ -92,6 +109,21 @@ def graph(src):
                     base, rest = base[:-1], rest[1:]
                 return base + rest
             return names[segs[0]] + segs[1:] if segs[0] in names else None
+
+        return code, here, names, absolute
+
+    reexports = {}  # a module's re-exported path -> its own path
+    for f in files:
+        code, here, _, absolute = parse(f)
+        for m in PUB_USE.finditer(code):
+            for segs, alias in expand(m.group(1)):
+                full = absolute(segs) if segs else None
+                if full is not None and alias and here + [alias] != full and is_module(full):
+                    reexports[tuple(here + [alias])] = full
+
+    edges = {}
+    for f in files:
+        code, here, names, absolute = parse(f)
 
         uses = [(m, expand(m.group(1))) for m in USE.finditer(code)]
         for _ in range(2):  # a use may go through a name an earlier use brought in
