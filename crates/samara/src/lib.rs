@@ -23,28 +23,28 @@
 
 #![deny(missing_docs)]
 
-pub mod actuator;
-pub mod aero;
+pub mod physics;
+
+// physics: re-exported at the root, so `samara::aero` is `samara::physics::aero`
+#[doc(no_inline)]
+pub use physics::{actuator, aero, environment, formulation, kinematics, planform, vehicle};
+
 pub mod analysis;
 pub mod column;
 pub mod control;
 pub mod dispersion;
-pub mod environment;
 pub mod estimation;
 pub mod event;
 pub mod fleet;
 pub mod footprint;
-pub mod formulation;
 pub mod guidance;
 // read through the re-exports of `scenario_file`
 mod input_files;
 pub mod integrator;
-pub mod kinematics;
 pub mod lanes;
 pub mod observation;
 pub mod observer;
 pub mod optimise;
-pub mod planform;
 pub mod propagate;
 pub mod reachable;
 pub mod run_output;
@@ -61,5 +61,4 @@ pub mod trajectory;
 pub mod trig;
 pub mod turbulence;
 pub mod validate;
-pub mod vehicle;
 pub mod wind;

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// The planform shipped with samara (`data/planform.csv` of this crate).
-pub const DEFAULT_PLANFORM_CSV: &str = include_str!("../data/planform.csv");
+pub const DEFAULT_PLANFORM_CSV: &str = include_str!("../../data/planform.csv");
 
 /// A problem with a planform table.
 #[derive(Debug, Error, PartialEq)]

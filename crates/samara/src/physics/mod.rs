@@ -1,0 +1,20 @@
+//! The physics room: the vehicle, its wing, the air it flies in and the equations of motion.
+//!
+//! - [`vehicle`]: masses and mass properties (thesis Table 4-2, eqs 3-3, 3-4, appendix C);
+//! - [`planform`]: the wing width w(r) and its spanwise quadrature (Figure 3-5);
+//! - [`aero`]: blade-element loads (eqs 3-11 to 3-26);
+//! - [`kinematics`]: Euler and quaternion attitude kinematics (appendices A, B);
+//! - [`actuator`]: the moving-mass profiles (eqs 4-1 to 4-4) and programmed moves;
+//! - [`environment`]: gravity, density and the wind a formulation asks about;
+//! - [`formulation`]: the equations of motion (`thesis`, `reduced`, `rigid_body`).
+//!
+//! Every module here is also re-exported at the crate root (`samara::aero` is
+//! `samara::physics::aero`), so either path names the same items.
+
+pub mod actuator;
+pub mod aero;
+pub mod environment;
+pub mod formulation;
+pub mod kinematics;
+pub mod planform;
+pub mod vehicle;
