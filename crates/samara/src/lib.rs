@@ -27,7 +27,9 @@ pub mod physics;
 
 // physics: re-exported at the root, so `samara::aero` is `samara::physics::aero`
 #[doc(no_inline)]
-pub use physics::{actuator, aero, environment, formulation, kinematics, planform, vehicle};
+pub use physics::{
+    actuator, aero, environment, formulation, kinematics, planform, trig, turbulence, vehicle, wind,
+};
 
 pub mod analysis;
 pub mod column;
@@ -58,7 +60,4 @@ pub mod summary_record;
 pub mod termination;
 pub mod thesis;
 pub mod trajectory;
-pub mod trig;
-pub mod turbulence;
 pub mod validate;
-pub mod wind;

@@ -6,6 +6,10 @@
 //! - [`kinematics`]: Euler and quaternion attitude kinematics (appendices A, B);
 //! - [`actuator`]: the moving-mass profiles (eqs 4-1 to 4-4) and programmed moves;
 //! - [`environment`]: gravity, density and the wind a formulation asks about;
+//! - [`wind`]: wind fields as components that add up (steady, shear laws, gusts, turbulence,
+//!   tables);
+//! - [`turbulence`]: MIL-F-8785C turbulence as a 3-D field of random Fourier modes;
+//! - [`trig`]: sines and cosines of several angles at once, in vector registers;
 //! - [`formulation`]: the equations of motion (`thesis`, `reduced`, `rigid_body`).
 //!
 //! Every module here is also re-exported at the crate root (`samara::aero` is
@@ -17,4 +21,7 @@ pub mod environment;
 pub mod formulation;
 pub mod kinematics;
 pub mod planform;
+pub mod trig;
+pub mod turbulence;
 pub mod vehicle;
+pub mod wind;
