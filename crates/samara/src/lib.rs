@@ -23,6 +23,7 @@
 
 #![deny(missing_docs)]
 
+pub mod flight;
 pub mod physics;
 
 // physics: re-exported at the root, so `samara::aero` is `samara::physics::aero`
@@ -31,12 +32,17 @@ pub use physics::{
     actuator, aero, environment, formulation, kinematics, planform, trig, turbulence, vehicle, wind,
 };
 
+// flight: re-exported at the root, so `samara::simulation` is `samara::flight::simulation`
+#[doc(no_inline)]
+pub use flight::{
+    column, event, observation, observer, propagate, run_output, simulation, summary, termination,
+    trajectory,
+};
+
 pub mod analysis;
-pub mod column;
 pub mod control;
 pub mod dispersion;
 pub mod estimation;
-pub mod event;
 pub mod fleet;
 pub mod footprint;
 pub mod guidance;
@@ -44,20 +50,12 @@ pub mod guidance;
 mod input_files;
 pub mod integrator;
 pub mod lanes;
-pub mod observation;
-pub mod observer;
 pub mod optimise;
-pub mod propagate;
 pub mod reachable;
-pub mod run_output;
 pub mod scenario;
 pub mod scenario_file;
 pub mod sensors;
-pub mod simulation;
 pub mod study;
-pub mod summary;
 pub mod summary_record;
-pub mod termination;
 pub mod thesis;
-pub mod trajectory;
 pub mod validate;
