@@ -25,6 +25,7 @@
 
 pub mod flight;
 pub mod physics;
+pub mod studies;
 
 // physics: re-exported at the root, so `samara::aero` is `samara::physics::aero`
 #[doc(no_inline)]
@@ -39,23 +40,20 @@ pub use flight::{
     trajectory,
 };
 
-pub mod analysis;
+// studies: re-exported at the root, so `samara::study` is `samara::studies::study`
+#[doc(no_inline)]
+pub use studies::{analysis, dispersion, footprint, optimise, reachable, study, summary_record};
+
 pub mod control;
-pub mod dispersion;
 pub mod estimation;
 pub mod fleet;
-pub mod footprint;
 pub mod guidance;
 // read through the re-exports of `scenario_file`
 mod input_files;
 pub mod integrator;
 pub mod lanes;
-pub mod optimise;
-pub mod reachable;
 pub mod scenario;
 pub mod scenario_file;
 pub mod sensors;
-pub mod study;
-pub mod summary_record;
 pub mod thesis;
 pub mod validate;
