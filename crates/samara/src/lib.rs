@@ -14,6 +14,13 @@
 //! it can); [`thesis`] holds the thesis's published numbers, its studies and its claims
 //! with their verdicts. This crate does no I/O.
 //!
+//! The modules are grouped by role into rooms: [`physics`] (the vehicle, the air, the
+//! equations of motion), [`flight`] (one run: propagation, events, observers, samples,
+//! summary) and [`studies`] (many runs: sweeps, dispersions, footprints, optimisation);
+//! the scenario data model and [`thesis`] sit at the top, as do, for now, a few modules that
+//! belong to a room but have not moved yet. Every module of a room is also re-exported here,
+//! so `samara::aero` and `samara::physics::aero` are the same module.
+//!
 //! ```
 //! use samara::{column::Column, scenario::Scenario, simulation::simulate};
 //! let s = Scenario::preset("baseline").unwrap().with("run.duration_s", 0.5).unwrap();
@@ -44,16 +51,25 @@ pub use flight::{
 #[doc(no_inline)]
 pub use studies::{analysis, dispersion, footprint, optimise, reachable, study, summary_record};
 
-pub mod control;
-pub mod estimation;
-pub mod fleet;
-pub mod guidance;
-// read through the re-exports of `scenario_file`
-mod input_files;
-pub mod integrator;
-pub mod lanes;
+// scenario data: the data model, reading scenario and study texts, errors that name the key
 pub mod scenario;
 pub mod scenario_file;
-pub mod sensors;
-pub mod thesis;
+// read through the re-exports of `scenario_file`
+mod input_files;
 pub mod validate;
+
+// flight, not yet moved into flight/: the integrator, the actuator seam, the SIMD lanes
+pub mod control;
+pub mod integrator;
+pub mod lanes;
+
+// guidance: the controller laws, sensors and estimation (a room of their own, not yet grouped)
+pub mod estimation;
+pub mod guidance;
+pub mod sensors;
+
+// studies, not yet moved into studies/: the one parallel runner
+pub mod fleet;
+
+// the thesis as data
+pub mod thesis;

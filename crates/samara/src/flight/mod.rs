@@ -7,7 +7,8 @@
 //! - [`event`]: scalar functions of the observation whose zero crossings are located;
 //! - [`observer`]: callbacks that see every sample, event and (if asked) step;
 //! - [`termination`]: why a run ended, and why it failed;
-//! - [`column`], [`trajectory`]: the typed output columns with their units, and the samples;
+//! - [`column`](mod@column), [`trajectory`]: the typed output columns with their units, and
+//!   the samples;
 //! - [`summary`]: the flight's headline numbers, computed during the integration;
 //! - [`run_output`]: the result of one run.
 //!
