@@ -219,7 +219,15 @@ impl Actuator<MassLaw> for GuidedActuator {
                         l.replans.push(r);
                         l.next_replan_s = t_start + l.planner.replan_s();
                     }
-                    l.plan.map_or(0.0, |p| pump_command(p, &est, tg, min_tg))
+                    // the chosen rollout's commands, sample by sample, while they last (the
+                    // plan's first part, flown as the model flew it); then the plan itself
+                    let replayed = l.replans.last().and_then(|r| {
+                        let k = ((t_start - r.t) * self.spec.sample_rate_hz).round();
+                        (k >= 0.0)
+                            .then(|| r.schedule.get(k as usize).copied())
+                            .flatten()
+                    });
+                    replayed.unwrap_or_else(|| l.plan.map_or(0.0, |p| pump_command(p, &est, tg, min_tg)))
                 }
             }
         };

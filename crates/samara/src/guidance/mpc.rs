@@ -28,6 +28,8 @@
 //! the next instant. All of this is samara's, not the thesis's (which leaves closed-loop
 //! control to future work).
 
+use std::sync::{Arc, Mutex};
+
 use crate::actuator::MassLaw;
 use crate::control::Actuator;
 use crate::environment::{AtmosphereModel, GravityModel};
@@ -84,8 +86,9 @@ pub struct Planner {
     newton_steps: usize,
 }
 
-/// How a replanning instant went, for the record.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How a replanning instant went, for the record, and the rail commands the flight replays
+/// until the next.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Replan {
     /// Time of the instant (s).
     pub t: f64,
@@ -95,6 +98,9 @@ pub struct Replan {
     pub landing: Option<[f64; 2]>,
     /// Rollouts flown at this instant.
     pub rollouts: usize,
+    /// The rail commands (m) the chosen plan's rollout gave at each control sample from this
+    /// instant on: what the flight commands until it plans again.
+    pub schedule: Vec<f64>,
 }
 
 impl Planner {
@@ -183,7 +189,8 @@ impl Planner {
     }
 
     /// The predicted landing points of `plans` flown from the state `obs` at `t0`, the mass
-    /// driven by copies of `estimator` (last updated with `est`) and `servo`.
+    /// driven by copies of `estimator` (last updated with `est`) and `servo`, and the rail
+    /// commands each rollout gave at its samples.
     fn rollouts(
         &self,
         plans: &[Plan],
@@ -191,12 +198,14 @@ impl Planner {
         est: &Estimate,
         estimator: &Estimator,
         servo: &RailServo,
-    ) -> Vec<Option<[f64; 2]>> {
+    ) -> Vec<(Option<[f64; 2]>, Vec<f64>)> {
         let t0 = obs.t;
         let scenario = self.rest_of_flight(obs, t0);
         let scenarios: Vec<&Scenario> = plans.iter().map(|_| &scenario).collect();
+        let logs: Vec<Arc<Mutex<Vec<f64>>>> = plans.iter().map(|_| Arc::default()).collect();
         let driver = |i: usize| -> Box<dyn Actuator<MassLaw>> {
             Box::new(Rollout {
+                log: Arc::clone(&logs[i]),
                 t0,
                 rate: self.sample_rate_hz,
                 ground_m: self.ground_m,
@@ -208,11 +217,19 @@ impl Planner {
                 servo: *servo,
             })
         };
-        stepper::fly(&scenarios, &driver)
+        let landed: Vec<Option<[f64; 2]>> = stepper::fly(&scenarios, &driver)
             .into_iter()
             .map(|f| {
                 let f = f.ok()?;
                 Some([f.impact_x_m?, f.impact_y_m?])
+            })
+            .collect();
+        landed
+            .into_iter()
+            .zip(logs)
+            .map(|(l, log)| {
+                let log = log.lock().map(|g| g.clone()).unwrap_or_default();
+                (l, log)
             })
             .collect()
     }
@@ -245,19 +262,23 @@ impl Planner {
         warm: Option<Plan>,
     ) -> Replan {
         let mut rollouts = 0;
-        let mut fly = |plans: &[Plan]| {
+        let mut best = Best::default();
+        // flies `plans`, the first `candidates` of them in the running for the best (the rest
+        // are probes), and returns every landing
+        let mut fly = |plans: &[Plan], candidates: usize, best: &mut Best| {
             rollouts += plans.len();
-            self.rollouts(plans, obs, est, estimator, servo)
-        };
-        let mut best: (Plan, Option<[f64; 2]>) = ([0.0; 2], None);
-        let consider =
-            |best: &mut (Plan, Option<[f64; 2]>), plans: &[Plan], got: &[Option<[f64; 2]>]| {
-                for (p, l) in plans.iter().zip(got) {
-                    if self.miss(*l) < self.miss(best.1) {
-                        *best = (*p, *l);
-                    }
+            let flown = self.rollouts(plans, obs, est, estimator, servo);
+            for (p, (l, log)) in plans.iter().zip(&flown).take(candidates) {
+                if self.miss(*l) < self.miss(best.landing) {
+                    *best = Best {
+                        plan: *p,
+                        landing: *l,
+                        schedule: log.clone(),
+                    };
                 }
-            };
+            }
+            flown.into_iter().map(|(l, _)| l).collect::<Vec<_>>()
+        };
         // the landing point's Jacobian against the pump vector
         let mut jacobian: Option<[[f64; 2]; 2]> = None;
         match warm {
@@ -271,8 +292,7 @@ impl Planner {
                     let phase = std::f64::consts::TAU * k as f64 / 7.0;
                     plans.push([a * phase.cos(), a * phase.sin()]);
                 }
-                let got = fly(&plans);
-                consider(&mut best, &plans, &got);
+                let got = fly(&plans, plans.len(), &mut best);
                 jacobian = fit_plane(&plans, &got);
             }
             Some(p) => {
@@ -283,8 +303,7 @@ impl Planner {
                     self.clamp([p[0] + h, p[1]]),
                     self.clamp([p[0], p[1] + h]),
                 ];
-                let got = fly(&plans);
-                consider(&mut best, &plans[..1], &got[..1]);
+                let got = fly(&plans, 1, &mut best);
                 if let (Some(l0), Some(lx), Some(ly)) = (got[0], got[1], got[2]) {
                     let (hx, hy) = (plans[1][0] - p[0], plans[2][1] - p[1]);
                     if hx != 0.0 && hy != 0.0 {
@@ -299,10 +318,10 @@ impl Planner {
         // Newton steps on L(p) = target along the Jacobian, four step lengths a batch, the
         // nearest landing kept; the Jacobian refreshed by Broyden's update from the step taken
         for _ in 0..self.newton_steps {
-            let (Some(j), Some(l0)) = (jacobian, best.1) else {
+            let (Some(j), Some(l0)) = (jacobian, best.landing) else {
                 break;
             };
-            if self.miss(best.1) < GOOD_ENOUGH_M {
+            if self.miss(best.landing) < GOOD_ENOUGH_M {
                 break;
             }
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -314,19 +333,18 @@ impl Planner {
                 (j[1][1] * r[0] - j[0][1] * r[1]) / det,
                 (-j[1][0] * r[0] + j[0][0] * r[1]) / det,
             ];
-            let p0 = best.0;
+            let p0 = best.plan;
             let plans: Vec<Plan> = [1.0, 0.5, 0.75, 1.25]
                 .iter()
                 .map(|f| self.clamp([p0[0] + f * dp[0], p0[1] + f * dp[1]]))
                 .collect();
-            let got = fly(&plans);
-            let before = self.miss(best.1);
-            consider(&mut best, &plans, &got);
-            if self.miss(best.1) >= before {
+            let before = self.miss(best.landing);
+            fly(&plans, plans.len(), &mut best);
+            if self.miss(best.landing) >= before {
                 break;
             }
             // Broyden: J += (dL - J dp) dp^T / |dp|^2 over the step taken
-            let (p1, l1) = (best.0, best.1.expect("a nearer landing"));
+            let (p1, l1) = (best.plan, best.landing.expect("a nearer landing"));
             let d = [p1[0] - p0[0], p1[1] - p0[1]];
             let n2 = d[0] * d[0] + d[1] * d[1];
             if n2 > 0.0 {
@@ -344,11 +362,21 @@ impl Planner {
         }
         Replan {
             t: obs.t,
-            plan: best.0,
-            landing: best.1,
+            plan: best.plan,
+            landing: best.landing,
             rollouts,
+            schedule: best.schedule,
         }
     }
+}
+
+/// The best plan of a replanning instant so far: its pump vector, predicted landing and its
+/// rollout's rail commands.
+#[derive(Default)]
+struct Best {
+    plan: Plan,
+    landing: Option<[f64; 2]>,
+    schedule: Vec<f64>,
 }
 
 /// The least-squares plane L(p) = L0 + J p through the landed points of `plans`: its J, None
@@ -400,6 +428,8 @@ fn fit_plane(plans: &[Plan], got: &[Option<[f64; 2]>]) -> Option<[[f64; 2]; 2]> 
 /// A rollout's actuator: the plant's sampling, estimator, pumping law and rail servo, copied
 /// at the replanning instant `t0` and run on in the rollout's own time (which starts at 0).
 struct Rollout {
+    /// The commands given, one per sample.
+    log: Arc<Mutex<Vec<f64>>>,
     t0: f64,
     rate: f64,
     ground_m: f64,
@@ -439,6 +469,9 @@ impl Actuator<MassLaw> for Rollout {
         };
         let tg = aim.time_to_go(&est);
         let command = pump_command(self.plan, &est, tg, self.min_time_to_go_s);
+        if let Ok(mut log) = self.log.lock() {
+            log.push(command);
+        }
         self.servo.command(t_start, t_end, command)
     }
 
