@@ -146,9 +146,12 @@ fn the_planner_is_deterministic_and_replans_on_schedule() {
             "{dt}"
         );
     }
-    // the first instant searches a ring (17 rollouts and its Newton steps), later ones fewer
-    assert!(replans[0].rollouts >= 17);
-    assert!(replans[1..].iter().all(|r| r.rollouts < 17));
+    // the first instant searches a ring (no pumping and seven pump vectors) before its Newton
+    // steps; a later one starts from its warm plan and two probes; each takes at most three
+    // Newton batches of four, each with a compass batch of four
+    assert!(replans[0].rollouts >= 8);
+    assert!(replans[1..].iter().all(|r| r.rollouts >= 3));
+    assert!(replans.iter().all(|r| r.rollouts <= 8 + 3 * 8), "{replans:?}");
     // each plan within the travel
     let travel = s.vehicle.rail_end();
     assert!(replans
@@ -185,4 +188,141 @@ fn bad_planner_settings_are_refused_by_name() {
         e.contains("controller.model") && e.contains("thesis"),
         "{e}"
     );
+}
+
+fn realistic(seed: u64, target: [f64; 2]) -> Scenario {
+    guided(0.4, target)
+        .with_all([
+            ("sensors.kind", "realistic".into()),
+            ("sensors.seed", seed.into()),
+        ])
+        .unwrap()
+}
+
+/// With realistic sensors (GNSS 1.5 m / 0.05 m/s, barometer, gyro, magnetometer) the planner
+/// starts from the estimate and flies the chosen rollout's commands: over 24 seeds at a target
+/// 2 m from the passive landing, the median miss is at most 0.35 m and the 23rd of 24 at most
+/// 1.0 m, and every drop lands nearer than the passive one (2.0 m). Measured over 48 seeds:
+/// median 0.25 m, 95th percentile 0.52 m, worst 0.80 m.
+#[test]
+fn with_realistic_sensors_mpc_beats_the_passive_drop_every_time() {
+    let flights: Vec<Scenario> = (1..=24).map(|seed| realistic(seed, [2.0, 0.0])).collect();
+    let refs: Vec<&Scenario> = flights.iter().collect();
+    let passive = simulate(&drop_30m(0.4).unwrap()).unwrap();
+    let p = landing(&passive);
+    let passive_miss = (p[0] - 2.0).hypot(p[1]);
+    let mut misses: Vec<f64> = Fleet::new()
+        .flights(&refs)
+        .into_iter()
+        .zip(&flights)
+        .map(|(r, s)| miss_distance(s, &r.unwrap()).unwrap())
+        .collect();
+    misses.sort_by(f64::total_cmp);
+    let median = 0.5 * (misses[11] + misses[12]);
+    assert!(median <= 0.35, "median {median:.3} m: {misses:?}");
+    assert!(
+        misses[22] <= 1.0,
+        "23rd of 24 {:.3} m: {misses:?}",
+        misses[22]
+    );
+    assert!(
+        misses[23] < passive_miss,
+        "worst {:.3} m against passive {passive_miss:.3} m",
+        misses[23]
+    );
+}
+
+/// The state the planner starts from with realistic sensors (the estimated position and
+/// velocity, the heading's rotation angle, and the coning and roll angles and rates the model
+/// predicted) stays near the truth at every replanning instant of a flight with known truth.
+#[test]
+fn the_planners_estimate_stays_near_the_truth() {
+    let mut s = realistic(3, [2.0, 1.0]);
+    s.run.output_interval_s = 0.02;
+    let mut g = samara::guidance::GuidedActuator::of(&s).unwrap();
+    let run = samara::simulation::Simulation::new(&s)
+        .actuator(&mut g)
+        .run()
+        .unwrap();
+    let starts = g.planner_starts().to_vec();
+    assert!(starts.len() >= 8, "{} instants", starts.len());
+    let col = |c: Column| run.trajectory.column(c).unwrap();
+    let t = col(Column::T);
+    let (mut worst_pos, mut worst_vel, mut worst_theta, mut worst_psi): (f64, f64, f64, f64) =
+        (0.0, 0.0, 0.0, 0.0);
+    for st in &starts {
+        let i = t
+            .iter()
+            .position(|&ti| (ti - st.t).abs() < 1e-6)
+            .expect("a sample at each instant");
+        let truth = |c: Column| col(c)[i];
+        let dpos = (st.position[0] - truth(Column::X)).hypot(st.position[1] - truth(Column::Y));
+        let dvel = (st.velocity[0] - truth(Column::Vx)).hypot(st.velocity[1] - truth(Column::Vy));
+        worst_pos = worst_pos.max(dpos);
+        worst_vel = worst_vel.max(dvel);
+        worst_theta = worst_theta.max((st.attitude[0] - truth(Column::Theta)).abs());
+        worst_psi = worst_psi.max((st.attitude[2] - truth(Column::Psi)).abs());
+    }
+    // measured: 0.2 m, 0.1 m/s, 0.065 rad (3.7 deg), 0.04 rad
+    assert!(worst_pos <= 0.6, "position error {worst_pos:.3} m");
+    assert!(worst_vel <= 0.25, "velocity error {worst_vel:.3} m/s");
+    assert!(worst_theta <= 0.1, "coning error {worst_theta:.4} rad");
+    assert!(worst_psi <= 0.15, "roll error {worst_psi:.4} rad");
+}
+
+fn in_wind(known: [f64; 2], estimate: bool, target: [f64; 2]) -> Scenario {
+    let mut s = drop_30m(0.4)
+        .unwrap()
+        .with_all([
+            ("initial.moving_with_air", true.into()),
+            (
+                "environment.wind",
+                serde_json::json!([{"kind": "steady", "velocity_m_s": [3.0, 0.0, 0.0]}]),
+            ),
+        ])
+        .unwrap();
+    let mut c = ControllerSpec::new(ControllerKind::Mpc, target[0], target[1]);
+    c.known_wind_m_s = known;
+    c.wind_estimate_tau_s = estimate.then_some(5.0);
+    s.controller = Some(c);
+    s
+}
+
+/// A steady 3 m/s wind the planner believes off by about 0.5 m/s: estimating the wind from
+/// where its own rollouts said the vehicle would be, it lands within 0.5 m of a target 2.2 m
+/// from the true passive landing (measured 0.01-0.04 m); trusting the belief it misses by
+/// metres. Believed to +-0.2 m/s per axis and estimated, eight drops have a median miss under
+/// 1 m (measured: centimetres).
+#[test]
+fn mpc_estimates_the_wind_from_its_own_predictions() {
+    let mut passive = in_wind([3.0, 0.0], false, [0.0; 2]);
+    passive.controller = None;
+    let passive = simulate(&passive).unwrap();
+    let p = landing(&passive);
+    let target = [p[0] + 2.0, p[1] + 1.0];
+    let mut flights = vec![
+        in_wind([3.5, 0.3], true, target),
+        in_wind([2.6, -0.4], true, target),
+        in_wind([3.5, 0.3], false, target),
+    ];
+    // believed to +-0.2 m/s per axis
+    for k in 0..8 {
+        let a = std::f64::consts::TAU * k as f64 / 8.0;
+        flights.push(in_wind([3.0 + 0.2 * a.cos(), 0.2 * a.sin()], true, target));
+    }
+    let refs: Vec<&Scenario> = flights.iter().collect();
+    let misses: Vec<f64> = Fleet::new()
+        .flights(&refs)
+        .into_iter()
+        .zip(&flights)
+        .map(|(r, s)| miss_distance(s, &r.unwrap()).unwrap())
+        .collect();
+    assert!(misses[0] <= 0.5 && misses[1] <= 0.5, "{misses:?}");
+    assert!(
+        misses[2] > 1.0,
+        "trusting a wrong wind should miss: {misses:?}"
+    );
+    let mut believed: Vec<f64> = misses[3..].to_vec();
+    believed.sort_by(f64::total_cmp);
+    assert!(0.5 * (believed[3] + believed[4]) <= 1.0, "{believed:?}");
 }

@@ -28,6 +28,15 @@ enum Law {
 #[derive(Debug, Clone)]
 struct MpcLaw {
     planner: Planner,
+    /// The wind (x, y) the planner believes in now (m/s).
+    wind_m_s: [f64; 2],
+    /// The state each replanning instant started from.
+    starts: Vec<Observation>,
+    /// Whether the planner may start from the exact state (`sensors.kind = "perfect"`).
+    perfect: bool,
+    /// The release state (the scenario's initial conditions, known, not sensed), seen at the
+    /// first sample.
+    release: Option<Observation>,
     plan: Option<Plan>,
     next_replan_s: f64,
     replans: Vec<Replan>,
@@ -136,7 +145,7 @@ impl GuidedActuator {
                 c.known_wind_m_s,
                 [c.target_x_m, c.target_y_m],
                 ground_m,
-                a.travel_m,
+                a.servo.limits(),
                 c.sample_rate_hz,
                 c.min_time_to_go_s,
                 c.replan_s(),
@@ -144,12 +153,32 @@ impl GuidedActuator {
             );
             a.law = Law::Mpc(Box::new(MpcLaw {
                 planner,
+                perfect: scenario.sensors.unwrap_or_default().kind == SensorKind::Perfect,
+                wind_m_s: c.known_wind_m_s,
+                starts: Vec::new(),
+                release: None,
                 plan: None,
                 next_replan_s: c.start_s,
                 replans: Vec::new(),
             }));
         }
         Some(a)
+    }
+
+    /// The states the `mpc` law's replanning instants started from (empty for the other laws).
+    pub fn planner_starts(&self) -> &[Observation] {
+        match &self.law {
+            Law::Mpc(m) => m.starts(),
+            _ => &[],
+        }
+    }
+
+    /// The wind (x, y) the `mpc` planner believes in now (m/s); None for the other laws.
+    pub fn planner_wind_m_s(&self) -> Option<[f64; 2]> {
+        match &self.law {
+            Law::Mpc(m) => Some(m.wind_m_s),
+            _ => None,
+        }
     }
 
     /// The `mpc` law's replanning instants so far (empty for the other laws).
@@ -172,6 +201,73 @@ impl GuidedActuator {
     }
 }
 
+impl MpcLaw {
+    /// The in-flight wind estimate of the `mpc` law (`controller.wind_estimate_tau_s`): at each
+    /// replanning instant, the estimated position against where the last instant's chosen
+    /// rollout put the vehicle now, in the wind the planner believed. The rollout flew the
+    /// vehicle's own glide, so what is left of the difference is the wind's error, carried
+    /// over the interval: w += (1 - e^(-dt/tau)) (x_est - x_predicted) / dt (samara's, not the
+    /// thesis's). The other laws' drift low-pass would take the glide the plan itself makes
+    /// for wind.
+    fn follow_wind(&mut self, est: &Estimate, tau_s: f64) {
+        let Some(last) = self.replans.last() else {
+            return;
+        };
+        let Some(predicted) = last.predicted else {
+            return;
+        };
+        let dt = est.t - last.t;
+        if dt <= 0.0 {
+            return;
+        }
+        let a = 1.0 - (-dt / tau_s).exp();
+        for i in 0..2 {
+            self.wind_m_s[i] += a * (est.position[i] - predicted.position[i]) / dt;
+        }
+        self.planner.set_wind(self.wind_m_s);
+    }
+
+    /// The states the replanning instants started from, in order (with realistic sensors,
+    /// the planner's estimate; with perfect sensing, the exact state).
+    fn starts(&self) -> &[Observation] {
+        &self.starts
+    }
+
+    /// The state the planner starts from at `t_start`: the exact state `obs` with perfect
+    /// sensing; otherwise the estimated position and velocity, the rotation angle phi from
+    /// the estimated heading, and the coning and roll angles and every rate as the model
+    /// predicted them for this instant (the last instant's chosen rollout, or, at the first,
+    /// the flight from the release with the mass at rest): samara measures no coning or roll
+    /// angle. None if there is no prediction (the predicted flight landed first).
+    fn start_state(&self, t_start: f64, obs: &Observation, est: &Estimate) -> Option<Observation> {
+        if self.perfect {
+            return Some(*obs);
+        }
+        let predicted = match self.replans.last() {
+            Some(r) => r.predicted,
+            None => self
+                .planner
+                .predict_from_release(self.release.as_ref()?, t_start),
+        }?;
+        // phi nearest the prediction with the measured heading's value modulo one revolution
+        let p = predicted.attitude[1];
+        let d = (est.rotation_phase - p).rem_euclid(std::f64::consts::TAU);
+        let d = if d > std::f64::consts::PI {
+            d - std::f64::consts::TAU
+        } else {
+            d
+        };
+        Some(Observation {
+            t: obs.t,
+            position: est.position,
+            velocity: est.velocity,
+            attitude: [predicted.attitude[0], p + d, predicted.attitude[2]],
+            attitude_rate: predicted.attitude_rate,
+            body_rates: predicted.body_rates,
+        })
+    }
+}
+
 impl Actuator<MassLaw> for GuidedActuator {
     fn next_breakpoint(&self, _t: f64) -> Option<f64> {
         None
@@ -183,6 +279,10 @@ impl Actuator<MassLaw> for GuidedActuator {
     }
 
     fn input(&mut self, t_start: f64, t_end: f64, obs: &Observation) -> MassLaw {
+        if let Law::Mpc(l) = &mut self.law {
+            // the first sample is the release: the scenario's initial conditions as given
+            l.release.get_or_insert(*obs);
+        }
         let m = self.sensors.read(obs);
         let est = self.estimator.update(&m);
         if let (Some(tau), Some(prev)) = (self.spec.wind_estimate_tau_s, self.last_estimate) {
@@ -201,22 +301,17 @@ impl Actuator<MassLaw> for GuidedActuator {
                     let tg = self.aim.time_to_go(&est);
                     let min_tg = self.spec.min_time_to_go_s;
                     if t_start >= l.next_replan_s && tg > min_tg {
-                        // the planner starts from the estimated position and velocity; the
-                        // attitude and its rates are the vehicle's own (an ideal attitude
-                        // reference: samara has no attitude estimator yet)
-                        let start = Observation {
-                            position: est.position,
-                            velocity: est.velocity,
-                            ..*obs
-                        };
-                        if self.spec.wind_estimate_tau_s.is_some() {
-                            l.planner.set_wind(self.aim.wind_m_s);
+                        if let Some(tau) = self.spec.wind_estimate_tau_s {
+                            l.follow_wind(&est, tau);
                         }
-                        let r = l
-                            .planner
-                            .plan(&start, &est, &self.estimator, &self.servo, l.plan);
-                        l.plan = Some(r.plan);
-                        l.replans.push(r);
+                        if let Some(start) = l.start_state(t_start, obs, &est) {
+                            let r =
+                                l.planner
+                                    .plan(&start, &est, &self.estimator, &self.servo, l.plan);
+                            l.plan = Some(r.plan);
+                            l.starts.push(start);
+                            l.replans.push(r);
+                        }
                         l.next_replan_s = t_start + l.planner.replan_s();
                     }
                     // the chosen rollout's commands, sample by sample, while they last (the
@@ -227,7 +322,9 @@ impl Actuator<MassLaw> for GuidedActuator {
                             .then(|| r.schedule.get(k as usize).copied())
                             .flatten()
                     });
-                    replayed.unwrap_or_else(|| l.plan.map_or(0.0, |p| pump_command(p, &est, tg, min_tg)))
+                    replayed.unwrap_or_else(|| {
+                        l.plan.map_or(0.0, |p| pump_command(p, &est, tg, min_tg))
+                    })
                 }
             }
         };

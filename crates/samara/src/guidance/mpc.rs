@@ -42,11 +42,16 @@ use crate::sensors::{SensorSuite, SensorsSpec};
 use crate::wind::WindSpec;
 
 use super::aim::Aim;
-use super::rail::RailServo;
+use super::rail::{RailLimits, RailServo};
 
 /// A predicted miss below which a replanning instant keeps its plan without Newton steps (m):
 /// well inside the 0.1 m the law is tested to, and a few times the rollouts' own error.
 pub const GOOD_ENOUGH_M: f64 = 0.005;
+
+/// A predicted miss above which a replanning instant whose Newton step failed tries a compass
+/// search before keeping its plan (m): below it the step fails on the rollouts' round-off,
+/// not on the map's shape.
+pub const COMPASS_ABOVE_M: f64 = 0.05;
 
 /// A plan: the pump vector (A cos(phase), A sin(phase)) (m).
 pub type Plan = [f64; 2];
@@ -82,6 +87,8 @@ pub struct Planner {
     min_time_to_go_s: f64,
     /// Time between replanning instants (s).
     replan_s: f64,
+    /// The rail's limits (for the prediction from the release).
+    limits: RailLimits,
     /// Newton steps at each instant.
     newton_steps: usize,
 }
@@ -101,12 +108,15 @@ pub struct Replan {
     /// The rail commands (m) the chosen plan's rollout gave at each control sample from this
     /// instant on: what the flight commands until it plans again.
     pub schedule: Vec<f64>,
+    /// The chosen rollout's state at the next replanning instant: the model's prediction, which
+    /// gives the planner with realistic sensors the attitude it does not measure.
+    pub predicted: Option<Observation>,
 }
 
 impl Planner {
     /// A planner for the flight of `scenario` (its `[controller]` gives the target, the rail
     /// and the planner's settings), the rollouts flown with `model`, in the steady wind
-    /// `wind_m_s` (x, y), over a rail of travel `travel_m` to ground at `ground_m`.
+    /// `wind_m_s` (x, y), over a rail of `limits` to ground at `ground_m`.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         scenario: &Scenario,
@@ -114,12 +124,13 @@ impl Planner {
         wind_m_s: [f64; 2],
         target: [f64; 2],
         ground_m: f64,
-        travel_m: f64,
+        limits: RailLimits,
         sample_rate_hz: f64,
         min_time_to_go_s: f64,
         replan_s: f64,
         rtol: f64,
     ) -> Self {
+        let travel_m = limits.travel_m;
         let mut base = scenario.clone();
         base.controller = None;
         base.sensors = None;
@@ -149,6 +160,7 @@ impl Planner {
             travel_m,
             min_time_to_go_s,
             replan_s,
+            limits,
             newton_steps: 3,
         }
     }
@@ -198,14 +210,16 @@ impl Planner {
         est: &Estimate,
         estimator: &Estimator,
         servo: &RailServo,
-    ) -> Vec<(Option<[f64; 2]>, Vec<f64>)> {
+    ) -> Vec<(Option<[f64; 2]>, RolloutLog)> {
         let t0 = obs.t;
         let scenario = self.rest_of_flight(obs, t0);
         let scenarios: Vec<&Scenario> = plans.iter().map(|_| &scenario).collect();
-        let logs: Vec<Arc<Mutex<Vec<f64>>>> = plans.iter().map(|_| Arc::default()).collect();
+        let horizon = (self.replan_s * self.sample_rate_hz).round() as usize;
+        let logs: Vec<Arc<Mutex<RolloutLog>>> = plans.iter().map(|_| Arc::default()).collect();
         let driver = |i: usize| -> Box<dyn Actuator<MassLaw>> {
             Box::new(Rollout {
                 log: Arc::clone(&logs[i]),
+                horizon,
                 t0,
                 rate: self.sample_rate_hz,
                 ground_m: self.ground_m,
@@ -238,6 +252,36 @@ impl Planner {
         landing.map_or(f64::INFINITY, |l| {
             (l[0] - self.target[0]).hypot(l[1] - self.target[1])
         })
+    }
+
+    /// The vehicle's state at `until_s` predicted from its release (the scenario's initial
+    /// conditions, known exactly) with the mass at rest at 0, as the flight holds it before
+    /// the controller starts: the attitude the planner with realistic sensors starts from at
+    /// its first instant. None if the flight lands first.
+    pub fn predict_from_release(&self, release: &Observation, until_s: f64) -> Option<Observation> {
+        let mut scenario = self.rest_of_flight(release, 0.0);
+        scenario.run.duration_s = until_s + 1.0 / self.sample_rate_hz;
+        let log: Arc<Mutex<RolloutLog>> = Arc::default();
+        let horizon = (until_s * self.sample_rate_hz).round() as usize;
+        let servo = RailServo::new(self.limits, 0.0);
+        let driver = |_: usize| -> Box<dyn Actuator<MassLaw>> {
+            Box::new(Rollout {
+                log: Arc::clone(&log),
+                horizon,
+                t0: 0.0,
+                rate: self.sample_rate_hz,
+                ground_m: self.ground_m,
+                min_time_to_go_s: self.min_time_to_go_s,
+                plan: [0.0; 2],
+                sensors: SensorSuite::new(&SensorsSpec::default()),
+                estimator: Estimator::new([0.0; 3], 0.0, 0.0),
+                first: None,
+                servo,
+            })
+        };
+        let _ = stepper::fly(&[&scenario], &driver);
+        let predicted = log.lock().ok()?.predicted;
+        predicted
     }
 
     /// `p` with its amplitude clamped to the travel.
@@ -273,7 +317,8 @@ impl Planner {
                     *best = Best {
                         plan: *p,
                         landing: *l,
-                        schedule: log.clone(),
+                        schedule: log.commands.clone(),
+                        predicted: log.predicted,
                     };
                 }
             }
@@ -340,8 +385,24 @@ impl Planner {
                 .collect();
             let before = self.miss(best.landing);
             fly(&plans, plans.len(), &mut best);
-            if self.miss(best.landing) >= before {
+            if self.miss(best.landing) >= before && before < COMPASS_ABOVE_M {
                 break;
+            }
+            if self.miss(best.landing) >= before {
+                // where the landing point is not smooth in the plan (strong pumping near the
+                // reach's edge) Newton's step can miss; a compass search about the best plan,
+                // a step of half Newton's (at least a tenth of the travel), before giving up
+                let step = (0.5 * dp[0].hypot(dp[1])).max(0.1 * self.travel_m);
+                let plans: Vec<Plan> = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]]
+                    .iter()
+                    .map(|u| self.clamp([p0[0] + step * u[0], p0[1] + step * u[1]]))
+                    .collect();
+                fly(&plans, plans.len(), &mut best);
+                if self.miss(best.landing) >= before {
+                    break;
+                }
+                // the next Newton step from the new best, the Jacobian as it was
+                continue;
             }
             // Broyden: J += (dL - J dp) dp^T / |dp|^2 over the step taken
             let (p1, l1) = (best.plan, best.landing.expect("a nearer landing"));
@@ -366,17 +427,29 @@ impl Planner {
             landing: best.landing,
             rollouts,
             schedule: best.schedule,
+            predicted: best.predicted,
         }
     }
 }
 
-/// The best plan of a replanning instant so far: its pump vector, predicted landing and its
-/// rollout's rail commands.
+/// The best plan of a replanning instant so far: its pump vector, predicted landing, its
+/// rollout's rail commands and its state at the next instant.
 #[derive(Default)]
 struct Best {
     plan: Plan,
     landing: Option<[f64; 2]>,
     schedule: Vec<f64>,
+    predicted: Option<Observation>,
+}
+
+/// What a rollout did: its rail command at each sample, and its state (in the flight's time)
+/// at the next replanning instant.
+#[derive(Debug, Clone, Default)]
+pub struct RolloutLog {
+    /// The rail command (m) at each control sample from the instant on.
+    pub commands: Vec<f64>,
+    /// The rollout's state at the next replanning instant, None if it landed before.
+    pub predicted: Option<Observation>,
 }
 
 /// The least-squares plane L(p) = L0 + J p through the landed points of `plans`: its J, None
@@ -428,8 +501,10 @@ fn fit_plane(plans: &[Plan], got: &[Option<[f64; 2]>]) -> Option<[[f64; 2]; 2]> 
 /// A rollout's actuator: the plant's sampling, estimator, pumping law and rail servo, copied
 /// at the replanning instant `t0` and run on in the rollout's own time (which starts at 0).
 struct Rollout {
-    /// The commands given, one per sample.
-    log: Arc<Mutex<Vec<f64>>>,
+    /// What it commands and where it is at the next replanning instant.
+    log: Arc<Mutex<RolloutLog>>,
+    /// Samples to the next replanning instant.
+    horizon: usize,
     t0: f64,
     rate: f64,
     ground_m: f64,
@@ -470,7 +545,12 @@ impl Actuator<MassLaw> for Rollout {
         let tg = aim.time_to_go(&est);
         let command = pump_command(self.plan, &est, tg, self.min_time_to_go_s);
         if let Ok(mut log) = self.log.lock() {
-            log.push(command);
+            if log.commands.len() == self.horizon {
+                let mut at = *obs;
+                at.t += self.t0;
+                log.predicted = Some(at);
+            }
+            log.commands.push(command);
         }
         self.servo.command(t_start, t_end, command)
     }
