@@ -19,6 +19,7 @@ mod reachable;
 mod report;
 mod reproduce;
 mod run_folder;
+mod run_report;
 mod scenario_file;
 mod study;
 mod summaries;
@@ -412,17 +413,16 @@ fn run(cli: Cli) -> Result<ExitCode> {
             // samples stream to the files as they are computed: memory stays flat
             let flown =
                 flight::fly(&out, &s, &inputs, &[], &[])?.map_err(|e| InputError(e.to_string()))?;
-            let num = |k: &str| flown.summary[k].as_f64().unwrap_or(f64::NAN);
             if say > Verbosity::Quiet {
-                eprintln!(
-                    "{}: {} samples to t = {:.4} s, {} RHS evaluations, {:.1} ms; wrote {}",
-                    s.name,
-                    flown.samples,
-                    num("t_final_s"),
-                    num("rhs_evaluations"),
-                    1e3 * num("wall_time_s"),
-                    out.display()
-                );
+                let folder = out.display().to_string();
+                for line in run_report::what_happened(
+                    &s.name,
+                    &flown.summary,
+                    flown.samples as u64,
+                    &folder,
+                ) {
+                    eprintln!("{line}");
+                }
             }
             if say == Verbosity::Verbose {
                 for f in flight::RUN_FILES {

@@ -151,7 +151,10 @@ fn the_planner_is_deterministic_and_replans_on_schedule() {
     // Newton batches of four, each with a compass batch of four
     assert!(replans[0].rollouts >= 8);
     assert!(replans[1..].iter().all(|r| r.rollouts >= 3));
-    assert!(replans.iter().all(|r| r.rollouts <= 8 + 3 * 8), "{replans:?}");
+    assert!(
+        replans.iter().all(|r| r.rollouts <= 8 + 3 * 8),
+        "{replans:?}"
+    );
     // each plan within the travel
     let travel = s.vehicle.rail_end();
     assert!(replans
