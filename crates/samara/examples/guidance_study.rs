@@ -4,7 +4,8 @@
 //! and estimating it in flight), and the lateral authority against the moving-mass fraction.
 //! Prints Markdown tables.
 //!
-//! `cargo run --release -p samara --example guidance_study [-- quick]`
+//! `cargo run --release -p samara --example guidance_study [-- quick]` (the `mpc` rows plan with
+//! the thesis model; on the rigid-body rows they fly another model than they plan with)
 //! (`quick`: 20 seeds instead of 200 and a smaller grid.)
 
 use rayon::prelude::*;
@@ -111,6 +112,9 @@ fn main() {
         (FormulationKind::Thesis, ControllerKind::Predictive),
         (FormulationKind::RigidBody, ControllerKind::Predictive),
         (FormulationKind::RigidBody, ControllerKind::PhasePulse),
+        (FormulationKind::Thesis, ControllerKind::Mpc),
+        // planned with the thesis model, flown with the rigid body: model mismatch
+        (FormulationKind::RigidBody, ControllerKind::Mpc),
     ] {
         let b = base(formulation, 0.4);
         let (p0, _) = land(&b);
@@ -160,6 +164,8 @@ fn main() {
     for (formulation, kind) in [
         (FormulationKind::Thesis, ControllerKind::PhasePulse),
         (FormulationKind::RigidBody, ControllerKind::Predictive),
+        (FormulationKind::Thesis, ControllerKind::Mpc),
+        (FormulationKind::RigidBody, ControllerKind::Mpc),
     ] {
         let b = base(formulation, 0.4);
         // the passive fall time, for planning the release point in wind
