@@ -357,11 +357,54 @@ fn energy_shape(form: SpectrumForm, l: f64, k: f64) -> f64 {
     }
 }
 
-/// Scale lengths (L_uv, L_w) and intensities (sigma_uv, sigma_w) of `spec` at height `h`.
-fn scales_at(spec: &FieldSpec, h: f64) -> ([f64; 2], [f64; 2]) {
-    let (sigma, _) = low_altitude(h, spec.w20_m_s);
-    let (_, l) = low_altitude(spec.scale_height_m.unwrap_or(h), spec.w20_m_s);
+/// Scale lengths (L_uv, L_w) and intensities (sigma_uv, sigma_w) of `spec` at height `h`
+/// (with `wrong`'s height factors; both 1 for every field but the tests' wrong ones).
+fn scales_at(spec: &FieldSpec, wrong: &WrongField, h: f64) -> ([f64; 2], [f64; 2]) {
+    let (sigma, _) = low_altitude(h * wrong.intensity_height_times, spec.w20_m_s);
+    let (_, l) = low_altitude(
+        spec.scale_height_m.unwrap_or(h) * wrong.scale_height_times,
+        spec.w20_m_s,
+    );
     ([l[0], l[2]], [sigma[0], sigma[2]])
+}
+
+/// Which way a [`WrongField`]'s waves vary.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Waves {
+    /// In three dimensions, as in every real field.
+    ThreeD,
+    /// Horizontally only (k_z = 0 in the phases): a falling probe crosses no eddies.
+    HeightFree,
+    /// Along the wind only (the wavevectors projected on it): the geometry of the old 1-D
+    /// field, where vehicles across the wind from each other see the same air.
+    AlongWindOnly,
+}
+
+/// A deliberately wrong field, for `tests/turbulence.rs` to show that each statistical check
+/// fails against the mistake it guards against ([`TurbulenceField::wrong`]). Not for flights:
+/// no scenario can name one. [`WrongField::NONE`] builds the right field, bit for bit.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WrongField {
+    /// Each mode's own frequency times this (0: frozen in the air and carried by the wind).
+    pub frequency_times: f64,
+    /// The intensities of this multiple of the sample's height.
+    pub intensity_height_times: f64,
+    /// The scale lengths (and the time scales built on them) of this multiple of the height.
+    pub scale_height_times: f64,
+    /// Which way the waves vary.
+    pub waves: Waves,
+}
+
+impl WrongField {
+    /// Nothing wrong: the field of [`TurbulenceField::new`].
+    pub const NONE: WrongField = WrongField {
+        frequency_times: 1.0,
+        intensity_height_times: 1.0,
+        scale_height_times: 1.0,
+        waves: Waves::ThreeD,
+    };
 }
 
 impl TurbulenceField {
@@ -397,6 +440,13 @@ impl TurbulenceField {
     /// Deterministic: the horizontal set draws from `ChaCha8Rng::seed_from_u64(seed)` stream 0,
     /// the vertical set from stream 1, so the same specification gives the same bits.
     pub fn new(spec: FieldSpec) -> Self {
+        Self::wrong(spec, WrongField::NONE)
+    }
+
+    /// The field of `spec` made wrong in the ways `wrong` says, for the tests (see
+    /// [`WrongField`]); `WrongField::NONE` gives [`TurbulenceField::new`]'s field.
+    #[doc(hidden)]
+    pub fn wrong(spec: FieldSpec, wrong: WrongField) -> Self {
         let valid = spec.validate();
         debug_assert!(
             valid.is_ok(),
@@ -408,8 +458,8 @@ impl TurbulenceField {
         let inv_dln = (LEVELS - 1) as f64 / (H_MAX_M / H_MIN_M).ln();
         let mut field = TurbulenceField {
             spec,
-            horizontal: Self::mode_set::<2>(&spec, modes, 0),
-            vertical: Self::mode_set::<1>(&spec, modes, 1),
+            horizontal: Self::mode_set::<2>(&spec, &wrong, modes, 0),
+            vertical: Self::mode_set::<1>(&spec, &wrong, modes, 1),
             ln_h0,
             inv_dln,
             avx2: avx2_available(),
@@ -432,7 +482,12 @@ impl TurbulenceField {
 
     /// One mode set: `C` = 2 for the horizontal components (scale L_u = L_v, components along
     /// and across the wind), 1 for the vertical (scale L_w).
-    fn mode_set<const C: usize>(spec: &FieldSpec, modes: usize, stream: u64) -> ModeSet<C> {
+    fn mode_set<const C: usize>(
+        spec: &FieldSpec,
+        wrong: &WrongField,
+        modes: usize,
+        stream: u64,
+    ) -> ModeSet<C> {
         let which = if C == 2 { 0 } else { 1 };
         let n = modes.div_ceil(LANES) * LANES;
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
@@ -442,7 +497,7 @@ impl TurbulenceField {
         } else {
             0.0
         };
-        let l_of = |h: f64| scales_at(spec, h).0[which];
+        let l_of = |h: f64| scales_at(spec, wrong, h).0[which];
         let l_max = (0..LEVELS)
             .map(|j| l_of(Self::level_height(j)))
             .fold(0.0, f64::max)
@@ -500,16 +555,24 @@ impl TurbulenceField {
             let gauss = (-2.0 * (1.0 - u1).ln()).sqrt() * (2.0 * PI * u2).cos();
             // T_n = 0.5 h* / sigma_w (Hanna 1982) with (4 / 3 pi) L(h*) k = 1; the decorrelation
             // exp(-s^2 tau^2 / 2) of a N(0, s^2) frequency integrates to sqrt(pi/2) / s
-            let t_n = HANNA_T_L_COEFF * Self::eddy_height(spec, which, km) / sigma_w;
+            let t_n = HANNA_T_L_COEFF * Self::eddy_height(spec, wrong, which, km) / sigma_w;
             let s = (PI / 2.0).sqrt() / t_n;
-            freq_sd[m] = s;
-            let kv = [km * d[0], km * d[1], km * d[2]];
+            freq_sd[m] = s * wrong.frequency_times;
+            let mut kv = [km * d[0], km * d[1], km * d[2]];
+            match wrong.waves {
+                Waves::ThreeD => {}
+                Waves::HeightFree => kv[2] = 0.0,
+                Waves::AlongWindOnly => {
+                    let along = kv[0] * e_x + kv[1] * e_y;
+                    kv = [along * e_x, along * e_y, 0.0];
+                }
+            }
             let c = &mut chunks[m / LANES];
             let i = m % LANES;
             c.kx[i] = kv[0];
             c.ky[i] = kv[1];
             c.kz[i] = kv[2];
-            c.rate[i] = s * gauss - w20 * (kv[0] * e_x + kv[1] * e_y);
+            c.rate[i] = s * gauss * wrong.frequency_times - w20 * (kv[0] * e_x + kv[1] * e_y);
             c.phase[i] = phase;
         }
         // the components' directions in the inertial frame: along and across the wind for the
@@ -520,7 +583,7 @@ impl TurbulenceField {
         let mut amp = vec![[[0.0; LANES]; C]; LEVELS * (n / LANES)];
         for j in 0..LEVELS {
             let h = Self::level_height(j);
-            let (l, sigma) = scales_at(spec, h);
+            let (l, sigma) = scales_at(spec, wrong, h);
             let (l, sigma) = (l[which], sigma[which]);
             let energy: Vec<f64> = (0..n)
                 .map(|m| energy_shape(spec.form, l, k[m]) * width[m])
@@ -566,9 +629,9 @@ impl TurbulenceField {
     /// The height h* (m) whose scale length L of set `which` (0 horizontal, 1 vertical)
     /// satisfies (4 / 3 pi) L k = 1, within [[`H_MIN_M`], [`H_MAX_M`]]; with a fixed scale
     /// height h_s, h_s / ((4 / 3 pi) L(h_s) k) (the same ratio of height to scale).
-    fn eddy_height(spec: &FieldSpec, which: usize, k: f64) -> f64 {
+    fn eddy_height(spec: &FieldSpec, wrong: &WrongField, which: usize, k: f64) -> f64 {
         let target = 1.0 / (MEAN_INVERSE_K_PER_L * k);
-        let l_of = |h: f64| scales_at(spec, h).0[which];
+        let l_of = |h: f64| scales_at(spec, wrong, h).0[which];
         if let Some(h_s) = spec.scale_height_m {
             return h_s * target / l_of(h_s);
         }
@@ -713,6 +776,37 @@ impl TurbulenceField {
         } else {
             &self.horizontal.freq_sd
         }
+    }
+
+    /// The integral time scale (s) of each inertial component (x, y, z) of the velocity a
+    /// probe carried by the mean wind at height `h` sees, in expectation over the modes' random
+    /// frequencies: sum_n a_n(h)^2 T_n / sum_n a_n(h)^2 with T_n = sqrt(pi/2) / s_n, from this
+    /// field's own amplitudes at h. The frequencies are set so that it is Hanna's
+    /// 0.5 h / sigma_w where one time scale per mode can give it (see `docs/model.md`).
+    pub fn time_scales(&self, h: f64) -> [f64; 3] {
+        let hc = h.clamp(H_MIN_M, H_MAX_M);
+        let s = (hc.ln() - self.ln_h0) * self.inv_dln;
+        let j = (s.floor().max(0.0) as usize).min(LEVELS - 2);
+        let f = s - j as f64;
+        fn weighted<const C: usize>(set: &ModeSet<C>, j: usize, f: f64, c: usize) -> f64 {
+            let nc = set.chunks.len();
+            let (mut num, mut den) = (0.0, 0.0);
+            for m in 0..set.k.len() {
+                let (a0, a1) = (
+                    set.amp[j * nc + m / LANES][c][m % LANES],
+                    set.amp[(j + 1) * nc + m / LANES][c][m % LANES],
+                );
+                let a = a0 + f * (a1 - a0);
+                num += a * a * (PI / 2.0).sqrt() / set.freq_sd[m];
+                den += a * a;
+            }
+            num / den
+        }
+        [
+            weighted(&self.horizontal, j, f, 0),
+            weighted(&self.horizontal, j, f, 1),
+            weighted(&self.vertical, j, f, 0),
+        ]
     }
 
     /// The memory the field holds (bytes), without the struct itself.
