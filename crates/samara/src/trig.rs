@@ -112,6 +112,130 @@ pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     (sin, cos)
 }
 
+// The short kernels of [`sin_cos_short_lanes`]: musl's `__sindf` / `__cosdf` minimax
+// polynomials on |r| <= pi/4 (made for single-precision results computed in double):
+// |sin(r)/r - s(r)| < 2^-37.5 and |cos(r) - c(r)| < 2^-34.1.
+const SS1: f64 = -0.166_666_666_416_265_24;
+const SS2: f64 = 0.008_333_329_385_889_463;
+const SS3: f64 = -0.000_198_393_348_360_966_32;
+const SS4: f64 = 0.000_002_718_311_493_989_822;
+const SC0: f64 = -0.499_999_997_251_031;
+const SC1: f64 = 0.041_666_623_323_739_06;
+const SC2: f64 = -0.001_388_676_377_460_993;
+const SC3: f64 = 0.000_024_390_448_796_277_41;
+
+/// sin and cos of every lane of `x` to about 1e-10 (absolute), as (sin, cos): for sums of
+/// waves with random phases (the turbulence field), where fdlibm's accuracy buys nothing.
+/// Cheaper than [`sin_cos_lanes`]: two-part Cody-Waite reduction (the third part, below
+/// 1.3e-15 for |x| <= [`REDUCTION_LIMIT`], is dropped), musl's single-precision kernels
+/// evaluated in double (errors below 2^-37.5 relative for sin, 2^-34.1 for cos), no tiny-r
+/// branch and no compensated 1 - r^2/2; the same quadrant logic. Plain `+`, `-`, `*` and no
+/// fused multiply-add, so the same bits in every lane and build; lanes beyond
+/// [`REDUCTION_LIMIT`], infinities and NaN go to `f64::sin_cos`, as there.
+#[inline(always)]
+pub fn sin_cos_short_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+    let mut shifted = [0.0; N];
+    let mut s = [0.0; N];
+    let mut c = [0.0; N];
+    for i in 0..N {
+        shifted[i] = x[i] * TWO_OVER_PI + ROUNDER;
+        let k = shifted[i] - ROUNDER;
+        let r = (x[i] - k * PIO2_1) - k * PIO2_2;
+        let z = r * r;
+        let w = z * z;
+        // musl __sindf and __cosdf, as written there
+        let zr = z * r;
+        s[i] = (r + zr * (SS1 + z * SS2)) + zr * w * (SS3 + z * SS4);
+        c[i] = ((1.0 + z * SC0) + w * SC1) + (w * z) * (SC2 + z * SC3);
+    }
+    let mut sin = [0.0; N];
+    let mut cos = [0.0; N];
+    for i in 0..N {
+        let quadrant = shifted[i].to_bits() & 3;
+        let (sb, cb) = (s[i].to_bits(), c[i].to_bits());
+        let swap = 0u64.wrapping_sub(quadrant & 1);
+        let sv = (cb & swap) | (sb & !swap);
+        let cv = (sb & swap) | (cb & !swap);
+        sin[i] = f64::from_bits(sv ^ ((quadrant & 2) << 62));
+        cos[i] = f64::from_bits(cv ^ (((quadrant + 1) & 2) << 62));
+    }
+    let outside = x.iter().fold(false, |o, &xi| o | !reducible(xi));
+    if outside {
+        for i in 0..N {
+            if !reducible(x[i]) {
+                (sin[i], cos[i]) = x[i].sin_cos();
+            }
+        }
+    }
+    (sin, cos)
+}
+
+/// [`sin_cos_short_lanes`] of four angles in an AVX2 register: the same operations in the
+/// same order on each lane, so the same bits (tested in `turbulence`'s unit tests, which
+/// compare the two builds of the field).
+///
+/// # Safety
+///
+/// The CPU must have AVX2: call it from code compiled for AVX2 (where the call is safe), or
+/// after checking for it.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub fn sin_cos_short_avx2(
+    x: std::arch::x86_64::__m256d,
+) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
+    let c = _mm256_set1_pd;
+    let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
+    let shifted = add(mul(x, c(TWO_OVER_PI)), c(ROUNDER));
+    let k = sub(shifted, c(ROUNDER));
+    let r = sub(sub(x, mul(k, c(PIO2_1))), mul(k, c(PIO2_2)));
+    let z = mul(r, r);
+    let w = mul(z, z);
+    let zr = mul(z, r);
+    let s = add(
+        add(r, mul(zr, add(c(SS1), mul(z, c(SS2))))),
+        mul(mul(zr, w), add(c(SS3), mul(z, c(SS4)))),
+    );
+    let co = add(
+        add(add(c(1.0), mul(z, c(SC0))), mul(w, c(SC1))),
+        mul(mul(w, z), add(c(SC2), mul(z, c(SC3)))),
+    );
+    let (one, two) = (_mm256_set1_epi64x(1), _mm256_set1_epi64x(2));
+    let quadrant = _mm256_and_si256(_mm256_castpd_si256(shifted), _mm256_set1_epi64x(3));
+    let (sb, cb) = (_mm256_castpd_si256(s), _mm256_castpd_si256(co));
+    let swap = _mm256_sub_epi64(_mm256_setzero_si256(), _mm256_and_si256(quadrant, one));
+    let sv = _mm256_or_si256(_mm256_and_si256(cb, swap), _mm256_andnot_si256(swap, sb));
+    let cv = _mm256_or_si256(_mm256_and_si256(sb, swap), _mm256_andnot_si256(swap, cb));
+    let sin_sign = _mm256_slli_epi64::<62>(_mm256_and_si256(quadrant, two));
+    let cos_sign = _mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(quadrant, one), two));
+    let mut sin = _mm256_castsi256_pd(_mm256_xor_si256(sv, sin_sign));
+    let mut cos = _mm256_castsi256_pd(_mm256_xor_si256(cv, cos_sign));
+    // lanes beyond the reduction (and NaN: unordered) to f64::sin_cos, as the portable code
+    let abs = _mm256_andnot_pd(c(-0.0), x);
+    let outside = _mm256_cmp_pd::<_CMP_NLE_UQ>(abs, c(REDUCTION_LIMIT));
+    if _mm256_movemask_pd(outside) != 0 {
+        let (mut xs, mut ss, mut cs) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        // SAFETY: each array holds four f64, the width of the unaligned stores and loads.
+        unsafe {
+            _mm256_storeu_pd(xs.as_mut_ptr(), x);
+            _mm256_storeu_pd(ss.as_mut_ptr(), sin);
+            _mm256_storeu_pd(cs.as_mut_ptr(), cos);
+        }
+        for i in 0..4 {
+            if !reducible(xs[i]) {
+                (ss[i], cs[i]) = xs[i].sin_cos();
+            }
+        }
+        // SAFETY: as above.
+        unsafe {
+            sin = _mm256_loadu_pd(ss.as_ptr());
+            cos = _mm256_loadu_pd(cs.as_ptr());
+        }
+    }
+    (sin, cos)
+}
+
 /// sin and cos of four angles, as (sin, cos); see the module notes.
 #[inline(always)]
 pub fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
@@ -138,6 +262,49 @@ mod tests {
         for p in [PIO2_1, PIO2_2] {
             assert_eq!(p.to_bits() & ((1 << 20) - 1), 0, "{p}");
         }
+    }
+
+    #[test]
+    fn short_kernels_are_within_their_bounds() {
+        // the quoted kernel bounds on |r| <= pi/4, and 1e-10 over many periods against
+        // f64::sin_cos; the same bits one lane at a time as eight side by side
+        let n = 200_000;
+        let (mut es, mut ec, mut ewide) = (0.0f64, 0.0f64, 0.0f64);
+        for i in 0..=n {
+            let r = std::f64::consts::FRAC_PI_4 * (2.0 * i as f64 / n as f64 - 1.0);
+            let (s, c) = sin_cos_short_lanes([r]);
+            if r != 0.0 {
+                es = es.max((s[0] / r - r.sin() / r).abs());
+            }
+            ec = ec.max((c[0] - r.cos()).abs());
+        }
+        assert!(
+            es < 2f64.powf(-37.5) && ec < 2f64.powf(-34.1),
+            "{es:e} {ec:e}"
+        );
+        let mut x = [0.0; 8];
+        for i in 0..n {
+            let v = -1.0e5 + 1.000_37 * i as f64 - 0.3 * (i % 7) as f64;
+            x[i % 8] = v;
+            let (s, c) = sin_cos_short_lanes([v]);
+            ewide = ewide
+                .max((s[0] - v.sin()).abs())
+                .max((c[0] - v.cos()).abs());
+            if i % 8 == 7 {
+                let (s8, c8) = sin_cos_short_lanes(x);
+                for (j, &xj) in x.iter().enumerate() {
+                    let (s1, c1) = sin_cos_short_lanes([xj]);
+                    assert_eq!(
+                        (s8[j].to_bits(), c8[j].to_bits()),
+                        (s1[0].to_bits(), c1[0].to_bits())
+                    );
+                }
+            }
+        }
+        assert!(ewide < 1e-10, "{ewide:e}");
+        let (s, c) = sin_cos_short_lanes([f64::NAN, 2e6, f64::INFINITY]);
+        assert!(s[0].is_nan() && c[0].is_nan() && s[2].is_nan());
+        assert_eq!((s[1], c[1]), 2e6f64.sin_cos());
     }
 
     #[test]

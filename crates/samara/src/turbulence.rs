@@ -151,9 +151,10 @@ pub const H_MAX_M: f64 = 1000.0 * FT_TO_M;
 /// [[`H_MIN_M`], [`H_MAX_M`]] (ln 100 / 32: one level every 15 % of height); the amplitudes are
 /// linear in ln h between them.
 pub const LEVELS: usize = 33;
-/// Modes evaluated side by side ([`crate::trig::sin_cos_lanes`] width); the mode counts are
-/// rounded up to a multiple of it.
-pub const LANES: usize = 8;
+/// Modes evaluated side by side (an AVX2 register of f64, [`crate::trig::sin_cos_short_avx2`];
+/// the portable build does the same steps on arrays); the mode counts are rounded up to a
+/// multiple of it.
+pub const LANES: usize = 4;
 /// The default number of Fourier modes per mode set (one set for the horizontal components,
 /// one for the vertical).
 pub const DEFAULT_MODES: usize = 32;
@@ -270,12 +271,31 @@ struct Chunk {
     phase: [f64; LANES],
 }
 
+/// A lane-wise step on [`LANES`] modes.
+type Lanes = [f64; LANES];
+#[inline(always)]
+fn splat(x: f64) -> Lanes {
+    [x; LANES]
+}
+#[inline(always)]
+fn add(a: Lanes, b: Lanes) -> Lanes {
+    std::array::from_fn(|i| a[i] + b[i])
+}
+#[inline(always)]
+fn sub(a: Lanes, b: Lanes) -> Lanes {
+    std::array::from_fn(|i| a[i] - b[i])
+}
+#[inline(always)]
+fn mul(a: Lanes, b: Lanes) -> Lanes {
+    std::array::from_fn(|i| a[i] * b[i])
+}
+
 /// One set of modes and its amplitudes: `C` inertial components per mode.
 #[derive(Clone, Debug, PartialEq)]
 struct ModeSet<const C: usize> {
     chunks: Vec<Chunk>,
-    /// `amp[level * chunks.len() + chunk][c]`: the amplitude (m/s) of component c of the four
-    /// modes at table level `level`.
+    /// `amp[level * chunks.len() + chunk][c]`: the amplitude (m/s) of component c of the
+    /// chunk's modes at table level `level`.
     amp: Vec<[[f64; LANES]; C]>,
     /// Each mode's wavenumber |k| (rad/m), Gaussian frequency std (rad/s) and 1-D time scale
     /// T_n (s), for the record.
@@ -669,28 +689,100 @@ impl TurbulenceField {
         self.at_any(t, x, y, h, dir)
     }
 
-    /// [`TurbulenceField::at`] compiled for AVX2 (no FMA: the same bits as the portable build).
+    /// [`TurbulenceField::at`] with the sums in AVX2 registers ([`TurbulenceField::sum_avx2`]:
+    /// the portable sums' operations in the same order, no FMA, so the same bits).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn at_avx2(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
-        self.at_any(t, x, y, h, dir)
+        let (j, f, dlevel_ds) = self.level(h, dir);
+        let pos = [x, y, h];
+        let (wh, dh) = Self::sum_avx2(&self.horizontal, j, f, dlevel_ds, t, &pos, dir);
+        let (wv, dv) = Self::sum_avx2(&self.vertical, j, f, dlevel_ds, t, &pos, dir);
+        ([wh[0], wh[1], wv[0]], [dh[0], dh[1], dv[0]])
     }
 
-    /// The portable sums: the code both builds of [`TurbulenceField::at`] run, also when asked
-    /// for directly (tests compare them).
+    /// The table level below `h`, the fraction of the way to the next, and the rate of change
+    /// of that position along `dir` (zero where the height is clamped).
     #[inline(always)]
-    pub fn at_any(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+    fn level(&self, h: f64, dir: &[f64; 3]) -> (usize, f64, f64) {
         // level position, uniform in ln h; the amplitude slope d/ds is zero where clamped
         let hc = h.clamp(H_MIN_M, H_MAX_M);
         let inside = (h > H_MIN_M && h < H_MAX_M) as u8 as f64;
         let s = (hc.ln() - self.ln_h0) * self.inv_dln;
         let j = (s.floor().max(0.0) as usize).min(LEVELS - 2);
         let f = s - j as f64;
-        let dlevel_ds = inside * dir[2] * self.inv_dln / hc;
+        (j, f, inside * dir[2] * self.inv_dln / hc)
+    }
+
+    /// The portable sums, which [`TurbulenceField::at`] runs on CPUs without AVX2 (the same
+    /// bits as the AVX2 build; the unit tests compare them).
+    #[inline(always)]
+    pub fn at_any(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+        let (j, f, dlevel_ds) = self.level(h, dir);
         let pos = [x, y, h];
         let (wh, dh) = Self::sum(&self.horizontal, j, f, dlevel_ds, t, &pos, dir);
         let (wv, dv) = Self::sum(&self.vertical, j, f, dlevel_ds, t, &pos, dir);
         ([wh[0], wh[1], wv[0]], [dh[0], dh[1], dv[0]])
+    }
+
+    /// [`TurbulenceField::sum`] in AVX2 registers, four modes to a register: each step is the
+    /// portable step's operation on the same operands, in the same order.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn sum_avx2<const C: usize>(
+        set: &ModeSet<C>,
+        j: usize,
+        f: f64,
+        dlevel_ds: f64,
+        t: f64,
+        pos: &[f64; 3],
+        dir: &[f64; 3],
+    ) -> ([f64; C], [f64; C]) {
+        use std::arch::x86_64::*;
+        const { assert!(LANES == 4) };
+        // SAFETY (every load and store below): each is of a [f64; 4], the register's width.
+        let ld = |a: &[f64; LANES]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
+        let (add, sub, mul, sp) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd, _mm256_set1_pd);
+        let nc = set.chunks.len();
+        let lo = &set.amp[j * nc..(j + 1) * nc];
+        let hi = &set.amp[(j + 1) * nc..(j + 2) * nc];
+        let (p0, p1, p2, tt) = (sp(pos[0]), sp(pos[1]), sp(pos[2]), sp(t));
+        let (d0, d1, d2) = (sp(dir[0]), sp(dir[1]), sp(dir[2]));
+        let (ff, dl) = (sp(f), sp(dlevel_ds));
+        let mut w = [_mm256_setzero_pd(); C];
+        let mut d = [_mm256_setzero_pd(); C];
+        for ((ch, a0), a1) in set.chunks.iter().zip(lo).zip(hi) {
+            let (kx, ky, kz) = (ld(&ch.kx), ld(&ch.ky), ld(&ch.kz));
+            let theta = add(
+                add(
+                    add(add(mul(kx, p0), mul(ky, p1)), mul(kz, p2)),
+                    mul(ld(&ch.rate), tt),
+                ),
+                ld(&ch.phase),
+            );
+            let kd = add(add(mul(kx, d0), mul(ky, d1)), mul(kz, d2));
+            let (sn, cs) = crate::trig::sin_cos_short_avx2(theta);
+            let (ksn, lcs) = (mul(kd, sn), mul(dl, cs));
+            for c in 0..C {
+                let (b0, b1) = (ld(&a0[c]), ld(&a1[c]));
+                let slope = sub(b1, b0);
+                let a = add(b0, mul(ff, slope));
+                w[c] = add(w[c], mul(a, cs));
+                d[c] = add(d[c], sub(mul(slope, lcs), mul(a, ksn)));
+            }
+        }
+        // the portable sum's fixed pairwise order over the lanes: (m0 + m2) + (m1 + m3)
+        let reduce = |v: __m256d| {
+            let mut m = [0.0; LANES];
+            // SAFETY: as above.
+            unsafe { _mm256_storeu_pd(m.as_mut_ptr(), v) };
+            (m[0] + m[2]) + (m[1] + m[3])
+        };
+        (
+            std::array::from_fn(|c| reduce(w[c])),
+            std::array::from_fn(|c| reduce(d[c])),
+        )
     }
 
     /// The sum over one mode set, four modes side by side, each lane's partial sums added in
@@ -708,27 +800,29 @@ impl TurbulenceField {
         let nc = set.chunks.len();
         let lo = &set.amp[j * nc..(j + 1) * nc];
         let hi = &set.amp[(j + 1) * nc..(j + 2) * nc];
+        // whole-lane steps (one simple loop each, which the compiler keeps in vector registers)
+        let (p0, p1, p2, tt) = (splat(pos[0]), splat(pos[1]), splat(pos[2]), splat(t));
+        let (d0, d1, d2) = (splat(dir[0]), splat(dir[1]), splat(dir[2]));
+        let (ff, dl) = (splat(f), splat(dlevel_ds));
         let mut w = [[0.0; LANES]; C];
         let mut d = [[0.0; LANES]; C];
         for ((ch, a0), a1) in set.chunks.iter().zip(lo).zip(hi) {
-            let mut theta = [0.0; LANES];
-            let mut kd = [0.0; LANES];
-            for i in 0..LANES {
-                theta[i] = ch.kx[i] * pos[0]
-                    + ch.ky[i] * pos[1]
-                    + ch.kz[i] * pos[2]
-                    + ch.rate[i] * t
-                    + ch.phase[i];
-                kd[i] = ch.kx[i] * dir[0] + ch.ky[i] * dir[1] + ch.kz[i] * dir[2];
-            }
-            let (sn, cs) = crate::trig::sin_cos_lanes(theta);
+            let theta = add(
+                add(
+                    add(add(mul(ch.kx, p0), mul(ch.ky, p1)), mul(ch.kz, p2)),
+                    mul(ch.rate, tt),
+                ),
+                ch.phase,
+            );
+            let kd = add(add(mul(ch.kx, d0), mul(ch.ky, d1)), mul(ch.kz, d2));
+            let (sn, cs) = crate::trig::sin_cos_short_lanes(theta);
+            // shared by the components: the waves' and the amplitudes' parts of d/ds
+            let (ksn, lcs) = (mul(kd, sn), mul(dl, cs));
             for c in 0..C {
-                for i in 0..LANES {
-                    let slope = a1[c][i] - a0[c][i];
-                    let a = a0[c][i] + f * slope;
-                    w[c][i] += a * cs[i];
-                    d[c][i] += slope * dlevel_ds * cs[i] - a * kd[i] * sn[i];
-                }
+                let slope = sub(a1[c], a0[c]);
+                let a = add(a0[c], mul(ff, slope));
+                w[c] = add(w[c], mul(a, cs));
+                d[c] = add(d[c], sub(mul(slope, lcs), mul(a, ksn)));
             }
         }
         // a fixed pairwise order over the lanes
@@ -831,6 +925,7 @@ mod tests {
     use super::*;
 
     const FORMS: [SpectrumForm; 2] = [SpectrumForm::Dryden, SpectrumForm::VonKarman];
+    const UP: [f64; 3] = [0.0, 0.0, 1.0];
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs()
@@ -1003,6 +1098,40 @@ mod tests {
         }
         let again = TurbulenceField::shared(spec);
         assert!(!Arc::ptr_eq(&b, &again) && *again == a);
+    }
+
+    #[test]
+    fn turbulence_avx2_and_portable_sums_are_the_same_bits() {
+        // every lane, chunk and component, inside and outside the table and the reduction
+        // range (t beyond 1e5 s sends the fastest phases past 1e6 rad), NaN included
+        for (form, modes) in [(SpectrumForm::Dryden, 32), (SpectrumForm::VonKarman, 44)] {
+            let f = TurbulenceField::new(FieldSpec {
+                modes,
+                ..FieldSpec::new(form, 9.0, 3)
+            });
+            let mut rng = ChaCha8Rng::seed_from_u64(1);
+            for i in 0..4000 {
+                let t = if i % 50 == 0 {
+                    3e5
+                } else {
+                    200.0 * uniform(&mut rng)
+                };
+                let x = 2000.0 * uniform(&mut rng) - 1000.0;
+                let y = 2000.0 * uniform(&mut rng) - 1000.0;
+                let h = 500.0 * uniform(&mut rng).powi(2) - 5.0;
+                let a = 2.0 * PI * uniform(&mut rng);
+                let dir = [0.6 * a.cos(), 0.6 * a.sin(), 0.8];
+                let (va, da) = f.at(t, x, y, h, &dir);
+                let (vb, db) = f.at_any(t, x, y, h, &dir);
+                for c in 0..3 {
+                    assert_eq!(va[c].to_bits(), vb[c].to_bits(), "{i} {c}");
+                    assert_eq!(da[c].to_bits(), db[c].to_bits(), "{i} {c}");
+                }
+            }
+            let (v, _) = f.at(f64::NAN, 1.0, 2.0, 3.0, &UP);
+            assert!(v.iter().all(|x| x.is_nan()));
+        }
+        println!("AVX2 in use: {}", avx2_available());
     }
 
     #[test]
