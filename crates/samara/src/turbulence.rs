@@ -5,7 +5,8 @@
 //! generation of Smirnov, Shi & Celik 2001 and its height-dependent form in Huang, Li & Wu
 //! 2010): wavevectors drawn over the 3-D energy spectrum of the Dryden or von Kármán form, each
 //! mode with its own random frequency so that the air a vehicle is carried along with
-//! decorrelates on Hanna's (1982) Lagrangian time scale 0.5 z / sigma_w, and carried by the
+//! decorrelates on Hanna's (1982) Lagrangian time scale 0.5 z / sigma_w (the vertical
+//! component; the horizontal ones up to 3x more slowly, see below), and carried by the
 //! wind at 20 ft. It can be evaluated anywhere in space and time, costs O(modes) per
 //! evaluation, allocates nothing, and its memory does not depend on the flight. See
 //! `docs/model.md` (turbulence) for the choice and its limits.
@@ -323,6 +324,9 @@ struct ModeSet<const C: usize> {
 ///   set so that the energy-weighted time scale at height h is Hanna's (1982) Lagrangian time
 ///   scale 0.5 h / sigma_w: T_n = 0.5 h*(k_n) / sigma_w with h* the height whose scale length
 ///   L satisfies (4 / 3 pi) L k_n = 1 (the energy-weighted mean of 1/k is (4 / 3 pi) L).
+///   Exact for w (L_w = h); not for u and v, whose L_u(h) is not proportional to h: their
+///   energy-weighted time scale ([`TurbulenceField::time_scales`]) is 1.1-3.2 T_L at 3-100 m
+///   (largest at 30-50 m), which one frequency per mode cannot avoid (`docs/model.md`).
 ///
 /// Evaluation is allocation-free and costs O(modes); memory is O(modes x [`LEVELS`]),
 /// independent of the flight's length and of the wind speed.

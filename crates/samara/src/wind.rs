@@ -135,7 +135,8 @@ pub enum WindSpec {
     /// three-dimensional field that evolves in time (random Fourier modes): intensities and
     /// scale lengths follow the height above ground, the field is carried along `toward_deg`
     /// at the wind at 20 ft, and the air a vehicle drifts with decorrelates on Hanna's
-    /// Lagrangian time scale 0.5 h / sigma_w. Every flight naming the same keys flies in the
+    /// Lagrangian time scale 0.5 h / sigma_w (the vertical component; the horizontal ones up to
+    /// 3x more slowly, see `docs/model.md`). Every flight naming the same keys flies in the
     /// same air. Add the mean wind itself as another component (a log-law with the same wind at
     /// 6.1 m, say).
     Turbulence {

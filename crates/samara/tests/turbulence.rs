@@ -438,19 +438,19 @@ fn lagrangian_misses(
 
 /// The velocity seen along air-following paths, against the Lagrangian models.
 ///
-/// Measured (Dryden; von Kármán): carried at 10 m, T / T_L = u 1.13, v 1.08, w 1.00
-/// (1.18, 1.13, 1.08); at 30 m u 1.38, v 1.44, w 1.01 (1.44, 1.48, 1.00); falling at
-/// 1 m/s, w 0.55 T_L against Csanady's 0.51, u 0.99 and v 0.93 against 0.84 (0.57; 0.98,
-/// 0.93). w follows Hanna and Csanady. u and v decorrelate too slowly, and that is a known
-/// miss of the construction, not noise: one frequency per mode cannot give every height Hanna's
-/// T_L when L_u(h) is not proportional to h (the large eddies that carry u's energy at 30 m
-/// also carry it at 300 m, where T_L is 10x longer); the field's own expectation
-/// (`TurbulenceField::time_scales`) is 1.1-3.1 T_L for u at 3-100 m (its long-lag tail is
-/// beyond the 6 T_L measured). See `docs/model.md`.
+/// Measured (Dryden; von Kármán): carried at 10 m, T / T_L = u 1.10, v 1.12, w 1.11
+/// (1.15, 1.17, 1.14); at 30 m u 1.38, v 1.44, w 1.01 (1.44, 1.48, 1.00); falling at
+/// 1 m/s, w 0.51 T_L against Csanady's 0.51 (0.52), u 0.99 and v 0.96 against 0.84 (0.97,
+/// 0.96); every sd within 1 % of sigma. w follows Hanna and Csanady. u and v decorrelate too
+/// slowly, and that is a known miss of the construction, not noise: one frequency per mode
+/// cannot give every height Hanna's T_L when L_u(h) is not proportional to h (the large eddies
+/// that carry u's energy at 30 m also carry it at 300 m, where T_L is 10x longer); the
+/// field's own expectation (`TurbulenceField::time_scales`, printed) is 1.1-3.2 T_L for u and
+/// v at 3-100 m (its long-lag tail is beyond the 6 T_L measured). See `docs/model.md`.
 ///
-/// Fail: the frozen field (no evolution: along the carried path nothing decorrelates), the
-/// frequencies doubled (w's T_L halved), and waves that do not vary with height (a falling
-/// probe crosses no eddies: w's T stays T_L, twice Csanady's).
+/// Fail: the frozen field (no evolution: along the carried path nothing decorrelates, T reads
+/// the whole 6 T_L), the frequencies doubled (u at 10 m 0.54 T_L), and waves that do not vary
+/// with height (a falling probe crosses no eddies: w's T 1.76x Csanady's).
 #[test]
 fn seen_velocity_follows_hanna_and_csanady() {
     let build = |w: WrongField| {
