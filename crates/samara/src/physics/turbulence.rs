@@ -5,7 +5,8 @@
 //! generation of Smirnov, Shi & Celik 2001 and its height-dependent form in Huang, Li & Wu
 //! 2010): wavevectors drawn over the 3-D energy spectrum of the Dryden or von Kármán form, each
 //! mode with its own random frequency so that the air a vehicle is carried along with
-//! decorrelates on Hanna's (1982) Lagrangian time scale 0.5 z / sigma_w, and carried by the
+//! decorrelates on Hanna's (1982) Lagrangian time scale 0.5 z / sigma_w (the vertical
+//! component; the horizontal ones up to 3x more slowly, see below), and carried by the
 //! wind at 20 ft. It can be evaluated anywhere in space and time, costs O(modes) per
 //! evaluation, allocates nothing, and its memory does not depend on the flight. See
 //! `docs/model.md` (turbulence) for the choice and its limits.
@@ -151,9 +152,10 @@ pub const H_MAX_M: f64 = 1000.0 * FT_TO_M;
 /// [[`H_MIN_M`], [`H_MAX_M`]] (ln 100 / 32: one level every 15 % of height); the amplitudes are
 /// linear in ln h between them.
 pub const LEVELS: usize = 33;
-/// Modes evaluated side by side ([`crate::trig::sin_cos_lanes`] width); the mode counts are
-/// rounded up to a multiple of it.
-pub const LANES: usize = 8;
+/// Modes evaluated side by side (an AVX2 register of f64, [`crate::trig::sin_cos_short_avx2`];
+/// the portable build does the same steps on arrays); the mode counts are rounded up to a
+/// multiple of it.
+pub const LANES: usize = 4;
 /// The default number of Fourier modes per mode set (one set for the horizontal components,
 /// one for the vertical).
 pub const DEFAULT_MODES: usize = 32;
@@ -270,12 +272,31 @@ struct Chunk {
     phase: [f64; LANES],
 }
 
+/// A lane-wise step on [`LANES`] modes.
+type Lanes = [f64; LANES];
+#[inline(always)]
+fn splat(x: f64) -> Lanes {
+    [x; LANES]
+}
+#[inline(always)]
+fn add(a: Lanes, b: Lanes) -> Lanes {
+    std::array::from_fn(|i| a[i] + b[i])
+}
+#[inline(always)]
+fn sub(a: Lanes, b: Lanes) -> Lanes {
+    std::array::from_fn(|i| a[i] - b[i])
+}
+#[inline(always)]
+fn mul(a: Lanes, b: Lanes) -> Lanes {
+    std::array::from_fn(|i| a[i] * b[i])
+}
+
 /// One set of modes and its amplitudes: `C` inertial components per mode.
 #[derive(Clone, Debug, PartialEq)]
 struct ModeSet<const C: usize> {
     chunks: Vec<Chunk>,
-    /// `amp[level * chunks.len() + chunk][c]`: the amplitude (m/s) of component c of the four
-    /// modes at table level `level`.
+    /// `amp[level * chunks.len() + chunk][c]`: the amplitude (m/s) of component c of the
+    /// chunk's modes at table level `level`.
     amp: Vec<[[f64; LANES]; C]>,
     /// Each mode's wavenumber |k| (rad/m), Gaussian frequency std (rad/s) and 1-D time scale
     /// T_n (s), for the record.
@@ -303,6 +324,9 @@ struct ModeSet<const C: usize> {
 ///   set so that the energy-weighted time scale at height h is Hanna's (1982) Lagrangian time
 ///   scale 0.5 h / sigma_w: T_n = 0.5 h*(k_n) / sigma_w with h* the height whose scale length
 ///   L satisfies (4 / 3 pi) L k_n = 1 (the energy-weighted mean of 1/k is (4 / 3 pi) L).
+///   Exact for w (L_w = h); not for u and v, whose L_u(h) is not proportional to h: their
+///   energy-weighted time scale ([`TurbulenceField::time_scales`]) is 1.1-3.2 T_L at 3-100 m
+///   (largest at 30-50 m), which one frequency per mode cannot avoid (`docs/model.md`).
 ///
 /// Evaluation is allocation-free and costs O(modes); memory is O(modes x [`LEVELS`]),
 /// independent of the flight's length and of the wind speed.
@@ -357,11 +381,54 @@ fn energy_shape(form: SpectrumForm, l: f64, k: f64) -> f64 {
     }
 }
 
-/// Scale lengths (L_uv, L_w) and intensities (sigma_uv, sigma_w) of `spec` at height `h`.
-fn scales_at(spec: &FieldSpec, h: f64) -> ([f64; 2], [f64; 2]) {
-    let (sigma, _) = low_altitude(h, spec.w20_m_s);
-    let (_, l) = low_altitude(spec.scale_height_m.unwrap_or(h), spec.w20_m_s);
+/// Scale lengths (L_uv, L_w) and intensities (sigma_uv, sigma_w) of `spec` at height `h`
+/// (with `wrong`'s height factors; both 1 for every field but the tests' wrong ones).
+fn scales_at(spec: &FieldSpec, wrong: &WrongField, h: f64) -> ([f64; 2], [f64; 2]) {
+    let (sigma, _) = low_altitude(h * wrong.intensity_height_times, spec.w20_m_s);
+    let (_, l) = low_altitude(
+        spec.scale_height_m.unwrap_or(h) * wrong.scale_height_times,
+        spec.w20_m_s,
+    );
     ([l[0], l[2]], [sigma[0], sigma[2]])
+}
+
+/// Which way a [`WrongField`]'s waves vary.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Waves {
+    /// In three dimensions, as in every real field.
+    ThreeD,
+    /// Horizontally only (k_z = 0 in the phases): a falling probe crosses no eddies.
+    HeightFree,
+    /// Along the wind only (the wavevectors projected on it): the geometry of the old 1-D
+    /// field, where vehicles across the wind from each other see the same air.
+    AlongWindOnly,
+}
+
+/// A deliberately wrong field, for `tests/turbulence.rs` to show that each statistical check
+/// fails against the mistake it guards against ([`TurbulenceField::wrong`]). Not for flights:
+/// no scenario can name one. [`WrongField::NONE`] builds the right field, bit for bit.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WrongField {
+    /// Each mode's own frequency times this (0: frozen in the air and carried by the wind).
+    pub frequency_times: f64,
+    /// The intensities of this multiple of the sample's height.
+    pub intensity_height_times: f64,
+    /// The scale lengths (and the time scales built on them) of this multiple of the height.
+    pub scale_height_times: f64,
+    /// Which way the waves vary.
+    pub waves: Waves,
+}
+
+impl WrongField {
+    /// Nothing wrong: the field of [`TurbulenceField::new`].
+    pub const NONE: WrongField = WrongField {
+        frequency_times: 1.0,
+        intensity_height_times: 1.0,
+        scale_height_times: 1.0,
+        waves: Waves::ThreeD,
+    };
 }
 
 impl TurbulenceField {
@@ -397,6 +464,13 @@ impl TurbulenceField {
     /// Deterministic: the horizontal set draws from `ChaCha8Rng::seed_from_u64(seed)` stream 0,
     /// the vertical set from stream 1, so the same specification gives the same bits.
     pub fn new(spec: FieldSpec) -> Self {
+        Self::wrong(spec, WrongField::NONE)
+    }
+
+    /// The field of `spec` made wrong in the ways `wrong` says, for the tests (see
+    /// [`WrongField`]); `WrongField::NONE` gives [`TurbulenceField::new`]'s field.
+    #[doc(hidden)]
+    pub fn wrong(spec: FieldSpec, wrong: WrongField) -> Self {
         let valid = spec.validate();
         debug_assert!(
             valid.is_ok(),
@@ -408,8 +482,8 @@ impl TurbulenceField {
         let inv_dln = (LEVELS - 1) as f64 / (H_MAX_M / H_MIN_M).ln();
         let mut field = TurbulenceField {
             spec,
-            horizontal: Self::mode_set::<2>(&spec, modes, 0),
-            vertical: Self::mode_set::<1>(&spec, modes, 1),
+            horizontal: Self::mode_set::<2>(&spec, &wrong, modes, 0),
+            vertical: Self::mode_set::<1>(&spec, &wrong, modes, 1),
             ln_h0,
             inv_dln,
             avx2: avx2_available(),
@@ -432,7 +506,12 @@ impl TurbulenceField {
 
     /// One mode set: `C` = 2 for the horizontal components (scale L_u = L_v, components along
     /// and across the wind), 1 for the vertical (scale L_w).
-    fn mode_set<const C: usize>(spec: &FieldSpec, modes: usize, stream: u64) -> ModeSet<C> {
+    fn mode_set<const C: usize>(
+        spec: &FieldSpec,
+        wrong: &WrongField,
+        modes: usize,
+        stream: u64,
+    ) -> ModeSet<C> {
         let which = if C == 2 { 0 } else { 1 };
         let n = modes.div_ceil(LANES) * LANES;
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
@@ -442,7 +521,7 @@ impl TurbulenceField {
         } else {
             0.0
         };
-        let l_of = |h: f64| scales_at(spec, h).0[which];
+        let l_of = |h: f64| scales_at(spec, wrong, h).0[which];
         let l_max = (0..LEVELS)
             .map(|j| l_of(Self::level_height(j)))
             .fold(0.0, f64::max)
@@ -500,16 +579,24 @@ impl TurbulenceField {
             let gauss = (-2.0 * (1.0 - u1).ln()).sqrt() * (2.0 * PI * u2).cos();
             // T_n = 0.5 h* / sigma_w (Hanna 1982) with (4 / 3 pi) L(h*) k = 1; the decorrelation
             // exp(-s^2 tau^2 / 2) of a N(0, s^2) frequency integrates to sqrt(pi/2) / s
-            let t_n = HANNA_T_L_COEFF * Self::eddy_height(spec, which, km) / sigma_w;
+            let t_n = HANNA_T_L_COEFF * Self::eddy_height(spec, wrong, which, km) / sigma_w;
             let s = (PI / 2.0).sqrt() / t_n;
-            freq_sd[m] = s;
-            let kv = [km * d[0], km * d[1], km * d[2]];
+            freq_sd[m] = s * wrong.frequency_times;
+            let mut kv = [km * d[0], km * d[1], km * d[2]];
+            match wrong.waves {
+                Waves::ThreeD => {}
+                Waves::HeightFree => kv[2] = 0.0,
+                Waves::AlongWindOnly => {
+                    let along = kv[0] * e_x + kv[1] * e_y;
+                    kv = [along * e_x, along * e_y, 0.0];
+                }
+            }
             let c = &mut chunks[m / LANES];
             let i = m % LANES;
             c.kx[i] = kv[0];
             c.ky[i] = kv[1];
             c.kz[i] = kv[2];
-            c.rate[i] = s * gauss - w20 * (kv[0] * e_x + kv[1] * e_y);
+            c.rate[i] = s * gauss * wrong.frequency_times - w20 * (kv[0] * e_x + kv[1] * e_y);
             c.phase[i] = phase;
         }
         // the components' directions in the inertial frame: along and across the wind for the
@@ -520,7 +607,7 @@ impl TurbulenceField {
         let mut amp = vec![[[0.0; LANES]; C]; LEVELS * (n / LANES)];
         for j in 0..LEVELS {
             let h = Self::level_height(j);
-            let (l, sigma) = scales_at(spec, h);
+            let (l, sigma) = scales_at(spec, wrong, h);
             let (l, sigma) = (l[which], sigma[which]);
             let energy: Vec<f64> = (0..n)
                 .map(|m| energy_shape(spec.form, l, k[m]) * width[m])
@@ -566,9 +653,9 @@ impl TurbulenceField {
     /// The height h* (m) whose scale length L of set `which` (0 horizontal, 1 vertical)
     /// satisfies (4 / 3 pi) L k = 1, within [[`H_MIN_M`], [`H_MAX_M`]]; with a fixed scale
     /// height h_s, h_s / ((4 / 3 pi) L(h_s) k) (the same ratio of height to scale).
-    fn eddy_height(spec: &FieldSpec, which: usize, k: f64) -> f64 {
+    fn eddy_height(spec: &FieldSpec, wrong: &WrongField, which: usize, k: f64) -> f64 {
         let target = 1.0 / (MEAN_INVERSE_K_PER_L * k);
-        let l_of = |h: f64| scales_at(spec, h).0[which];
+        let l_of = |h: f64| scales_at(spec, wrong, h).0[which];
         if let Some(h_s) = spec.scale_height_m {
             return h_s * target / l_of(h_s);
         }
@@ -606,28 +693,100 @@ impl TurbulenceField {
         self.at_any(t, x, y, h, dir)
     }
 
-    /// [`TurbulenceField::at`] compiled for AVX2 (no FMA: the same bits as the portable build).
+    /// [`TurbulenceField::at`] with the sums in AVX2 registers ([`TurbulenceField::sum_avx2`]:
+    /// the portable sums' operations in the same order, no FMA, so the same bits).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     fn at_avx2(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
-        self.at_any(t, x, y, h, dir)
+        let (j, f, dlevel_ds) = self.level(h, dir);
+        let pos = [x, y, h];
+        let (wh, dh) = Self::sum_avx2(&self.horizontal, j, f, dlevel_ds, t, &pos, dir);
+        let (wv, dv) = Self::sum_avx2(&self.vertical, j, f, dlevel_ds, t, &pos, dir);
+        ([wh[0], wh[1], wv[0]], [dh[0], dh[1], dv[0]])
     }
 
-    /// The portable sums: the code both builds of [`TurbulenceField::at`] run, also when asked
-    /// for directly (tests compare them).
+    /// The table level below `h`, the fraction of the way to the next, and the rate of change
+    /// of that position along `dir` (zero where the height is clamped).
     #[inline(always)]
-    pub fn at_any(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+    fn level(&self, h: f64, dir: &[f64; 3]) -> (usize, f64, f64) {
         // level position, uniform in ln h; the amplitude slope d/ds is zero where clamped
         let hc = h.clamp(H_MIN_M, H_MAX_M);
         let inside = (h > H_MIN_M && h < H_MAX_M) as u8 as f64;
         let s = (hc.ln() - self.ln_h0) * self.inv_dln;
         let j = (s.floor().max(0.0) as usize).min(LEVELS - 2);
         let f = s - j as f64;
-        let dlevel_ds = inside * dir[2] * self.inv_dln / hc;
+        (j, f, inside * dir[2] * self.inv_dln / hc)
+    }
+
+    /// The portable sums, which [`TurbulenceField::at`] runs on CPUs without AVX2 (the same
+    /// bits as the AVX2 build; the unit tests compare them).
+    #[inline(always)]
+    pub fn at_any(&self, t: f64, x: f64, y: f64, h: f64, dir: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+        let (j, f, dlevel_ds) = self.level(h, dir);
         let pos = [x, y, h];
         let (wh, dh) = Self::sum(&self.horizontal, j, f, dlevel_ds, t, &pos, dir);
         let (wv, dv) = Self::sum(&self.vertical, j, f, dlevel_ds, t, &pos, dir);
         ([wh[0], wh[1], wv[0]], [dh[0], dh[1], dv[0]])
+    }
+
+    /// [`TurbulenceField::sum`] in AVX2 registers, four modes to a register: each step is the
+    /// portable step's operation on the same operands, in the same order.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn sum_avx2<const C: usize>(
+        set: &ModeSet<C>,
+        j: usize,
+        f: f64,
+        dlevel_ds: f64,
+        t: f64,
+        pos: &[f64; 3],
+        dir: &[f64; 3],
+    ) -> ([f64; C], [f64; C]) {
+        use std::arch::x86_64::*;
+        const { assert!(LANES == 4) };
+        // SAFETY (every load and store below): each is of a [f64; 4], the register's width.
+        let ld = |a: &[f64; LANES]| unsafe { _mm256_loadu_pd(a.as_ptr()) };
+        let (add, sub, mul, sp) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd, _mm256_set1_pd);
+        let nc = set.chunks.len();
+        let lo = &set.amp[j * nc..(j + 1) * nc];
+        let hi = &set.amp[(j + 1) * nc..(j + 2) * nc];
+        let (p0, p1, p2, tt) = (sp(pos[0]), sp(pos[1]), sp(pos[2]), sp(t));
+        let (d0, d1, d2) = (sp(dir[0]), sp(dir[1]), sp(dir[2]));
+        let (ff, dl) = (sp(f), sp(dlevel_ds));
+        let mut w = [_mm256_setzero_pd(); C];
+        let mut d = [_mm256_setzero_pd(); C];
+        for ((ch, a0), a1) in set.chunks.iter().zip(lo).zip(hi) {
+            let (kx, ky, kz) = (ld(&ch.kx), ld(&ch.ky), ld(&ch.kz));
+            let theta = add(
+                add(
+                    add(add(mul(kx, p0), mul(ky, p1)), mul(kz, p2)),
+                    mul(ld(&ch.rate), tt),
+                ),
+                ld(&ch.phase),
+            );
+            let kd = add(add(mul(kx, d0), mul(ky, d1)), mul(kz, d2));
+            let (sn, cs) = crate::trig::sin_cos_short_avx2(theta);
+            let (ksn, lcs) = (mul(kd, sn), mul(dl, cs));
+            for c in 0..C {
+                let (b0, b1) = (ld(&a0[c]), ld(&a1[c]));
+                let slope = sub(b1, b0);
+                let a = add(b0, mul(ff, slope));
+                w[c] = add(w[c], mul(a, cs));
+                d[c] = add(d[c], sub(mul(slope, lcs), mul(a, ksn)));
+            }
+        }
+        // the portable sum's fixed pairwise order over the lanes: (m0 + m2) + (m1 + m3)
+        let reduce = |v: __m256d| {
+            let mut m = [0.0; LANES];
+            // SAFETY: as above.
+            unsafe { _mm256_storeu_pd(m.as_mut_ptr(), v) };
+            (m[0] + m[2]) + (m[1] + m[3])
+        };
+        (
+            std::array::from_fn(|c| reduce(w[c])),
+            std::array::from_fn(|c| reduce(d[c])),
+        )
     }
 
     /// The sum over one mode set, four modes side by side, each lane's partial sums added in
@@ -645,27 +804,29 @@ impl TurbulenceField {
         let nc = set.chunks.len();
         let lo = &set.amp[j * nc..(j + 1) * nc];
         let hi = &set.amp[(j + 1) * nc..(j + 2) * nc];
+        // whole-lane steps (one simple loop each, which the compiler keeps in vector registers)
+        let (p0, p1, p2, tt) = (splat(pos[0]), splat(pos[1]), splat(pos[2]), splat(t));
+        let (d0, d1, d2) = (splat(dir[0]), splat(dir[1]), splat(dir[2]));
+        let (ff, dl) = (splat(f), splat(dlevel_ds));
         let mut w = [[0.0; LANES]; C];
         let mut d = [[0.0; LANES]; C];
         for ((ch, a0), a1) in set.chunks.iter().zip(lo).zip(hi) {
-            let mut theta = [0.0; LANES];
-            let mut kd = [0.0; LANES];
-            for i in 0..LANES {
-                theta[i] = ch.kx[i] * pos[0]
-                    + ch.ky[i] * pos[1]
-                    + ch.kz[i] * pos[2]
-                    + ch.rate[i] * t
-                    + ch.phase[i];
-                kd[i] = ch.kx[i] * dir[0] + ch.ky[i] * dir[1] + ch.kz[i] * dir[2];
-            }
-            let (sn, cs) = crate::trig::sin_cos_lanes(theta);
+            let theta = add(
+                add(
+                    add(add(mul(ch.kx, p0), mul(ch.ky, p1)), mul(ch.kz, p2)),
+                    mul(ch.rate, tt),
+                ),
+                ch.phase,
+            );
+            let kd = add(add(mul(ch.kx, d0), mul(ch.ky, d1)), mul(ch.kz, d2));
+            let (sn, cs) = crate::trig::sin_cos_short_lanes(theta);
+            // shared by the components: the waves' and the amplitudes' parts of d/ds
+            let (ksn, lcs) = (mul(kd, sn), mul(dl, cs));
             for c in 0..C {
-                for i in 0..LANES {
-                    let slope = a1[c][i] - a0[c][i];
-                    let a = a0[c][i] + f * slope;
-                    w[c][i] += a * cs[i];
-                    d[c][i] += slope * dlevel_ds * cs[i] - a * kd[i] * sn[i];
-                }
+                let slope = sub(a1[c], a0[c]);
+                let a = add(a0[c], mul(ff, slope));
+                w[c] = add(w[c], mul(a, cs));
+                d[c] = add(d[c], sub(mul(slope, lcs), mul(a, ksn)));
             }
         }
         // a fixed pairwise order over the lanes
@@ -715,6 +876,37 @@ impl TurbulenceField {
         }
     }
 
+    /// The integral time scale (s) of each inertial component (x, y, z) of the velocity a
+    /// probe carried by the mean wind at height `h` sees, in expectation over the modes' random
+    /// frequencies: sum_n a_n(h)^2 T_n / sum_n a_n(h)^2 with T_n = sqrt(pi/2) / s_n, from this
+    /// field's own amplitudes at h. The frequencies are set so that it is Hanna's
+    /// 0.5 h / sigma_w where one time scale per mode can give it (see `docs/model.md`).
+    pub fn time_scales(&self, h: f64) -> [f64; 3] {
+        let hc = h.clamp(H_MIN_M, H_MAX_M);
+        let s = (hc.ln() - self.ln_h0) * self.inv_dln;
+        let j = (s.floor().max(0.0) as usize).min(LEVELS - 2);
+        let f = s - j as f64;
+        fn weighted<const C: usize>(set: &ModeSet<C>, j: usize, f: f64, c: usize) -> f64 {
+            let nc = set.chunks.len();
+            let (mut num, mut den) = (0.0, 0.0);
+            for m in 0..set.k.len() {
+                let (a0, a1) = (
+                    set.amp[j * nc + m / LANES][c][m % LANES],
+                    set.amp[(j + 1) * nc + m / LANES][c][m % LANES],
+                );
+                let a = a0 + f * (a1 - a0);
+                num += a * a * (PI / 2.0).sqrt() / set.freq_sd[m];
+                den += a * a;
+            }
+            num / den
+        }
+        [
+            weighted(&self.horizontal, j, f, 0),
+            weighted(&self.horizontal, j, f, 1),
+            weighted(&self.vertical, j, f, 0),
+        ]
+    }
+
     /// The memory the field holds (bytes), without the struct itself.
     pub fn memory_bytes(&self) -> usize {
         let set = |chunks: &[Chunk], amp: usize, k: &[f64]| {
@@ -737,6 +929,7 @@ mod tests {
     use super::*;
 
     const FORMS: [SpectrumForm; 2] = [SpectrumForm::Dryden, SpectrumForm::VonKarman];
+    const UP: [f64; 3] = [0.0, 0.0, 1.0];
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs()
@@ -909,6 +1102,40 @@ mod tests {
         }
         let again = TurbulenceField::shared(spec);
         assert!(!Arc::ptr_eq(&b, &again) && *again == a);
+    }
+
+    #[test]
+    fn turbulence_avx2_and_portable_sums_are_the_same_bits() {
+        // every lane, chunk and component, inside and outside the table and the reduction
+        // range (t beyond 1e5 s sends the fastest phases past 1e6 rad), NaN included
+        for (form, modes) in [(SpectrumForm::Dryden, 32), (SpectrumForm::VonKarman, 44)] {
+            let f = TurbulenceField::new(FieldSpec {
+                modes,
+                ..FieldSpec::new(form, 9.0, 3)
+            });
+            let mut rng = ChaCha8Rng::seed_from_u64(1);
+            for i in 0..4000 {
+                let t = if i % 50 == 0 {
+                    3e5
+                } else {
+                    200.0 * uniform(&mut rng)
+                };
+                let x = 2000.0 * uniform(&mut rng) - 1000.0;
+                let y = 2000.0 * uniform(&mut rng) - 1000.0;
+                let h = 500.0 * uniform(&mut rng).powi(2) - 5.0;
+                let a = 2.0 * PI * uniform(&mut rng);
+                let dir = [0.6 * a.cos(), 0.6 * a.sin(), 0.8];
+                let (va, da) = f.at(t, x, y, h, &dir);
+                let (vb, db) = f.at_any(t, x, y, h, &dir);
+                for c in 0..3 {
+                    assert_eq!(va[c].to_bits(), vb[c].to_bits(), "{i} {c}");
+                    assert_eq!(da[c].to_bits(), db[c].to_bits(), "{i} {c}");
+                }
+            }
+            let (v, _) = f.at(f64::NAN, 1.0, 2.0, 3.0, &UP);
+            assert!(v.iter().all(|x| x.is_nan()));
+        }
+        println!("AVX2 in use: {}", avx2_available());
     }
 
     #[test]
