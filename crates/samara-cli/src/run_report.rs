@@ -51,6 +51,15 @@ pub fn what_happened(name: &str, summary: &Value, samples: u64, folder: &str) ->
     if let Some(m) = num("miss_distance_m") {
         lines.push(format!("  miss {m:.3} m from the controller's target"));
     }
+    for note in summary
+        .get("notes")
+        .and_then(Value::as_array)
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+    {
+        lines.push(format!("  note: {note}"));
+    }
     lines
 }
 
@@ -83,6 +92,13 @@ mod tests {
             "  descent 0.798 m/s, rotation 12.61 rev/s, coning 14.0 deg"
         );
         assert_eq!(lines[3], "  miss 0.003 m from the controller's target");
+        assert_eq!(lines.len(), 4);
+        let mut noted = s.clone();
+        noted["notes"] = json!(["mpc: no plan"]);
+        assert_eq!(
+            what_happened("guided", &noted, 0, "out/guided")[4],
+            "  note: mpc: no plan"
+        );
     }
 
     #[test]

@@ -33,6 +33,12 @@ pub trait Actuator<I> {
     fn warm_restarts(&self) -> bool {
         false
     }
+
+    /// What the actuator has to say about the flight once it ends (a planner that found no
+    /// plan, say), for the flight's summary (`FlightSummary::notes`); none by default.
+    fn notes(&self) -> Vec<String> {
+        Vec::new()
+    }
 }
 
 impl<I, A: Actuator<I> + ?Sized> Actuator<I> for Box<A> {
@@ -48,6 +54,9 @@ impl<I, A: Actuator<I> + ?Sized> Actuator<I> for Box<A> {
     fn warm_restarts(&self) -> bool {
         (**self).warm_restarts()
     }
+    fn notes(&self) -> Vec<String> {
+        (**self).notes()
+    }
 }
 
 impl<I, A: Actuator<I> + ?Sized> Actuator<I> for &mut A {
@@ -62,5 +71,8 @@ impl<I, A: Actuator<I> + ?Sized> Actuator<I> for &mut A {
     }
     fn warm_restarts(&self) -> bool {
         (**self).warm_restarts()
+    }
+    fn notes(&self) -> Vec<String> {
+        (**self).notes()
     }
 }

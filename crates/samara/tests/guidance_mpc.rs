@@ -329,3 +329,29 @@ fn mpc_estimates_the_wind_from_its_own_predictions() {
     believed.sort_by(f64::total_cmp);
     assert!(0.5 * (believed[3] + believed[4]) <= 1.0, "{believed:?}");
 }
+
+/// A planner none of whose rollouts can land (the flight is cut at 20 s, 17 s before the
+/// ground) keeps no plan and says so in the flight's summary and its `summary.json`, instead
+/// of failing silently; a flight whose planner found its plans says nothing.
+#[test]
+fn a_planner_without_a_landing_plan_says_so_in_the_summary() {
+    let mut s = guided(0.4, [2.0, 0.0]);
+    s.run.duration_s = 20.0;
+    let run = simulate(&s).unwrap();
+    assert_eq!(run.flight.notes.len(), 1, "{:?}", run.flight.notes);
+    assert!(
+        run.flight.notes[0].contains("none of the planner's rollouts landed"),
+        "{:?}",
+        run.flight.notes
+    );
+    let doc = samara::summary_record::summary_document(&run);
+    assert!(doc["notes"][0].as_str().unwrap().contains("run.duration_s"));
+    // and in the lanes, through the runner
+    let flown = Fleet::new().summaries(&[&s]);
+    assert_eq!(flown[0].as_ref().unwrap().notes, run.flight.notes);
+    let landed = simulate(&guided(0.4, [2.0, 0.0])).unwrap();
+    assert!(landed.flight.notes.is_empty());
+    assert!(samara::summary_record::summary_document(&landed)
+        .get("notes")
+        .is_none());
+}

@@ -189,7 +189,7 @@ impl<'a> Simulation<'a> {
             )
         };
         let wall_time_s = start.elapsed().as_secs_f64();
-        let flight = summary.finish(
+        let mut flight = summary.finish(
             &p.termination,
             RunStats {
                 rhs_evaluations: p.rhs_evaluations,
@@ -197,6 +197,7 @@ impl<'a> Simulation<'a> {
                 wall_time_s,
             },
         );
+        flight.notes = actuator.inner.notes();
         Ok(RunOutput {
             trajectory: recorder.trajectory,
             termination: p.termination,

@@ -253,6 +253,11 @@ pub struct FlightSummary {
     pub steps: u64,
     /// Wall time of the integration (s).
     pub wall_time_s: f64,
+    /// What the flight's actuator had to say once it ended ([`crate::control::Actuator::notes`]:
+    /// the `mpc` planner's instants without a landing rollout, say); empty, and absent from
+    /// `summary.json`, for most flights.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// Most marks the [`SummaryObserver`] keeps of the last half of a flight (64 bytes each, 256 KiB
@@ -511,6 +516,7 @@ impl SummaryObserver {
             rhs_evaluations: stats.rhs_evaluations,
             steps: stats.steps,
             wall_time_s: stats.wall_time_s,
+            notes: Vec::new(),
         }
     }
 }

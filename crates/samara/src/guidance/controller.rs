@@ -273,6 +273,26 @@ impl Actuator<MassLaw> for GuidedActuator {
         None
     }
 
+    /// The `mpc` planner's replanning instants at which none of its rollouts landed (it kept
+    /// its plan then), in one line.
+    fn notes(&self) -> Vec<String> {
+        let Law::Mpc(l) = &self.law else {
+            return Vec::new();
+        };
+        let blind: Vec<&Replan> = l.replans.iter().filter(|r| r.landing.is_none()).collect();
+        match blind.first() {
+            None => Vec::new(),
+            Some(first) => vec![format!(
+                "mpc: at {} of {} replanning instants (the first at t = {:.2} s) none of the \
+                 planner's rollouts landed within run.duration_s, so it kept its plan (or no \
+                 pumping); raise run.duration_s or check the target",
+                blind.len(),
+                l.replans.len(),
+                first.t
+            )],
+        }
+    }
+
     fn next_sample(&self, t: f64) -> Option<f64> {
         let r = self.spec.sample_rate_hz;
         Some(((t * r).floor() + 1.0) / r)

@@ -906,14 +906,16 @@ fn weighted(w: &SparseRow, k: &[LaneState; DENSE_STAGES]) -> LaneState {
 /// The flight's summary; its wall time is its share of the batch's: its time in a lane over
 /// the lane count.
 fn finish(fl: &Flight, termination: &Termination) -> FlightSummary {
-    fl.observer.finish(
+    let mut summary = fl.observer.finish(
         termination,
         RunStats {
             rhs_evaluations: fl.evaluations,
             steps: fl.steps,
             wall_time_s: fl.started.elapsed().as_secs_f64() / LANES as f64,
         },
-    )
+    );
+    summary.notes = fl.actuator.notes();
+    summary
 }
 
 /// The end of flight `fl` with `termination` at its final state (t, y): its summary and, if
