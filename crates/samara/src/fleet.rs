@@ -93,32 +93,6 @@ impl<'a> Fleet<'a> {
         })
     }
 
-    /// The flight summaries of `scenarios`, in order, flight i's mass driven by `driver(i)`
-    /// instead of its scenario's profile or controller (as [`simulation::Simulation::actuator`]
-    /// drives it): a planner's rollouts, say. Each actuator is made on the worker thread that
-    /// flies it; no scenario is deduplicated (two flights may share a scenario and differ in
-    /// their drivers).
-    pub fn summaries_driven(
-        &self,
-        scenarios: &[&Scenario],
-        driver: &lanes::stepper::Driver<'_>,
-    ) -> Vec<Result<FlightSummary, RunError>> {
-        self.split(
-            scenarios,
-            CHUNK,
-            |group| lanes::stepper::fly(&pick(scenarios, group), &|k| driver(group[k])),
-            |i| {
-                let mut quiet = scenarios[i].clone();
-                quiet.run.output_interval_s = 0.0;
-                simulation::Simulation::new(&quiet)
-                    .actuator(driver(i))
-                    .record(false)
-                    .run()
-                    .map(|run| run.flight)
-            },
-        )
-    }
-
     /// The run outputs of `scenarios` (trajectories sampled every `run.output_interval_s`),
     /// in order, as [`simulation::simulate`] gives them; a scenario listed more than once is
     /// flown once and its output copied (a flight is a pure function of its scenario; the

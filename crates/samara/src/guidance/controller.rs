@@ -30,15 +30,14 @@ struct MpcLaw {
     planner: Planner,
     /// The wind (x, y) the planner believes in now (m/s).
     wind_m_s: [f64; 2],
-    /// The state each replanning instant started from.
-    starts: Vec<Observation>,
     /// Whether the planner may start from the exact state (`sensors.kind = "perfect"`).
     perfect: bool,
     /// The release state (the scenario's initial conditions, known, not sensed), seen at the
     /// first sample.
     release: Option<Observation>,
-    plan: Option<Plan>,
+    /// When it plans next (s).
     next_replan_s: f64,
+    /// Every replanning instant so far; the last one's plan is the one flown.
     replans: Vec<Replan>,
 }
 
@@ -155,9 +154,7 @@ impl GuidedActuator {
                 planner,
                 perfect: scenario.sensors.unwrap_or_default().kind == SensorKind::Perfect,
                 wind_m_s: c.known_wind_m_s,
-                starts: Vec::new(),
                 release: None,
-                plan: None,
                 next_replan_s: c.start_s,
                 replans: Vec::new(),
             }));
@@ -166,11 +163,8 @@ impl GuidedActuator {
     }
 
     /// The states the `mpc` law's replanning instants started from (empty for the other laws).
-    pub fn planner_starts(&self) -> &[Observation] {
-        match &self.law {
-            Law::Mpc(m) => m.starts(),
-            _ => &[],
-        }
+    pub fn planner_starts(&self) -> Vec<Observation> {
+        self.replans().iter().map(|r| r.start).collect()
     }
 
     /// The wind (x, y) the `mpc` planner believes in now (m/s); None for the other laws.
@@ -227,10 +221,9 @@ impl MpcLaw {
         self.planner.set_wind(self.wind_m_s);
     }
 
-    /// The states the replanning instants started from, in order (with realistic sensors,
-    /// the planner's estimate; with perfect sensing, the exact state).
-    fn starts(&self) -> &[Observation] {
-        &self.starts
+    /// The plan flown now: the last instant's.
+    fn plan(&self) -> Option<Plan> {
+        self.replans.last().map(|r| r.plan)
     }
 
     /// The state the planner starts from at `t_start`: the exact state `obs` with perfect
@@ -325,11 +318,13 @@ impl Actuator<MassLaw> for GuidedActuator {
                             l.follow_wind(&est, tau);
                         }
                         if let Some(start) = l.start_state(t_start, obs, &est) {
-                            let r =
-                                l.planner
-                                    .plan(&start, &est, &self.estimator, &self.servo, l.plan);
-                            l.plan = Some(r.plan);
-                            l.starts.push(start);
+                            let r = l.planner.plan(
+                                &start,
+                                &est,
+                                &self.estimator,
+                                &self.servo,
+                                l.plan(),
+                            );
                             l.replans.push(r);
                         }
                         l.next_replan_s = t_start + l.planner.replan_s();
@@ -343,7 +338,7 @@ impl Actuator<MassLaw> for GuidedActuator {
                             .flatten()
                     });
                     replayed.unwrap_or_else(|| {
-                        l.plan.map_or(0.0, |p| pump_command(p, &est, tg, min_tg))
+                        l.plan().map_or(0.0, |p| pump_command(p, &est, tg, min_tg))
                     })
                 }
             }

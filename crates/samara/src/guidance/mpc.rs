@@ -105,6 +105,9 @@ pub struct Replan {
     pub landing: Option<[f64; 2]>,
     /// Rollouts flown at this instant.
     pub rollouts: usize,
+    /// The state the instant started from (the exact state with perfect sensing, else the
+    /// planner's estimate).
+    pub start: Observation,
     /// The rail commands (m) the chosen plan's rollout gave at each control sample from this
     /// instant on: what the flight commands until it plans again.
     pub schedule: Vec<f64>,
@@ -145,14 +148,7 @@ impl Planner {
         base.integrator.method = Method::Dop853;
         base.environment.atmosphere = AtmosphereModel::Constant;
         base.environment.gravity_model = GravityModel::Constant;
-        base.environment.wind = if wind_m_s == [0.0; 2] {
-            Vec::new()
-        } else {
-            vec![WindSpec::Steady {
-                velocity_m_s: [wind_m_s[0], wind_m_s[1], 0.0],
-            }]
-        };
-        Self {
+        let mut planner = Self {
             base,
             sample_rate_hz,
             target,
@@ -162,7 +158,9 @@ impl Planner {
             replan_s,
             limits,
             newton_steps: 3,
-        }
+        };
+        planner.set_wind(wind_m_s);
+        planner
     }
 
     /// Time between replanning instants (s).
@@ -426,6 +424,7 @@ impl Planner {
             plan: best.plan,
             landing: best.landing,
             rollouts,
+            start: *obs,
             schedule: best.schedule,
             predicted: best.predicted,
         }

@@ -88,11 +88,23 @@ pub fn sin_cos_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         let w = 1.0 - hz;
         c[i] = w + (((1.0 - w) - hz) + z * poly_c);
     }
+    by_quadrant(x, shifted, s, c)
+}
+
+/// sin and cos of every lane of `x` from the kernels' values `s` = sin r and `c` = cos r on the
+/// reduced argument and the rounded quadrant in `shifted`'s low bits: quadrant q gives
+/// sin x = (s, c, -s, -c)[q] and cos x = (c, -s, -c, s)[q], picked and signed with bit
+/// operations (no branch); lanes the reduction cannot take go to `f64::sin_cos`.
+#[inline(always)]
+fn by_quadrant<const N: usize>(
+    x: [f64; N],
+    shifted: [f64; N],
+    s: [f64; N],
+    c: [f64; N],
+) -> ([f64; N], [f64; N]) {
     let mut sin = [0.0; N];
     let mut cos = [0.0; N];
     for i in 0..N {
-        // quadrant q: sin x = (s, c, -s, -c)[q], cos x = (c, -s, -c, s)[q], picked and
-        // signed with bit operations (no branch)
         let quadrant = shifted[i].to_bits() & 3;
         let (sb, cb) = (s[i].to_bits(), c[i].to_bits());
         let swap = 0u64.wrapping_sub(quadrant & 1);
@@ -148,26 +160,7 @@ pub fn sin_cos_short_lanes<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) 
         s[i] = (r + zr * (SS1 + z * SS2)) + zr * w * (SS3 + z * SS4);
         c[i] = ((1.0 + z * SC0) + w * SC1) + (w * z) * (SC2 + z * SC3);
     }
-    let mut sin = [0.0; N];
-    let mut cos = [0.0; N];
-    for i in 0..N {
-        let quadrant = shifted[i].to_bits() & 3;
-        let (sb, cb) = (s[i].to_bits(), c[i].to_bits());
-        let swap = 0u64.wrapping_sub(quadrant & 1);
-        let sv = (cb & swap) | (sb & !swap);
-        let cv = (sb & swap) | (cb & !swap);
-        sin[i] = f64::from_bits(sv ^ ((quadrant & 2) << 62));
-        cos[i] = f64::from_bits(cv ^ (((quadrant + 1) & 2) << 62));
-    }
-    let outside = x.iter().fold(false, |o, &xi| o | !reducible(xi));
-    if outside {
-        for i in 0..N {
-            if !reducible(x[i]) {
-                (sin[i], cos[i]) = x[i].sin_cos();
-            }
-        }
-    }
-    (sin, cos)
+    by_quadrant(x, shifted, s, c)
 }
 
 /// [`sin_cos_short_lanes`] of four angles in an AVX2 register: the same operations in the
