@@ -373,12 +373,12 @@ mod tests {
 
     #[test]
     fn a_shared_scenario_flies_once_and_every_user_gets_its_output() {
-        // thesis flights in lanes and a rigid-body one alone, one of each listed twice
+        // thesis flights in lanes and a DOPRI5 one alone, one of each listed twice
         let a = Scenario::preset("case2")
             .unwrap()
             .with("run.duration_s", 0.4)
             .unwrap();
-        let b = a.clone().with("formulation", "rigid-body").unwrap();
+        let b = a.clone().with("integrator.method", "dopri5").unwrap();
         let c = a.clone().with("vehicle.moving_mass_fraction", 0.3).unwrap();
         let count = AtomicUsize::new(0);
         let landed = |n: usize| {

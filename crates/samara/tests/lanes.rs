@@ -15,6 +15,8 @@ mod agreement;
 mod recorded;
 #[path = "lanes/rhs.rs"]
 mod rhs;
+#[path = "lanes/rigid_body.rs"]
+mod rigid_body;
 #[path = "lanes/rows.rs"]
 mod rows;
 #[path = "lanes/scenarios.rs"]

@@ -3,6 +3,8 @@
 //! advances four vehicles.
 //!
 //! - [`thesis`]: the thesis right-hand side over the lanes (structure of arrays);
+//! - [`rigid_body`]: the rigid body's, from the one-vehicle model's own two halves per lane
+//!   with the loads across the lanes ([`wing`]); both are a [`kernel::LaneKernel`];
 //! - [`stepper`]: DOP853 in lock-step with per-lane t, h, accept/reject and FSAL, the ground
 //!   and coning-limit events located on each lane's dense output, and a
 //!   [`crate::summary::SummaryObserver`] per lane;
@@ -62,16 +64,21 @@ macro_rules! avx2_dispatch {
     };
 }
 
+mod flight;
+pub mod kernel;
+pub mod rigid_body;
 pub mod stepper;
 pub mod thesis;
+pub mod wing;
 
-pub use thesis::{Lane, LaneModel, LaneState, LANES};
+pub use kernel::{Lane, LANES};
+pub use thesis::{LaneModel, LaneState};
 
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::integrator::Method;
 use crate::scenario::{FormulationKind, Scenario};
 
-/// True if `scenario` can fly in a lane: the thesis formulation with DOP853, any wind (still
+/// True if `scenario` can fly in a lane: the thesis or the rigid-body formulation with DOP853, any wind (still
 /// air, steady, shear, gusts, tables, turbulence), constant gravity and density, the wing
 /// enabled, and any events (the ground, the coning limit and the scenario's own
 /// `[[events]]`, located on each lane's dense output as the scalar path locates them). The mass follows
@@ -79,8 +86,10 @@ use crate::scenario::{FormulationKind, Scenario};
 /// `[sensors]` ([`crate::guidance::GuidedActuator`], as the scalar path drives it).
 pub fn batchable(scenario: &Scenario) -> bool {
     let env = &scenario.environment;
-    scenario.formulation == FormulationKind::Thesis
-        && scenario.integrator.method == Method::Dop853
+    matches!(
+        scenario.formulation,
+        FormulationKind::Thesis | FormulationKind::RigidBody
+    ) && scenario.integrator.method == Method::Dop853
         && env.atmosphere == AtmosphereModel::Constant
         && env.gravity_model == GravityModel::Constant
         && scenario.aero.enabled

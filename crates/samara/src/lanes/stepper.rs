@@ -1,6 +1,7 @@
 //! DOP853 over [`LANES`] flights in lock-step: every round each lane attempts one step of its
-//! own size from its own time, all twelve stages of the four lanes evaluated together by
-//! [`LaneModel::derivative_in`] (a lane whose wind varies given its own field); then each lane alone accepts or rejects its step (Hairer's RMS
+//! own size from its own time, all twelve stages of the four lanes evaluated together by the
+//! formulation's [`LaneKernel`] (the thesis's [`LaneModel`], the rigid body's [`RigidLanes`];
+//! each lane given its own flight); then each lane alone accepts or rejects its step (Hairer's RMS
 //! error norm and step-size controller, as [`crate::integrator`]), checks its state, locates
 //! the ground and coning-limit events on its own dense output (Illinois, as
 //! [`crate::propagate`]), shows the step to its [`SummaryObserver`], and restarts at its
@@ -16,123 +17,28 @@
 
 use std::time::Instant;
 
-use super::thesis::{Lane, LaneModel, LaneState, LANES};
+use super::flight::{conclude, refs, Finished, Flight, Flown, LaneEvent, Recording};
+use super::kernel::{Lane, LaneKernel, LaneRef, LANES};
+use super::rigid_body::RigidLanes;
+use super::thesis::LaneModel;
 use crate::actuator::MassLaw;
 use crate::control::Actuator;
-use crate::event::{ConingLimit, Event, EventAction, EventRecord, Ground, ScenarioEvent};
-use crate::formulation::thesis::Thesis;
-use crate::formulation::Output;
+use crate::event::{ConingLimit, EventAction, EventRecord, Ground};
 use crate::formulation::{check_finite, initial_q_state, Formulation, Observe};
 use crate::integrator::{
     dense_at, dense_head, error_terms, tiny_step, InitialStep, Method, Scheme, SparseRow, StepError,
 };
-use crate::observer::{Observer, Recorder};
-use crate::propagate::{locate_on, segment_end, step_failure, Sampler};
+use crate::observer::Observer;
+use crate::propagate::{locate_on, segment_end, step_failure};
 use crate::run_output::{initial_observation, RunOutput};
-use crate::scenario::Scenario;
-use crate::summary::{FlightSummary, RunStats, SummaryObserver};
+use crate::scenario::{FormulationKind, Scenario};
+use crate::summary::{FlightSummary, SummaryObserver};
 use crate::termination::{Failure, Termination};
-use crate::trajectory::Trajectory;
 use crate::validate::SetupError;
-use crate::wind::WindField;
 
 /// Stages of a DOP853 step; three more build the dense output.
 const STAGES: usize = 12;
 const DENSE_STAGES: usize = 16;
-
-/// The events of a batched flight, in the scalar path's order: the ground, the coning limit,
-/// then the scenario's own (`[[events]]`).
-enum LaneEvent {
-    Ground(Ground),
-    Coning(ConingLimit),
-    Listed(ScenarioEvent),
-}
-
-impl LaneEvent {
-    fn event(&self) -> &dyn Event {
-        match self {
-            LaneEvent::Ground(g) => g,
-            LaneEvent::Coning(c) => c,
-            LaneEvent::Listed(e) => e,
-        }
-    }
-}
-
-/// One flight in a lane: its model, actuator, events, observer and integrator scalars.
-struct Flight {
-    /// Position of the scenario in the caller's list.
-    index: usize,
-    model: Thesis,
-    /// Whether the wind varies in time or space (evaluated per lane from `model`'s field).
-    varying: bool,
-    /// Started or restarted, its first derivative and step not yet taken ([`Batch::prime`]).
-    pending: bool,
-    /// Restarted keeping its step size ([`Actuator::warm_restarts`]): no initial-step
-    /// heuristic at the restart.
-    warm: bool,
-    /// The caller's ([`Driver`]).
-    actuator: Box<dyn Actuator<MassLaw>>,
-    law: MassLaw,
-    events: Vec<LaneEvent>,
-    g_prev: Vec<f64>,
-    g_curr: Vec<f64>,
-    observer: SummaryObserver,
-    t_end: f64,
-    seg_end: f64,
-    max_steps: usize,
-    /// Integrator scalars of the lane (see `integrator::Stepper`).
-    h: f64,
-    h_used: f64,
-    last_rejected: bool,
-    segment_steps: usize,
-    tiny_h: Option<f64>,
-    evaluations: u64,
-    steps: u64,
-    started: Instant,
-    /// Dense output of the last accepted step, once built.
-    dense: Option<[[f64; 12]; 8]>,
-    /// The samples, events and final row, for a flight that keeps its trajectory.
-    rec: Option<Recording>,
-}
-
-impl Flight {
-    /// The flight's wind field if it varies in time or space (None: still air or a uniform
-    /// steady wind, which the lane model holds).
-    fn varying_wind(&self) -> Option<&WindField> {
-        self.varying.then_some(&self.model.air.wind)
-    }
-}
-
-/// The varying wind field of each lane's flight (None for an idle lane or a uniform wind).
-fn winds(flights: &[Option<Box<Flight>>; LANES]) -> [Option<&WindField>; LANES] {
-    std::array::from_fn(|l| flights[l].as_deref().and_then(Flight::varying_wind))
-}
-
-/// What a recorded flight keeps besides its summary, as `Simulation::run` keeps it: the
-/// samples (taken by `propagate`'s own [`Sampler`], at t_k = k dt interpolated on the dense
-/// output), the events that fired, and the final row.
-struct Recording {
-    sampler: Sampler,
-    recorder: Recorder,
-    events: Vec<crate::event::EventRecord>,
-}
-
-impl Recording {
-    fn new(model: &Thesis, scenario: &Scenario) -> Self {
-        let dt = scenario.run.output_interval_s;
-        Self {
-            sampler: Sampler::new(model, 0.0, (dt > 0.0).then_some(dt)),
-            recorder: Recorder {
-                trajectory: Trajectory::with_capacity(
-                    model.columns(),
-                    Trajectory::planned_samples(scenario.run.duration_s, dt),
-                ),
-                expected_samples: 0,
-            },
-            events: Vec::new(),
-        }
-    }
-}
 
 /// What a round decided for a lane's attempted step.
 #[derive(Clone, Copy, PartialEq)]
@@ -142,51 +48,45 @@ enum Attempt {
 }
 
 /// Four lanes of flights and their integrator arrays.
-struct Batch {
+struct Batch<K: LaneKernel<N>, const N: usize> {
     /// DOP853's coefficients and step-size control, as [`crate::integrator::Stepper`] takes
     /// them, and its third-order weights.
     scheme: Scheme,
     bh: SparseRow,
-    model: LaneModel,
-    flights: [Option<Box<Flight>>; LANES],
+    model: K,
+    flights: [Option<Box<Flight<K::One, N>>>; LANES],
     laws: [MassLaw; LANES],
     t: Lane,
-    y: LaneState,
+    y: [Lane; N],
     t_prev: Lane,
-    y_prev: LaneState,
-    f_now: LaneState,
-    k: [LaneState; DENSE_STAGES],
+    y_prev: [Lane; N],
+    f_now: [Lane; N],
+    k: [[Lane; N]; DENSE_STAGES],
     rtol: Lane,
     atol: Lane,
 }
 
-/// A flight's result: its summary and, for a recorded flight, its run output.
-type Flown = Result<(FlightSummary, Option<RunOutput>), SetupError>;
-
-/// How a lane's flight ended: its index and result.
-type Finished = (usize, Flown);
-
-impl Batch {
+impl<K: LaneKernel<N>, const N: usize> Batch<K, N> {
     fn new() -> Self {
         let scheme = Scheme::of(Method::Dop853);
         Self {
             bh: scheme.bh.expect("DOP853's third-order weights"),
             scheme,
-            model: LaneModel::default(),
+            model: K::default(),
             flights: Default::default(),
             laws: [MassLaw::hold(0.0); LANES],
             t: [0.0; LANES],
-            y: [[0.0; LANES]; 12],
+            y: [[0.0; LANES]; N],
             t_prev: [0.0; LANES],
-            y_prev: [[0.0; LANES]; 12],
-            f_now: [[0.0; LANES]; 12],
-            k: [[[0.0; LANES]; 12]; DENSE_STAGES],
+            y_prev: [[0.0; LANES]; N],
+            f_now: [[0.0; LANES]; N],
+            k: [[[0.0; LANES]; N]; DENSE_STAGES],
             rtol: [1.0; LANES],
             atol: [1.0; LANES],
         }
     }
 
-    fn lane_state(s: &LaneState, l: usize) -> [f64; 12] {
+    fn lane_state(s: &[Lane; N], l: usize) -> [f64; N] {
         std::array::from_fn(|n| s[n][l])
     }
 
@@ -204,7 +104,7 @@ impl Batch {
         if let Err(e) = scenario.validate() {
             return Some((index, Err(e.into())));
         }
-        let model = match Thesis::build(scenario) {
+        let model = match K::One::build(scenario) {
             Ok(m) => m,
             Err(e) => return Some((index, Err(e))),
         };
@@ -221,9 +121,12 @@ impl Batch {
         if let Some(z) = scenario.run.ground_altitude_m {
             events.push(LaneEvent::Ground(Ground { altitude_m: z }));
         }
-        events.push(LaneEvent::Coning(ConingLimit {
-            limit: scenario.run.max_coning_deg.to_radians(),
-        }));
+        if model.euler_singular() {
+            // the Euler-angle formulation stops before cos(theta) = 0 (as `Simulation::run`)
+            events.push(LaneEvent::Coning(ConingLimit {
+                limit: scenario.run.max_coning_deg.to_radians(),
+            }));
+        }
         events.extend(scenario.events.iter().map(|e| LaneEvent::Listed(e.build())));
         let mut observer = SummaryObserver::for_scenario(scenario);
         let rec = record.then(|| Recording::new(&model, scenario));
@@ -237,7 +140,7 @@ impl Batch {
         self.atol[l] = ig.atol;
         let mut flight = Flight {
             index,
-            varying: model.air.wind.uniform().is_none(),
+            varying: model.air().wind.uniform().is_none(),
             pending: false,
             warm: false,
             model,
@@ -284,11 +187,11 @@ impl Batch {
     /// `integrator::Stepper::init`; the derivative at the start and Hairer's initial step are
     /// left to [`Batch::prime`] at the next round, which takes them for every lane that
     /// (re)started since together (a controller restarts its lane at every sample).
-    fn init_lane(&mut self, l: usize, fl: &mut Flight, t0: f64, y0: &[f64; 12]) {
+    fn init_lane(&mut self, l: usize, fl: &mut Flight<K::One, N>, t0: f64, y0: &[f64; N]) {
         let t_end = fl.seg_end;
         self.t[l] = t0;
         self.t_prev[l] = t0;
-        for n in 0..12 {
+        for n in 0..N {
             self.y[n][l] = y0[n];
             self.y_prev[n][l] = y0[n];
         }
@@ -318,20 +221,20 @@ impl Batch {
         if !pending.contains(&true) {
             return;
         }
-        let winds: [Option<&WindField>; LANES] = std::array::from_fn(|l| {
+        let refs: [Option<LaneRef<'_, K::One>>; LANES] = std::array::from_fn(|l| {
             self.flights[l]
                 .as_deref()
                 .filter(|f| f.pending)
-                .and_then(Flight::varying_wind)
+                .map(Flight::lane_ref)
         });
         // f0 at every pending lane's start (t, y hold it)
-        let mut f0 = [[0.0; LANES]; 12];
+        let mut f0 = [[0.0; LANES]; N];
         self.model
-            .derivative_in(&self.t, &self.y, &self.laws, &winds, &mut f0);
+            .derivative(&self.t, &self.y, &self.laws, &refs, &mut f0);
         // the heuristic's trial points
         let mut ts = self.t;
         let mut ys = self.y;
-        let mut trials: [Option<InitialStep<12>>; LANES] = [None; LANES];
+        let mut trials: [Option<InitialStep<N>>; LANES] = [None; LANES];
         let warm: [bool; LANES] =
             std::array::from_fn(|l| pending[l] && self.flights[l].as_ref().is_some_and(|f| f.warm));
         for l in (0..LANES).filter(|&l| pending[l] && !warm[l]) {
@@ -342,15 +245,14 @@ impl Batch {
             let trial =
                 InitialStep::trial(self.atol[l], self.rtol[l], self.t[l], &y0, &f0l, fl.seg_end);
             ts[l] = trial.t;
-            for n in 0..12 {
+            for n in 0..N {
                 ys[n][l] = trial.y[n];
             }
             trials[l] = Some(trial);
         }
-        let mut f1 = [[0.0; LANES]; 12];
+        let mut f1 = [[0.0; LANES]; N];
         if trials.iter().any(Option::is_some) {
-            self.model
-                .derivative_in(&ts, &ys, &self.laws, &winds, &mut f1);
+            self.model.derivative(&ts, &ys, &self.laws, &refs, &mut f1);
         }
         for l in (0..LANES).filter(|&l| warm[l]) {
             // the step size carried over (the step is cut to the segment's end)
@@ -359,7 +261,7 @@ impl Batch {
                 .expect("a pending lane has a flight");
             fl.evaluations += 1;
             fl.pending = false;
-            for n in 0..12 {
+            for n in 0..N {
                 self.f_now[n][l] = f0[n][l];
             }
         }
@@ -373,7 +275,7 @@ impl Batch {
             fl.h = trial.step(self.scheme.order as f64, &y0, &f0l, &f1l);
             fl.evaluations += 2;
             fl.pending = false;
-            for n in 0..12 {
+            for n in 0..N {
                 self.f_now[n][l] = f0l[n];
             }
         }
@@ -421,18 +323,18 @@ impl Batch {
             if err.is_finite() && (err <= 1.0 || fl.tiny_h.is_some()) {
                 accepted[l] = true;
                 fsal_t[l] = self.t[l] + h[l];
-                for n in 0..12 {
+                for n in 0..N {
                     fsal_y[n][l] = y_new[n][l];
                 }
             }
         }
-        let mut f_new = [[0.0; LANES]; 12];
+        let mut f_new = [[0.0; LANES]; N];
         if accepted.iter().any(|&a| a) {
-            self.model.derivative_in(
+            self.model.derivative(
                 &fsal_t,
                 &fsal_y,
                 &self.laws,
-                &winds(&self.flights),
+                &refs(&self.flights),
                 &mut f_new,
             );
         }
@@ -461,7 +363,7 @@ impl Batch {
             fl.last_rejected = false;
             self.t_prev[l] = self.t[l];
             self.t[l] = if last { fl.seg_end } else { self.t[l] + h[l] };
-            for n in 0..12 {
+            for n in 0..N {
                 self.y_prev[n][l] = self.y[n][l];
                 self.y[n][l] = y_new[n][l];
                 self.f_now[n][l] = f_new[n][l];
@@ -496,27 +398,27 @@ impl Batch {
         /// The twelve stages of every lane's attempt with step `h` (stages kept in `self.k`);
         /// returns the new states and each lane's error (Hairer's RMS norm, as
         /// `integrator::Stepper::step`). The stage sums and the norm are compiled for AVX2 too.
-        fn stages / stages_avx2(self: &mut Self, h: &Lane) -> (LaneState, Lane) => stages_body;
+        fn stages / stages_avx2(self: &mut Self, h: &Lane) -> ([Lane; N], Lane) => stages_body;
     }
 
     #[inline(always)]
-    fn stages_body(&mut self, h: &Lane) -> (LaneState, Lane) {
+    fn stages_body(&mut self, h: &Lane) -> ([Lane; N], Lane) {
         self.k[0] = self.f_now;
-        let winds = winds(&self.flights);
-        let mut ystage = [[0.0; LANES]; 12];
+        let refs = refs(&self.flights);
+        let mut ystage = [[0.0; LANES]; N];
         let mut ts = [0.0; LANES];
         for i in 1..STAGES {
             // term by term, the twelve components' accumulators held together; each sum takes
             // the non-zero coefficients in the order of integrator::stage_state
-            let mut acc = [[0.0; LANES]; 12];
+            let mut acc = [[0.0; LANES]; N];
             for (j, a) in self.scheme.a[i].terms() {
-                for n in 0..12 {
+                for n in 0..N {
                     for l in 0..LANES {
                         acc[n][l] += a * self.k[j][n][l];
                     }
                 }
             }
-            for n in 0..12 {
+            for n in 0..N {
                 for l in 0..LANES {
                     ystage[n][l] = self.y[n][l] + h[l] * acc[n][l];
                 }
@@ -525,9 +427,9 @@ impl Batch {
                 ts[l] = self.t[l] + self.scheme.c[i] * h[l];
             }
             self.model
-                .derivative_in(&ts, &ystage, &self.laws, &winds, &mut self.k[i]);
+                .derivative(&ts, &ystage, &self.laws, &refs, &mut self.k[i]);
         }
-        let mut y_new = [[0.0; LANES]; 12];
+        let mut y_new = [[0.0; LANES]; N];
         let mut err = [0.0; LANES];
         let mut err2 = [0.0; LANES];
         // each sum skips its zero weights, as integrator::axpy (its terms in order), term by
@@ -537,7 +439,7 @@ impl Batch {
             weighted(&self.scheme.er, &self.k),
             weighted(&self.bh, &self.k),
         );
-        for n in 0..12 {
+        for n in 0..N {
             for l in 0..LANES {
                 y_new[n][l] = self.y[n][l] + h[l] * yseg[n][l];
                 let (d1, d3) = error_terms(
@@ -553,7 +455,7 @@ impl Batch {
             }
         }
         for l in 0..LANES {
-            err[l] = self.scheme.scaled_error(err[l], err2[l], h[l], 12);
+            err[l] = self.scheme.scaled_error(err[l], err2[l], h[l], N);
         }
         (y_new, err)
     }
@@ -570,12 +472,12 @@ impl Batch {
         }
         let mut fl = self.flights[l].take().expect("a busy lane has a flight");
         let obs = fl.model.observe(t_curr, &y_curr);
-        let mut crossings: Vec<(f64, usize, [f64; 12])> = Vec::new();
+        let mut crossings: Vec<(f64, usize, [f64; N])> = Vec::new();
         for i in 0..fl.events.len() {
             let e = fl.events[i].event();
             fl.g_curr[i] = e.value(&obs);
             if e.direction().crossed(fl.g_prev[i], fl.g_curr[i]) {
-                let g = |tt: f64, yy: &[f64; 12]| e.value(&fl.model.observe(tt, yy));
+                let g = |tt: f64, yy: &[f64; N]| e.value(&fl.model.observe(tt, yy));
                 // the dense output is built on the first interpolation, as the scalar
                 // stepper builds it (and counts its three evaluations)
                 let mut cache = fl.dense;
@@ -583,7 +485,7 @@ impl Batch {
                 let interp = |c: f64| {
                     let d = cache.get_or_insert_with(|| {
                         built = true;
-                        self.dense(l, fl.h_used, fl.varying_wind())
+                        self.dense(l, fl.h_used, fl.lane_ref())
                     });
                     dense_at(d, true, (t_prev, t_curr), fl.h_used, &y_curr, c)
                 };
@@ -648,7 +550,14 @@ impl Batch {
     /// Shows the samples due up to `upto` in lane `l`'s last step to its recording, if it
     /// keeps one (the dense output built if a sample needs it and not built yet). The
     /// interpolation is compiled for AVX2 too (the same operations, so the same bits).
-    fn record_samples(&self, l: usize, fl: &mut Flight, upto: f64, strict: bool, y_up: &[f64; 12]) {
+    fn record_samples(
+        &self,
+        l: usize,
+        fl: &mut Flight<K::One, N>,
+        upto: f64,
+        strict: bool,
+        y_up: &[f64; N],
+    ) {
         if fl.rec.is_some() {
             self.record_samples_in(l, fl, upto, strict, y_up);
         }
@@ -658,10 +567,10 @@ impl Batch {
         fn record_samples_in / record_samples_avx2(
             self: &Self,
             l: usize,
-            fl: &mut Flight,
+            fl: &mut Flight<K::One, N>,
             upto: f64,
             strict: bool,
-            y_up: &[f64; 12],
+            y_up: &[f64; N],
         ) => record_samples_body;
     }
 
@@ -669,10 +578,10 @@ impl Batch {
     fn record_samples_body(
         &self,
         l: usize,
-        fl: &mut Flight,
+        fl: &mut Flight<K::One, N>,
         upto: f64,
         strict: bool,
-        y_up: &[f64; 12],
+        y_up: &[f64; N],
     ) {
         // the recording and the dense output stay in the flight (the latter built here at
         // most once)
@@ -692,12 +601,15 @@ impl Batch {
         let (t_prev, t_curr) = (self.t_prev[l], self.t[l]);
         let y_curr = Self::lane_state(&self.y, l);
         let h_used = *h_used;
-        let wind = varying.then_some(&model.air.wind);
+        let lane = LaneRef {
+            model: &*model,
+            varying: *varying,
+        };
         let mut built = false;
         let interp = |c| {
             let d = dense.get_or_insert_with(|| {
                 built = true;
-                self.dense(l, h_used, wind)
+                self.dense(l, h_used, lane)
             });
             dense_at(d, true, (t_prev, t_curr), h_used, &y_curr, c)
         };
@@ -714,8 +626,8 @@ impl Batch {
         // the flights are set aside while their dense outputs are written
         let mut flights = std::mem::take(&mut self.flights);
         let mut h = [0.0; LANES];
-        let mut winds: [Option<&WindField>; LANES] = [None; LANES];
-        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+        let mut refs: [Option<LaneRef<'_, K::One>>; LANES] = [None; LANES];
+        let mut dst: [Option<&mut [[f64; N]; 8]>; LANES] = Default::default();
         for (l, fl) in flights.iter_mut().enumerate() {
             let (true, Some(fl)) = (which[l], fl.as_deref_mut()) else {
                 continue;
@@ -730,41 +642,41 @@ impl Batch {
             } = fl;
             *evaluations += (DENSE_STAGES - STAGES - 1) as u64;
             h[l] = *h_used;
-            // only the wanted lanes evaluate their wind fields; the others' stages are
-            // discarded
-            winds[l] = varying.then_some(&model.air.wind);
-            dst[l] = Some(dense.insert([[0.0; 12]; 8]));
+            // only the wanted lanes are evaluated; the others' stages are discarded
+            refs[l] = Some(LaneRef {
+                model: &*model,
+                varying: *varying,
+            });
+            dst[l] = Some(dense.insert([[0.0; N]; 8]));
         }
-        self.dense_in(&h, &winds, &mut dst);
+        self.dense_in(&h, &refs, &mut dst);
         self.flights = flights;
     }
 
-    /// Dense output of lane `l`'s last step, of size `h` in the varying wind `wind` (if any),
-    /// for this lane alone: [`Batch::dense_in`] of the one lane (the same bits as beside
+    /// Dense output of lane `l`'s last step (of flight `lane`), of size `h`, for this lane alone: [`Batch::dense_in`] of the one lane (the same bits as beside
     /// others, lanes do not mix). Rarely wanted (an event's location, a sample whose step's
     /// dense output the round did not build), so kept out of its callers' loops.
     #[inline(never)]
-    fn dense(&self, l: usize, h: f64, wind: Option<&WindField>) -> [[f64; 12]; 8] {
-        let mut out = [[0.0; 12]; 8];
-        let (mut hs, mut winds) = ([0.0; LANES], [None; LANES]);
-        (hs[l], winds[l]) = (h, wind);
-        let mut dst: [Option<&mut [[f64; 12]; 8]>; LANES] = Default::default();
+    fn dense(&self, l: usize, h: f64, lane: LaneRef<'_, K::One>) -> [[f64; N]; 8] {
+        let mut out = [[0.0; N]; 8];
+        let (mut hs, mut refs) = ([0.0; LANES], [None; LANES]);
+        (hs[l], refs[l]) = (h, Some(lane));
+        let mut dst: [Option<&mut [[f64; N]; 8]>; LANES] = Default::default();
         dst[l] = Some(&mut out);
-        self.dense_in(&hs, &winds, &mut dst);
+        self.dense_in(&hs, &refs, &mut dst);
         out
     }
 
     avx2_dispatch! {
         /// The dense output (dop853.f's contd8 coefficients) of the last step of every lane
-        /// with a destination in `dst`, written there, of size `h[l]` in the varying wind
-        /// `winds[l]` (if any): three more stages, evaluated together (the other lanes at
+        /// with a destination in `dst` (its flight in `refs`), written there, of size `h[l]`: three more stages, evaluated together (the other lanes at
         /// their current points, their values discarded), then contd8, lanes side by side.
         /// Compiled for AVX2 too.
         fn dense_in / dense_in_avx2(
             self: &Self,
             h: &Lane,
-            winds: &[Option<&WindField>; LANES],
-            dst: &mut [Option<&mut [[f64; 12]; 8]>; LANES],
+            refs: &[Option<LaneRef<'_, K::One>>; LANES],
+            dst: &mut [Option<&mut [[f64; N]; 8]>; LANES],
         ) => dense_in_body;
     }
 
@@ -772,30 +684,30 @@ impl Batch {
     fn dense_in_body(
         &self,
         h: &Lane,
-        winds: &[Option<&WindField>; LANES],
-        dst: &mut [Option<&mut [[f64; 12]; 8]>; LANES],
+        refs: &[Option<LaneRef<'_, K::One>>; LANES],
+        dst: &mut [Option<&mut [[f64; N]; 8]>; LANES],
     ) {
         let which: [bool; LANES] = std::array::from_fn(|l| dst[l].is_some());
-        let mut extra = [[[0.0; LANES]; 12]; DENSE_STAGES - STAGES - 1];
+        let mut extra = [[[0.0; LANES]; N]; DENSE_STAGES - STAGES - 1];
         for i in STAGES + 1..DENSE_STAGES {
             let mut ts = self.t;
             let mut ys = self.y;
             // the non-zero a_ij in increasing j, term by term, all twelve components'
             // accumulators held at once (each component's sum still takes its terms in order)
-            let mut acc = [[0.0; LANES]; 12];
+            let mut acc = [[0.0; LANES]; N];
             for (j, a) in self.scheme.a[i].terms() {
                 let k = match j {
                     j if j < STAGES => &self.k[j],
                     STAGES => &self.f_now,
                     j => &extra[j - STAGES - 1],
                 };
-                for n in 0..12 {
+                for n in 0..N {
                     for l in 0..LANES {
                         acc[n][l] += a * k[n][l];
                     }
                 }
             }
-            for n in 0..12 {
+            for n in 0..N {
                 for l in 0..LANES {
                     if which[l] {
                         ys[n][l] = self.y_prev[n][l] + h[l] * acc[n][l];
@@ -808,7 +720,7 @@ impl Batch {
                 }
             }
             self.model
-                .derivative_in(&ts, &ys, &self.laws, winds, &mut extra[i - STAGES - 1]);
+                .derivative(&ts, &ys, &self.laws, refs, &mut extra[i - STAGES - 1]);
         }
         // contd8, lanes side by side
         let Batch {
@@ -826,14 +738,14 @@ impl Batch {
                 }
             }
         };
-        let krow = |j: usize| -> &LaneState {
+        let krow = |j: usize| -> &[Lane; N] {
             match j {
                 j if j < STAGES => &k[j],
                 STAGES => f_now,
                 j => &extra[j - STAGES - 1],
             }
         };
-        for n in 0..12 {
+        for n in 0..N {
             let mut c = [[0.0; LANES]; 4];
             for l in 0..LANES {
                 let head = dense_head(y_prev[n][l], y[n][l], k[0][n][l], f_now[n][l], h[l]);
@@ -846,7 +758,7 @@ impl Batch {
             }
         }
         for i in 4..8 {
-            for n in 0..12 {
+            for n in 0..N {
                 let mut acc = [0.0; LANES];
                 for j in 0..DENSE_STAGES {
                     let (b, kj) = (scheme.bi[i][j], &krow(j)[n]);
@@ -869,7 +781,7 @@ impl Batch {
         &mut self,
         l: usize,
         termination: Termination,
-        at: (f64, [f64; 12]),
+        at: (f64, [f64; N]),
         done: &mut Vec<Finished>,
     ) {
         if let Some(fl) = self.flights[l].take() {
@@ -891,52 +803,16 @@ impl Batch {
 /// sum_j w_j k_j over the nonzero weights of `w` in column order, term by term over the
 /// twelve components and the lanes (as `integrator::SparseRow::combine`, so the same bits).
 #[inline(always)]
-fn weighted(w: &SparseRow, k: &[LaneState; DENSE_STAGES]) -> LaneState {
-    let mut acc = [[0.0; LANES]; 12];
+fn weighted<const N: usize>(w: &SparseRow, k: &[[Lane; N]; DENSE_STAGES]) -> [Lane; N] {
+    let mut acc = [[0.0; LANES]; N];
     for (j, wj) in w.terms() {
-        for n in 0..12 {
+        for n in 0..N {
             for l in 0..LANES {
                 acc[n][l] += wj * k[j][n][l];
             }
         }
     }
     acc
-}
-
-/// The flight's summary; its wall time is its share of the batch's: its time in a lane over
-/// the lane count.
-fn finish(fl: &Flight, termination: &Termination) -> FlightSummary {
-    let mut summary = fl.observer.finish(
-        termination,
-        RunStats {
-            rhs_evaluations: fl.evaluations,
-            steps: fl.steps,
-            wall_time_s: fl.started.elapsed().as_secs_f64() / LANES as f64,
-        },
-    );
-    summary.notes = fl.actuator.notes();
-    summary
-}
-
-/// The end of flight `fl` with `termination` at its final state (t, y): its summary and, if
-/// it keeps a recording, its run output (the record closed by the final state).
-fn conclude(mut fl: Flight, termination: Termination, t: f64, y: &[f64; 12]) -> Finished {
-    let summary = finish(&fl, &termination);
-    let out = fl.rec.take().map(|mut rec| {
-        rec.sampler
-            .close(&fl.model, t, y, &fl.law, &mut rec.recorder);
-        RunOutput {
-            trajectory: rec.recorder.trajectory,
-            termination,
-            events: rec.events,
-            final_row: rec.sampler.row,
-            flight: summary.clone(),
-            rhs_evaluations: fl.evaluations,
-            steps: fl.steps,
-            wall_time_s: summary.wall_time_s,
-        }
-    });
-    (fl.index, Ok((summary, out)))
 }
 
 /// The actuator of flight i of a batch (its index in the caller's list): the runner passes
@@ -972,14 +848,51 @@ pub fn fly_recorded(
 }
 
 fn fly_all(scenarios: &[&Scenario], record: bool, driver: &Driver<'_>) -> Vec<Flown> {
+    // each formulation in lanes of its own kind; a flight's result depends on its scenario
+    // alone, so grouping them changes no bit
+    let (rigid, thesis): (Vec<usize>, Vec<usize>) =
+        (0..scenarios.len()).partition(|&i| scenarios[i].formulation == FormulationKind::RigidBody);
     let mut results: Vec<Option<Flown>> = (0..scenarios.len()).map(|_| None).collect();
-    let mut batch = Batch::new();
+    for (group, flown) in [
+        (
+            &thesis,
+            fly_group::<LaneModel, 12>(&thesis, scenarios, record, driver),
+        ),
+        (
+            &rigid,
+            fly_group::<RigidLanes, 13>(&rigid, scenarios, record, driver),
+        ),
+    ] {
+        for (&i, r) in group.iter().zip(flown) {
+            results[i] = Some(r);
+        }
+    }
+    results
+        .into_iter()
+        .map(|r| r.expect("every scenario was flown"))
+        .collect()
+}
+
+/// Flies the scenarios `which` of `scenarios` (all of one formulation, `K`'s) in lanes;
+/// results in the order of `which`.
+fn fly_group<K: LaneKernel<N>, const N: usize>(
+    which: &[usize],
+    scenarios: &[&Scenario],
+    record: bool,
+    driver: &Driver<'_>,
+) -> Vec<Flown> {
+    let mut results: Vec<Option<Flown>> = (0..which.len()).map(|_| None).collect();
+    if which.is_empty() {
+        return Vec::new();
+    }
+    let mut batch = Batch::<K, N>::new();
     let mut next = 0;
     let mut done: Vec<Finished> = Vec::new();
     loop {
         for l in 0..LANES {
-            while batch.flights[l].is_none() && next < scenarios.len() {
-                if let Some(f) = batch.start(l, next, scenarios[next], record, driver(next)) {
+            while batch.flights[l].is_none() && next < which.len() {
+                let i = which[next];
+                if let Some(f) = batch.start(l, next, scenarios[i], record, driver(i)) {
                     done.push(f);
                 }
                 next += 1;

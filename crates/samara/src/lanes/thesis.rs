@@ -16,11 +16,10 @@ use crate::formulation::thesis::Thesis;
 use crate::trig::sin_cos_lanes;
 use crate::wind::WindField;
 
-/// Vehicles evaluated together.
-pub const LANES: usize = 4;
+use super::kernel::{LaneKernel, LaneRef};
+use super::wing::LaneWing;
 
-/// One value per lane.
-pub type Lane = [f64; LANES];
+pub use super::kernel::{Lane, LANES};
 
 /// A state per lane, component-major: `y[i][l]` is component i of lane l (the 12 components
 /// of [`crate::formulation::thesis`]'s state).
@@ -44,13 +43,11 @@ pub struct LaneModel {
     izz_fixed: Lane,
     gravity: Lane,
     density: Lane,
-    cd0: Lane,
     /// The uniform steady wind W (m/s, inertial axes) of each lane, component-major; +0 in
     /// still air, where subtracting it changes no bit (and +0 in a lane whose wind varies).
     wind: [Lane; 3],
-    /// Node positions and half weights 0.5 w dr per lane, node-major.
-    r: Vec<Lane>,
-    half_weight: Vec<Lane>,
+    /// The wings' node tables.
+    wing: LaneWing,
 }
 
 impl Default for LaneModel {
@@ -66,10 +63,8 @@ impl Default for LaneModel {
             izz_fixed: [1.0; LANES],
             gravity: [0.0; LANES],
             density: [0.0; LANES],
-            cd0: [0.0; LANES],
             wind: [[0.0; LANES]; 3],
-            r: Vec::new(),
-            half_weight: Vec::new(),
+            wing: LaneWing::default(),
         }
     }
 }
@@ -101,28 +96,12 @@ impl LaneModel {
         self.izz_fixed[lane] = rod + mw * ((a * a + b * b) * TWELFTH + d * d);
         self.gravity[lane] = model.air.gravity(&[0.0; 3]);
         self.density[lane] = model.air.density(&[0.0; 3]);
-        self.cd0[lane] = model.aero.law.cd0;
         let wind = model.air.wind.uniform();
         let wind = wind.unwrap_or_default();
         for i in 0..3 {
             self.wind[i][lane] = wind[i];
         }
-        let q = &model.aero.quadrature;
-        let n = q.r.len();
-        // an even number of rows: the loads take the nodes in pairs
-        while self.r.len() < n + n % 2 {
-            self.r.push([0.0; LANES]);
-            self.half_weight.push([0.0; LANES]);
-        }
-        for j in 0..self.r.len() {
-            let (r, w) = if j < n {
-                (q.r[j], 0.5 * q.weight[j])
-            } else {
-                (0.0, 0.0)
-            };
-            self.r[j][lane] = r;
-            self.half_weight[j][lane] = w;
-        }
+        self.wing.set_lane(lane, &model.aero);
     }
 
     /// dy/dt of every lane at its own time `t`, state `y` and moving-mass law `laws`, every
@@ -156,6 +135,29 @@ impl LaneModel {
 #[inline]
 pub fn avx2_available() -> bool {
     crate::aero::NodeKernel::Avx2Fma.available()
+}
+
+impl LaneKernel<12> for LaneModel {
+    type One = Thesis;
+
+    fn set_lane(&mut self, lane: usize, model: &Thesis) {
+        LaneModel::set_lane(self, lane, model);
+    }
+
+    /// [`LaneModel::derivative_in`] with each varying lane's own field.
+    #[inline]
+    fn derivative(
+        &self,
+        t: &Lane,
+        y: &LaneState,
+        laws: &[MassLaw; LANES],
+        flights: &[Option<LaneRef<'_, Thesis>>; LANES],
+        dy: &mut LaneState,
+    ) {
+        let winds: [Option<&WindField>; LANES] =
+            std::array::from_fn(|l| flights[l].filter(|f| f.varying).map(|f| &f.model.air.wind));
+        self.derivative_in(t, y, laws, &winds, dy);
+    }
 }
 
 avx2_dispatch! {
@@ -231,7 +233,9 @@ fn kernel(
     if varying {
         air_in_lanes(t, y, winds, &rot, &omega, &mut v_body, &mut omega_aero);
     }
-    let [fy, fz, my, mz] = blade_loads(m, &v_body, &omega_aero);
+    let [fy, fz, my, mz] = m
+        .wing
+        .loads::<false>(&v_body, &omega_aero, &[0.0; LANES], &m.density);
     for l in 0..LANES {
         // eqs 3-3, 3-4, C-1 (the thesis's mass properties, erratum 1 kept)
         let (mass, mm, sl, sdl) = (m.mass[l], m.moving_mass[l], s[l], s_dot[l]);
@@ -317,69 +321,6 @@ fn air_in_lanes(
         omega_aero[1][l] = omega[1][l] + d[2];
         omega_aero[2][l] = omega[2][l] - d[1];
     }
-}
-
-/// Blade-element loads (F_y, F_z, M_y, M_z) about Q of every lane (eqs 3-11 to 3-26), as
-/// [`crate::aero::BladeElement::loads`] with the thin-airfoil law (eq 3-20). Node-major, so one
-/// vector instruction serves all lanes at a node.
-///
-/// A lane with fewer nodes than another is padded with nodes of zero position and weight:
-/// their loads are +0 or -0 (q = 0), and adding a zero changes no sum, since a sum that starts
-/// at +0 can never become -0 in round-to-nearest. So padding leaves a lane's bits alone.
-#[inline(always)]
-fn blade_loads(m: &LaneModel, v: &[Lane; 3], omega: &[Lane; 3]) -> [Lane; 4] {
-    let mut fy = [0.0; LANES];
-    let mut fz = [0.0; LANES];
-    let mut my = [0.0; LANES];
-    let mut mz = [0.0; LANES];
-    // nodes in pairs (the node arrays have even length): 1/|U| of both from one division,
-    // 1/(|U_a| |U_b|), so the divider, which bounds this loop, does half the work
-    for (r, hw) in m.r.chunks_exact(2).zip(m.half_weight.chunks_exact(2)) {
-        for l in 0..LANES {
-            let mut vpy = [0.0; 2];
-            let mut vpz = [0.0; 2];
-            let mut u2 = [0.0; 2];
-            let mut u = [0.0; 2];
-            for p in 0..2 {
-                let lever = r[p][l];
-                // eq 3-11 (with eq 3-8)
-                vpy[p] = v[1][l] + omega[2][l] * lever;
-                vpz[p] = v[2][l] - omega[1][l] * lever;
-                // eq 3-15; the smallest normal keeps |U| = 0 finite (as aero.rs), and the
-                // product of two such |U| is still a normal number
-                u2[p] = vpy[p] * vpy[p] + vpz[p] * vpz[p];
-                u[p] = (u2[p] + f64::MIN_POSITIVE).sqrt();
-            }
-            let inv_both = 1.0 / (u[0] * u[1]);
-            let inv_u = [u[1] * inv_both, u[0] * inv_both];
-            for p in 0..2 {
-                let lever = r[p][l];
-                // alpha = atan2(-v_Pz, v_Py) (eq 3-18 with atan2)
-                let sin_a = -vpz[p] * inv_u[p];
-                let cos_a = vpy[p] * inv_u[p];
-                // eq 3-20
-                let cl = std::f64::consts::TAU * sin_a;
-                let cd = cl * sin_a + m.cd0[l];
-                // eq 3-22
-                let q = hw[p][l] * u2[p];
-                let dfy = q * (sin_a * cl - cos_a * cd);
-                let dfz = q * (cos_a * cl + sin_a * cd);
-                // eq 3-23 and eq 3-26
-                fy[l] += dfy;
-                fz[l] += dfz;
-                my[l] -= lever * dfz;
-                mz[l] += lever * dfy;
-            }
-        }
-    }
-    for l in 0..LANES {
-        let rho = m.density[l];
-        fy[l] *= rho;
-        fz[l] *= rho;
-        my[l] *= rho;
-        mz[l] *= rho;
-    }
-    [fy, fz, my, mz]
 }
 
 #[cfg(test)]

@@ -104,7 +104,7 @@ pub fn transpose(a: &Mat3) -> Mat3 {
 }
 
 /// a * v.
-#[inline]
+#[inline(always)]
 pub fn mat_vec(a: &Mat3, v: &Vec3) -> Vec3 {
     [
         a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2],
@@ -114,7 +114,7 @@ pub fn mat_vec(a: &Mat3, v: &Vec3) -> Vec3 {
 }
 
 /// a^T * v.
-#[inline]
+#[inline(always)]
 pub fn mat_t_vec(a: &Mat3, v: &Vec3) -> Vec3 {
     [
         a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
@@ -124,7 +124,7 @@ pub fn mat_t_vec(a: &Mat3, v: &Vec3) -> Vec3 {
 }
 
 /// Cross product a x b.
-#[inline]
+#[inline(always)]
 pub fn cross(a: &Vec3, b: &Vec3) -> Vec3 {
     [
         a[1] * b[2] - a[2] * b[1],
@@ -208,7 +208,7 @@ pub fn euler_rates(e: &EulerTrig, omega: &Vec3) -> [f64; 3] {
 pub type Quat = [f64; 4];
 
 /// Hamilton product p * q.
-#[inline]
+#[inline(always)]
 pub fn quat_mul(p: &Quat, q: &Quat) -> Quat {
     [
         p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3],
@@ -219,7 +219,7 @@ pub fn quat_mul(p: &Quat, q: &Quat) -> Quat {
 }
 
 /// Body-to-inertial rotation matrix of a quaternion, normalising it first.
-#[inline]
+#[inline(always)]
 pub fn quat_to_body_to_inertial(q: &Quat) -> Mat3 {
     let n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
     let s = 2.0 / n2;

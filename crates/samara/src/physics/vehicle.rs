@@ -80,7 +80,7 @@ impl Vehicle {
     }
 
     /// Principal inertia about Q, diag(I_xx, I_yy, I_zz) (eq C-11), and its rate.
-    #[inline]
+    #[inline(always)]
     pub fn inertia_about_q(&self, s: f64, s_dot: f64) -> ([f64; 3], [f64; 3]) {
         let (ms, mw, mm) = (self.seed_mass(), self.wing_mass(), self.moving_mass());
         let (a, b, l) = (
@@ -130,7 +130,7 @@ impl Vehicle {
 
     /// Principal inertia about the system centre of mass C by the correct parallel-axis theorem,
     /// I_C = I_Q - m (|rho|^2 1 - rho rho^T) (eq C-12 with the sign mended), and its rate.
-    #[inline]
+    #[inline(always)]
     pub fn centroidal_mass_properties(&self, s: f64, s_dot: f64) -> MassProperties {
         let m = self.mass_kg;
         let ([ixx, iyy_q, izz_q], [_, iq_dot, _]) = self.inertia_about_q(s, s_dot);

@@ -21,9 +21,9 @@ fn worst_difference(n: usize, extra: &[&str]) -> Vec<(&'static str, f64)> {
 }
 
 /// How the lanes' summaries of a study compare with the scalar path's.
-struct Agreement {
+pub(crate) struct Agreement {
     /// Each metric's largest relative difference.
-    worst: Vec<(&'static str, f64)>,
+    pub(crate) worst: Vec<(&'static str, f64)>,
     /// Each case's largest relative difference over its metrics.
     per_case: Vec<f64>,
     /// The scalar path's summaries (each flown once).
@@ -45,7 +45,7 @@ fn relative_difference(a: &FlightSummary, b: &FlightSummary) -> f64 {
 /// Largest relative difference of each summary metric between the lanes and the scalar path
 /// over `study`, every case of which must be batchable, and each case's largest over its
 /// metrics; the terminations and events equal, the step counts within 3 %.
-fn worst_difference_of(study: &Study) -> Agreement {
+pub(crate) fn worst_difference_of(study: &Study) -> Agreement {
     let n = study.len();
     for i in 0..n {
         let spec = study.spec(i).unwrap();
@@ -144,7 +144,7 @@ fn every_wind_is_batchable_but_not_varying_air_or_gravity() {
     for o in [
         "environment.atmosphere=\"isa\"",
         "environment.gravity_model=\"inverse-square\"",
-        "formulation=\"rigid-body\"",
+        "formulation=\"reduced\"",
         "integrator.method=\"dopri5\"",
     ] {
         assert!(

@@ -40,7 +40,7 @@ fn a_case_row_in_steady_wind_is_the_same_bits_whatever_its_lane_batch_threads_an
 
 /// Flies `study` (13 cases) on one and two threads, reversed, one case at a time and in three
 /// shards, and requires each row (the wall time aside) to be the same bits every time.
-fn rows_do_not_depend_on_placement(study: &Study) {
+pub(crate) fn rows_do_not_depend_on_placement(study: &Study) {
     let all: Vec<usize> = (0..study.len()).collect();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)

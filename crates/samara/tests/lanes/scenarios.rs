@@ -43,9 +43,15 @@ pub(crate) fn fraction_sweep(n: usize, extra: &[&str]) -> Study {
 /// windy cases is released at rest relative to the ground (the wind strikes it as a sudden
 /// gust), the others drifting with the air (`initial.moving_with_air`).
 pub(crate) fn windy_sweep(n: usize) -> Study {
+    windy_sweep_as(n, &[])
+}
+
+/// [`windy_sweep`] with `extra` overrides on every case (another formulation, say).
+pub(crate) fn windy_sweep_as(n: usize, extra: &[&str]) -> Study {
+    let extra: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
     sweep(n, |i| {
         if i % 4 == 3 {
-            return Vec::new();
+            return extra.clone();
         }
         let speed = 2.5 * (0.618_034 * i as f64).fract();
         let (s, c) = (2.4 * i as f64).sin_cos();
@@ -59,10 +65,12 @@ pub(crate) fn windy_sweep(n: usize) -> Study {
         } else {
             vec![w]
         };
-        vec![
+        let mut o = vec![
             steady_wind(&terms),
             format!("initial.moving_with_air={}", i % 3 != 0),
-        ]
+        ];
+        o.extend(extra.iter().cloned());
+        o
     })
 }
 

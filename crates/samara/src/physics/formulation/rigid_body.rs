@@ -55,6 +55,27 @@ pub struct RigidBody {
     pub output_wind: bool,
 }
 
+/// A rigid-body state's rotation (body to inertial) and mass properties about C.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Body {
+    r_bi: Mat3,
+    mp: MassProperties,
+}
+
+/// What the blade elements of a rigid body see (the arguments of
+/// [`crate::aero::BladeElement::loads`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AirSeen {
+    /// Air-relative velocity of C, body axes (m/s).
+    pub velocity: Vec3,
+    /// The body rates the elements see (rad/s): a wind varying along the span adds to them.
+    pub rates: Vec3,
+    /// rho_x: lever arms are r - rho_x (m).
+    pub offset: f64,
+    /// Air density (kg/m^3).
+    pub density: f64,
+}
+
 /// Body angular acceleration about the centre of mass for a principal inertia:
 /// omega_dot = I_C^-1 (M_C - I_C_dot omega - omega x I_C omega).
 #[inline]
@@ -113,7 +134,7 @@ fn euler_of(r_bi: &Mat3, w: &Vec3) -> ([f64; 3], [f64; 3]) {
 
 impl RigidBody {
     /// Centroidal mass properties at time t for the state (the law may read phi).
-    #[inline]
+    #[inline(always)]
     fn mass_state(
         &self,
         t: f64,
@@ -134,22 +155,74 @@ impl RigidBody {
     /// Blade loads about C: lever arms r - rho_x, body velocity of C relative to the air.
     #[inline]
     pub fn loads(&self, t: f64, y: &[f64; 13], r_bi: &Mat3, rho_x: f64) -> BladeLoads {
+        let a = self.air_seen(t, y, r_bi, rho_x);
+        self.aero.loads(&a.velocity, &a.rates, a.offset, a.density)
+    }
+
+    /// What the blade elements see at (t, y): the air-relative velocity of C in body axes and
+    /// the rates, lever arms measured from C (r - rho_x), and the density.
+    #[inline(always)]
+    fn air_seen(&self, t: f64, y: &[f64; 13], r_bi: &Mat3, rho_x: f64) -> AirSeen {
         let pos = [y[0], y[1], y[2]];
-        let rho = self.air.density(&pos);
+        let density = self.air.density(&pos);
         let w = [y[10], y[11], y[12]];
         if self.air.still() {
-            let v_b = mat_t_vec(r_bi, &[y[3], y[4], y[5]]);
-            return self.aero.loads(&v_b, &w, rho_x, rho);
+            return AirSeen {
+                velocity: mat_t_vec(r_bi, &[y[3], y[4], y[5]]),
+                rates: w,
+                offset: rho_x,
+                density,
+            };
         }
         // the span (body x) in inertial axes is the first column of the body-to-inertial
         // rotation; a wind varying along it enters as a change of the rates (see crate::wind)
         let span = [r_bi[0][0], r_bi[1][0], r_bi[2][0]];
         let (wind, along_span) = self.air.wind_at(t, &pos, &span);
         let v_air = [y[3] - wind[0], y[4] - wind[1], y[5] - wind[2]];
-        let v_b = mat_t_vec(r_bi, &v_air);
         let d = mat_t_vec(r_bi, &along_span);
-        self.aero
-            .loads(&v_b, &[w[0], w[1] + d[2], w[2] - d[1]], rho_x, rho)
+        AirSeen {
+            velocity: mat_t_vec(r_bi, &v_air),
+            rates: [w[0], w[1] + d[2], w[2] - d[1]],
+            offset: rho_x,
+            density,
+        }
+    }
+
+    /// The right-hand side's first half: the body's rotation and mass properties at (t, y)
+    /// and what its blade elements see. [`RigidBody::rates`] finishes it from the loads; the
+    /// one-vehicle [`Dynamics::derivative`] and the lanes ([`crate::lanes::rigid_body`]) both
+    /// take the equations from these two.
+    #[inline(always)]
+    pub(crate) fn before_loads(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> (Body, AirSeen) {
+        let q = [y[6], y[7], y[8], y[9]];
+        let r_bi = quat_to_body_to_inertial(&q);
+        let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
+        let air = self.air_seen(t, y, &r_bi, mp.rho_x);
+        (Body { r_bi, mp }, air)
+    }
+
+    /// The right-hand side's second half: dy/dt from the body of [`RigidBody::before_loads`]
+    /// and the blade loads about C.
+    #[inline(always)]
+    pub(crate) fn rates(&self, y: &[f64; 13], body: &Body, loads: &BladeLoads, dy: &mut [f64; 13]) {
+        let q = [y[6], y[7], y[8], y[9]];
+        let w = [y[10], y[11], y[12]];
+        let Body { r_bi, mp } = body;
+        // m a_C = F_aero + m g (eq E-2 at C)
+        let f = mat_vec(r_bi, &[0.0, loads.fy, loads.fz]);
+        let inv_m = 1.0 / mp.mass;
+        // M_C = I_C w' + I_C' w + w x I_C w (eq D-3 about C)
+        let wd =
+            rotational_acceleration_with(mp, &w, &[0.0, loads.my, loads.mz], inverse_inertia(mp));
+        let qd = quaternion_rate(&q, &w);
+        dy[0] = y[3];
+        dy[1] = y[4];
+        dy[2] = y[5];
+        dy[3] = f[0] * inv_m;
+        dy[4] = f[1] * inv_m;
+        dy[5] = f[2] * inv_m - self.air.gravity(&[y[0], y[1], y[2]]);
+        dy[6..10].copy_from_slice(&qd);
+        dy[10..13].copy_from_slice(&wd);
     }
 
     /// The state of C from the thesis's initial conditions for Q (Table 4-1 form) at mass
@@ -208,26 +281,11 @@ impl Dynamics<13> for RigidBody {
 
     #[inline]
     fn derivative(&self, t: f64, y: &[f64; 13], law: &MassLaw, dy: &mut [f64; 13]) {
-        let q = [y[6], y[7], y[8], y[9]];
-        let w = [y[10], y[11], y[12]];
-        let r_bi = quat_to_body_to_inertial(&q);
-        let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
-        let loads = self.loads(t, y, &r_bi, mp.rho_x);
-        // m a_C = F_aero + m g
-        let f = mat_vec(&r_bi, &[0.0, loads.fy, loads.fz]);
-        let inv_m = 1.0 / mp.mass;
-        // M_C = I_C w' + I_C' w + w x I_C w
-        let wd =
-            rotational_acceleration_with(&mp, &w, &[0.0, loads.my, loads.mz], inverse_inertia(&mp));
-        let qd = quaternion_rate(&q, &w);
-        dy[0] = y[3];
-        dy[1] = y[4];
-        dy[2] = y[5];
-        dy[3] = f[0] * inv_m;
-        dy[4] = f[1] * inv_m;
-        dy[5] = f[2] * inv_m - self.air.gravity(&[y[0], y[1], y[2]]);
-        dy[6..10].copy_from_slice(&qd);
-        dy[10..13].copy_from_slice(&wd);
+        let (body, air) = self.before_loads(t, y, law);
+        let loads = self
+            .aero
+            .loads(&air.velocity, &air.rates, air.offset, air.density);
+        self.rates(y, &body, &loads, dy);
     }
 }
 

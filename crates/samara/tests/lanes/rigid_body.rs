@@ -1,0 +1,200 @@
+//! The rigid-body formulation in lanes: each lane's right-hand side against the scalar
+//! `RigidBody::derivative` and independent of its neighbours, and its flights' summaries
+//! against the scalar path's.
+
+use proptest::prelude::*;
+use samara::actuator::MassLaw;
+use samara::formulation::rigid_body::RigidBody;
+use samara::formulation::{Dynamics, Formulation};
+use samara::lanes::rigid_body::{RigidLaneState, RigidLanes};
+use samara::lanes::{self, LANES};
+use samara::scenario::Scenario;
+
+use crate::agreement::worst_difference_of;
+use crate::rows::rows_do_not_depend_on_placement;
+use crate::scenarios::{fraction_sweep, steady_wind, windy_sweep_as, VARYING_WINDS};
+
+const RIGID: &str = "formulation=\"rigid-body\"";
+
+/// A rigid body: moving-mass fraction, node count, a steady wind and optionally one of
+/// `VARYING_WINDS`.
+fn vehicle(frac: f64, nodes: usize, wind: [f64; 3], varying: Option<usize>) -> RigidBody {
+    let steady = steady_wind(&[wind]);
+    let steady = steady
+        .trim_start_matches("environment.wind=[")
+        .trim_end_matches(']');
+    let parts: Vec<&str> = [steady]
+        .into_iter()
+        .chain(varying.map(|k| VARYING_WINDS[k]))
+        .collect();
+    let s = Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(&[
+            RIGID,
+            &format!("vehicle.moving_mass_fraction={frac}"),
+            &format!("aero.nodes_per_panel={nodes}"),
+            &format!("environment.wind=[{}]", parts.join(", ")),
+        ])
+        .unwrap();
+    assert!(lanes::batchable(&s));
+    RigidBody::build(&s).unwrap()
+}
+
+fn law(kind: u8, a: f64) -> MassLaw {
+    match kind {
+        0 => MassLaw::hold(a),
+        1 => MassLaw::TimeSine { t1: 0.5, r_ub: a },
+        _ => MassLaw::PhaseSine { phi1: 1.0, r_ub: a },
+    }
+}
+
+/// A state of C: position 10 m up, velocity, a quaternion of norm near 1 in any orientation,
+/// body rates up to an autorotation's.
+fn state() -> impl Strategy<Value = [f64; 13]> {
+    (
+        proptest::array::uniform6(-5.0f64..5.0),
+        proptest::array::uniform4(-1.0f64..1.0),
+        0.95f64..1.05,
+        proptest::array::uniform3(-200.0f64..200.0),
+    )
+        .prop_map(|(pv, q, norm, w)| {
+            let n = (q.iter().map(|v| v * v).sum::<f64>() + 1e-6).sqrt() / norm;
+            [
+                pv[0],
+                pv[1],
+                pv[2] + 10.0,
+                pv[3],
+                pv[4],
+                pv[5],
+                q[0] / n,
+                q[1] / n,
+                q[2] / n,
+                q[3] / n,
+                w[0],
+                w[1],
+                w[2],
+            ]
+        })
+}
+
+/// One lane: (fraction, nodes per panel), (law kind, amplitude), t, y, steady wind, the
+/// varying wind's kind.
+type Case = (
+    (f64, usize),
+    (u8, f64),
+    f64,
+    [f64; 13],
+    [f64; 3],
+    Option<usize>,
+);
+
+fn case() -> impl Strategy<Value = Case> {
+    (
+        (0.0f64..0.8, 2usize..8),
+        (0u8..3, 0.0f64..0.03),
+        0.0f64..20.0,
+        state(),
+        proptest::array::uniform3(-3.0f64..3.0),
+        proptest::option::of(0usize..VARYING_WINDS.len()),
+    )
+}
+
+/// The lanes' derivative of `cases` and each lane's scalar one.
+fn fill(cases: &[Case]) -> (RigidLaneState, Vec<[f64; 13]>) {
+    let models: Vec<RigidBody> = cases
+        .iter()
+        .map(|((frac, nodes), _, _, _, w, v)| vehicle(*frac, *nodes, *w, *v))
+        .collect();
+    let mut t = [0.0; LANES];
+    let mut y: RigidLaneState = [[0.0; LANES]; 13];
+    let mut laws = [MassLaw::hold(0.0); LANES];
+    let mut scalar = Vec::new();
+    for (l, (_, (kind, a), tl, yl, _, _)) in cases.iter().enumerate() {
+        t[l] = *tl;
+        laws[l] = law(*kind, *a);
+        for n in 0..13 {
+            y[n][l] = yl[n];
+        }
+        let mut d = [0.0; 13];
+        models[l].derivative(*tl, yl, &laws[l], &mut d);
+        scalar.push(d);
+    }
+    let refs: [Option<&RigidBody>; LANES] = std::array::from_fn(|l| models.get(l));
+    let mut lanes = RigidLanes::default();
+    for (l, m) in models.iter().enumerate() {
+        lanes.set(l, m);
+    }
+    let mut dy = [[0.0; LANES]; 13];
+    lanes.derivative_of(&t, &y, &laws, &refs, &mut dy);
+    (dy, scalar)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Each lane's derivative is the scalar `RigidBody::derivative` to 1e-12 relative to the
+    /// size of its terms (the largest translational derivative; the largest rotational one
+    /// and the square of the largest rate, the gyroscopic terms), in still, steady and varying
+    /// air: the loads' sums over the nodes are taken in another order, nothing else differs.
+    #[test]
+    fn each_rigid_lane_agrees_with_the_scalar_right_hand_side(
+        cases in proptest::array::uniform4(case())
+    ) {
+        let (dy, scalar) = fill(&cases);
+        for (l, d) in scalar.iter().enumerate() {
+            let trans = d[3..6].iter().fold(1e-300f64, |m, v| m.max(v.abs()));
+            let w = &cases[l].3[10..13];
+            let rates = w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let rot = d[6..13].iter().fold(rates * rates + 1e-300, |m, v| m.max(v.abs()));
+            for n in 0..13 {
+                let scale = if n < 6 { trans } else { rot }.max(d[n].abs());
+                prop_assert!(
+                    (dy[n][l] - d[n]).abs() <= 1e-12 * scale,
+                    "lane {l} component {n}: {} vs scalar {} (scale {scale:e})", dy[n][l], d[n]
+                );
+            }
+        }
+    }
+
+    /// A rigid lane's derivative is the same bits whatever the other lanes hold and whichever
+    /// lane it sits in.
+    #[test]
+    fn a_rigid_lane_is_bit_identical_whatever_its_neighbours(
+        me in case(), others in proptest::array::uniform3(case()), slot in 0usize..LANES
+    ) {
+        let mut mixed = others.to_vec();
+        mixed.insert(slot, me);
+        let (alone, _) = fill(&[me, me, me, me]);
+        let (beside, _) = fill(&mixed);
+        for n in 0..13 {
+            prop_assert_eq!(beside[n][slot].to_bits(), alone[n][0].to_bits());
+        }
+    }
+}
+
+/// Rigid-body summaries in lanes agree with the scalar path to 1e-7 relative over a 24-flight
+/// sweep onto the ground (fractions 0 to 0.8, every third with Case 2's move), the same
+/// terminations, events and step counts within 3 %.
+#[test]
+fn rigid_body_summaries_agree_with_the_scalar_path() {
+    let worst = worst_difference_of(&fraction_sweep(24, &[RIGID])).worst;
+    for (name, d) in &worst {
+        assert!(*d < 1e-7, "{name}: {d:e}");
+    }
+}
+
+/// The same in steady winds (the windy sweep's first 16 flights, rigid bodies).
+#[test]
+fn rigid_body_summaries_agree_with_the_scalar_path_in_steady_wind() {
+    let study = windy_sweep_as(16, &[RIGID]);
+    let worst = worst_difference_of(&study).worst;
+    for (name, d) in &worst {
+        assert!(*d < 1e-7, "{name}: {d:e}");
+    }
+}
+
+/// A rigid-body case's row is the same bits whatever its lane, batch, threads and shard.
+#[test]
+fn a_rigid_case_row_is_the_same_bits_whatever_its_placement() {
+    rows_do_not_depend_on_placement(&fraction_sweep(13, &["run.duration_s=6", RIGID]));
+}
