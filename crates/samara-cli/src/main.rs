@@ -25,6 +25,7 @@ mod study;
 mod summaries;
 mod thesis_figures;
 mod version;
+mod wind_figures;
 
 use scenario_file::InputError;
 

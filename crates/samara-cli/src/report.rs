@@ -76,6 +76,8 @@ pub struct Inputs<'a> {
     pub discussion: Vec<String>,
     /// Header and rows of the drift-in-wind table.
     pub wind: (Vec<String>, Vec<Vec<String>>),
+    /// The wind study's measured sentences (`samara::thesis::wind::summary`).
+    pub wind_text: Vec<String>,
     /// Header and rows of the landing-footprint table.
     pub footprint: (Vec<String>, Vec<Vec<String>>),
     /// Choices samara made where the thesis is silent.
@@ -85,6 +87,13 @@ pub struct Inputs<'a> {
     /// Wall time of the reproduction (s).
     pub elapsed_s: f64,
 }
+
+/// How the wind study is flown and summarised (the report's first paragraph on it).
+const WIND_METHOD: &str = "Each vehicle is dropped from 20 m, released drifting with the air, and flown with the rigid-body formulation (gusts tumble vehicles past the thesis formulation's Euler-angle singularity) until it lands on the ground (at most 200 s). Each column names its mean wind, given at 20 ft (6.1 m; a log law with roughness length 0.03 m where it varies with height), and in turbulence W20, the wind at 20 ft that sets the MIL-F-8785C low-altitude intensities and scales (Dryden form, at each sample's height; sigma_w = 0.1 W20); the mean wind and the turbulence blow towards +x. The turbulence is a three-dimensional field of random Fourier modes that evolves in time (decorrelating along an air-following path on Hanna's Lagrangian time scale, 0.5 z / sigma_w, for the vertical component) and is carried at W20; 20 seeds per severity, every vehicle of a seed in the same air. A case's steering is its vehicle's position relative to the uncontrolled vehicle in the same air at the first of the two landings, while both still fly, so a uniform steady wind carries both alike (Galilean invariance); the table gives the part of it along the still-air steering, its share of the still-air value and the median scatter across that direction. A column with seeds gives the median and, in brackets, the first and third quartiles over the flights counted: those that landed and kept autorotation. A flight lost autorotation when its descent rate relative to the air, averaged over 1 s, exceeded three times the uncontrolled vehicle's still-air rate (the blade-element loads grow with the square of the airspeed, so a wing still autorotating could not hold that speed for a second); such flights, and any still aloft after 200 s, are counted in the last rows and left out of the statistics (for a case's steering, also those whose uncontrolled vehicle in the same air lost autorotation), so one tumbling flight cannot move a column. Case 4 tumbles in still air too (its resonance is meant to end the flight), so its tumbling flights are counted as its still-air flight is. Where the scatter exceeds the steering, the gusts, not the moving mass, decide where the vehicle lands.";
+
+/// What changed in the wind study with the turbulence field, and why; the previous field's
+/// numbers were measured with this study (20 seeds, to landing) before it was replaced.
+const WIND_CHANGE: &str = "What changed, and why. The turbulence was until now a one-dimensional series frozen in the air and carried at W20 (Taylor's hypothesis), with no structure across the wind or with height, and this study stopped at 20 s and gave mean +- sd over three seeds. A vehicle drifting with the air kept sampling the same point of that series and rode one gust down, and a mean over three seeds was carried by whichever flight rode an updraft or tumbled. Flown with that field to landing over the same 20 seeds (capped at 150 s), the uncontrolled vehicle's flight time in light turbulence was 23.8 s median (interquartile range 16.4-37.4 s, from 8.8 s to beyond 150 s: one flight was still held up by its updraft) and it landed -28.9 to 12.6 m across the wind (interquartile range; at most 141.0 m from the wind's line); in moderate turbulence 27.4 s (14.1-50.6 s, from 5.5 s to beyond 150 s, four flights still aloft) and -52.5 to 26.0 m (at most 918.2 m). The field now evolves in time and varies in three dimensions, so a drifting vehicle meets new air as the eddies around it decay and as it falls through them: every flight lands, and the spreads of flight time and crosswind drift above are narrower (in light turbulence the interquartile range of the flight time about half as wide, the largest crosswind drift about half; in moderate turbulence both about a fifth to a half), while the medians move by a few seconds and metres. The steering rows changed with them: the gusts, not the moving mass, still decide where a vehicle lands in turbulence.";
 
 /// The figure numbers ("4-1", "4-10") a claim's `source` names ("section 4.1, Figure 4-1c").
 pub fn figures_named(source: &str) -> Vec<String> {
@@ -250,13 +259,15 @@ pub fn build(inp: &Inputs) -> Vec<Block> {
         2,
         "Beyond the thesis: the cases in wind and turbulence".into(),
     ));
-    doc.push(Block::Paragraph(text("Each vehicle is dropped from 20 m, released drifting with the air, and flown with the rigid-body formulation (gusts tumble vehicles past the thesis formulation's Euler-angle singularity) until it lands or 20 s pass. Turbulence is MIL-F-8785C low altitude (Dryden intensities and scales at each sample's height), a three-dimensional field of random Fourier modes that evolves in time (decorrelating along an air-following path on Hanna's Lagrangian time scale, 0.5 z / sigma_w, for the vertical component) and is carried by the wind at 20 ft, on a log-law mean wind of the same speed at 20 ft; three seeds per severity. A case's steering is the end point of its vehicle relative to the uncontrolled vehicle in the same air at the same time; the table gives the part of it along the still-air steering (with its share of the still-air value) and the mean scatter across it. In uniform steady wind it is the still-air value (Galilean invariance); shear and turbulence change it, and where the scatter exceeds the steering, the gusts, not the moving mass, decide where the vehicle lands.")));
+    doc.push(Block::Paragraph(text(WIND_METHOD)));
     doc.push(Block::Table(
         head.clone(),
         rows.iter()
             .map(|r| r.iter().map(|c| text(c.as_str())).collect())
             .collect(),
     ));
+    doc.push(Block::Paragraph(text(inp.wind_text.join(" "))));
+    doc.push(Block::Paragraph(text(WIND_CHANGE)));
     let (head, rows) = &inp.footprint;
     doc.push(Block::Heading(
         2,

@@ -79,6 +79,7 @@ struct ThesisPart {
     claims: Vec<samara::thesis::claims::Claim>,
     heads: Vec<comparison::Headline>,
     wind_table: (Vec<String>, Vec<Vec<String>>),
+    wind_text: Vec<String>,
 }
 
 /// A section drawn into a sink of its own (flushed), so sections can run side by side; the
@@ -186,17 +187,23 @@ fn comparison_section(sink: &mut Sink, bars: &MultiProgress) -> Result<Vec<compa
     Ok(heads)
 }
 
-/// Beyond the thesis: the cases in wind, shear and turbulence; figures and table.
-fn wind_section(sink: &mut Sink, bars: &MultiProgress) -> Result<(Vec<String>, Vec<Vec<String>>)> {
+/// The wind study's table and its measured sentences.
+type WindPart = ((Vec<String>, Vec<Vec<String>>), Vec<String>);
+
+/// Beyond the thesis: the cases in wind, shear and turbulence; figures, table and the
+/// measured sentences of its text.
+fn wind_section(sink: &mut Sink, bars: &MultiProgress) -> Result<WindPart> {
     let air = run(bars, "wind and turbulence", [wind::drift_study()])?;
     let conditions = wind::conditions();
-    for (stem, fig) in ["fig-wind-1", "fig-wind-2"]
-        .into_iter()
-        .zip(figs::wind(&air, &conditions))
+    let drifts = wind::drifts(&air)?;
+    for (stem, fig) in
+        ["fig-wind-1", "fig-wind-2"]
+            .into_iter()
+            .zip(figs::wind(&air, &conditions, &drifts))
     {
         sink.save(stem, fig, &air)?;
     }
-    Ok(wind::table(&wind::drifts(&air)?))
+    Ok((wind::table(&drifts), wind::summary(&drifts)))
 }
 
 /// Flies the thesis's studies, the comparison and the wind study, and saves their figures.
@@ -277,7 +284,7 @@ fn thesis_part(out: &Path, bars: &MultiProgress) -> Result<ThesisPart> {
     sink.flush()?;
     let (cmp_sink, heads) = cmp?;
     sink.append(cmp_sink);
-    let (wind_sink, wind_table) = air?;
+    let (wind_sink, (wind_table, wind_text)) = air?;
     sink.append(wind_sink);
     Ok(ThesisPart {
         sink,
@@ -285,6 +292,7 @@ fn thesis_part(out: &Path, bars: &MultiProgress) -> Result<ThesisPart> {
         claims,
         heads,
         wind_table,
+        wind_text,
     })
 }
 
@@ -322,6 +330,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
         claims,
         heads,
         wind_table,
+        wind_text,
     } = thesis?;
     let (gsink, guidance) = guidance?;
 
@@ -363,6 +372,7 @@ pub fn reproduce(out: &Path) -> Result<()> {
         ),
         discussion: comparison::discussion(&heads),
         wind: wind_table,
+        wind_text,
         footprint: footprint_table,
         notes: &notes,
         figures: &figures,

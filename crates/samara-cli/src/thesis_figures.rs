@@ -14,7 +14,7 @@ use samara::trajectory::Trajectory;
 
 /// The samples of column `name` for plotting: a formulation that does not output it (the
 /// reduced model has no `x`) draws no curve there.
-fn col<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
+pub(crate) fn col<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
     Column::from_name(name)
         .and_then(|c| t.column(c).ok())
         .unwrap_or(&[])
@@ -23,7 +23,7 @@ fn col<'a>(t: &'a Trajectory, name: &str) -> &'a [f64] {
 use crate::figures::{self, thin, Curve, Figure, Panel, Path3};
 use crate::output::{csv_header, push_csv_row, write_atomic};
 
-const PLOT_POINTS: usize = 6000;
+pub(crate) const PLOT_POINTS: usize = 6000;
 
 /// Said in the title of every figure whose rotation-rate signals are drawn as a mean and band.
 const BAND_NOTE: &str = " (lines: mean over one revolution; bands: range over it)";
@@ -607,73 +607,7 @@ pub fn comparison(runs: &[Run]) -> [Figure; 2] {
     ]
 }
 
-/// Wind figures of the drift study (`samara::thesis::wind`), runs in its order (five
-/// vehicles per condition): 1, each case's path relative to the uncontrolled vehicle in the
-/// same air, one panel per condition (the first seed of each turbulent group); 2, the
-/// uncontrolled vehicle's own drift in every condition.
-pub fn wind(runs: &[Run], conditions: &[samara::thesis::wind::AirCondition]) -> [Figure; 2] {
-    let n = samara::thesis::wind::VEHICLES.len();
-    let mut shown = Vec::new();
-    let mut groups_seen: Vec<&str> = Vec::new();
-    for (c, group) in conditions.iter().zip(runs.chunks(n)) {
-        if groups_seen.contains(&c.group.as_str()) {
-            continue;
-        }
-        groups_seen.push(&c.group);
-        let base = group[0].trajectory();
-        let (bx, by) = (col(base, "x"), col(base, "y"));
-        let curves: Vec<Curve> = group[1..]
-            .iter()
-            .map(|r| {
-                let t = r.trajectory();
-                let (x, y) = (col(t, "x"), col(t, "y"));
-                // same sample times from t = 0, until the first of the two lands
-                let m = x.len().min(bx.len());
-                let pts: Vec<(f64, f64)> = (0..m).map(|i| (x[i] - bx[i], y[i] - by[i])).collect();
-                Curve {
-                    label: r.label.clone(),
-                    points: thin(&pts, PLOT_POINTS),
-                }
-            })
-            .collect();
-        let mut p = Panel::new(&c.label, "x − x_baseline (m)", "y − y_baseline (m)", curves);
-        p.equal_aspect = true;
-        shown.push(p);
-    }
-    let drift: Vec<Curve> = conditions
-        .iter()
-        .zip(runs.chunks(n))
-        .map(|(c, group)| {
-            let t = group[0].trajectory();
-            let pts: Vec<(f64, f64)> = col(t, "x")
-                .iter()
-                .zip(col(t, "y"))
-                .map(|(a, b)| (*a, *b))
-                .collect();
-            Curve {
-                label: c.label.clone(),
-                points: thin(&pts, PLOT_POINTS),
-            }
-        })
-        .collect();
-    let mut overhead = Panel::new(
-        "overhead view of the uncontrolled vehicle's drift",
-        "x (m)",
-        "y (m)",
-        drift,
-    );
-    overhead.equal_aspect = true;
-    [
-        Figure {
-            title: "Wind 1. What steering survives: each case's path relative to the uncontrolled vehicle in the same air (rigid-body, released at 20 m drifting with the air)".into(),
-            view3d: None,
-            panels: shown,
-            columns: 3,
-            size: (1500, 900),
-        },
-        Figure::single("Wind 2. Drift of the uncontrolled vehicle in each air condition (20 m drop, wind towards +x)", overhead, (1100, 700)),
-    ]
-}
+pub use crate::wind_figures::wind;
 
 /// Radius (m) of the disc marking a vehicle's nominal landing point in the footprint figures:
 /// large enough to stand out of the landing points around it.
