@@ -168,7 +168,7 @@ fn bad_planner_settings_are_refused_by_name() {
     type Edit = fn(&mut ControllerSpec);
     let cases: [(&str, Edit); 4] = [
         ("controller.model", |c| {
-            c.model = Some(FormulationKind::RigidBody)
+            c.model = Some(FormulationKind::Reduced)
         }),
         ("controller.replan_s", |c| c.replan_interval_s = Some(0.0)),
         ("controller.replan_s", |c| {
@@ -188,9 +188,46 @@ fn bad_planner_settings_are_refused_by_name() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("controller.model") && e.contains("thesis"),
+        e.contains("controller.model") && e.contains("thesis") && e.contains("rigid-body"),
         "{e}"
     );
+}
+
+/// A rigid-body vehicle planned with its own model (the rollouts in the rigid-body lanes)
+/// lands within 0.2 m of targets 1 m away in six directions, half of them within 0.05 m
+/// (measured 1, 9, 15, 106, 160 and 160 mm; the passive drop lands about 1 m from each). The
+/// plant observes its centre of mass, which the planner turns into the seed centre's initial
+/// conditions. Not the thesis model's 0.10 m anywhere inside its reach: the rigid body's
+/// landing point moves far less smoothly with the plan and the rollouts' round-off.
+#[test]
+fn a_rigid_body_planned_with_its_own_model_lands_on_near_targets() {
+    let targets = [
+        [1.0, 0.0],
+        [0.0, 1.0],
+        [-1.0, 0.0],
+        [0.0, -1.0],
+        [0.7, 0.7],
+        [-0.7, -0.7],
+    ];
+    let scenarios: Vec<Scenario> = targets
+        .iter()
+        .map(|t| {
+            let mut s = guided(0.4, *t);
+            s.formulation = FormulationKind::RigidBody;
+            s.controller.as_mut().unwrap().model = Some(FormulationKind::RigidBody);
+            s
+        })
+        .collect();
+    let refs: Vec<&Scenario> = scenarios.iter().collect();
+    let flown = Fleet::new().summaries(&refs);
+    let mut near = 0;
+    for (t, f) in targets.iter().zip(&flown) {
+        let f = f.as_ref().unwrap();
+        let miss = (f.impact_x_m.unwrap() - t[0]).hypot(f.impact_y_m.unwrap() - t[1]);
+        assert!(miss <= 0.2, "target {t:?}: miss {miss:.3} m");
+        near += usize::from(miss <= 0.05);
+    }
+    assert!(near >= 3, "{near} of 6 within 0.05 m");
 }
 
 fn realistic(seed: u64, target: [f64; 2]) -> Scenario {

@@ -35,10 +35,12 @@ use crate::control::Actuator;
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::estimation::{Estimate, Estimator};
 use crate::integrator::Method;
+use crate::kinematics::{cross, inertial_to_body, mat_t_vec, EulerTrig};
 use crate::lanes::stepper;
 use crate::observation::Observation;
 use crate::scenario::{FormulationKind, Scenario};
 use crate::sensors::{SensorSuite, SensorsSpec};
+use crate::vehicle::Vehicle;
 use crate::wind::WindSpec;
 
 use super::aim::Aim;
@@ -91,6 +93,9 @@ pub struct Planner {
     limits: RailLimits,
     /// Newton steps at each instant.
     newton_steps: usize,
+    /// The plant observes its centre of mass C (the rigid body's reference point), not the
+    /// seed centre Q that the rollouts' initial conditions give.
+    observes_c: bool,
 }
 
 /// How a replanning instant went, for the record, and the rail commands the flight replays
@@ -134,6 +139,7 @@ impl Planner {
         rtol: f64,
     ) -> Self {
         let travel_m = limits.travel_m;
+        let observes_c = scenario.formulation == FormulationKind::RigidBody;
         let mut base = scenario.clone();
         base.controller = None;
         base.sensors = None;
@@ -158,6 +164,7 @@ impl Planner {
             replan_s,
             limits,
             newton_steps: 3,
+            observes_c,
         };
         planner.set_wind(wind_m_s);
         planner
@@ -210,7 +217,13 @@ impl Planner {
         servo: &RailServo,
     ) -> Vec<(Option<[f64; 2]>, RolloutLog)> {
         let t0 = obs.t;
-        let scenario = self.rest_of_flight(obs, t0);
+        let at_q = if self.observes_c {
+            let (s, s_dot) = servo.state();
+            q_of_c(&self.base.vehicle, obs, s, s_dot)
+        } else {
+            *obs
+        };
+        let scenario = self.rest_of_flight(&at_q, t0);
         let scenarios: Vec<&Scenario> = plans.iter().map(|_| &scenario).collect();
         let horizon = (self.replan_s * self.sample_rate_hz).round() as usize;
         let logs: Vec<Arc<Mutex<RolloutLog>>> = plans.iter().map(|_| Arc::default()).collect();
@@ -429,6 +442,26 @@ impl Planner {
             predicted: best.predicted,
         }
     }
+}
+
+/// The state of the seed centre Q for an observation `obs` of the centre of mass C with the
+/// mass at (`s`, `s_dot`): Q = C - R rho_x b_x and v_Q = v_C - R (rho_x' b_x + omega x rho_x
+/// b_x), the inverse of `RigidBody::state_from_q` (eq 3-3 for rho_x, R of eq A-7 from the
+/// Euler angles).
+fn q_of_c(vehicle: &Vehicle, obs: &Observation, s: f64, s_dot: f64) -> Observation {
+    let [theta, phi, psi] = obs.attitude;
+    let to_body = inertial_to_body(&EulerTrig::new(theta, phi, psi));
+    let (rho, rho_dot) = vehicle.centre_of_mass(s, s_dot);
+    let w = obs.body_rates;
+    let off = mat_t_vec(&to_body, &[rho, 0.0, 0.0]);
+    let rel = cross(&w, &[rho, 0.0, 0.0]);
+    let dv = mat_t_vec(&to_body, &[rho_dot + rel[0], rel[1], rel[2]]);
+    let mut q = *obs;
+    for k in 0..3 {
+        q.position[k] -= off[k];
+        q.velocity[k] -= dv[k];
+    }
+    q
 }
 
 /// The best plan of a replanning instant so far: its pump vector, predicted landing, its

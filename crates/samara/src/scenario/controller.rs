@@ -78,15 +78,15 @@ pub struct ControllerSpec {
     #[serde(default = "d_min_tg")]
     pub min_time_to_go_s: f64,
     /// The formulation the `mpc` planner flies its rollouts with (the plant is the scenario's
-    /// `formulation`, so a different one studies model mismatch). Default `thesis`, the one
-    /// the SIMD lanes fly; the only one allowed for now.
+    /// `formulation`, so a different one studies model mismatch): `thesis` (the default) or
+    /// `rigid-body`, both flown in SIMD lanes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<FormulationKind>,
     /// Time between the `mpc` planner's replanning instants (s). Absent: 3
     /// ([`ControllerSpec::replan_s`]).
     #[serde(default, skip_serializing_if = "Option::is_none", rename = "replan_s")]
     pub replan_interval_s: Option<f64>,
-    /// Relative (and absolute) tolerance of the `mpc` planner's rollouts. Absent: 1e-5.
+    /// Relative (and absolute) tolerance of the `mpc` planner's rollouts. Absent: 1e-5 (1e-7 with `model = "rigid-body"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rollout_rtol: Option<f64>,
 }
@@ -95,6 +95,12 @@ pub struct ControllerSpec {
 pub const DEFAULT_REPLAN_S: f64 = 3.0;
 /// The `mpc` planner's rollout tolerance when the scenario gives none.
 pub const DEFAULT_ROLLOUT_RTOL: f64 = 1e-5;
+
+/// The `mpc` planner's default rollout tolerance with `controller.model = "rigid-body"`: its
+/// landing point is far more sensitive to the rollouts' round-off than the thesis model's
+/// (30-m drop to (0, -2) m, fraction 0.4, perfect sensing: 0.17 m off at 1e-5,
+/// 1.1 m at 1e-6, 3 mm at 1e-7).
+pub const DEFAULT_RIGID_BODY_ROLLOUT_RTOL: f64 = 1e-7;
 
 fn d_full() -> f64 {
     PhasePulseParams::default().full_pulse_distance_m
@@ -156,9 +162,15 @@ impl ControllerSpec {
         self.replan_interval_s.unwrap_or(DEFAULT_REPLAN_S)
     }
 
-    /// The `mpc` planner's rollout tolerance.
+    /// The `mpc` planner's rollout tolerance: `controller.rollout_rtol`, or by default
+    /// [`DEFAULT_ROLLOUT_RTOL`] for the thesis model and [`DEFAULT_RIGID_BODY_ROLLOUT_RTOL`]
+    /// for the rigid body.
     pub fn rollout_rtol(&self) -> f64 {
-        self.rollout_rtol.unwrap_or(DEFAULT_ROLLOUT_RTOL)
+        self.rollout_rtol
+            .unwrap_or(match self.model.unwrap_or(FormulationKind::Thesis) {
+                FormulationKind::RigidBody => DEFAULT_RIGID_BODY_ROLLOUT_RTOL,
+                _ => DEFAULT_ROLLOUT_RTOL,
+            })
     }
 
     /// The law's parameters with the `thesis` formulation at moving-mass fraction 0.4.
@@ -213,11 +225,11 @@ impl ControllerSpec {
         }
         finite_at_least("controller.start_s", self.start_s, 0.0)?;
         if let Some(m) = self.model {
-            if m != FormulationKind::Thesis {
+            if m == FormulationKind::Reduced {
                 return Err(InvalidValue {
                     key: "controller.model".into(),
                     value: serde_json::to_string(&m).unwrap_or_default(),
-                    allowed: "\"thesis\": the planner flies its rollouts in SIMD lanes, which fly the thesis formulation only".into(),
+                    allowed: "\"thesis\" or \"rigid-body\": the reduced-order model has no moving mass to plan".into(),
                 });
             }
         }
