@@ -4,7 +4,7 @@
 //! in one group, each alone on one thread through the scalar path (`simulate`), as
 //! `samara run` flies it. The bound: the guided drop at most 100x the passive one.
 //!
-//! `cargo bench -p samara --bench guidance`
+//! `cargo bench -p samara --bench guidance` (measured in docs/guidance.md: 61x at 50 Hz).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use samara::guidance::{drop_30m, ControllerKind, ControllerSpec};

@@ -50,6 +50,12 @@ use super::rail::{RailLimits, RailServo};
 /// well inside the 0.1 m the law is tested to, and a few times the rollouts' own error.
 pub const GOOD_ENOUGH_M: f64 = 0.005;
 
+/// Far from the ground the plan is kept once its predicted miss is below this much per
+/// second of fall left (m/s), if that is more than [`GOOD_ENOUGH_M`]: a prediction that far
+/// ahead is not that good (the plant and the rollouts part by round-off and the estimate's
+/// error), and the later instants correct what is left, so refining it further buys nothing.
+pub const GOOD_ENOUGH_M_PER_S: f64 = 0.002;
+
 /// A predicted miss above which a replanning instant whose Newton step failed tries a compass
 /// search before keeping its plan (m): below it the step fails on the rollouts' round-off,
 /// not on the map's shape.
@@ -318,6 +324,9 @@ impl Planner {
     ) -> Replan {
         let mut rollouts = 0;
         let mut best = Best::default();
+        // the fall left, from the height over the ground and the descent rate
+        let fall_s = (obs.position[2] - self.ground_m).max(0.0) / (-obs.velocity[2]).max(0.1);
+        let good_enough = GOOD_ENOUGH_M.max(GOOD_ENOUGH_M_PER_S * fall_s);
         // flies `plans`, the first `candidates` of them in the running for the best (the rest
         // are probes), and returns every landing
         let mut fly = |plans: &[Plan], candidates: usize, best: &mut Best| {
@@ -377,7 +386,7 @@ impl Planner {
             let (Some(j), Some(l0)) = (jacobian, best.landing) else {
                 break;
             };
-            if self.miss(best.landing) < GOOD_ENOUGH_M {
+            if self.miss(best.landing) < good_enough {
                 break;
             }
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
