@@ -11,7 +11,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use samara::formulation::rigid_body::RigidBody;
 use samara::formulation::thesis::Thesis;
 use samara::formulation::{Dynamics, Formulation};
-use samara::lanes::rigid_body::{RigidLaneState, RigidLanes};
+use samara::lanes::split::{RigidLaneState, RigidLanes};
 use samara::lanes::{LaneModel, LaneState, LANES};
 use samara::scenario::Scenario;
 use std::hint::black_box;
@@ -58,7 +58,7 @@ fn rhs(c: &mut Criterion) {
 }
 
 /// One rigid-body right-hand side per vehicle: scalar `RigidBody::derivative` against the
-/// lanes' (`lanes::rigid_body::derivative`'s kernel over four vehicles).
+/// lanes' (`lanes::split::RigidLanes` over four vehicles).
 fn rigid_rhs(c: &mut Criterion) {
     let s = Scenario::preset("case2")
         .unwrap()

@@ -13,6 +13,8 @@
 mod agreement;
 #[path = "lanes/recorded.rs"]
 mod recorded;
+#[path = "lanes/reduced.rs"]
+mod reduced;
 #[path = "lanes/rhs.rs"]
 mod rhs;
 #[path = "lanes/rigid_body.rs"]

@@ -3,8 +3,9 @@
 //! advances four vehicles.
 //!
 //! - [`thesis`]: the thesis right-hand side over the lanes (structure of arrays);
-//! - [`rigid_body`]: the rigid body's, from the one-vehicle model's own two halves per lane
-//!   with the loads across the lanes ([`wing`]); both are a [`kernel::LaneKernel`];
+//! - [`split`]: the rigid body's and the reduced model's, from the one-vehicle model's own two
+//!   halves per lane with the loads across the lanes ([`wing`]); each is a
+//!   [`kernel::LaneKernel`];
 //! - [`stepper`]: DOP853 in lock-step with per-lane t, h, accept/reject and FSAL, the ground
 //!   and coning-limit events located on each lane's dense output, and a
 //!   [`crate::summary::SummaryObserver`] per lane;
@@ -66,7 +67,7 @@ macro_rules! avx2_dispatch {
 
 mod flight;
 pub mod kernel;
-pub mod rigid_body;
+pub mod split;
 pub mod stepper;
 pub mod thesis;
 pub mod wing;
@@ -76,9 +77,9 @@ pub use thesis::{LaneModel, LaneState};
 
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::integrator::Method;
-use crate::scenario::{FormulationKind, Scenario};
+use crate::scenario::Scenario;
 
-/// True if `scenario` can fly in a lane: the thesis or the rigid-body formulation with DOP853, any wind (still
+/// True if `scenario` can fly in a lane: any formulation (each in lanes of its own kind) with DOP853, any wind (still
 /// air, steady, shear, gusts, tables, turbulence), constant gravity and density, the wing
 /// enabled, and any events (the ground, the coning limit and the scenario's own
 /// `[[events]]`, located on each lane's dense output as the scalar path locates them). The mass follows
@@ -86,10 +87,7 @@ use crate::scenario::{FormulationKind, Scenario};
 /// `[sensors]` ([`crate::guidance::GuidedActuator`], as the scalar path drives it).
 pub fn batchable(scenario: &Scenario) -> bool {
     let env = &scenario.environment;
-    matches!(
-        scenario.formulation,
-        FormulationKind::Thesis | FormulationKind::RigidBody
-    ) && scenario.integrator.method == Method::Dop853
+    scenario.integrator.method == Method::Dop853
         && env.atmosphere == AtmosphereModel::Constant
         && env.gravity_model == GravityModel::Constant
         && scenario.aero.enabled

@@ -19,7 +19,7 @@ use std::time::Instant;
 
 use super::flight::{conclude, refs, Finished, Flight, Flown, LaneEvent, Recording};
 use super::kernel::{Lane, LaneKernel, LaneRef, LANES};
-use super::rigid_body::RigidLanes;
+use super::split::{ReducedLanes, RigidLanes};
 use super::thesis::LaneModel;
 use crate::actuator::MassLaw;
 use crate::control::Actuator;
@@ -850,8 +850,16 @@ pub fn fly_recorded(
 fn fly_all(scenarios: &[&Scenario], record: bool, driver: &Driver<'_>) -> Vec<Flown> {
     // each formulation in lanes of its own kind; a flight's result depends on its scenario
     // alone, so grouping them changes no bit
-    let (rigid, thesis): (Vec<usize>, Vec<usize>) =
-        (0..scenarios.len()).partition(|&i| scenarios[i].formulation == FormulationKind::RigidBody);
+    let of = |kind: FormulationKind| -> Vec<usize> {
+        (0..scenarios.len())
+            .filter(|&i| scenarios[i].formulation == kind)
+            .collect()
+    };
+    let (thesis, rigid, reduced) = (
+        of(FormulationKind::Thesis),
+        of(FormulationKind::RigidBody),
+        of(FormulationKind::Reduced),
+    );
     let mut results: Vec<Option<Flown>> = (0..scenarios.len()).map(|_| None).collect();
     for (group, flown) in [
         (
@@ -861,6 +869,10 @@ fn fly_all(scenarios: &[&Scenario], record: bool, driver: &Driver<'_>) -> Vec<Fl
         (
             &rigid,
             fly_group::<RigidLanes, 13>(&rigid, scenarios, record, driver),
+        ),
+        (
+            &reduced,
+            fly_group::<ReducedLanes, 6>(&reduced, scenarios, record, driver),
         ),
     ] {
         for (&i, r) in group.iter().zip(flown) {

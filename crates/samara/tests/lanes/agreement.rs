@@ -123,8 +123,9 @@ fn batched_summaries_agree_with_the_scalar_path_in_steady_wind() {
     }
 }
 
-/// Every kind of wind flies in lanes (alone or beside a steady component); ISA air, gravity
-/// that varies with height, another formulation or DOPRI5 keep a scenario on the scalar path.
+/// Every kind of wind and every formulation flies in lanes (alone or beside a steady
+/// component); ISA air, gravity that varies with height or DOPRI5 keep a scenario on the
+/// scalar path.
 #[test]
 fn every_wind_is_batchable_but_not_varying_air_or_gravity() {
     let base = Scenario::preset("baseline").unwrap();
@@ -141,10 +142,16 @@ fn every_wind_is_batchable_but_not_varying_air_or_gravity() {
             "{other}"
         );
     }
+    for f in ["rigid-body", "reduced"] {
+        assert!(lanes::batchable(
+            &base
+                .with_overrides(&[&format!("formulation=\"{f}\"")])
+                .unwrap()
+        ));
+    }
     for o in [
         "environment.atmosphere=\"isa\"",
         "environment.gravity_model=\"inverse-square\"",
-        "formulation=\"reduced\"",
         "integrator.method=\"dopri5\"",
     ] {
         assert!(

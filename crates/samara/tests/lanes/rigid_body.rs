@@ -6,7 +6,7 @@ use proptest::prelude::*;
 use samara::actuator::MassLaw;
 use samara::formulation::rigid_body::RigidBody;
 use samara::formulation::{Dynamics, Formulation};
-use samara::lanes::rigid_body::{RigidLaneState, RigidLanes};
+use samara::lanes::split::{RigidLaneState, RigidLanes};
 use samara::lanes::{self, LANES};
 use samara::scenario::Scenario;
 

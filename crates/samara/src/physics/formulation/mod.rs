@@ -11,7 +11,7 @@
 //! [`crate::scenario::FormulationKind`] (and its arm in the dispatch of `Simulation::run`).
 
 use crate::actuator::MassLaw;
-use crate::aero::{BladeElement, ThinAirfoil};
+use crate::aero::{BladeElement, BladeLoads, ThinAirfoil};
 use crate::column::Column;
 use crate::environment::Air;
 use crate::observation::Observation;
@@ -99,6 +99,38 @@ pub trait Formulation<const N: usize>:
 
     /// The air the model flies in.
     fn air(&self) -> &Air;
+}
+
+/// What a formulation's blade elements see at one state (the arguments of
+/// [`BladeElement::loads`]).
+#[derive(Debug, Clone, Copy)]
+pub struct AirSeen {
+    /// Air-relative velocity of the reference point, body axes (m/s).
+    pub velocity: [f64; 3],
+    /// The body rates the elements see (rad/s): a wind varying along the span adds to them.
+    pub rates: [f64; 3],
+    /// The reference point along the span: lever arms are r - offset (m).
+    pub offset: f64,
+    /// Air density (kg/m^3).
+    pub density: f64,
+}
+
+/// A right-hand side written in two halves around the blade-element loads, so the loads can
+/// be taken for several vehicles at once ([`crate::lanes`]) while each half is written once:
+/// [`Dynamics::derivative`] is `rates(before_loads(..), wing().loads(..))`.
+pub trait LoadsBetween<const N: usize>: Dynamics<N, Input = MassLaw> {
+    /// What the second half needs of the first (rotation, mass properties, ...).
+    type Body: Copy + std::fmt::Debug;
+
+    /// The wing's blade elements.
+    fn wing(&self) -> &BladeElement;
+
+    /// The first half at (t, y) under `law`: what the second half needs and what the blade
+    /// elements see.
+    fn before_loads(&self, t: f64, y: &[f64; N], law: &MassLaw) -> (Self::Body, AirSeen);
+
+    /// The second half: dy/dt from the first half's `body` and the blade `loads`.
+    fn rates(&self, y: &[f64; N], body: &Self::Body, loads: &BladeLoads, dy: &mut [f64; N]);
 }
 
 /// The scenario's initial state of Q (Table 4-1 form, SI and radians), with the wind at the

@@ -9,7 +9,9 @@ use crate::actuator::MassLaw;
 use crate::aero::{BladeElement, BladeLoads};
 use crate::column::Column;
 use crate::environment::Air;
-use crate::formulation::{blade_element, initial_q_state, Dynamics, Formulation, Observe, Output};
+use crate::formulation::{
+    blade_element, initial_q_state, AirSeen, Dynamics, Formulation, LoadsBetween, Observe, Output,
+};
 use crate::kinematics::Vec3;
 use crate::observation::Observation;
 use crate::scenario::Scenario;
@@ -44,7 +46,7 @@ pub struct Reduced {
 impl Reduced {
     /// Body-frame velocity of the centre of mass and body rates under the D.2 assumptions
     /// (eq 3-6 and B-9 with v_x = v_y = psi = psi_dot = 0).
-    #[inline]
+    #[inline(always)]
     pub fn body_kinematics(vz: f64, theta: f64, theta_dot: f64, phi_dot: f64) -> (Vec3, Vec3) {
         // the same sincos as the 6-DoF formulations (EulerTrig), so their loads agree to the bit
         let (st, ct) = crate::trig::sin_cos(theta);
@@ -55,7 +57,7 @@ impl Reduced {
     }
 
     /// (theta_ddot, phi_ddot, vz_dot) from D-62 and E-7 at altitude `z` (for gravity).
-    #[inline]
+    #[inline(always)]
     pub fn accelerations(
         &self,
         z: f64,
@@ -80,7 +82,25 @@ impl Dynamics<6> for Reduced {
     type Input = MassLaw;
 
     #[inline]
-    fn derivative(&self, t: f64, y: &[f64; 6], _law: &MassLaw, dy: &mut [f64; 6]) {
+    fn derivative(&self, t: f64, y: &[f64; 6], law: &MassLaw, dy: &mut [f64; 6]) {
+        let ((), air) = self.before_loads(t, y, law);
+        let loads = self
+            .aero
+            .loads(&air.velocity, &air.rates, air.offset, air.density);
+        self.rates(y, &(), &loads, dy);
+    }
+}
+
+impl LoadsBetween<6> for Reduced {
+    type Body = ();
+
+    fn wing(&self) -> &BladeElement {
+        &self.aero
+    }
+
+    /// The body-frame velocity and rates of eqs 3-17 and 3-19 with the air-relative v_z.
+    #[inline(always)]
+    fn before_loads(&self, t: f64, y: &[f64; 6], _law: &MassLaw) -> ((), AirSeen) {
         let [z, vz, theta, _, theta_dot, phi_dot] = *y;
         let pos = [0.0, 0.0, z];
         // eqs 3-17, 3-19 with the air-relative v_z: under D.2 the model moves with the
@@ -90,9 +110,24 @@ impl Dynamics<6> for Reduced {
         } else {
             vz - self.air.wind.velocity(t, &pos)[2]
         };
-        let (v_b, w) = Self::body_kinematics(vz_air, theta, theta_dot, phi_dot);
-        let loads = self.aero.loads(&v_b, &w, 0.0, self.air.density(&pos));
-        let [tdd, pdd, vzd] = self.accelerations(z, theta, theta_dot, phi_dot, &loads);
+        let (velocity, rates) = Self::body_kinematics(vz_air, theta, theta_dot, phi_dot);
+        let density = self.air.density(&pos);
+        (
+            (),
+            AirSeen {
+                velocity,
+                rates,
+                offset: 0.0,
+                density,
+            },
+        )
+    }
+
+    /// D-62 and E-7 from the loads.
+    #[inline(always)]
+    fn rates(&self, y: &[f64; 6], _body: &(), loads: &BladeLoads, dy: &mut [f64; 6]) {
+        let [z, vz, theta, _, theta_dot, phi_dot] = *y;
+        let [tdd, pdd, vzd] = self.accelerations(z, theta, theta_dot, phi_dot, loads);
         *dy = [vz, vzd, theta_dot, phi_dot, tdd, pdd];
     }
 }

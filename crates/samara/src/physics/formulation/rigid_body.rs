@@ -21,7 +21,8 @@ use crate::aero::{BladeElement, BladeLoads};
 use crate::column::Column;
 use crate::environment::Air;
 use crate::formulation::{
-    blade_element, initial_q_state, wind_row, Dynamics, Formulation, Observe, Output,
+    blade_element, initial_q_state, wind_row, AirSeen, Dynamics, Formulation, LoadsBetween,
+    Observe, Output,
 };
 use crate::kinematics::{
     body_rates, cross, euler_from_body_to_inertial, euler_rates, mat_t_vec, mat_vec,
@@ -57,23 +58,9 @@ pub struct RigidBody {
 
 /// A rigid-body state's rotation (body to inertial) and mass properties about C.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Body {
+pub struct Body {
     r_bi: Mat3,
     mp: MassProperties,
-}
-
-/// What the blade elements of a rigid body see (the arguments of
-/// [`crate::aero::BladeElement::loads`]).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct AirSeen {
-    /// Air-relative velocity of C, body axes (m/s).
-    pub velocity: Vec3,
-    /// The body rates the elements see (rad/s): a wind varying along the span adds to them.
-    pub rates: Vec3,
-    /// rho_x: lever arms are r - rho_x (m).
-    pub offset: f64,
-    /// Air density (kg/m^3).
-    pub density: f64,
 }
 
 /// Body angular acceleration about the centre of mass for a principal inertia:
@@ -189,11 +176,9 @@ impl RigidBody {
     }
 
     /// The right-hand side's first half: the body's rotation and mass properties at (t, y)
-    /// and what its blade elements see. [`RigidBody::rates`] finishes it from the loads; the
-    /// one-vehicle [`Dynamics::derivative`] and the lanes ([`crate::lanes::rigid_body`]) both
-    /// take the equations from these two.
+    /// and what its blade elements see ([`LoadsBetween::before_loads`]).
     #[inline(always)]
-    pub(crate) fn before_loads(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> (Body, AirSeen) {
+    fn first_half(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> (Body, AirSeen) {
         let q = [y[6], y[7], y[8], y[9]];
         let r_bi = quat_to_body_to_inertial(&q);
         let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
@@ -201,10 +186,10 @@ impl RigidBody {
         (Body { r_bi, mp }, air)
     }
 
-    /// The right-hand side's second half: dy/dt from the body of [`RigidBody::before_loads`]
-    /// and the blade loads about C.
+    /// The right-hand side's second half: dy/dt from the first half's body and the blade
+    /// loads about C ([`LoadsBetween::rates`]).
     #[inline(always)]
-    pub(crate) fn rates(&self, y: &[f64; 13], body: &Body, loads: &BladeLoads, dy: &mut [f64; 13]) {
+    fn second_half(&self, y: &[f64; 13], body: &Body, loads: &BladeLoads, dy: &mut [f64; 13]) {
         let q = [y[6], y[7], y[8], y[9]];
         let w = [y[10], y[11], y[12]];
         let Body { r_bi, mp } = body;
@@ -281,11 +266,29 @@ impl Dynamics<13> for RigidBody {
 
     #[inline]
     fn derivative(&self, t: f64, y: &[f64; 13], law: &MassLaw, dy: &mut [f64; 13]) {
-        let (body, air) = self.before_loads(t, y, law);
+        let (body, air) = self.first_half(t, y, law);
         let loads = self
             .aero
             .loads(&air.velocity, &air.rates, air.offset, air.density);
-        self.rates(y, &body, &loads, dy);
+        self.second_half(y, &body, &loads, dy);
+    }
+}
+
+impl LoadsBetween<13> for RigidBody {
+    type Body = Body;
+
+    fn wing(&self) -> &BladeElement {
+        &self.aero
+    }
+
+    #[inline(always)]
+    fn before_loads(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> (Body, AirSeen) {
+        self.first_half(t, y, law)
+    }
+
+    #[inline(always)]
+    fn rates(&self, y: &[f64; 13], body: &Body, loads: &BladeLoads, dy: &mut [f64; 13]) {
+        self.second_half(y, body, loads, dy);
     }
 }
 
