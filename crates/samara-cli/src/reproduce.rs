@@ -196,10 +196,9 @@ fn wind_section(sink: &mut Sink, bars: &MultiProgress) -> Result<WindPart> {
     let air = run(bars, "wind and turbulence", [wind::drift_study()])?;
     let conditions = wind::conditions();
     let drifts = wind::drifts(&air)?;
-    for (stem, fig) in
-        ["fig-wind-1", "fig-wind-2"]
-            .into_iter()
-            .zip(figs::wind(&air, &conditions, &drifts))
+    for (stem, fig) in ["fig-wind-1", "fig-wind-2"]
+        .into_iter()
+        .zip(crate::wind_figures::wind(&air, &conditions, &drifts))
     {
         sink.save(stem, fig, &air)?;
     }

@@ -607,8 +607,6 @@ pub fn comparison(runs: &[Run]) -> [Figure; 2] {
     ]
 }
 
-pub use crate::wind_figures::wind;
-
 /// Radius (m) of the disc marking a vehicle's nominal landing point in the footprint figures:
 /// large enough to stand out of the landing points around it.
 const NOMINAL_DISC_M: f64 = 0.2;

@@ -1,7 +1,8 @@
 //! The wind study's table and text: medians and interquartile ranges over the flights that
 //! kept autorotation and landed, the others counted apart.
 
-use super::{Drift, Outcome, DURATION_S, VEHICLES};
+use super::air::{DURATION_S, VEHICLES};
+use super::drift::{Drift, Outcome};
 
 /// Median and quartiles of a sample (linear interpolation between order statistics, the
 /// default of R and numpy), and its extremes.
