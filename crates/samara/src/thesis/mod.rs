@@ -8,6 +8,8 @@
 pub mod claims;
 pub mod comparison;
 pub mod footprint;
+pub mod guidance_study;
+pub mod mpc_reach;
 pub mod published;
 pub mod studies;
 pub mod wind;
