@@ -13,6 +13,7 @@ mod figures;
 mod flight;
 mod growth;
 mod guidance_report;
+mod guidance_study_report;
 mod optimise;
 mod output;
 mod reachable;

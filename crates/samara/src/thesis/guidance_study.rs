@@ -93,10 +93,11 @@ impl Counts {
     }
 
     /// `samara reproduce`'s counts (and the example's `quick`): rings of 4 targets at 1, 4 and
-    /// 12 m, 8 seeds (an `mpc` flight costs about 0.3-1 s of CPU).
+    /// 16 m (the last about the edge of the reach), 8 seeds (an `mpc` flight costs about
+    /// 0.3-1 s of CPU).
     pub fn reproduce() -> Self {
         Self {
-            radii_m: vec![1.0, 4.0, 12.0],
+            radii_m: vec![1.0, 4.0, 16.0],
             directions: 4,
             seeds: 8,
             mismatch_radii_m: vec![1.0],

@@ -1,9 +1,12 @@
 //! The thesis as data: its published numbers ([`published`]), the chapter 4 and 5 studies
 //! that reproduce its figures ([`studies`]), its quantitative claims with samara's verdicts
-//! ([`claims`]) and the comparison of its model with the rigid-body one ([`comparison`]).
+//! ([`claims`]) and the comparison of its model with the rigid-body one ([`comparison`]);
+//! and the studies beyond it: drift in wind ([`wind`]), landing footprints ([`footprint`]),
+//! the guidance laws beside the passive drop ([`guidance_study`]) and the targets the `mpc`
+//! law reaches ([`mpc_reach`]).
 //!
-//! Everything here is pure analysis; [`run_all`] is the one place that simulates (through
-//! the library's one parallel runner).
+//! Everything here is analysis; its flights go through the library's one parallel runner
+//! ([`crate::fleet::Fleet`]; [`run_all`] for labelled runs).
 
 pub mod claims;
 pub mod comparison;

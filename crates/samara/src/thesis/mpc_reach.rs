@@ -45,12 +45,13 @@ impl ReachSearch {
         }
     }
 
-    /// `samara reproduce`'s search: 8 rays, 2 probes, 2 rounds (bracket about 5 % of the reach).
+    /// `samara reproduce`'s search: 8 rays, one round of 3 probes (at 0.7, 0.85 and 1.0 of
+    /// how far the law gets; bracket 15 % of it).
     pub fn reproduce() -> Self {
         Self {
             directions: 8,
-            probes: 2,
-            rounds: 2,
+            probes: 3,
+            rounds: 1,
             tolerance_m: 0.10,
         }
     }
