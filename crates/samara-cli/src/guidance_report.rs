@@ -173,9 +173,12 @@ fn section_with(
     Ok(blocks)
 }
 
+/// A closed loop of landing points (m).
+type Loop = Vec<(f64, f64)>;
+
 /// Figures guide-1 to guide-3 and their paragraph, and the loop of one 36-mm pulse's landing
 /// points at fraction 0.4 (m, closed), which Figure guide-4 draws for scale.
-fn figures_1_to_3(sink: &mut Sink, dir: &std::path::Path) -> Result<(Vec<Block>, Vec<(f64, f64)>)> {
+fn figures_1_to_3(sink: &mut Sink, dir: &std::path::Path) -> Result<(Vec<Block>, Loop)> {
     let start = Instant::now();
     let b = base(FRACTION)?;
     // the flights that do not need the passive drop's fall time, each stage's in one batch:

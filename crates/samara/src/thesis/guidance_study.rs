@@ -637,7 +637,7 @@ pub fn interval_text(i: &Interval) -> String {
     format!("{:.2} [{:.2}, {:.2}]", i.estimate, i.low, i.high)
 }
 
-/// A cell of the table: "CEP50 [interval] / R95 [interval]" and the flights not landed, or
+/// A cell of the table: `CEP50 [low, high] / R95 [low, high]` and the flights not landed, or
 /// "n/a" with fewer than 2 landed.
 pub fn stats_text(s: &Option<MissStats>) -> String {
     match s {
