@@ -123,7 +123,9 @@ fn main() {
         ReachSearch::full()
     };
     let plant = drop_30m(study::FRACTION).unwrap();
-    let (passive, _) = land(&plant);
+    let flown = Fleet::new().summaries(&[&plant]);
+    let f = flown[0].as_ref().unwrap();
+    let passive = [f.impact_x_m.unwrap(), f.impact_y_m.unwrap()];
     let t0 = std::time::Instant::now();
     let reach = mpc_reach(&Fleet::new(), &plant, passive, &search).unwrap();
     println!(

@@ -277,10 +277,15 @@ fn the_reachable_set_contains_what_lies_inside_its_boundary() {
         rays: vec![ray(0, 4.0), ray(1, 2.0), ray(2, 4.0), ray(3, 2.0)],
         tolerance_m: 0.1,
     };
-    assert!((set.radius_at(std::f64::consts::FRAC_PI_4) - 3.0).abs() < 1e-12);
-    assert!((set.radius_at(-std::f64::consts::FRAC_PI_4) - 3.0).abs() < 1e-12);
+    // on the side from (4, 0) to (0, 2) about the passive landing: x / 4 + y / 2 = 1
+    let diagonal = 4.0 / 3.0 * std::f64::consts::SQRT_2;
+    assert!((set.radius_at(std::f64::consts::FRAC_PI_4) - diagonal).abs() < 1e-12);
+    assert!((set.radius_at(-std::f64::consts::FRAC_PI_4) - diagonal).abs() < 1e-12);
+    assert!((set.radius_at(0.0) - 4.0).abs() < 1e-12);
     assert!(set.contains([4.9, 1.0]) && !set.contains([5.1, 1.0]));
     assert!(set.contains([1.0, 2.9]) && !set.contains([1.0, 3.1]));
+    // either side of the side's midpoint (2, 1) from the passive landing
+    assert!(set.contains([2.95, 1.95]) && !set.contains([3.05, 2.05]));
     let b = set.boundary();
     assert_eq!(b.len(), 5);
     assert_eq!(b[0], b[4]);

@@ -117,16 +117,25 @@ pub struct MpcReach {
 }
 
 impl MpcReach {
-    /// The boundary's distance from the passive landing in direction `angle_rad`: the rays'
-    /// `reached_m` interpolated linearly in angle between the two rays either side.
+    /// The boundary's distance from the passive landing in direction `angle_rad`: where that
+    /// direction crosses the straight side between the two rays either side of it (the
+    /// polygon [`MpcReach::boundary`] draws).
     pub fn radius_at(&self, angle_rad: f64) -> f64 {
         let n = self.rays.len();
         let step = std::f64::consts::TAU / n as f64;
         let first = self.rays[0].angle_rad;
         let u = (angle_rad - first).rem_euclid(std::f64::consts::TAU) / step;
         let k = (u.floor() as usize).min(n - 1);
-        let w = u - k as f64;
-        (1.0 - w) * self.rays[k].reached_m + w * self.rays[(k + 1) % n].reached_m
+        let (a, b) = (self.rays[k].reached_m, self.rays[(k + 1) % n].reached_m);
+        // the side from a at angle 0 to b at angle step, crossed at angle t: in polar form
+        // r = a b sin(step) / (a sin(t) + b sin(step - t))
+        let t = (u - k as f64) * step;
+        let den = a * t.sin() + b * (step - t).sin();
+        if den > 0.0 {
+            a * b * step.sin() / den
+        } else {
+            0.0
+        }
     }
 
     /// Whether target `p` (m) lies inside the boundary ([`MpcReach::radius_at`]).
