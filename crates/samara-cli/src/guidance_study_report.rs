@@ -252,11 +252,15 @@ pub fn blocks(f: &Flown) -> Vec<Block> {
     let lo = reached.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = reached.iter().copied().fold(0.0, f64::max);
     out.push(t(format!(
-        "Figure guide-4 draws the set of targets the mpc law actually reaches from the 30-m drop in still air with perfect sensing: along each of {} rays from the passive landing, the farthest target it lands within {:.2} m of, found by a search on the distance ({} flights: a target {FAR_TARGET_M:.0} m away, then {} rounds of {} probes per ray). It reaches {lo:.1}-{hi:.1} m, against under 1 m for one pulse of the mass. Of the study's {} perfect-sensing targets, {} lie inside the set and mpc lands within {:.2} m of {} of them; {} lie outside and it lands within {:.2} m of {} of those.",
+        "Figure guide-4 draws the set of targets the mpc law actually reaches from the 30-m drop in still air with perfect sensing: along each of {} rays from the passive landing, the farthest target it lands within {:.2} m of, found by a search on the distance ({} flights: a target {FAR_TARGET_M:.0} m away, then {} of {} probes per ray, the first at 0.7-1.0 of how far that flight got). It reaches {lo:.1}-{hi:.1} m, against under 1 m for one pulse of the mass. The set is what the search proved, so a lower bound to its resolution, and near its edge the law's landing is erratic (neighbouring targets can land centimetres or decimetres off). Of the study's {} perfect-sensing targets, {} lie inside the set and mpc lands within {:.2} m of {} of them; {} lie outside and it lands within {:.2} m of {} of those.",
         f.reach.rays.len(),
         f.reach.tolerance_m,
         f.reach.flights(),
-        f.search.rounds,
+        if f.search.rounds == 1 {
+            "one round".to_string()
+        } else {
+            format!("{} rounds", f.search.rounds)
+        },
         f.search.probes,
         targets.len(),
         inside.len(),
