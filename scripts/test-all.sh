@@ -26,7 +26,7 @@ if [ "${1:-}" != "--python-only" ]; then
     (cd crates/samara-py && cargo fmt --check && cargo clippy --release --all-targets -- -D warnings)
     cargo test --release --workspace
     # the library's examples (a scenario in code, a study, a user controller, a user event) and
-    # the guidance study at the counts of `samara reproduce` (about 30-60 s: its mpc flights)
+    # the guidance study at the counts of `samara reproduce` (about a minute on the shared machine: its mpc flights)
     for example in scenario_in_code study_from_code custom_controller custom_event; do
         cargo run --release -q -p samara --example "$example"
     done
