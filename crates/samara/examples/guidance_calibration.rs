@@ -6,7 +6,7 @@
 //! the landing point furthest along the bearing on average (a scan in 30-deg steps refined to
 //! 3.75 deg); the spread of its residuals (the largest angle of a landing direction from their
 //! circular mean) says how consistent the direction is. The targets scored in
-//! `guidance_study` (0.25-2 m away) are never used here.
+//! `guidance_study` (0.5-16 m away) are never used here.
 //!
 //! `cargo run --release -p samara --example guidance_calibration [-- key=value ...]`
 //! (extra scenario overrides, e.g. `controller.max_rail_speed_m_s=0.2`, calibrate another
