@@ -403,6 +403,14 @@ impl Planner {
                 .iter()
                 .map(|f| self.clamp([p0[0] + f * dp[0], p0[1] + f * dp[1]]))
                 .collect();
+            // the target lies beyond the rail's reach along Newton's step: every step length,
+            // clamped to the travel, stays within a thousandth of the travel of the plan
+            let moves = plans
+                .iter()
+                .any(|p| (p[0] - p0[0]).hypot(p[1] - p0[1]) > 1e-3 * self.travel_m);
+            if !moves {
+                break;
+            }
             let before = self.miss(best.landing);
             fly(&plans, plans.len(), &mut best);
             if self.miss(best.landing) >= before && before < COMPASS_ABOVE_M {
