@@ -392,6 +392,9 @@ mod tests {
         for (i, j) in [(0, 2), (1, 4)] {
             assert_eq!(run(i).final_row, run(j).final_row);
             assert_eq!(run(i).steps, run(j).steps);
+            // flown once: the users share one flight's measured wall time (two flights of
+            // the same scenario would not measure the same nanoseconds)
+            assert_eq!(run(i).wall_time_s.to_bits(), run(j).wall_time_s.to_bits());
         }
         assert_ne!(run(0).final_row, run(3).final_row);
         // each as it flies alone
