@@ -84,9 +84,8 @@ pub struct RunError {
 }
 
 /// Runs `jobs` in parallel, in order, through [`crate::fleet::Fleet::flights`]: the
-/// thesis-formulation flights four at a time in SIMD lanes (trajectories sampled on each
-/// lane's dense output, in any wind and with or without a controller), the others (reduced,
-/// rigid-body) alone; `on_done(n)` as `n` more jobs are done (for a progress bar). A scenario
+/// flights four at a time in SIMD lanes, each formulation in lanes of its own (trajectories
+/// sampled on each lane's dense output, in any wind and with or without a controller); `on_done(n)` as `n` more jobs are done (for a progress bar). A scenario
 /// that several jobs share (a sweep's run that another sweep repeats, e.g. a case's T_phi and
 /// T_P sweeps both start at its mass sweep's run at the preset fraction) is flown once.
 ///
