@@ -96,14 +96,16 @@ fn load(path: &Path) -> Result<(String, Problem, Solver)> {
 /// Runs `samara optimise FILE --out DIR`; returns the one-line summary.
 pub fn run(file: &Path, out: &Path) -> Result<String> {
     let (name, problem, solver) = load(file)?;
+    // a folder that cannot be used fails before any flight, naming it (exit code 2)
+    crate::run_folder::prepare(out, true)?;
     let outcome = problem
         .solve(&solver)
         .map_err(|e| InputError(format!("{}: {e}", file.display())))?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let best = problem.scenario(&outcome.best)?;
     let eval = problem.evaluate(&outcome.best);
-    std::fs::write(
-        out.join("best.toml"),
+    write(
+        out,
+        "best.toml",
         samara::scenario_file::scenario_to_text(&best),
     )?;
     // history.csv: one row per evaluation
@@ -119,7 +121,7 @@ pub fn run(file: &Path, out: &Path) -> Result<String> {
         }
         csv.push('\n');
     }
-    std::fs::write(out.join("history.csv"), csv)?;
+    write(out, "history.csv", csv)?;
     let result = serde_json::json!({
         "name": name,
         "iterations": outcome.iterations,
@@ -135,8 +137,9 @@ pub fn run(file: &Path, out: &Path) -> Result<String> {
             .map(|(v, x)| (v.key.clone(), serde_json::json!(x)))
             .collect::<serde_json::Map<_, _>>(),
     });
-    std::fs::write(
-        out.join("result.json"),
+    write(
+        out,
+        "result.json",
         serde_json::to_string_pretty(&result)? + "\n",
     )?;
     figure(&name, &problem, &best, &outcome.history, out)?;
@@ -148,6 +151,12 @@ pub fn run(file: &Path, out: &Path) -> Result<String> {
         eval.objective_m,
         out.display()
     ))
+}
+
+/// Writes `out/name`, an error naming the file.
+fn write(out: &Path, name: &str, text: String) -> Result<()> {
+    let path = out.join(name);
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
 }
 
 fn figure(

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use samara::reachable::{reachable_set, Reach, ReachError, ReachGrid};
 use samara::scenario::Scenario;
 
@@ -15,18 +15,21 @@ use crate::scenario_file::InputError;
 /// Flies the grid at each fraction (the first one drawn in plan view) and writes the files;
 /// returns one line per fraction.
 pub fn run(base: &Scenario, grid: &ReachGrid, fractions: &[f64], out: &Path) -> Result<String> {
+    // a folder that cannot be used fails before any flight, naming it (exit code 2)
+    crate::run_folder::prepare(out, true)?;
     let mut sets: Vec<(f64, Reach)> = Vec::new();
     for &f in fractions {
         let s = base
             .with("vehicle.moving_mass_fraction", f)
             .map_err(|e| InputError(format!("--fractions: {e}")))?;
         let r = reachable_set(&s, grid).map_err(|e| match e {
-            ReachError::Invalid { .. } | ReachError::NoGround => InputError(e.to_string()).into(),
+            ReachError::Invalid { .. } | ReachError::TooLarge(_) | ReachError::NoGround => {
+                InputError(e.to_string()).into()
+            }
             other => anyhow::Error::from(other),
         })?;
         sets.push((f, r));
     }
-    std::fs::create_dir_all(out)?;
     let mut points = String::from(
         "moving_mass_fraction,phase,size_m,landing_x_m,landing_y_m,flight_s,offset_m\n",
     );
@@ -59,8 +62,10 @@ pub fn run(base: &Scenario, grid: &ReachGrid, fractions: &[f64], out: &Path) -> 
             a.reach_m, a.per_m_fall, a.lateral_speed_m_s
         )?;
     }
-    std::fs::write(out.join("reachable.csv"), points)?;
-    std::fs::write(out.join("authority.csv"), authority)?;
+    for (name, text) in [("reachable.csv", points), ("authority.csv", authority)] {
+        let path = out.join(name);
+        std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+    }
     let mut panels = Vec::new();
     if let Some((f, r)) = sets.first() {
         // one closed loop per pulse size (phase runs once round the cycle), passive as a dot

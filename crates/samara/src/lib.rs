@@ -57,6 +57,8 @@ pub mod scenario_file;
 // read through the re-exports of `scenario_file`
 mod input_files;
 pub mod validate;
+// the bounds on every size-driven input (threads, cases, grid points, modes, depth)
+pub mod limits;
 
 // flight, not yet moved into flight/: the integrator, the actuator seam, the SIMD lanes
 pub mod control;

@@ -171,6 +171,7 @@ impl Default for SensorsSpec {
 impl SensorsSpec {
     /// Checks every value, naming its key (`sensors.gnss.rate_hz`).
     pub fn validate(&self) -> Result<(), InvalidValue> {
+        crate::limits::seed("sensors.seed", self.seed)?;
         self.gyro.channel().validate("sensors.gyro")?;
         self.magnetometer
             .channel()

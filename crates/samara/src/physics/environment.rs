@@ -88,10 +88,15 @@ impl Environment {
         finite_at_least("environment.gravity_m_s2", self.gravity_m_s2, 0.0)?;
         finite_at_least("environment.air_density_kg_m3", self.air_density_kg_m3, 0.0)?;
         finite("environment.origin_altitude_m", self.origin_altitude_m)?;
+        let mut modes = 0usize;
         for (i, w) in self.wind.iter().enumerate() {
             w.validate(i)?;
+            if let crate::wind::WindSpec::Turbulence { modes: m, .. } = w {
+                modes = modes.saturating_add(m.unwrap_or(crate::turbulence::DEFAULT_MODES));
+            }
         }
-        Ok(())
+        // the fields' memory, bounded before any is built
+        crate::limits::TURBULENCE_MODES.check("environment.wind (turbulence modes in all)", modes)
     }
 }
 

@@ -259,6 +259,7 @@ impl WindSpec {
                 ground_altitude_m,
                 modes,
                 smallest_eddy_m,
+                seed,
                 ..
             } => {
                 match (severity, wind_20ft_m_s) {
@@ -285,6 +286,7 @@ impl WindSpec {
                     (Some(_), None) => {}
                 }
                 finite(&k("toward_deg"), *toward_deg)?;
+                crate::limits::seed(&k("seed"), *seed)?;
                 if let Some(h) = reference_height_m {
                     positive(&k("reference_height_m"), *h)?;
                 }

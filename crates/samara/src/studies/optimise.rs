@@ -387,9 +387,13 @@ impl Solver {
         if self.max_iters == 0 {
             return Err(invalid("solver.max_iters".into(), 0, ">= 1"));
         }
-        if self.kind == SolverKind::ParticleSwarm && self.particles < 2 {
-            return Err(invalid("solver.particles".into(), self.particles, ">= 2"));
+        if self.kind == SolverKind::ParticleSwarm {
+            let b = crate::limits::PARTICLES;
+            b.check("solver.particles", self.particles)
+                .map_err(|e| invalid(e.key, e.value, &e.allowed))?;
         }
+        crate::limits::seed("solver.seed", self.seed)
+            .map_err(|e| invalid(e.key, e.value, &e.allowed))?;
         if !(self.step > 0.0 && self.step <= 1.0) {
             return Err(invalid("solver.step".into(), self.step, "0 < step <= 1"));
         }

@@ -104,6 +104,9 @@ pub enum ReachError {
         /// What is allowed.
         allowed: &'static str,
     },
+    /// A grid larger than [`crate::limits::REACHABLE_FLIGHTS`] (named by its key).
+    #[error(transparent)]
+    TooLarge(crate::validate::InvalidValue),
     /// The base scenario needs a ground.
     #[error("key `run.ground_altitude_m`: the reachable set needs a ground to land on")]
     NoGround,
@@ -252,6 +255,22 @@ fn plan(base: &Scenario, grid: &ReachGrid) -> Result<Planned, ReachError> {
     if grid.phases == 0 {
         return bad("phases", 0.0, ">= 1");
     }
+    // the flights are listed below: bound their number first
+    crate::limits::REACHABLE_FLIGHTS
+        .check_u128(
+            "phases",
+            grid.phases as u128 * grid.sizes_m.len().max(1) as u128,
+        )
+        .map_err(|mut e| {
+            e.key = "phases".into();
+            e.value = format!(
+                "{} (x {} sizes = {} flights)",
+                grid.phases,
+                grid.sizes_m.len(),
+                e.value
+            );
+            ReachError::TooLarge(e)
+        })?;
     if !(grid.cycle_s.is_finite() && grid.cycle_s > 0.0) {
         return bad("cycle_s", grid.cycle_s, "> 0");
     }
