@@ -74,9 +74,28 @@ pub fn catch<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 
 /// A Python value (None, bool, int, float, str, list, tuple, dict, numpy scalar) as a value
 /// tree; `key` names it in errors. NaN and infinities are refused as the command line refuses
-/// them.
+/// them; a value nested deeper than [`samara::limits::VALUE_DEPTH`] (a list that holds
+/// itself, say) is a `ValidationError` naming the key, before the stack can overflow.
 pub fn to_value(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Value> {
+    to_value_at(obj, key, 0)
+}
+
+/// [`to_value`] of a value `depth` levels inside the one the caller gave.
+fn to_value_at(obj: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<Value> {
     let py = obj.py();
+    if let Err(mut e) = samara::limits::VALUE_DEPTH.check(key, depth) {
+        // the key of a self-holding list grows with the depth: show its start only
+        if e.key.len() > 120 {
+            let cut = (0..=120)
+                .rev()
+                .find(|&i| e.key.is_char_boundary(i))
+                .unwrap_or(0);
+            e.key = format!("{}...", &e.key[..cut]);
+        }
+        e.value = format!("a value nested {depth} levels deep");
+        return Err(validation_error(py, &InputError::invalid("", &e)));
+    }
+    let to_value = |obj: &Bound<'_, PyAny>, key: &str| to_value_at(obj, key, depth + 1);
     if obj.is_none() {
         return Ok(Value::Null);
     }

@@ -2,6 +2,7 @@
 //! arrays (each array owns the Rust vector it was given; nothing is copied) and its
 //! `summary.json` document as a dict.
 
+use std::sync::mpsc::RecvTimeoutError;
 use std::time::Instant;
 
 use numpy::{PyArray1, PyArrayMethods};
@@ -11,6 +12,7 @@ use samara::simulation::Simulation;
 
 use crate::convert::{catch, setup_error, to_python};
 use crate::scenario::Scenario;
+use crate::table::SIGNAL_POLL;
 
 /// Runs `scenario`; returns `([(column, array), ...], summary)`. With `record` false no
 /// samples are kept (the columns are empty). A flight that fails while integrating returns
@@ -23,9 +25,36 @@ pub fn run<'py>(
     record: bool,
 ) -> PyResult<(Bound<'py, PyList>, Bound<'py, PyAny>)> {
     let s = scenario.inner.clone();
-    let out = py
-        .detach(|| catch(|| Ok(Simulation::new(&s).record(record).run())))?
-        .map_err(|e| setup_error(py, &e))?;
+    // the flight runs on its own thread while this one checks for signals: Ctrl-C raises
+    // KeyboardInterrupt within `SIGNAL_POLL` (the flight finishes in the background, unseen)
+    let (send, receive) = std::sync::mpsc::channel();
+    // a Receiver is not Sync: the lock lets the detached closure borrow it
+    let receive = std::sync::Mutex::new(receive);
+    std::thread::Builder::new()
+        .name("samara-run".into())
+        .spawn(move || {
+            let _ = send.send(catch(|| Ok(Simulation::new(&s).record(record).run())));
+        })
+        .map_err(|e| {
+            pyo3::exceptions::PyRuntimeError::new_err(format!("starting the flight: {e}"))
+        })?;
+    let out = loop {
+        match py.detach(|| {
+            receive
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .recv_timeout(SIGNAL_POLL)
+        }) {
+            Ok(result) => break result?,
+            Err(RecvTimeoutError::Timeout) => py.check_signals()?,
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                    "the flight's thread ended without a result",
+                ))
+            }
+        }
+    }
+    .map_err(|e| setup_error(py, &e))?;
     let summary = to_python(py, &samara::summary_record::summary_document(&out))?;
     let columns = PyList::empty(py);
     let names = out.trajectory.column_names();

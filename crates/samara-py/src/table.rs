@@ -4,6 +4,9 @@
 //! `pyarrow.Table`.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc};
+use std::time::Duration;
 
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -13,12 +16,13 @@ use samara::summary_record::{unit_of_key, CaseRow, COUNT_COLUMNS, FLOAT_COLUMNS}
 
 use crate::convert::validation_error;
 use crate::scenario::{read_text, Scenario};
+use samara::scenario_file::InputError;
 
 /// A study: its cases, generated on demand. Built from a study file's text, or from a list
 /// of scenarios.
 #[pyclass(module = "samara._samara", frozen)]
 pub struct Study {
-    inner: Inner,
+    inner: Arc<Inner>,
 }
 
 #[pymethods]
@@ -30,7 +34,9 @@ impl Study {
         let inner =
             samara::scenario_file::study_from_text(text, Path::new(base_dir), origin, &read_text)
                 .map_err(|e| validation_error(py, &e))?;
-        Ok(Self { inner })
+        Ok(Self {
+            inner: Arc::new(inner),
+        })
     }
 
     /// One case per scenario, in order, labelled by the scenarios' names.
@@ -42,7 +48,9 @@ impl Study {
                 .iter()
                 .map(|s| (s.inner.name.clone(), s.inner.clone())),
         );
-        Self { inner }
+        Self {
+            inner: Arc::new(inner),
+        }
     }
 
     fn __len__(&self) -> usize {
@@ -86,6 +94,13 @@ impl Study {
 /// core) and returns the table's columns in order, each
 /// `(name, type, nullable, unit, values, valid)` with `type` one of `u64`, `f64`, `str`;
 /// numeric `values` are numpy arrays (NaN or 0 where `valid` is False), text is a list.
+///
+/// `threads` within [`samara::limits::THREADS`] and the number of cases within
+/// [`samara::limits::BATCH_CASES`], else a `ValidationError` before anything is allocated.
+/// The cases fly in chunks on a worker thread while this thread checks for signals every
+/// [`SIGNAL_POLL`]: on Ctrl-C the exception (`KeyboardInterrupt`) is raised within that time,
+/// carrying the columns of the cases finished so far (a prefix of the cases, in order) as its
+/// `columns` attribute; the chunk in flight finishes in the background and is dropped.
 #[pyfunction]
 #[pyo3(signature = (study, start, stop, threads = None))]
 pub fn run_cases<'py>(
@@ -96,31 +111,96 @@ pub fn run_cases<'py>(
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyList>> {
     let stop = stop.min(study.inner.len());
-    let indices: Vec<usize> = (start.min(stop)..stop).collect();
-    let inner = &study.inner;
-    let rows: Vec<CaseRow> = py.detach(|| -> PyResult<Vec<CaseRow>> {
-        // the library's runner flies them (in SIMD lanes where it can) and guards each
-        // flight: a panic becomes that case's `invalid` reason
-        let work = || {
-            samara::fleet::Fleet::new()
-                .case_rows(inner, &indices)
-                .into_iter()
-                .flatten()
-                .collect()
-        };
-        match threads {
-            None => Ok(work()),
-            Some(n) => {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(n.max(1))
-                    .build()
-                    .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
-                Ok(pool.install(work))
+    let start = start.min(stop);
+    let bounded = |r: Result<(), samara::validate::InvalidValue>| {
+        r.map_err(|e| validation_error(py, &InputError::invalid("", &e)))
+    };
+    if let Some(n) = threads {
+        bounded(samara::limits::THREADS.check("threads", n))?;
+    }
+    bounded(samara::limits::BATCH_CASES.check("cases", stop - start))?;
+    let pool = match threads {
+        None => None,
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| {
+                    pyo3::exceptions::PyRuntimeError::new_err(format!("threads = {n}: {e}"))
+                })?,
+        ),
+    };
+    let workers = pool
+        .as_ref()
+        .map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
+    // chunks long enough to keep every worker busy, short enough that little is left to
+    // finish after an interrupt
+    let chunk = (16 * workers).max(64);
+    let inner = Arc::clone(&study.inner);
+    let cancel = Arc::new(AtomicBool::new(false));
+    let (send, receive) = mpsc::channel::<Vec<CaseRow>>();
+    // a Receiver is not Sync: the lock lets the detached closure borrow it
+    let receive = std::sync::Mutex::new(receive);
+    {
+        let (inner, cancel) = (Arc::clone(&inner), Arc::clone(&cancel));
+        std::thread::Builder::new()
+            .name("samara-batch".into())
+            .spawn(move || {
+                let mut first = start;
+                while first < stop && !cancel.load(Ordering::Relaxed) {
+                    let indices: Vec<usize> = (first..(first + chunk).min(stop)).collect();
+                    first += indices.len();
+                    // the library's runner flies them (in SIMD lanes where it can) and guards
+                    // each flight: a panic becomes that case's `invalid` reason
+                    let work = || -> Vec<CaseRow> {
+                        samara::fleet::Fleet::new()
+                            .case_rows(&inner, &indices)
+                            .into_iter()
+                            .flatten()
+                            .collect()
+                    };
+                    let rows = match &pool {
+                        None => work(),
+                        Some(p) => p.install(work),
+                    };
+                    if send.send(rows).is_err() {
+                        break;
+                    }
+                }
+            })
+            .map_err(|e| {
+                pyo3::exceptions::PyRuntimeError::new_err(format!("starting the batch: {e}"))
+            })?;
+    }
+    let mut rows: Vec<CaseRow> = Vec::with_capacity((stop - start).min(1 << 16));
+    while rows.len() < stop - start {
+        match py.detach(|| {
+            receive
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .recv_timeout(SIGNAL_POLL)
+        }) {
+            Ok(chunk_rows) => rows.extend(chunk_rows),
+            Err(mpsc::RecvTimeoutError::Timeout) => {}
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                    "the batch's worker thread ended early",
+                ))
             }
         }
-    })?;
-    columns(py, inner, &rows)
+        if let Err(e) = py.check_signals() {
+            cancel.store(true, Ordering::Relaxed);
+            // the rows finished so far go with the exception
+            let done = columns(py, &inner, &rows)?;
+            e.value(py).setattr("columns", done)?;
+            return Err(e);
+        }
+    }
+    columns(py, &inner, &rows)
 }
+
+/// How often a long call checks for signals (Ctrl-C) while its flights run.
+pub const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
 /// The summaries-only table's columns of `rows` (as the command line's `summaries.rs` lays
 /// them out).

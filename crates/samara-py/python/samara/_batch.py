@@ -50,6 +50,9 @@ def study_source(study: Union[str, os.PathLike]) -> Tuple[str, str, str]:
     if isinstance(study, os.PathLike) or (isinstance(study, str) and "\n" not in study and os.path.isfile(study)):
         path = Path(study)
         return path.read_text(), str(path.resolve().parent), str(path)
+    if isinstance(study, str) and "\n" not in study and "=" not in study:
+        # one line with no `key = value` is no study text: a path that names no file
+        raise FileNotFoundError(f"study file {study!r} does not exist (a study is a file's path or its TOML text)")
     if isinstance(study, str):
         return study, os.getcwd(), "study"
     raise TypeError(f"a study is a study file's path or text, not a {type(study).__name__}")
@@ -64,8 +67,18 @@ def open_study(study: StudyLike) -> "_samara.Study":
 
 
 def run_cases(study: "_samara.Study", start: int, stop: int, threads: Optional[int]) -> pa.Table:
-    """Cases ``start..stop`` of a study as table rows (run in Rust, interpreter released)."""
-    return study_table(_samara.run_cases(study, start, stop, threads))
+    """Cases ``start..stop`` of a study as table rows (run in Rust, interpreter released).
+
+    On Ctrl-C it raises ``KeyboardInterrupt`` within about 0.05 s; the exception's ``table``
+    holds the rows of the cases finished by then (the first ones, in order).
+    """
+    try:
+        return study_table(_samara.run_cases(study, start, stop, threads))
+    except KeyboardInterrupt as interrupt:
+        columns = getattr(interrupt, "columns", None)
+        if columns is not None:
+            interrupt.table = study_table(columns)
+        raise
 
 
 def run_batch(
@@ -81,8 +94,8 @@ def run_batch(
         Scenarios (one row each, in order, labelled by their names), or a study: a
         :class:`Study`, a study file's path, or its TOML text.
     threads : int, optional
-        Threads to fly on (default: one per core). The flights run in Rust with the
-        interpreter released.
+        Threads to fly on (default: one per core), within [1, 65535]. The flights run in Rust
+        with the interpreter released.
     trajectories : bool, default False
         Also return every flight's :class:`FlightResult` with its trajectory (scenarios only).
 
@@ -93,6 +106,18 @@ def run_batch(
         (``samara sweep --summaries-only``). An invalid case or a failed flight is a row with
         its ``termination`` and ``error``; the others go on. With ``trajectories``, a tuple
         ``(table, results)``.
+
+    Raises
+    ------
+    ValidationError
+        ``threads`` outside [1, 65535], or more than 10,000,000 cases (the rows are held in
+        memory; fly larger studies with ``samara sweep --summaries-only`` or
+        :mod:`samara.dask`), before anything is flown.
+    KeyboardInterrupt
+        On Ctrl-C, within about 0.05 s; its ``table`` attribute holds the rows of the cases
+        finished by then (the first ones, in order).
+    FileNotFoundError
+        A one-line string that is neither a file nor study text.
     """
     if isinstance(scenarios_or_study, (str, os.PathLike, _samara.Study)):
         if trajectories:
@@ -105,9 +130,11 @@ def run_batch(
                 raise TypeError(f"scenarios[{i}] is a {type(s).__name__}, not a samara.Scenario")
         study = _samara.Study.of_scenarios("batch", scenarios)
         if trajectories:
+            # the table first: it checks `threads` before any thread is started
+            table = run_cases(study, 0, len(study), threads)
             with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
                 results = list(pool.map(run, scenarios))
-            return run_cases(study, 0, len(study), threads), results
+            return table, results
     return run_cases(study, 0, len(study), threads)
 
 

@@ -105,6 +105,9 @@ def run(scenario: "_samara.Scenario", record: bool = True) -> FlightResult:
         If the scenario cannot be made into a model.
     SimulationPanic
         On a bug inside samara (a Rust panic).
+    KeyboardInterrupt
+        On Ctrl-C, within about 0.05 s (the flight's thread finishes in the background and
+        its result is dropped).
     """
     columns, summary = _samara.run(scenario, record)
     return FlightResult(dict(columns), summary, scenario)
