@@ -385,6 +385,7 @@ pub fn study_from_text(
                         ScenarioError::Invalid(v) => v.key.clone(),
                     },
                     study::StudyError::TooLarge { .. } => "sweep".into(),
+                    study::StudyError::KeyTwice { key, .. } => key.clone(),
                     study::StudyError::Base(_) => unreachable!("matched above"),
                 };
                 InputError {

@@ -129,6 +129,19 @@ pub enum StudyError {
     /// A dispersed key that names no scenario key.
     #[error("disperse key: {0}")]
     DisperseKey(ScenarioError),
+    /// Two sweeps or dispersions that set the same scenario key (or one a part of the
+    /// other's): the table would show one value while the flight used the other.
+    #[error("key `{key}` is set by {first} and again by {second} (`{other}`): a run can fly only one value; keep one of them")]
+    KeyTwice {
+        /// The key.
+        key: String,
+        /// What sets it first (`sweep[0]`).
+        first: String,
+        /// What sets it again (`sweep[1]`, `disperse`).
+        second: String,
+        /// The key the second one names (the same, or a part or a whole of it).
+        other: String,
+    },
     /// More runs than [`MAX_RUNS`].
     #[error("the study has {runs} runs ({what}), more than the {max} a study may have: split it or shorten the sweeps")]
     TooLarge {
@@ -139,6 +152,23 @@ pub enum StudyError {
         /// The limit.
         max: usize,
     },
+}
+
+/// Whether two dotted keys set the same value or one a part of the other's
+/// (`environment.wind[0]` and `environment.wind[0].seed`), their spellings aside.
+fn keys_overlap(a: &str, b: &str) -> bool {
+    let norm = |k: &str| k.replace(' ', "");
+    let (a, b) = (norm(a), norm(b));
+    let (short, long) = if a.len() <= b.len() {
+        (&a, &b)
+    } else {
+        (&b, &a)
+    };
+    long.starts_with(short.as_str())
+        && matches!(
+            long.as_bytes().get(short.len()),
+            None | Some(b'.') | Some(b'[')
+        )
 }
 
 /// One run of a study.
@@ -308,6 +338,12 @@ impl Study {
                 }
             }
         }
+        let mut set_by: Vec<(String, String)> = def
+            .sweep
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.key.clone(), format!("sweep[{i}]")))
+            .collect();
         if let Some(d) = &def.dispersion {
             for (key, value) in d.draw(0) {
                 if let Err(e) = base.with(&key, value) {
@@ -315,6 +351,17 @@ impl Study {
                         return Err(StudyError::DisperseKey(e));
                     }
                 }
+                set_by.push((key, "disperse".to_string()));
+            }
+        }
+        for (j, (key, by)) in set_by.iter().enumerate() {
+            if let Some((other, first)) = set_by[..j].iter().find(|(k, _)| keys_overlap(k, key)) {
+                return Err(StudyError::KeyTwice {
+                    key: other.clone(),
+                    first: first.clone(),
+                    second: by.clone(),
+                    other: key.clone(),
+                });
             }
         }
         let points = match def.mode {
