@@ -52,3 +52,31 @@ fn a_key_set_twice_by_a_study_is_refused_naming_it() {
     );
     assert!(study_from_text(&text, Path::new("."), "s.toml", &no_files).is_ok());
 }
+
+/// N5: a rail acceleration of 1e18 m/s^2 commanded every 1000 s never takes the mass past the
+/// rail's end (0.041 m); before, it reached 0.1 m and the run ended normally.
+#[test]
+fn an_absurd_rail_acceleration_keeps_the_mass_on_the_rail() {
+    use samara::column::Column;
+    let s = samara::scenario::Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(&[
+            "vehicle.moving_mass_fraction=0.4",
+            "initial.z_m=30",
+            "run.ground_altitude_m=0",
+            "run.duration_s=120",
+            "run.output_interval_s=0.01",
+            "integrator.rtol=1e-7",
+            "integrator.atol=1e-7",
+            r#"controller={kind="predictive", target_x_m=1e6, target_y_m=3, max_rail_accel_m_s2=1e18, start_s=0, sample_rate_hz=0.001}"#,
+        ])
+        .unwrap();
+    let run = samara::simulation::simulate(&s).unwrap();
+    let rail = run.trajectory.column(Column::S).unwrap();
+    let far = rail.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let near = rail.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(
+        near >= -1e-12 && far <= 0.041 + 1e-12,
+        "s in [{near}, {far}]"
+    );
+}

@@ -58,8 +58,16 @@ impl RailServo {
     /// Plans the move from the current state at `t_start` towards `command` (m, clamped to
     /// the travel), and advances the servo's state to `t_end` along it. Returns the law of
     /// the mass on [t_start, t_end].
+    ///
+    /// A plan whose phases round-off cannot represent (an acceleration so large that a phase
+    /// is shorter than the spacing of floating-point times at `t_start`), and which would
+    /// therefore leave the travel, is replaced by holding the mass where it is: whatever the
+    /// limits, the position never leaves [0, travel].
     pub fn command(&mut self, t_start: f64, t_end: f64, command: f64) -> MassLaw {
-        let law = plan(self.limits, t_start, self.s, self.v, command);
+        let mut law = plan(self.limits, t_start, self.s, self.v, command);
+        if !stays_on_rail(&law, self.limits.travel_m, t_end) {
+            law = MassLaw::hold(self.s);
+        }
         let (s, v) = law.eval(t_end, 0.0, 0.0);
         // round-off never walks the state out of the travel or over the speed limit
         let l = self.limits;
@@ -67,6 +75,45 @@ impl RailServo {
         self.v = v.clamp(-l.max_speed_m_s, l.max_speed_m_s);
         law
     }
+}
+
+/// Whether `law` keeps the mass within [0, `travel`] (to 1e-9 of it) from its start to `t_end`:
+/// the position at every phase's end, at every turning point inside a phase and at `t_end`,
+/// in the arithmetic of [`MassLaw::eval`].
+fn stays_on_rail(law: &MassLaw, travel: f64, t_end: f64) -> bool {
+    let MassLaw::Phased {
+        t0,
+        s0,
+        v0,
+        accel,
+        until,
+    } = *law
+    else {
+        return true;
+    };
+    let tol = 1e-9 * travel.max(1e-3);
+    let on = |s: f64| s.is_finite() && (-tol..=travel + tol).contains(&s);
+    let (mut s, mut v, mut from) = (s0, v0, t0);
+    if !on(s) {
+        return false;
+    }
+    for (a, end) in accel.into_iter().zip(until) {
+        let dt = (t_end.min(end) - from).max(0.0);
+        // a turning point inside the phase: the mass's farthest position in it
+        if a != 0.0 && v * a < 0.0 && -v / a < dt {
+            let tv = -v / a;
+            if !on(s + v * tv + 0.5 * a * tv * tv) {
+                return false;
+            }
+        }
+        s += v * dt + 0.5 * a * dt * dt;
+        v += a * dt;
+        from = from.max(end);
+        if !on(s) {
+            return false;
+        }
+    }
+    on(s + v * (t_end - from).max(0.0))
 }
 
 /// The time-optimal rest-to-rest-or-moving plan from (s0, v0) at t0 to rest at `command`.
@@ -151,6 +198,31 @@ mod tests {
         // it first goes on to where braking stops it: 0.02 + 0.03^2 / 1.0
         let (s, _) = law.eval(0.06, 0.0, 0.0);
         assert!((s - 0.0209).abs() < 1e-12, "{s}");
+    }
+
+    /// Issue 28, N5: an acceleration of 1e18 m/s^2 sampled every 1000 s makes phases shorter
+    /// than the spacing of times at t = 3.4 s; the mass still never leaves the rail.
+    #[test]
+    fn an_absurd_acceleration_never_takes_the_mass_off_the_rail() {
+        let l = RailLimits {
+            travel_m: 0.041,
+            max_speed_m_s: 0.1,
+            max_accel_m_s2: 1e18,
+        };
+        for start in [0.0, 3.4263, 1e3, 1e6] {
+            let mut servo = RailServo::new(l, 0.0);
+            for (k, c) in [0.041, 0.0, 0.03, 0.041, 0.01].into_iter().enumerate() {
+                let (t0, t1) = (start + 1000.0 * k as f64, start + 1000.0 * (k + 1) as f64);
+                let law = servo.command(t0, t1, c);
+                for j in 0..=1000 {
+                    let t = t0 + (t1 - t0) * (j as f64 / 1000.0).powi(3);
+                    let (s, _) = law.eval(t, 0.0, 0.0);
+                    assert!((-1e-12..=0.041 + 1e-12).contains(&s), "s = {s} at {t}");
+                }
+                let (s, v) = servo.state();
+                assert!((0.0..=0.041).contains(&s) && v.abs() <= 0.1);
+            }
+        }
     }
 
     proptest! {
