@@ -170,7 +170,22 @@ impl Default for SensorsSpec {
 
 impl SensorsSpec {
     /// Checks every value, naming its key (`sensors.gnss.rate_hz`).
+    ///
+    /// With `kind = "perfect"` the controller reads the exact state and nothing else, so any
+    /// other key given a value other than its default is refused (it would change nothing),
+    /// naming the first such key.
     pub fn validate(&self) -> Result<(), InvalidValue> {
+        if self.kind == SensorKind::Perfect {
+            let given = serde_json::to_value(self).unwrap_or_default();
+            let default = serde_json::to_value(Self::default()).unwrap_or_default();
+            if let Some((key, value)) = first_difference(&given, &default, "sensors") {
+                return Err(InvalidValue {
+                    key,
+                    value,
+                    allowed: "its default with sensors.kind = \"perfect\" (the exact state: no noise, bias, rate or seed is read); set sensors.kind = \"realistic\" first".into(),
+                });
+            }
+        }
         crate::limits::seed("sensors.seed", self.seed)?;
         self.gyro.channel().validate("sensors.gyro")?;
         self.magnetometer
@@ -182,6 +197,28 @@ impl SensorsSpec {
         finite_at_least("sensors.gnss.horizontal_sd_m", g.horizontal_sd_m, 0.0)?;
         finite_at_least("sensors.gnss.vertical_sd_m", g.vertical_sd_m, 0.0)?;
         finite_at_least("sensors.gnss.velocity_sd_m_s", g.velocity_sd_m_s, 0.0)
+    }
+}
+
+/// The first leaf (by key order) where value trees `a` and `b` differ: its dotted key under
+/// `prefix` and `a`'s value there, as text.
+fn first_difference(
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    prefix: &str,
+) -> Option<(String, String)> {
+    match (a, b) {
+        (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
+            x.iter().find_map(|(k, v)| {
+                let key = format!("{prefix}.{k}");
+                match y.get(k) {
+                    Some(w) => first_difference(v, w, &key),
+                    None => Some((key, v.to_string())),
+                }
+            })
+        }
+        _ if a == b => None,
+        _ => Some((prefix.to_string(), a.to_string())),
     }
 }
 

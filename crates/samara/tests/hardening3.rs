@@ -80,3 +80,83 @@ fn an_absurd_rail_acceleration_keeps_the_mass_on_the_rail() {
         "s in [{near}, {far}]"
     );
 }
+
+/// N15: keys that do nothing are refused, one rule per kind-tagged table: noise settings
+/// (and seeds, rates) under perfect sensing, and a law's settings on a controller of another
+/// law; each names the key. The same keys are taken where they are read.
+#[test]
+fn keys_that_do_nothing_in_sensors_and_controllers_are_refused() {
+    use samara::scenario::Scenario;
+    let guided = |controller: &str| {
+        Scenario::preset("baseline").unwrap().with_overrides(&[
+            "vehicle.moving_mass_fraction=0.4",
+            "initial.z_m=30",
+            "run.ground_altitude_m=0",
+            &format!("controller={controller}"),
+        ])
+    };
+    let key_of = |e: samara::scenario::ScenarioError| match e {
+        samara::scenario::ScenarioError::Key { key, .. } => key,
+        samara::scenario::ScenarioError::Invalid(v) => v.key,
+    };
+    let mpc = r#"{kind="mpc", target_x_m=3.0, target_y_m=-2.0}"#;
+    for (set, key) in [
+        (
+            "sensors.gnss.horizontal_sd_m=50",
+            "sensors.gnss.horizontal_sd_m",
+        ),
+        ("sensors.seed=4", "sensors.seed"),
+        ("sensors.gyro.rate_hz=100", "sensors.gyro.rate_hz"),
+    ] {
+        let s = guided(mpc).unwrap();
+        assert_eq!(key_of(s.with_overrides(&[set]).unwrap_err()), key, "{set}");
+        // read by realistic sensors
+        s.with_overrides(&["sensors.kind=realistic", set]).unwrap();
+    }
+    for (controller, key) in [
+        (
+            r#"{kind="passive", target_x_m=3.0, target_y_m=-2.0, hold_s=2.0}"#,
+            "controller.hold_s",
+        ),
+        (
+            r#"{kind="passive", target_x_m=3.0, target_y_m=-2.0, full_pulse_distance_m=2.0}"#,
+            "controller.full_pulse_distance_m",
+        ),
+        (
+            r#"{kind="predictive", target_x_m=3.0, target_y_m=-2.0, rest_s=2.0}"#,
+            "controller.rest_s",
+        ),
+        (
+            r#"{kind="mpc", target_x_m=3.0, target_y_m=-2.0, deadband_m=0.2}"#,
+            "controller.deadband_m",
+        ),
+        (
+            r#"{kind="phase-pulse", target_x_m=3.0, target_y_m=-2.0, replan_s=2.0}"#,
+            "controller.replan_s",
+        ),
+    ] {
+        let e = guided(controller).unwrap_err();
+        assert_eq!(key_of(e.clone()), key, "{controller}: {e}");
+        assert!(!e.to_string().contains("Passive"), "{e}");
+    }
+    // read by their own law
+    guided(r#"{kind="phase-pulse", target_x_m=3.0, target_y_m=-2.0, hold_s=2.0, deadband_m=0.2}"#)
+        .unwrap();
+    guided(r#"{kind="predictive", target_x_m=3.0, target_y_m=-2.0, phase_offset_deg=10.0}"#)
+        .unwrap();
+    guided(r#"{kind="mpc", target_x_m=3.0, target_y_m=-2.0, replan_s=2.0}"#).unwrap();
+}
+
+/// N12: a controller refused for want of a moving mass names its kind as a file spells it.
+#[test]
+fn a_refused_controller_kind_is_named_as_files_spell_it() {
+    let e = samara::scenario::Scenario::preset("reduced")
+        .unwrap()
+        .with_overrides(&[r#"controller={kind="predictive", target_x_m=1.0, target_y_m=0.0}"#])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("\"predictive\"") && !e.contains("Predictive"),
+        "{e}"
+    );
+}

@@ -91,6 +91,85 @@ pub struct ControllerSpec {
     pub rollout_rtol: Option<f64>,
 }
 
+/// A kind's name as a file spells it (`phase-pulse`).
+pub fn kind_name(kind: ControllerKind) -> &'static str {
+    match kind {
+        ControllerKind::PhasePulse => "phase-pulse",
+        ControllerKind::Predictive => "predictive",
+        ControllerKind::Passive => "passive",
+        ControllerKind::Mpc => "mpc",
+    }
+}
+
+impl ControllerSpec {
+    /// The first setting given (different from its default) that the law of `kind` does
+    /// not read: `(key, value, the kinds that read it)`. The settings of one law only:
+    /// `full_pulse_distance_m`, `hold_s`, `rest_s` (phase-pulse), `deadband_m`,
+    /// `phase_offset_deg` (phase-pulse, predictive), `model`, `replan_s`, `rollout_rtol`
+    /// (mpc).
+    pub fn unread_setting(&self) -> Option<(&'static str, String, &'static str)> {
+        use ControllerKind::*;
+        let d = PhasePulseParams::default();
+        let num = |x: f64| crate::validate::compact(x);
+        let pulse = "phase-pulse controllers";
+        let aimed = "phase-pulse and predictive controllers";
+        let planner = "mpc controllers";
+        let settings: [(
+            &'static str,
+            Option<String>,
+            &[ControllerKind],
+            &'static str,
+        ); 8] = [
+            (
+                "full_pulse_distance_m",
+                (self.full_pulse_distance_m != d.full_pulse_distance_m)
+                    .then(|| num(self.full_pulse_distance_m)),
+                &[PhasePulse],
+                pulse,
+            ),
+            (
+                "hold_s",
+                (self.hold_s != d.hold_s).then(|| num(self.hold_s)),
+                &[PhasePulse],
+                pulse,
+            ),
+            (
+                "rest_s",
+                (self.rest_s != d.rest_s).then(|| num(self.rest_s)),
+                &[PhasePulse],
+                pulse,
+            ),
+            (
+                "deadband_m",
+                (self.deadband_m != d.deadband_m).then(|| num(self.deadband_m)),
+                &[PhasePulse, Predictive],
+                aimed,
+            ),
+            (
+                "phase_offset_deg",
+                self.phase_offset_deg.map(num),
+                &[PhasePulse, Predictive],
+                aimed,
+            ),
+            (
+                "model",
+                self.model
+                    .map(|m| serde_json::to_string(&m).unwrap_or_default()),
+                &[Mpc],
+                planner,
+            ),
+            ("replan_s", self.replan_interval_s.map(num), &[Mpc], planner),
+            ("rollout_rtol", self.rollout_rtol.map(num), &[Mpc], planner),
+        ];
+        settings
+            .into_iter()
+            .find_map(|(key, given, readers, who)| match given {
+                Some(v) if !readers.contains(&self.kind) => Some((key, v, who)),
+                _ => None,
+            })
+    }
+}
+
 /// The `mpc` planner's replanning interval when the scenario gives none (s).
 pub const DEFAULT_REPLAN_S: f64 = 3.0;
 /// The `mpc` planner's rollout tolerance when the scenario gives none.
@@ -197,7 +276,19 @@ impl ControllerSpec {
     }
 
     /// Checks the values against a rail of length `rail_end` (m), naming keys `controller.*`.
+    /// A setting the law of `kind` does not read ([`ControllerSpec::unread_setting`]) is
+    /// refused: it would change nothing.
     pub fn validate(&self, rail_end: f64) -> Result<(), InvalidValue> {
+        if let Some((key, value, readers)) = self.unread_setting() {
+            return Err(InvalidValue {
+                key: format!("controller.{key}"),
+                value,
+                allowed: format!(
+                    "absent for a {} controller, which does not read it (only {readers} do); set controller.kind first",
+                    kind_name(self.kind)
+                ),
+            });
+        }
         finite("controller.target_x_m", self.target_x_m)?;
         finite("controller.target_y_m", self.target_y_m)?;
         finite("controller.known_wind_m_s[0]", self.known_wind_m_s[0])?;

@@ -810,7 +810,7 @@ impl Scenario {
             if !ok {
                 return Err(InvalidValue {
                     key: "controller.kind".into(),
-                    value: format!("{:?}", c.kind),
+                    value: format!("\"{}\"", controller::kind_name(c.kind)),
                     allowed: "a controller needs a moving mass: formulation \"thesis\" or \"rigid-body\" and actuator.kind = \"none\" (the controller drives the mass)".into(),
                 });
             }
