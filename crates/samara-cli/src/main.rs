@@ -361,7 +361,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let (spec, mut scenario) = study::case_of(&study_dir, case)?;
             let out =
                 out.unwrap_or_else(|| study_dir.join("rerun").join(format!("case-{case:06}")));
-            run_folder::prepare(&out, true)?;
+            let _folder = run_folder::prepare(&out, true)?;
             // full output even for a study that wrote none (its scenario.toml says so)
             if let Some(dt) = flight::full_output(&mut scenario) {
                 if say > Verbosity::Quiet {
@@ -384,7 +384,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Reproduce { out } => {
-            run_folder::prepare(&out, true)?;
+            let _folder = run_folder::prepare(&out, true)?;
             reproduce::reproduce(&out)?;
             Ok(ExitCode::SUCCESS)
         }
@@ -411,7 +411,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             )?;
             let out = out.unwrap_or_else(|| run_folder::default_for(&s.name));
             // the folder is checked (and taken) before the flight, so a bad one costs nothing
-            run_folder::prepare(&out, force)?;
+            let _folder = run_folder::prepare(&out, force)?;
             // samples stream to the files as they are computed: memory stays flat
             let flown =
                 flight::fly(&out, &s, &inputs, &[], &[])?.map_err(|e| InputError(e.to_string()))?;

@@ -97,7 +97,7 @@ fn load(path: &Path) -> Result<(String, Problem, Solver)> {
 pub fn run(file: &Path, out: &Path) -> Result<String> {
     let (name, problem, solver) = load(file)?;
     // a folder that cannot be used fails before any flight, naming it (exit code 2)
-    crate::run_folder::prepare(out, true)?;
+    let _folder = crate::run_folder::prepare(out, true)?;
     let outcome = problem
         .solve(&solver)
         .map_err(|e| InputError(format!("{}: {e}", file.display())))?;

@@ -16,7 +16,7 @@ use crate::scenario_file::InputError;
 /// returns one line per fraction.
 pub fn run(base: &Scenario, grid: &ReachGrid, fractions: &[f64], out: &Path) -> Result<String> {
     // a folder that cannot be used fails before any flight, naming it (exit code 2)
-    crate::run_folder::prepare(out, true)?;
+    let _folder = crate::run_folder::prepare(out, true)?;
     let mut sets: Vec<(f64, Reach)> = Vec::new();
     for &f in fractions {
         let s = base

@@ -29,12 +29,21 @@ pub fn default_for(scenario_name: &str) -> PathBuf {
     Path::new("out").join(safe)
 }
 
-/// Makes `dir` ready to receive files: it must be a folder (or not exist yet) that can be
-/// created and written; unless `replace`, it must not already hold anything.
+/// An output folder taken by this process: no other samara process can take it until this
+/// is dropped (an exclusive lock on the folder itself, so it leaves no file behind).
+#[derive(Debug)]
+#[must_use = "the folder is taken only while this is held"]
+pub struct TakenFolder {
+    _lock: Option<fs::File>,
+}
+
+/// Makes `dir` ready to receive files and takes it: it must be a folder (or not exist yet)
+/// that can be created and written, that no other samara process is writing into; unless
+/// `replace`, it must not already hold anything. Hold the result while writing.
 ///
 /// # Errors
 /// An [`InputError`] naming the folder.
-pub fn prepare(dir: &Path, replace: bool) -> Result<()> {
+pub fn prepare(dir: &Path, replace: bool) -> Result<TakenFolder> {
     let shown = dir.display();
     if let Ok(meta) = fs::metadata(dir) {
         if !meta.is_dir() {
@@ -43,6 +52,11 @@ pub fn prepare(dir: &Path, replace: bool) -> Result<()> {
             ))
             .into());
         }
+    }
+    fs::create_dir_all(dir)
+        .map_err(|e| InputError(format!("cannot create output folder `{shown}`: {e}")))?;
+    let taken = take(dir)?;
+    {
         let occupied = fs::read_dir(dir)
             .map_err(|e| InputError(format!("cannot read output folder `{shown}`: {e}")))?
             .next()
@@ -55,8 +69,6 @@ pub fn prepare(dir: &Path, replace: bool) -> Result<()> {
             .into());
         }
     }
-    fs::create_dir_all(dir)
-        .map_err(|e| InputError(format!("cannot create output folder `{shown}`: {e}")))?;
     let probe = dir.join(format!(".samara-write-check.{}", std::process::id()));
     fs::OpenOptions::new()
         .write(true)
@@ -65,7 +77,26 @@ pub fn prepare(dir: &Path, replace: bool) -> Result<()> {
         .map_err(|e| InputError(format!("cannot write into output folder `{shown}`: {e}")))?;
     fs::remove_file(&probe)
         .map_err(|e| InputError(format!("cannot write into output folder `{shown}`: {e}")))?;
-    Ok(())
+    Ok(taken)
+}
+
+/// Locks folder `dir` exclusively, or fails naming it if another process holds it. Where a
+/// folder cannot be opened as a file (not on Unix), it is not locked.
+fn take(dir: &Path) -> Result<TakenFolder> {
+    let Ok(file) = fs::File::open(dir) else {
+        return Ok(TakenFolder { _lock: None });
+    };
+    match file.try_lock() {
+        Ok(()) => Ok(TakenFolder { _lock: Some(file) }),
+        Err(fs::TryLockError::WouldBlock) => Err(InputError(format!(
+            "output folder `{}` is being written by another samara process; wait for it or \
+             give another --out",
+            dir.display()
+        ))
+        .into()),
+        // a file system without locks: go on unlocked, as before
+        Err(fs::TryLockError::Error(_)) => Ok(TakenFolder { _lock: None }),
+    }
 }
 
 /// Opens (creating it if absent) the lock file `path` of a study folder, for the caller to
