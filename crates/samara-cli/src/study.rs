@@ -88,10 +88,7 @@ pub fn from_text(text: &str, dir: &Path, origin: &str) -> Result<(Study, Vec<Inp
 /// checked against the stored fingerprint.
 pub fn case_of(dir: &Path, case: usize) -> Result<(RunSpec, samara::scenario::Scenario)> {
     let path = dir.join("study.json");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| InputError(format!("cannot read {}: {e}", path.display())))?;
-    let m: Manifest =
-        serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?;
+    let m = read_manifest(&path)?;
     let Some(def) = m.definition else {
         return input_error(format!(
             "{} does not hold its study definition (written by an older samara): run the case from its study file",
@@ -191,6 +188,18 @@ struct Taken {
 /// or checks that the one there is the same study: a changed definition is refused without
 /// `--resume`, and with it grows the folder (recorded in `earlier`).
 fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
+    if out.exists() && !out.is_dir() {
+        return input_error(format!(
+            "output folder `{}` exists and is not a folder; give another --out",
+            out.display()
+        ));
+    }
+    // checked again under the lock below; here so a refused folder gets no lock files
+    if out.is_dir() && !out.join("study.json").exists() {
+        if let Some(first) = foreign_entry(out)? {
+            return no_study_here(out, &first);
+        }
+    }
     std::fs::create_dir_all(out).map_err(|e| {
         InputError(format!(
             "cannot create the output folder {}: {e}",
@@ -226,8 +235,7 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
     };
     let manifest_path = out.join("study.json");
     if manifest_path.exists() {
-        let old: Manifest = serde_json::from_str(&std::fs::read_to_string(&manifest_path)?)
-            .with_context(|| format!("reading {}", manifest_path.display()))?;
+        let old = read_manifest(&manifest_path)?;
         // an input file edited since the study began would mix two wings in one study
         for f in old.definition.iter().flat_map(|d| &d.inputs) {
             let now = f.current_hash();
@@ -295,6 +303,11 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
             manifest.earlier = old.earlier;
         }
     } else {
+        // no study here yet: the folder must hold nothing but the locks (a folder of other
+        // files, or a study whose study.json was lost, is not written into)
+        if let Some(first) = foreign_entry(out)? {
+            return no_study_here(out, &first);
+        }
         write_atomic(
             &manifest_path,
             serde_json::to_string_pretty(&manifest)?.as_bytes(),
@@ -311,6 +324,39 @@ fn take_folder(study: &Study, out: &Path, opts: &Options) -> Result<Taken> {
         exclusive,
         earlier: manifest.earlier,
     })
+}
+
+/// Reads a study folder's `study.json`; unreadable or corrupt, an [`InputError`] naming it.
+fn read_manifest(path: &Path) -> Result<Manifest> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| InputError(format!("cannot read {}: {e}", path.display())))?;
+    serde_json::from_str(&text).map_err(|e| {
+        InputError(format!(
+            "{} is not a study record samara can read ({e}); it may be damaged: choose another --out, or rerun the study from its file",
+            path.display()
+        ))
+        .into()
+    })
+}
+
+/// The refusal of folder `out`, which holds `first` but no study.
+fn no_study_here<T>(out: &Path, first: &str) -> Result<T> {
+    input_error(format!(
+        "{} holds `{first}` but no study.json: it is not a study folder (or its study.json was lost); choose another --out",
+        out.display()
+    ))
+}
+
+/// The first entry of folder `out` other than the study locks and temporary files (by name).
+fn foreign_entry(out: &Path) -> Result<Option<String>> {
+    let mut names: Vec<String> = std::fs::read_dir(out)
+        .map_err(|e| InputError(format!("cannot read {}: {e}", out.display())))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != ".lock" && n != ".study.lock" && !crate::output::is_temp(n))
+        .collect();
+    names.sort();
+    Ok(names.into_iter().next())
 }
 
 /// Moves the runs (`runs/`) and tables of the definition the study grew from (the last of
@@ -431,7 +477,16 @@ fn read_summary(dir: &Path) -> Result<Option<Value>> {
         Ok(text) => Ok(Some(
             serde_json::from_str(&text).with_context(|| format!("reading {}", path.display()))?,
         )),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        // no run there, or something else in the run folder's place (the run then fails
+        // when its folder is made, naming it)
+        Err(e)
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory
+            ) =>
+        {
+            Ok(None)
+        }
         Err(e) => Err(e).with_context(|| format!("reading {}", path.display())),
     }
 }

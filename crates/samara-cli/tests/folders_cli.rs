@@ -83,3 +83,93 @@ fn two_runs_into_one_new_folder_never_both_write_it() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A two-run study of short flights named `name`.
+fn tiny_study(dir: &std::path::Path, name: &str) -> std::path::PathBuf {
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(
+        &path,
+        format!(
+            "name = \"{name}\"\npreset = \"baseline\"\nset = [\"run.duration_s=0.2\"]\n\
+             [[sweep]]\nkey = \"vehicle.mass_kg\"\nvalues = [0.00013, 0.00014]\n"
+        ),
+    )
+    .unwrap();
+    path
+}
+
+/// N8 and N16: a folder with files but no `study.json` (one that was lost, or a folder of
+/// other files) is not written into: exit 2 naming it, and no `study.json` is written there.
+#[test]
+fn a_folder_with_files_but_no_study_is_refused_and_left_as_it_was() {
+    let dir = scratch("folders-nostudy");
+    let (a, b) = (tiny_study(&dir, "a"), tiny_study(&dir, "b"));
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    let (code, err) = samara(&["sweep", a.to_str().unwrap(), "--out", o, "-q"]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_file(out.join("study.json")).unwrap();
+    for extra in [
+        &[][..],
+        &["--resume"][..],
+        &["--summaries-only", "--resume"][..],
+    ] {
+        let mut args = vec!["sweep", b.to_str().unwrap(), "--out", o];
+        args.extend_from_slice(extra);
+        let (code, err) = samara(&args);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains("no study.json") && err.contains(o), "{err}");
+        assert!(
+            !out.join("study.json").exists(),
+            "{extra:?}: study.json rewritten"
+        );
+    }
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("notes.txt"), "mine").unwrap();
+    let (code, err) = samara(&[
+        "sweep",
+        a.to_str().unwrap(),
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("notes.txt"), "{err}");
+    assert_eq!(std::fs::read_dir(&other).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// N16: a damaged `study.json` is bad input (exit 2 naming it) for `rerun` and `sweep
+/// --resume`; `--out` naming a file says so.
+#[test]
+fn a_damaged_study_record_and_a_file_for_a_folder_exit_2_naming_them() {
+    let dir = scratch("folders-damaged");
+    let a = tiny_study(&dir, "a");
+    let out = dir.join("out");
+    let o = out.to_str().unwrap();
+    let (code, err) = samara(&["sweep", a.to_str().unwrap(), "--out", o, "-q"]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::write(out.join("study.json"), "{ not json").unwrap();
+    for args in [
+        vec!["rerun", o, "0", "--out", dir.join("re").to_str().unwrap()],
+        vec!["sweep", a.to_str().unwrap(), "--out", o, "--resume"],
+    ] {
+        let (code, err) = samara(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("study.json"), "{err}");
+    }
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let (code, err) = samara(&[
+        "sweep",
+        a.to_str().unwrap(),
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("is not a folder") && !err.contains("os error"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -381,9 +381,11 @@ fn stale_temporary_files_go_on_resume_and_an_io_error_stops_the_study() {
         ),
     );
     let out = many.join("out");
-    std::fs::create_dir_all(out.join("runs")).unwrap();
+    // the folder is the study's (its last run flown as a shard; a folder with files but no
+    // study.json is refused), then a file takes run 1's place
+    assert_eq!(status(&mut sweep(&s, &out, &["--shard", "59/60"])).0, 0);
     std::fs::write(out.join("runs/run-0001"), "not a folder").unwrap();
-    let (code, err) = status(&mut sweep(&s, &out, &[]));
+    let (code, err) = status(&mut sweep(&s, &out, &["--resume"]));
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("stopped at the first error"), "{err}");
     let finished = std::fs::read_dir(out.join("runs"))

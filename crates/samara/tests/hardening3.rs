@@ -9,8 +9,8 @@ fn no_files(_key: &str, path: &Path) -> Result<String, String> {
     Err(format!("no file {}", path.display()))
 }
 
-/// A key swept twice, swept and dispersed, or swept whole and in part, is refused before any
-/// run, naming the key and both places that set it.
+/// A key swept twice, or swept and dispersed, is refused before any run, naming the key and
+/// both places that set it.
 #[test]
 fn a_key_set_twice_by_a_study_is_refused_naming_it() {
     let sweep = |key: &str| format!("[[sweep]]\nkey = \"{key}\"\nvalues = [4.0, 5.0]\n");
@@ -28,14 +28,6 @@ fn a_key_set_twice_by_a_study_is_refused_naming_it() {
             format!("{}{}", disperse("actuator.t1_s"), sweep("actuator.t1_s")),
             "actuator.t1_s",
             "disperse",
-        ),
-        (
-            format!(
-                "[[sweep]]\nkey = \"actuator\"\nvalues = [{{kind = \"none\"}}]\n{}",
-                sweep("actuator.t1_s")
-            ),
-            "actuator",
-            "sweep[1]",
         ),
     ] {
         let text = format!("{head}{body}");

@@ -129,8 +129,8 @@ pub enum StudyError {
     /// A dispersed key that names no scenario key.
     #[error("disperse key: {0}")]
     DisperseKey(ScenarioError),
-    /// Two sweeps or dispersions that set the same scenario key (or one a part of the
-    /// other's): the table would show one value while the flight used the other.
+    /// Two sweeps or dispersions that set the same scenario key: the table would show one
+    /// value while the flight used the other.
     #[error("key `{key}` is set by {first} and again by {second} (`{other}`): a run can fly only one value; keep one of them")]
     KeyTwice {
         /// The key.
@@ -139,7 +139,7 @@ pub enum StudyError {
         first: String,
         /// What sets it again (`sweep[1]`, `disperse`).
         second: String,
-        /// The key the second one names (the same, or a part or a whole of it).
+        /// The key as the second one spells it.
         other: String,
     },
     /// More runs than [`MAX_RUNS`].
@@ -154,21 +154,11 @@ pub enum StudyError {
     },
 }
 
-/// Whether two dotted keys set the same value or one a part of the other's
-/// (`environment.wind[0]` and `environment.wind[0].seed`), their spellings aside.
+/// Whether two dotted keys name the same value, their spellings (spaces) aside. (A table and
+/// a key inside it may both be swept: the later one refines the earlier one's table.)
 fn keys_overlap(a: &str, b: &str) -> bool {
     let norm = |k: &str| k.replace(' ', "");
-    let (a, b) = (norm(a), norm(b));
-    let (short, long) = if a.len() <= b.len() {
-        (&a, &b)
-    } else {
-        (&b, &a)
-    };
-    long.starts_with(short.as_str())
-        && matches!(
-            long.as_bytes().get(short.len()),
-            None | Some(b'.') | Some(b'[')
-        )
+    norm(a) == norm(b)
 }
 
 /// One run of a study.
@@ -354,16 +344,6 @@ impl Study {
                 set_by.push((key, "disperse".to_string()));
             }
         }
-        for (j, (key, by)) in set_by.iter().enumerate() {
-            if let Some((other, first)) = set_by[..j].iter().find(|(k, _)| keys_overlap(k, key)) {
-                return Err(StudyError::KeyTwice {
-                    key: other.clone(),
-                    first: first.clone(),
-                    second: by.clone(),
-                    other: key.clone(),
-                });
-            }
-        }
         let points = match def.mode {
             Mode::Zip => {
                 let n = def.sweep.first().map_or(1, |s| s.values.len());
@@ -403,6 +383,16 @@ impl Study {
                         }
                     ),
                     max: MAX_RUNS,
+                });
+            }
+        }
+        for (j, (key, by)) in set_by.iter().enumerate() {
+            if let Some((other, first)) = set_by[..j].iter().find(|(k, _)| keys_overlap(k, key)) {
+                return Err(StudyError::KeyTwice {
+                    key: other.clone(),
+                    first: first.clone(),
+                    second: by.clone(),
+                    other: key.clone(),
                 });
             }
         }
