@@ -49,7 +49,8 @@ pub fn parse_overrides(sets: &[String]) -> Result<Vec<(String, Value)>, InputErr
                 Ok((k.to_string(), value))
             }
             None => Err(InputError::new(format!(
-                "--set `{s}`: expected section.key=value"
+                "--set `{}`: expected section.key=value",
+                crate::validate::shortened(s, 120)
             ))),
         })
         .collect()

@@ -2,9 +2,14 @@
 
 use thiserror::Error;
 
-/// A scenario value outside its allowed range.
+/// A scenario value outside its allowed range. Its message shows the value as
+/// [`shown_value`] does (a long number in exponent form, a long text cut).
 #[derive(Debug, Clone, Error, PartialEq)]
-#[error("invalid value for `{key}`: {value} (allowed: {allowed})")]
+#[error(
+    "invalid value for `{key}`: {} (allowed: {})",
+    shown_value(value),
+    shortened(allowed, 2000)
+)]
 pub struct InvalidValue {
     /// Full key path, e.g. `vehicle.mass_kg`.
     pub key: String,
@@ -31,6 +36,50 @@ pub fn compact(value: f64) -> String {
     } else {
         format!("{value}")
     }
+}
+
+/// A value's text as errors show it: a number written in more than 24 characters (301
+/// digits of `1e300`) in the exponent form of [`compact`], a text over 120 characters cut
+/// to its first 80 with its length.
+pub fn shown_value(value: &str) -> std::borrow::Cow<'_, str> {
+    if value.len() > 24 {
+        if let Ok(x) = value.parse::<f64>() {
+            if x.is_finite() {
+                return compact(x).into();
+            }
+        }
+    }
+    shortened(value, 120)
+}
+
+/// `text` if at most `max` characters long (bytes, rounded to a character), else its first
+/// `max` * 2 / 3 and how long it was: what an error echoes of a 100-kB input.
+pub fn shortened(text: &str, max: usize) -> std::borrow::Cow<'_, str> {
+    if text.len() <= max {
+        return text.into();
+    }
+    let mut end = max * 2 / 3;
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}… ({} characters)", &text[..end], text.len()).into()
+}
+
+/// A bound for an error message: the shortest decimal of at most 6 significant digits at or
+/// above `x` and within 1e-9 of it (`8.4263e-11`, not `8.426299999999999e-11`), so a value
+/// written as shown passes a `>=` check; `x` itself where none is.
+pub fn bound_at_or_above(x: f64) -> String {
+    if x.is_finite() && x > 0.0 {
+        for digits in 0..6 {
+            let text = format!("{x:.digits$e}");
+            if let Ok(y) = text.parse::<f64>() {
+                if y >= x && (y - x) <= 1e-9 * x {
+                    return compact(y);
+                }
+            }
+        }
+    }
+    compact(x)
 }
 
 /// The allowed relative tolerances of the integrator: below about 10 machine epsilons the
@@ -112,5 +161,31 @@ mod tests {
         let e = positive("integrator.rtol", -1e300).unwrap_err();
         assert_eq!(e.value, "-1e300");
         assert_eq!(compact(f64::INFINITY), "inf");
+    }
+
+    #[test]
+    fn errors_echo_long_values_short() {
+        let long = format!("{}", 1e300);
+        assert_eq!(long.len(), 301);
+        let e = InvalidValue {
+            key: "aero.rf_over_radius".into(),
+            value: long,
+            allowed: "[0, 1]".into(),
+        };
+        assert!(e.to_string().contains(": 1e300 (allowed"), "{e}");
+        let huge = "x".repeat(100_000);
+        let e = InvalidValue {
+            key: "k".into(),
+            value: huge.clone(),
+            allowed: huge,
+        };
+        let text = e.to_string();
+        assert!(
+            text.len() < 2000 && text.contains("100000 characters"),
+            "{text}"
+        );
+        assert_eq!(bound_at_or_above(1e-11 * 8.4263), "8.4263e-11");
+        assert!(bound_at_or_above(1e-11 * 8.4263).parse::<f64>().unwrap() >= 1e-11 * 8.4263);
+        assert_eq!(bound_at_or_above(3.4263e-11), "3.4263e-11");
     }
 }

@@ -152,3 +152,58 @@ fn a_refused_controller_kind_is_named_as_files_spell_it() {
         "{e}"
     );
 }
+
+fn error_of(sets: &[&str]) -> (String, String) {
+    let e = samara::scenario::Scenario::preset("baseline")
+        .unwrap()
+        .with_overrides(sets)
+        .unwrap_err();
+    let text = e.to_string();
+    let key = match e {
+        samara::scenario::ScenarioError::Key { key, .. } => key,
+        samara::scenario::ScenarioError::Invalid(v) => v.key,
+    };
+    (key, text)
+}
+
+/// N12: a wrong type inside a kind-tagged table names the key in it, not only the table;
+/// a malformed inline table says why it does not read.
+#[test]
+fn type_errors_inside_tagged_tables_name_the_key() {
+    for (set, key) in [
+        (
+            r#"environment.wind=[{kind="steady", velocity_m_s="east"}]"#,
+            "environment.wind[0].velocity_m_s",
+        ),
+        (
+            r#"events=[{kind="altitude", altitude_m="low"}]"#,
+            "events[0].altitude_m",
+        ),
+    ] {
+        let (k, text) = error_of(&[set]);
+        assert_eq!(k, key, "{text}");
+    }
+    let (k, text) = error_of(&[r#"controller={kind="mpc", target_x_m=3.0"#]);
+    assert_eq!(k, "controller", "{text}");
+    assert!(
+        text.contains("unclosed inline table") && !text.contains("ControllerSpec"),
+        "{text}"
+    );
+}
+
+/// N13: no 301-digit numbers and no 100-kB echoes in errors; derived bounds in short form.
+#[test]
+fn errors_show_numbers_short_and_long_values_cut() {
+    let mut s = samara::scenario::Scenario::preset("baseline").unwrap();
+    s.aero.rf_over_radius = 1e300;
+    let text = samara::simulation::simulate(&s).unwrap_err().to_string();
+    assert!(text.contains("1e300") && text.len() < 300, "{text}");
+    let big = "x".repeat(100_000);
+    let (_, text) = error_of(&[&format!("formulation={big}")]);
+    assert!(text.len() < 2500, "{} characters", text.len());
+    let (_, text) = error_of(&[
+        "vehicle.moving_mass_fraction=0.4",
+        r#"actuator={kind="case2", t1_s=8.4263, r_ub_m=0.02, ramp_up_s=1e-12, ramp_down_s=1.0, t2_after_t1_s=3.0}"#,
+    ]);
+    assert!(text.contains(">= 8.4263e-11 s"), "{text}");
+}

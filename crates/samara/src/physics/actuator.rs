@@ -265,7 +265,7 @@ fn resolvable(key: &str, duration: f64, start: f64) -> Result<(), InvalidValue> 
         &format!(
             ">= {} s: a move starting at t = {} s must last at least 1e-11 max(1, t) for the \
              integrator to resolve it",
-            crate::validate::compact(min),
+            crate::validate::bound_at_or_above(min),
             crate::validate::compact(start)
         ),
     )

@@ -311,7 +311,26 @@ pub fn parse_value(key: &str, text: &str) -> Result<Value, InvalidValue> {
             return Ok(v);
         }
     }
-    Ok(serde_json::from_str(text).unwrap_or_else(|_| Value::String(text.to_string())))
+    match serde_json::from_str(text) {
+        Ok(v) => Ok(v),
+        // an inline table or array that neither reads: say why, rather than take it as text
+        // (without a key, the key's own error says more)
+        Err(_) if !key.is_empty() && (text.starts_with('{') || text.starts_with('[')) => {
+            let why = toml::from_str::<toml::Table>(&format!("v = {text}"))
+                .err()
+                .map(|e| e.message().to_string())
+                .unwrap_or_default();
+            Err(InvalidValue {
+                key: key.to_string(),
+                value: text.to_string(),
+                allowed: format!(
+                    "a TOML value (an inline table `{{ kind = \"steady\" }}`, an array `[1.0, 2.0]`) or JSON; as TOML: {}",
+                    why.trim()
+                ),
+            })
+        }
+        Err(_) => Ok(Value::String(text.to_string())),
+    }
 }
 
 /// Fails naming the full key path of the first NaN or infinite number in `v` (they cannot be
@@ -361,6 +380,68 @@ fn reject_keys_of_no_actuator(tree: &Value) -> Result<(), ScenarioError> {
                 .into(),
         }),
     }
+}
+
+/// The full key of the entry at fault when deserialising `tree` failed at `path` and `path`
+/// names a kind-tagged table (a wind component, an event, the actuator, the controller),
+/// whose fields serde cannot name: the first key whose removal changes the error (it then
+/// deserialises, or misses that very key). None if `path` is no such table.
+fn culprit_in_tagged_table(tree: &Value, path: &serde_path_to_error::Path) -> Option<String> {
+    use serde_path_to_error::Segment;
+    let mut steps: Vec<(Option<&str>, Option<usize>)> = Vec::new();
+    let mut node = tree;
+    for seg in path.iter() {
+        match seg {
+            Segment::Map { key } => {
+                node = node.get(key.as_str())?;
+                steps.push((Some(key.as_str()), None));
+            }
+            Segment::Seq { index } => {
+                node = node.get(*index)?;
+                steps.push((None, Some(*index)));
+            }
+            _ => return None,
+        }
+    }
+    let table = node.as_object()?;
+    table.get("kind")?;
+    let original = serde_path_to_error::deserialize::<_, Scenario>(tree)
+        .err()?
+        .into_inner()
+        .to_string();
+    for k in table.keys().filter(|k| k.as_str() != "kind") {
+        let mut trial = tree.clone();
+        let mut at = &mut trial;
+        for (key, index) in &steps {
+            at = match (key, index) {
+                (Some(key), _) => at.get_mut(*key)?,
+                (None, Some(i)) => at.get_mut(*i)?,
+                _ => return None,
+            };
+        }
+        at.as_object_mut()?.remove(k);
+        let changed = match serde_path_to_error::deserialize::<_, Scenario>(&trial) {
+            Ok(_) => true,
+            Err(e) => {
+                let m = e.into_inner().to_string();
+                m != original && m.contains(&format!("missing field `{k}`"))
+            }
+        };
+        if changed {
+            return Some(format!("{path}.{k}"));
+        }
+    }
+    None
+}
+
+/// `message` with every word over 120 characters cut to its first 80 (with its length), and
+/// the whole at most 2000 characters.
+fn echo_cut(message: &str) -> String {
+    let words: Vec<String> = message
+        .split(' ')
+        .map(|w| crate::validate::shortened(w, 120).into_owned())
+        .collect();
+    crate::validate::shortened(&words.join(" "), 2000).into_owned()
 }
 
 /// A key as errors show it: the first 80 characters of a longer one, with how long it was.
@@ -530,11 +611,14 @@ impl Scenario {
     /// type; [`ScenarioError::Invalid`] for a value out of range.
     pub fn from_value(value: Value) -> Result<Self, ScenarioError> {
         reject_keys_of_no_actuator(&value)?;
-        let scenario: Scenario = serde_path_to_error::deserialize(value).map_err(|e| {
-            let key = e.path().to_string();
+        let scenario: Scenario = serde_path_to_error::deserialize(&value).map_err(|e| {
+            // inside a kind-tagged table serde names only the table: find the key at fault
+            let key =
+                culprit_in_tagged_table(&value, e.path()).unwrap_or_else(|| e.path().to_string());
             ScenarioError::Key {
-                key,
-                message: e.into_inner().to_string(),
+                key: shortened(&key),
+                // serde echoes the value it refused (a 100-kB string, say): keep its start
+                message: echo_cut(&e.into_inner().to_string()),
             }
         })?;
         scenario.validate()?;
@@ -612,7 +696,8 @@ impl Scenario {
                     message: "expected section.key=value".into(),
                 });
             };
-            pairs.push((k.trim(), parse_value(k.trim(), v)?));
+            let k = k.trim();
+            pairs.push((k, parse_value(k, v)?));
         }
         self.with_all(pairs)
     }

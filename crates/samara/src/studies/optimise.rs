@@ -101,7 +101,10 @@ pub struct Problem {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ProblemError {
     /// A value out of its range.
-    #[error("key `{key}`: {value} is out of range: {allowed}")]
+    #[error(
+        "key `{key}`: {} is out of range: {allowed}",
+        crate::validate::shown_value(value)
+    )]
     Invalid {
         /// The key.
         key: String,

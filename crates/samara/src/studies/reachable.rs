@@ -95,7 +95,7 @@ impl Reach {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ReachError {
     /// A bad grid value.
-    #[error("key `{key}`: {value} is out of range: {allowed}")]
+    #[error("key `{key}`: {} is out of range: {allowed}", crate::validate::compact(*value))]
     Invalid {
         /// The key.
         key: &'static str,
