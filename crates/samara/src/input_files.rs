@@ -78,33 +78,18 @@ fn prefixed(origin: &str, e: &dyn std::fmt::Display) -> String {
     }
 }
 
-/// Reads a wind table's text: CSV `at,vx,vy,vz` (a header line; `#` comments).
+/// Reads a wind table's text: CSV `at,vx,vy,vz` through [`crate::csv_table::read`] (the
+/// header required and checked, `#` comments and a byte-order mark skipped, every row read or
+/// the file refused naming the line).
 fn parse_wind_table(text: &str, path: &str, key: &str) -> Result<WindTable, InputError> {
-    let (mut at, mut v) = (Vec::new(), Vec::new());
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let nums: Vec<Result<f64, _>> = line.split(',').map(|c| c.trim().parse::<f64>()).collect();
-        match nums.as_slice() {
-            [Ok(a), Ok(x), Ok(y), Ok(z)] => {
-                at.push(*a);
-                v.push([*x, *y, *z]);
-            }
-            _ if at.is_empty() && i == 0 => {} // the header
-            _ => {
-                return Err(InputError {
-                    key: Some(key.to_string()),
-                    ..InputError::new(format!(
-                    "{key} = `{path}` line {}: expected four numbers `at,vx,vy,vz`, found `{line}`",
-                    i + 1
-                ))
-                })
-            }
-        }
-    }
-    Ok((at, v))
+    let rows = crate::csv_table::read(text, &["at", "vx", "vy", "vz"]).map_err(|e| InputError {
+        key: Some(key.to_string()),
+        ..InputError::new(format!("{key} = `{path}`: {e}"))
+    })?;
+    Ok(rows
+        .into_iter()
+        .map(|(_, v)| (v[0], [v[1], v[2], v[3]]))
+        .unzip())
 }
 
 type WindTable = (Vec<f64>, Vec<[f64; 3]>);

@@ -59,6 +59,8 @@ mod input_files;
 pub mod validate;
 // the bounds on every size-driven input (threads, cases, grid points, modes, depth)
 pub mod limits;
+// the one reader of the numeric CSV tables a scenario names (planforms, wind tables)
+pub mod csv_table;
 
 // flight, not yet moved into flight/: the integrator, the actuator seam, the SIMD lanes
 pub mod control;

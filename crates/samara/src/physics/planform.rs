@@ -59,53 +59,27 @@ pub struct Planform {
 impl Planform {
     /// Parses CSV text: comment lines starting with `#`, then the header `r_over_R,w_over_b`
     /// (required: a first row that does not parse is an error, never taken for a header),
-    /// then the data rows. A UTF-8 byte-order mark is skipped.
+    /// then the data rows. A UTF-8 byte-order mark is skipped. Read by
+    /// [`crate::csv_table::read`], the reader of every numeric table a scenario names.
     pub fn parse_csv(text: &str) -> Result<Self, PlanformError> {
-        Self::parse_rows(text, true)
+        let rows =
+            crate::csv_table::read(text, &["r_over_R", "w_over_b"]).map_err(|e| match e {
+                crate::csv_table::CsvError::Header { line, found, .. } => {
+                    PlanformError::Header { line, text: found }
+                }
+                crate::csv_table::CsvError::Row { line, found, .. } => {
+                    PlanformError::Malformed { line, text: found }
+                }
+                crate::csv_table::CsvError::NoHeader { .. } => PlanformError::TooShort(0),
+            })?;
+        Self::from_rows(rows.into_iter().map(|(line, v)| (line, v[0], v[1])))
     }
 
-    /// The rows of `text`, after the header if `with_header`.
-    fn parse_rows(text: &str, with_header: bool) -> Result<Self, PlanformError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    /// The table of `(line, r_over_R, w_over_b)` rows, checked.
+    fn from_rows(rows: impl IntoIterator<Item = (usize, f64, f64)>) -> Result<Self, PlanformError> {
         let mut r = Vec::new();
         let mut w = Vec::new();
-        let mut header_seen = !with_header;
-        for (i, raw) in text.lines().enumerate() {
-            let line = i + 1;
-            let t = raw.trim();
-            if t.is_empty() || t.starts_with('#') {
-                continue;
-            }
-            if !header_seen {
-                let names: Vec<String> = t.split(',').map(|c| c.trim().to_lowercase()).collect();
-                if names != ["r_over_r", "w_over_b"] {
-                    return Err(PlanformError::Header {
-                        line,
-                        text: t.to_string(),
-                    });
-                }
-                header_seen = true;
-                continue;
-            }
-            let mut cols = t.split(',').map(str::trim);
-            let (a, b) = match (cols.next(), cols.next(), cols.next()) {
-                (Some(a), Some(b), None) => (a, b),
-                _ => {
-                    return Err(PlanformError::Malformed {
-                        line,
-                        text: t.to_string(),
-                    })
-                }
-            };
-            let (ra, wb) = match (a.parse::<f64>(), b.parse::<f64>()) {
-                (Ok(x), Ok(y)) => (x, y),
-                _ => {
-                    return Err(PlanformError::Malformed {
-                        line,
-                        text: t.to_string(),
-                    })
-                }
-            };
+        for (line, ra, wb) in rows {
             if !ra.is_finite() || ra < 0.0 || r.last().is_some_and(|&p| ra <= p) {
                 return Err(PlanformError::OutOfRange {
                     line,
@@ -147,12 +121,13 @@ impl Planform {
                 ),
             });
         }
-        let text: String = r_over_r
-            .iter()
-            .zip(w_over_b)
-            .map(|(r, w)| format!("{r:?},{w:?}\n"))
-            .collect();
-        Self::parse_rows(&text, false)
+        Self::from_rows(
+            r_over_r
+                .iter()
+                .zip(w_over_b)
+                .enumerate()
+                .map(|(k, (&r, &w))| (k + 1, r, w)),
+        )
     }
 
     /// The default planform (parsed once per process).
