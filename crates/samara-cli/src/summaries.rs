@@ -21,6 +21,7 @@ use arrow_array::{
 use arrow_schema::{DataType, Field, Schema};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
+use parquet::file::properties::WriterProperties;
 use samara::study::value_text;
 use samara::summary_record::{COUNT_COLUMNS, FLOAT_COLUMNS};
 use serde_json::Value;
@@ -393,6 +394,29 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
         .build();
     let pq_tmp = out.join(format!(".summaries.parquet.{}.tmp", std::process::id()));
     let csv_tmp = out.join(format!(".summaries.csv.{}.tmp", std::process::id()));
+    let merged = write_merged(out, &ranges, disjoint, metadata, props, &pq_tmp, &csv_tmp);
+    if merged.is_err() {
+        // a full disk, say: no temporary file waits for the next resume
+        let _ = fs::remove_file(&pq_tmp);
+        let _ = fs::remove_file(&csv_tmp);
+    }
+    merged
+}
+
+/// [`merge`]'s writing: the parts' rows into `pq_tmp` and `csv_tmp`, renamed into place; every
+/// error names the file it was writing.
+fn write_merged(
+    out: &Path,
+    ranges: &[((u64, u64), PathBuf)],
+    disjoint: bool,
+    metadata: &[(&str, String)],
+    props: WriterProperties,
+    pq_tmp: &Path,
+    csv_tmp: &Path,
+) -> Result<usize> {
+    let (pq_final, csv_final) = (out.join("summaries.parquet"), out.join("summaries.csv"));
+    let writing =
+        |file: &Path, tmp: &Path| format!("writing {} (as {})", file.display(), tmp.display());
     let mut rows = 0usize;
     {
         // provenance on the Arrow schema too, so pyarrow's `schema.metadata` and pandas see it
@@ -406,17 +430,19 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
             .schema(),
             metadata,
         );
-        let mut pq = ArrowWriter::try_new(fs::File::create(&pq_tmp)?, schema.clone(), Some(props))?;
-        let mut csv = CsvBatches::create(&csv_tmp)?;
+        let pq_file = fs::File::create(pq_tmp).with_context(|| writing(&pq_final, pq_tmp))?;
+        let mut pq = ArrowWriter::try_new(pq_file, schema.clone(), Some(props))
+            .with_context(|| writing(&pq_final, pq_tmp))?;
+        let mut csv = CsvBatches::create(csv_tmp).with_context(|| writing(&csv_final, csv_tmp))?;
         let mut write = |b: &RecordBatch| -> Result<()> {
             let b = &conform(b, &schema)?;
-            pq.write(b)?;
-            csv.write(b)?;
+            pq.write(b).with_context(|| writing(&pq_final, pq_tmp))?;
+            csv.write(b).with_context(|| writing(&csv_final, csv_tmp))?;
             rows += b.num_rows();
             Ok(())
         };
         if disjoint {
-            for (_, p) in &ranges {
+            for (_, p) in ranges {
                 for b in read_batches(p)? {
                     write(&b)?;
                 }
@@ -425,7 +451,7 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
             // parts with and without the fingerprint column (an older samara's) side by side:
             // each in the merged table's columns first
             let mut batches = Vec::new();
-            for (_, p) in &ranges {
+            for (_, p) in ranges {
                 for b in read_batches(p)? {
                     batches.push(conform(&b, &schema)?);
                 }
@@ -442,18 +468,25 @@ pub fn merge(out: &Path, metadata: &[(&str, String)]) -> Result<usize> {
                 &UInt32Array::from(order),
             )?)?;
         }
-        let file = pq.into_inner()?;
-        let csv_file = csv.finish()?;
+        let file = pq
+            .into_inner()
+            .with_context(|| writing(&pq_final, pq_tmp))?;
+        let csv_file = csv.finish().with_context(|| writing(&csv_final, csv_tmp))?;
         if crate::output::durable() {
-            file.sync_all()?;
-            csv_file.sync_all()?;
+            file.sync_all()
+                .with_context(|| writing(&pq_final, pq_tmp))?;
+            csv_file
+                .sync_all()
+                .with_context(|| writing(&csv_final, csv_tmp))?;
         }
     }
-    fs::rename(&pq_tmp, out.join("summaries.parquet"))?;
+    fs::rename(pq_tmp, &pq_final)
+        .with_context(|| format!("renaming into {}", pq_final.display()))?;
     if rows <= 100_000 {
-        fs::rename(&csv_tmp, out.join("summaries.csv"))?;
+        fs::rename(csv_tmp, &csv_final)
+            .with_context(|| format!("renaming into {}", csv_final.display()))?;
     } else {
-        fs::remove_file(&csv_tmp)?;
+        fs::remove_file(csv_tmp)?;
     }
     Ok(rows)
 }
@@ -560,6 +593,37 @@ fn cell(c: &dyn Array, i: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 28, N9: a merge that fails for want of space (its temporary file on /dev/full)
+    /// names the file it was writing and leaves no temporary file.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_merge_on_a_full_disk_names_the_file_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("samara-merge-full-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        let b = RecordBatch::try_from_iter([
+            (
+                "case",
+                Arc::new(UInt64Array::from(vec![0u64, 1])) as arrow_array::ArrayRef,
+            ),
+            ("x", Arc::new(Float64Array::from(vec![1.0, 2.0])) as _),
+        ])
+        .unwrap();
+        write_part_file(&dir.join("parts/part-000000000000.parquet"), &b, &[]).unwrap();
+        assert_eq!(merge(&dir, &[]).unwrap(), 2);
+        fs::remove_file(dir.join("summaries.parquet")).unwrap();
+        let tmp = dir.join(format!(".summaries.parquet.{}.tmp", std::process::id()));
+        std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
+        let e = format!("{:#}", merge(&dir, &[]).unwrap_err());
+        assert!(
+            e.contains("summaries.parquet") && e.contains("No space left"),
+            "{e}"
+        );
+        assert!(fs::symlink_metadata(&tmp).is_err(), "the temporary stayed");
+        let csv_tmp = dir.join(format!(".summaries.csv.{}.tmp", std::process::id()));
+        assert!(!csv_tmp.exists());
+        fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn a_float_cell_is_the_text_of_ryu_and_a_non_finite_one_that_of_rust() {
