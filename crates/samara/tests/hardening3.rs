@@ -207,3 +207,27 @@ fn errors_show_numbers_short_and_long_values_cut() {
     ]);
     assert!(text.contains(">= 8.4263e-11 s"), "{text}");
 }
+
+/// N16: a vector dispersion of the wrong length (or a number for a text) fails before any
+/// run, naming the key, instead of case by case.
+#[test]
+fn a_dispersion_of_the_wrong_shape_is_refused_before_any_run() {
+    let head = "name = \"vd\"\npreset = \"baseline\"\n\
+        set = [\"environment.wind=[{kind=\\\"steady\\\", velocity_m_s=[0.3, 0.0, 0.0]}]\"]\n\
+        samples = 3\nseed = 1\n";
+    for (disperse, key) in [
+        (
+            "[[disperse]]\nkey = \"environment.wind[0].velocity_m_s\"\ndist = \"normal\"\nmean = [0.3, 0.0]\nsd = [0.05, 0.05]\n",
+            "environment.wind[0].velocity_m_s",
+        ),
+        (
+            "[[disperse]]\nkey = \"formulation\"\ndist = \"uniform\"\nlow = 0.0\nhigh = 1.0\n",
+            "formulation",
+        ),
+    ] {
+        let text = format!("{head}{disperse}");
+        let e = study_from_text(&text, Path::new("."), "s.toml", &no_files)
+            .expect_err("refused before any run");
+        assert_eq!(e.key.as_deref(), Some(key), "{}", e.message);
+    }
+}

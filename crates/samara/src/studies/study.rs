@@ -337,7 +337,12 @@ impl Study {
         if let Some(d) = &def.dispersion {
             for (key, value) in d.draw(0) {
                 if let Err(e) = base.with(&key, value) {
-                    if is_unknown_key(&e) {
+                    // a key that names nothing, or a draw of the wrong shape (a vector of the
+                    // wrong length, a number for a text), fails in every case: a study error
+                    let shape = matches!(&e, ScenarioError::Key { message, .. }
+                        if message.contains("invalid length")
+                            || (message.contains("invalid type") && d.numeric(&key)));
+                    if is_unknown_key(&e) || shape {
                         return Err(StudyError::DisperseKey(e));
                     }
                 }
