@@ -122,7 +122,7 @@ fn a_seed_of_2_to_the_63_exits_2_naming_the_key() {
 #[test]
 fn turbulence_modes_in_all_are_bounded() {
     let one = "{kind=\"turbulence\", severity=\"light\", modes=4096}";
-    let winds = vec![one; 5].join(", ");
+    let winds = [one; 5].join(", ");
     let (code, err) = samara(&[
         "show-scenario",
         "--preset",
