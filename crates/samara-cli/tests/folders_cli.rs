@@ -36,7 +36,17 @@ fn a_run_folder_another_process_is_writing_is_refused() {
         assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0);
     }
     drop(held);
-    let (code, err) = samara(&args);
+    // a child that another test thread forked while the lock was held keeps it until its
+    // exec: try again for a moment
+    let mut last = (-1, String::new());
+    for _ in 0..100 {
+        last = samara(&args);
+        if last.0 == 0 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let (code, err) = last;
     assert_eq!(code, 0, "{err}");
     assert!(out.join("summary.json").is_file());
     std::fs::remove_dir_all(&dir).ok();
