@@ -33,7 +33,8 @@ def test_a_list_that_holds_itself_is_a_validation_error_not_a_crash():
 
 
 def test_seeds_of_2_to_the_63_are_refused_and_smaller_ones_round_trip():
-    s = samara.Scenario.preset("baseline")
+    # realistic sensors read their seed (perfect ones refuse any)
+    s = samara.Scenario.preset("baseline").set("sensors.kind", "realistic")
     with pytest.raises(samara.ValidationError) as info:
         s.set("sensors.seed", 2**63)
     assert info.value.key == "sensors.seed"
