@@ -21,7 +21,8 @@ pub const LANES: usize = 4;
 /// The default number of Fourier modes per mode set (one set for the horizontal components,
 /// one for the vertical).
 pub const DEFAULT_MODES: usize = 32;
-/// The allowed numbers of modes per set: at most 4096 (a field of about 13 MB).
+/// The allowed numbers of modes per set: at most 4096 (a field of about 3.7 MB: 904 bytes a
+/// mode, `limits::tests`).
 pub const MODES_RANGE: (usize, usize) = (8, 4096);
 /// The default smallest eddy (m): the wavelength 2 pi / k_max of the shortest mode.
 pub const DEFAULT_SMALLEST_EDDY_M: f64 = 1.0;
@@ -207,7 +208,7 @@ pub struct TurbulenceField {
 /// The fields [`TurbulenceField::shared`] keeps, newest last.
 static SHARED: Mutex<Vec<([u64; 7], Arc<TurbulenceField>)>> = Mutex::new(Vec::new());
 
-/// The most fields [`TurbulenceField::shared`] keeps (each at most about 13 MB).
+/// The most fields [`TurbulenceField::shared`] keeps (each at most about 3.7 MB).
 pub const SHARED_FIELDS: usize = 16;
 
 /// Whether the CPU has AVX2 (cached by std).
