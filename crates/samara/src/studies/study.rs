@@ -129,6 +129,19 @@ pub enum StudyError {
     /// A dispersed key that names no scenario key.
     #[error("disperse key: {0}")]
     DisperseKey(ScenarioError),
+    /// Two sweeps or dispersions that set the same scenario key: the table would show one
+    /// value while the flight used the other.
+    #[error("key `{key}` is set by {first} and again by {second} (`{other}`): a run can fly only one value; keep one of them")]
+    KeyTwice {
+        /// The key.
+        key: String,
+        /// What sets it first (`sweep[0]`).
+        first: String,
+        /// What sets it again (`sweep[1]`, `disperse`).
+        second: String,
+        /// The key as the second one spells it.
+        other: String,
+    },
     /// More runs than [`MAX_RUNS`].
     #[error("the study has {runs} runs ({what}), more than the {max} a study may have: split it or shorten the sweeps")]
     TooLarge {
@@ -139,6 +152,13 @@ pub enum StudyError {
         /// The limit.
         max: usize,
     },
+}
+
+/// Whether two dotted keys name the same value, their spellings (spaces) aside. (A table and
+/// a key inside it may both be swept: the later one refines the earlier one's table.)
+fn keys_overlap(a: &str, b: &str) -> bool {
+    let norm = |k: &str| k.replace(' ', "");
+    norm(a) == norm(b)
 }
 
 /// One run of a study.
@@ -308,13 +328,25 @@ impl Study {
                 }
             }
         }
+        let mut set_by: Vec<(String, String)> = def
+            .sweep
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.key.clone(), format!("sweep[{i}]")))
+            .collect();
         if let Some(d) = &def.dispersion {
             for (key, value) in d.draw(0) {
                 if let Err(e) = base.with(&key, value) {
-                    if is_unknown_key(&e) {
+                    // a key that names nothing, or a draw of the wrong shape (a vector of the
+                    // wrong length, a number for a text), fails in every case: a study error
+                    let shape = matches!(&e, ScenarioError::Key { message, .. }
+                        if message.contains("invalid length")
+                            || (message.contains("invalid type") && d.numeric(&key)));
+                    if is_unknown_key(&e) || shape {
                         return Err(StudyError::DisperseKey(e));
                     }
                 }
+                set_by.push((key, "disperse".to_string()));
             }
         }
         let points = match def.mode {
@@ -356,6 +388,16 @@ impl Study {
                         }
                     ),
                     max: MAX_RUNS,
+                });
+            }
+        }
+        for (j, (key, by)) in set_by.iter().enumerate() {
+            if let Some((other, first)) = set_by[..j].iter().find(|(k, _)| keys_overlap(k, key)) {
+                return Err(StudyError::KeyTwice {
+                    key: other.clone(),
+                    first: first.clone(),
+                    second: by.clone(),
+                    other: key.clone(),
                 });
             }
         }
