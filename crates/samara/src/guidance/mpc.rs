@@ -34,8 +34,9 @@ use crate::actuator::MassLaw;
 use crate::control::Actuator;
 use crate::environment::{AtmosphereModel, GravityModel};
 use crate::estimation::{Estimate, Estimator};
+use crate::formulation::rigid_body::centre_of_mass_offset;
 use crate::integrator::Method;
-use crate::kinematics::{cross, inertial_to_body, mat_t_vec, EulerTrig};
+use crate::kinematics::{inertial_to_body, transpose, EulerTrig};
 use crate::lanes::stepper;
 use crate::observation::Observation;
 use crate::scenario::{FormulationKind, Scenario};
@@ -463,16 +464,13 @@ impl Planner {
 
 /// The state of the seed centre Q for an observation `obs` of the centre of mass C with the
 /// mass at (`s`, `s_dot`): Q = C - R rho_x b_x and v_Q = v_C - R (rho_x' b_x + omega x rho_x
-/// b_x), the inverse of `RigidBody::state_from_q` (eq 3-3 for rho_x, R of eq A-7 from the
-/// Euler angles).
+/// b_x), the inverse of `RigidBody::state_from_q` ([`centre_of_mass_offset`]; R of eq A-7
+/// from the Euler angles).
 fn q_of_c(vehicle: &Vehicle, obs: &Observation, s: f64, s_dot: f64) -> Observation {
     let [theta, phi, psi] = obs.attitude;
-    let to_body = inertial_to_body(&EulerTrig::new(theta, phi, psi));
+    let r_bi = transpose(&inertial_to_body(&EulerTrig::new(theta, phi, psi)));
     let (rho, rho_dot) = vehicle.centre_of_mass(s, s_dot);
-    let w = obs.body_rates;
-    let off = mat_t_vec(&to_body, &[rho, 0.0, 0.0]);
-    let rel = cross(&w, &[rho, 0.0, 0.0]);
-    let dv = mat_t_vec(&to_body, &[rho_dot + rel[0], rel[1], rel[2]]);
+    let (off, dv) = centre_of_mass_offset(&r_bi, &obs.body_rates, rho, rho_dot);
     let mut q = *obs;
     for k in 0..3 {
         q.position[k] -= off[k];

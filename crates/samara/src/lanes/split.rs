@@ -114,22 +114,23 @@ fn kernel<F: LoadsBetween<N>, const N: usize>(
     flights: &[Option<LaneRef<'_, F>>; LANES],
     dy: &mut [Lane; N],
 ) {
-    let mut bodies: [Option<F::Body>; LANES] = [None; LANES];
+    // each lane's state, gathered once for both halves
+    let ys: [[f64; N]; LANES] = std::array::from_fn(|l| std::array::from_fn(|n| y[n][l]));
+    let mut bodies: [Option<(&F, F::Body)>; LANES] = [None; LANES];
     let mut v = [[0.0; LANES]; 3];
     let mut omega = [[0.0; LANES]; 3];
     let mut offset = [0.0; LANES];
     let mut density = [0.0; LANES];
     for l in 0..LANES {
         let Some(f) = flights[l] else { continue };
-        let yl: [f64; N] = std::array::from_fn(|n| y[n][l]);
-        let (body, air) = f.model.before_loads(t[l], &yl, &laws[l]);
+        let (body, air) = f.model.before_loads(t[l], &ys[l], &laws[l]);
         let AirSeen {
             velocity,
             rates,
             offset: off,
             density: rho,
         } = air;
-        bodies[l] = Some(body);
+        bodies[l] = Some((f.model, body));
         for i in 0..3 {
             v[i][l] = velocity[i];
             omega[i][l] = rates[i];
@@ -140,13 +141,12 @@ fn kernel<F: LoadsBetween<N>, const N: usize>(
     // lever arms r - offset (r - 0 = r exactly for a model whose reference point is Q)
     let [fy, fz, my, mz] = m.wing.loads::<true>(&v, &omega, &offset, &density);
     for l in 0..LANES {
-        let (Some(f), Some(body)) = (flights[l], bodies[l]) else {
+        let Some((model, body)) = bodies[l] else {
             for row in dy.iter_mut() {
                 row[l] = 0.0;
             }
             continue;
         };
-        let yl: [f64; N] = std::array::from_fn(|n| y[n][l]);
         let loads = BladeLoads {
             fy: fy[l],
             fz: fz[l],
@@ -154,7 +154,7 @@ fn kernel<F: LoadsBetween<N>, const N: usize>(
             mz: mz[l],
         };
         let mut d = [0.0; N];
-        f.model.rates(&yl, &body, &loads, &mut d);
+        model.rates(&ys[l], &body, &loads, &mut d);
         for n in 0..N {
             dy[n][l] = d[n];
         }

@@ -176,7 +176,7 @@ fn sorted_radii(points: &[[f64; 2]], c: [f64; 2], radii: &mut Vec<f64>) {
 
 /// Type-7 percentile (linear interpolation between order statistics) of ascending `sorted`
 /// (non-empty), `p` in [0, 1].
-fn percentile_sorted(sorted: &[f64], p: f64) -> f64 {
+pub fn percentile_sorted(sorted: &[f64], p: f64) -> f64 {
     let h = (sorted.len() - 1) as f64 * p;
     let lo = h.floor() as usize;
     let hi = (lo + 1).min(sorted.len() - 1);

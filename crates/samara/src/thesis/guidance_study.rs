@@ -22,7 +22,7 @@ use serde_json::json;
 use thiserror::Error;
 
 use crate::fleet::Fleet;
-use crate::footprint::Interval;
+use crate::footprint::{percentile_sorted, Interval};
 use crate::guidance::{drop_30m, ControllerKind, ControllerSpec};
 use crate::scenario::{FormulationKind, Scenario, ScenarioError};
 use crate::sensors::{SensorKind, SensorsSpec};
@@ -282,15 +282,6 @@ fn belief_errors(seed: u64) -> [f64; 2] {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut u = || 2.0 * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64) - 1.0;
     [u(), u()]
-}
-
-/// Type-7 percentile (linear interpolation between order statistics) of ascending `sorted`
-/// (non-empty), `p` in [0, 1], as the footprint statistics take it.
-fn percentile_sorted(sorted: &[f64], p: f64) -> f64 {
-    let h = (sorted.len() - 1) as f64 * p;
-    let lo = h.floor() as usize;
-    let hi = (lo + 1).min(sorted.len() - 1);
-    sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
 }
 
 /// CEP50 and R95 of a set of miss distances, with bootstrap intervals.

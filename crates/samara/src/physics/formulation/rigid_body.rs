@@ -63,6 +63,18 @@ pub struct Body {
     mp: MassProperties,
 }
 
+/// Where the centre of mass C sits from the seed centre Q, and how fast it moves relative to
+/// Q, in inertial axes, for the body-to-inertial rotation `r_bi`, body rates `w` and the
+/// offset rho_x (and its rate) along the span (eq 3-3): C - Q = R rho_x b_x and
+/// v_C - v_Q = R (rho_x_dot b_x + w x rho_x b_x).
+#[inline]
+pub fn centre_of_mass_offset(r_bi: &Mat3, w: &Vec3, rho_x: f64, rho_x_dot: f64) -> (Vec3, Vec3) {
+    let off = mat_vec(r_bi, &[rho_x, 0.0, 0.0]);
+    let rel = cross(w, &[rho_x, 0.0, 0.0]);
+    let dv = mat_vec(r_bi, &[rho_x_dot + rel[0], rel[1], rel[2]]);
+    (off, dv)
+}
+
 /// Body angular acceleration about the centre of mass for a principal inertia:
 /// omega_dot = I_C^-1 (M_C - I_C_dot omega - omega x I_C omega).
 #[inline]
@@ -175,41 +187,6 @@ impl RigidBody {
         }
     }
 
-    /// The right-hand side's first half: the body's rotation and mass properties at (t, y)
-    /// and what its blade elements see ([`LoadsBetween::before_loads`]).
-    #[inline(always)]
-    fn first_half(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> (Body, AirSeen) {
-        let q = [y[6], y[7], y[8], y[9]];
-        let r_bi = quat_to_body_to_inertial(&q);
-        let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
-        let air = self.air_seen(t, y, &r_bi, mp.rho_x);
-        (Body { r_bi, mp }, air)
-    }
-
-    /// The right-hand side's second half: dy/dt from the first half's body and the blade
-    /// loads about C ([`LoadsBetween::rates`]).
-    #[inline(always)]
-    fn second_half(&self, y: &[f64; 13], body: &Body, loads: &BladeLoads, dy: &mut [f64; 13]) {
-        let q = [y[6], y[7], y[8], y[9]];
-        let w = [y[10], y[11], y[12]];
-        let Body { r_bi, mp } = body;
-        // m a_C = F_aero + m g (eq E-2 at C)
-        let f = mat_vec(r_bi, &[0.0, loads.fy, loads.fz]);
-        let inv_m = 1.0 / mp.mass;
-        // M_C = I_C w' + I_C' w + w x I_C w (eq D-3 about C)
-        let wd =
-            rotational_acceleration_with(mp, &w, &[0.0, loads.my, loads.mz], inverse_inertia(mp));
-        let qd = quaternion_rate(&q, &w);
-        dy[0] = y[3];
-        dy[1] = y[4];
-        dy[2] = y[5];
-        dy[3] = f[0] * inv_m;
-        dy[4] = f[1] * inv_m;
-        dy[5] = f[2] * inv_m - self.air.gravity(&[y[0], y[1], y[2]]);
-        dy[6..10].copy_from_slice(&qd);
-        dy[10..13].copy_from_slice(&wd);
-    }
-
     /// The state of C from the thesis's initial conditions for Q (Table 4-1 form) at mass
     /// position (s, s'): C = Q + R rho_x b_x, v_C = v_Q + R (rho_x_dot b_x + omega x rho_x b_x).
     pub fn state_from_q(&self, q_state: &[f64; 12], s: f64, s_dot: f64) -> [f64; 13] {
@@ -219,9 +196,7 @@ impl RigidBody {
         let q = quat_from_euler(theta, phi, psi);
         let r_bi = quat_to_body_to_inertial(&q);
         let (rho, rho_dot) = self.vehicle.centre_of_mass(s, s_dot);
-        let off = mat_vec(&r_bi, &[rho, 0.0, 0.0]);
-        let rel = cross(&w, &[rho, 0.0, 0.0]);
-        let dv = mat_vec(&r_bi, &[rho_dot + rel[0], rel[1], rel[2]]);
+        let (off, dv) = centre_of_mass_offset(&r_bi, &w, rho, rho_dot);
         [
             x + off[0],
             yq + off[1],
@@ -266,11 +241,11 @@ impl Dynamics<13> for RigidBody {
 
     #[inline]
     fn derivative(&self, t: f64, y: &[f64; 13], law: &MassLaw, dy: &mut [f64; 13]) {
-        let (body, air) = self.first_half(t, y, law);
+        let (body, air) = self.before_loads(t, y, law);
         let loads = self
             .aero
             .loads(&air.velocity, &air.rates, air.offset, air.density);
-        self.second_half(y, &body, &loads, dy);
+        self.rates(y, &body, &loads, dy);
     }
 }
 
@@ -281,14 +256,38 @@ impl LoadsBetween<13> for RigidBody {
         &self.aero
     }
 
+    /// The body's rotation and mass properties about C at (t, y), and what its blade
+    /// elements see.
     #[inline(always)]
     fn before_loads(&self, t: f64, y: &[f64; 13], law: &MassLaw) -> (Body, AirSeen) {
-        self.first_half(t, y, law)
+        let q = [y[6], y[7], y[8], y[9]];
+        let r_bi = quat_to_body_to_inertial(&q);
+        let (_, _, mp) = self.mass_state(t, y, law, &r_bi);
+        let air = self.air_seen(t, y, &r_bi, mp.rho_x);
+        (Body { r_bi, mp }, air)
     }
 
+    /// dy/dt from the body and the blade loads about C.
     #[inline(always)]
     fn rates(&self, y: &[f64; 13], body: &Body, loads: &BladeLoads, dy: &mut [f64; 13]) {
-        self.second_half(y, body, loads, dy);
+        let q = [y[6], y[7], y[8], y[9]];
+        let w = [y[10], y[11], y[12]];
+        let Body { r_bi, mp } = body;
+        // m a_C = F_aero + m g (eq E-2 at C)
+        let f = mat_vec(r_bi, &[0.0, loads.fy, loads.fz]);
+        let inv_m = 1.0 / mp.mass;
+        // M_C = I_C w' + I_C' w + w x I_C w (eq D-3 about C)
+        let wd =
+            rotational_acceleration_with(mp, &w, &[0.0, loads.my, loads.mz], inverse_inertia(mp));
+        let qd = quaternion_rate(&q, &w);
+        dy[0] = y[3];
+        dy[1] = y[4];
+        dy[2] = y[5];
+        dy[3] = f[0] * inv_m;
+        dy[4] = f[1] * inv_m;
+        dy[5] = f[2] * inv_m - self.air.gravity(&[y[0], y[1], y[2]]);
+        dy[6..10].copy_from_slice(&qd);
+        dy[10..13].copy_from_slice(&wd);
     }
 }
 
@@ -325,9 +324,7 @@ impl Output<13> for RigidBody {
         let (s, s_dot, mp) = self.mass_state(t, y, law, &r_bi);
         let (angles, rates) = euler_of(&r_bi, &w);
         // Q = C - R rho_x b_x; v_Q = v_C - R (rho_x_dot b_x + w x rho_x b_x)
-        let off = mat_vec(&r_bi, &[mp.rho_x, 0.0, 0.0]);
-        let rel = cross(&w, &[mp.rho_x, 0.0, 0.0]);
-        let dv = mat_vec(&r_bi, &[mp.rho_x_dot + rel[0], rel[1], rel[2]]);
+        let (off, dv) = centre_of_mass_offset(&r_bi, &w, mp.rho_x, mp.rho_x_dot);
         row[0] = t;
         for k in 0..3 {
             row[1 + k] = y[k] - off[k];

@@ -1,6 +1,8 @@
 //! The wind study's table and text: medians and interquartile ranges over the flights that
 //! kept autorotation and landed, the others counted apart.
 
+use crate::footprint::percentile_sorted;
+
 use super::air::{DURATION_S, VEHICLES};
 use super::drift::{Drift, Outcome};
 
@@ -27,12 +29,7 @@ pub fn quartiles(v: &[f64]) -> Option<Quartiles> {
         return None;
     }
     s.sort_by(f64::total_cmp);
-    let at = |p: f64| {
-        let h = (s.len() - 1) as f64 * p;
-        let i = h.floor() as usize;
-        let j = (i + 1).min(s.len() - 1);
-        s[i] + (h - i as f64) * (s[j] - s[i])
-    };
+    let at = |p: f64| percentile_sorted(&s, p);
     Some(Quartiles {
         min: s[0],
         q1: at(0.25),
